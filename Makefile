@@ -1,0 +1,68 @@
+# snowdem -- 2D DEM numerical propagation saw test (C11 + OpenMP)
+# ---- user block -------------------------------------------------------------
+CC      ?= gcc
+OPT     ?= -O3 -march=x86-64-v2
+OPENMP  ?= 1
+GSL_LIBS ?= -lgsl -lgslcblas
+# ------------------------------------------------------------------------------
+CSTD     = -std=c11 -D_POSIX_C_SOURCE=200809L
+WARN     = -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter
+CFLAGS  += $(CSTD) $(WARN) $(OPT) -g -ffp-contract=off -fno-math-errno -Isrc $(addprefix -I,$(wildcard src/*/)) -Ianalysis -MMD -MP
+LDLIBS  += -linih $(GSL_LIBS) -lm
+ifeq ($(OPENMP),1)
+CFLAGS  += -fopenmp
+LDFLAGS += -fopenmp
+endif
+ifeq ($(CC),gcc)
+endif
+
+LIB_SRC  = $(filter-out src/main.c,$(wildcard src/*.c src/*/*.c analysis/*.c))
+LIB_OBJ  = $(LIB_SRC:%.c=build/%.o)
+TEST_SRC = $(wildcard tests/test_*.c)
+TEST_BIN = $(TEST_SRC:tests/%.c=build/tests/%)
+
+.PHONY: all deps run test test-fast test-asan bench clean
+all: bin/pst
+
+deps:
+	@tools/deps.sh
+
+build/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+build/libsnowdem.a: $(LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+
+bin/pst: build/src/main.o build/libsnowdem.a
+	@mkdir -p bin
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+build/tests/%: tests/%.c tests/testutil.h build/libsnowdem.a
+	@mkdir -p build/tests
+	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< build/libsnowdem.a $(LDLIBS) -lcmocka
+
+# The default scene, end to end: outputs and pictures in runs/default/.
+run: deps bin/pst
+	bin/pst run params/pst_default.ini --out runs/default
+
+test: deps bin/pst $(TEST_BIN)
+	@tests/run_tests.sh $(TEST_BIN)
+
+# Same tests built with address/undefined-behaviour sanitizers.
+test-asan:
+	$(MAKE) clean-build-asan
+	$(MAKE) BUILD_ASAN=1 OPT="-O1 -fsanitize=address,undefined -fno-omit-frame-pointer" \
+	        LDFLAGS="-fsanitize=address,undefined -fopenmp" test
+
+bench: deps bin/pst
+	@tools/bench.sh
+
+clean:
+	rm -rf build bin
+
+clean-build-asan:
+	rm -rf build bin
+
+-include $(LIB_OBJ:.o=.d) build/src/main.d

@@ -1,0 +1,45 @@
+/* markers.c -- see markers.h.  Reads the state, never writes it. */
+#include "markers.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "error.h"
+
+void markers_init(Markers *mk, const Sim *s)
+{
+    const Grains *g = &s->g;
+    const double spacing = s->p.output_marker_spacing, r = s->p.slab_grain_radius;
+    const double y_top = s->slab_y1 - r;
+    int cap = (int)(s->column_length / spacing) + 2;
+    mk->grain = dem_malloc((size_t)cap * sizeof(int));
+    mk->n = 0;
+    for (int k = 0; k < cap; k++) {
+        double xt = (k + 0.5) * spacing;
+        if (xt > s->column_length) break;
+        int best = -1;
+        for (int q = 0; q < g->n_mobile; q++) {
+            if (g->layer[q] != LAYER_SLAB || fabs(g->y_ref[q] - y_top) > 0.5 * r) continue;
+            if (best < 0 || fabs(g->x_ref[q] - xt) < fabs(g->x_ref[best] - xt)) best = q;
+        }
+        if (best >= 0 && (mk->n == 0 || mk->grain[mk->n - 1] != best)) mk->grain[mk->n++] = best;
+    }
+}
+
+void markers_free(Markers *mk)
+{
+    free(mk->grain);
+    mk->grain = NULL;
+    mk->n = 0;
+}
+
+void markers_write_header(FILE *f) { fprintf(f, "x_m,t_s,dy_m,dx_m\n"); }
+
+void markers_write(const Markers *mk, const Sim *s, FILE *f)
+{
+    const Grains *g = &s->g;
+    for (int m = 0; m < mk->n; m++) {
+        int q = mk->grain[m];
+        fprintf(f, "%.6f,%.6f,%.9g,%.9g\n", g->x_ref[q], s->t, g->y_ref[q] - g->y[q], g->x[q] - g->x_ref[q]);
+    }
+}

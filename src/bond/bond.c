@@ -1,0 +1,209 @@
+/* bond.c -- parallel-bond table, bond force kernel, two-phase breakage.  See bond.h. */
+#include "bond.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "error.h"
+#include "grains.h"
+
+void bonds_alloc(Bonds *b, int cap)
+{
+    memset(b, 0, sizeof *b);
+    size_t n = (size_t)(cap > 0 ? cap : 1);
+    b->i = dem_calloc(n, sizeof(int));
+    b->j = dem_calloc(n, sizeof(int));
+    b->kind = dem_calloc(n, 1);
+    b->intact = dem_calloc(n, 1);
+    b->mode = dem_calloc(n, 1);
+    b->flag = dem_calloc(n, 1);
+    b->handover = dem_calloc(n, 1);
+    double **dbl[] = {&b->L0, &b->fn, &b->fs, &b->mom, &b->cfs, &b->t_break, &b->px, &b->py, &b->ti, &b->tj};
+    for (size_t k = 0; k < sizeof dbl / sizeof dbl[0]; k++) *dbl[k] = dem_calloc(n, sizeof(double));
+}
+
+void bonds_free(Bonds *b)
+{
+    void *all[] = {b->i, b->j, b->kind, b->intact, b->mode, b->flag, b->handover, b->L0, b->fn, b->fs,
+                   b->mom, b->cfs, b->t_break, b->px, b->py, b->ti, b->tj, b->log};
+    for (size_t k = 0; k < sizeof all / sizeof all[0]; k++) free(all[k]);
+    incidence_free(&b->inc);
+    memset(b, 0, sizeof *b);
+}
+
+int bonds_add(Bonds *b, const Grains *g, int a, int c, int kind)
+{
+    int k = b->n++;
+    int lo = a < c ? a : c, hi = a < c ? c : a;
+    b->i[k] = lo;
+    b->j[k] = hi;
+    b->kind[k] = (uint8_t)kind;
+    b->intact[k] = 1;
+    b->L0[k] = hypot(g->x[hi] - g->x[lo], g->y[hi] - g->y[lo]);
+    return k;
+}
+
+/* Stable partition by breakability, keeping the creation order inside each part. */
+void bonds_finalize(Bonds *b, int n_grains, const int breakable[N_BOND_KINDS])
+{
+    int n = b->n, *perm = dem_malloc((size_t)(n ? n : 1) * sizeof(int)), m = 0;
+    for (int pass = 0; pass < 2; pass++)
+        for (int k = 0; k < n; k++)
+            if ((breakable[b->kind[k]] != 0) == pass) perm[m++] = k;
+    b->n_stable = 0;
+    for (int k = 0; k < n; k++) b->n_stable += !breakable[b->kind[k]];
+    int *ii = dem_malloc((size_t)(n ? n : 1) * sizeof(int)), *jj = dem_malloc((size_t)(n ? n : 1) * sizeof(int));
+    uint8_t *kk = dem_malloc((size_t)(n ? n : 1));
+    double *ll = dem_malloc((size_t)(n ? n : 1) * sizeof(double));
+    for (int k = 0; k < n; k++) {
+        ii[k] = b->i[perm[k]];
+        jj[k] = b->j[perm[k]];
+        kk[k] = b->kind[perm[k]];
+        ll[k] = b->L0[perm[k]];
+    }
+    memcpy(b->i, ii, (size_t)n * sizeof(int));
+    memcpy(b->j, jj, (size_t)n * sizeof(int));
+    memcpy(b->kind, kk, (size_t)n);
+    memcpy(b->L0, ll, (size_t)n * sizeof(double));
+    free(perm); free(ii); free(jj); free(kk); free(ll);
+    incidence_build(&b->inc, n_grains, n, b->i, b->j);
+}
+
+/* One bonded pair: updates the history, writes the pair force and torques,
+ * and with CHECK raises the failure flag.  CHECK and DAMPING are literal at
+ * each call site (STYLE 12). */
+static inline void bond_pair(Sim *s, int k, const int CHECK, const int DAMPING)
+{
+    Bonds *b = &s->b;
+    const Grains *g = &s->g;
+    if (!b->intact[k]) {
+        b->px[k] = b->py[k] = b->ti[k] = b->tj[k] = 0.0;
+        return;
+    }
+    const BondKindParams *kp = &b->kp[b->kind[k]];
+    const int i = b->i[k], j = b->j[k];
+    const double dt = s->dt;
+    const double dx = g->x[j] - g->x[i], dy = g->y[j] - g->y[i];
+    const double L = sqrt(dx * dx + dy * dy), nx = dx / L, ny = dy / L, tx = -ny, ty = nx;
+    /* contact point splits the centre distance by the radii, so a_i + a_j = L
+     * and angular momentum is conserved */
+    const double ai = L * g->r[i] / (g->r[i] + g->r[j]), aj = L - ai;
+    const double dvx = g->vx[j] - g->vx[i], dvy = g->vy[j] - g->vy[i];
+    const double vt = dvx * tx + dvy * ty - g->om[j] * aj - g->om[i] * ai;
+    const double stretch = L - b->L0[k];
+    const double fn = kp->kn * stretch;
+    const double fs = b->fs[k] + kp->ks * vt * dt;
+    const double mom = b->mom[k] + kp->km * (g->om[j] - g->om[i]) * dt;
+    const double cfs = b->cfs[k] + kp->kcs * vt * dt;
+    double f_normal = fn + kp->kcn * stretch;
+    if (DAMPING) {
+        const double vn = dvx * nx + dvy * ny;
+        const double m_eff = 1.0 / (g->inv_m[i] + g->inv_m[j]);
+        f_normal += 2.0 * s->law.damp_ratio * sqrt(m_eff * kp->kcn) * vn;
+    }
+    const double f_shear = fs + cfs;
+    b->fn[k] = fn;
+    b->fs[k] = fs;
+    b->mom[k] = mom;
+    b->cfs[k] = cfs;
+    b->px[k] = f_normal * nx + f_shear * tx;
+    b->py[k] = f_normal * ny + f_shear * ty;
+    b->ti[k] = ai * f_shear + mom;
+    b->tj[k] = aj * f_shear - mom;
+    if (CHECK) {
+        const double sigma = fn / kp->area + fabs(mom) * kp->rb / kp->inertia;
+        const double tau = fabs(fs) / kp->area;
+        if (sigma >= kp->sig_t) b->flag[k] = fn > 0.0 ? BREAK_TENSION : BREAK_BENDING;
+        else if (tau >= kp->sig_s) b->flag[k] = BREAK_SHEAR;
+    }
+}
+
+static inline void bond_range(Sim *s, int lo, int hi, const int CHECK, const int DAMPING)
+{
+#pragma omp parallel for schedule(static)
+    for (int k = lo; k < hi; k++) bond_pair(s, k, CHECK, DAMPING);
+}
+
+void bond_forces_stable(Sim *s) { bond_range(s, 0, s->b.n_stable, 0, 1); }
+void bond_forces_breakable(Sim *s) { bond_range(s, s->b.n_stable, s->b.n, 1, 1); }
+void bond_forces_stable_undamped(Sim *s) { bond_range(s, 0, s->b.n_stable, 0, 0); }
+void bond_forces_breakable_undamped(Sim *s) { bond_range(s, s->b.n_stable, s->b.n, 1, 0); }
+
+static void bond_log(Bonds *b, const Grains *g, int k, double t)
+{
+    if (b->n_log == b->cap_log) {
+        b->cap_log = b->cap_log ? 2 * b->cap_log : 256;
+        b->log = dem_realloc(b->log, (size_t)b->cap_log * sizeof(BreakEvent));
+    }
+    BreakEvent *e = &b->log[b->n_log++];
+    e->t = t;
+    e->x = 0.5 * (g->x[b->i[k]] + g->x[b->j[k]]);
+    e->y = 0.5 * (g->y[b->i[k]] + g->y[b->j[k]]);
+    e->bond = k;
+    e->i = b->i[k];
+    e->j = b->j[k];
+    e->mode = b->mode[k];
+    e->kind = b->kind[k];
+}
+
+void bond_break(Sim *s, int k, int mode)
+{
+    Bonds *b = &s->b;
+    const Grains *g = &s->g;
+    if (!b->intact[k]) return;
+    b->intact[k] = 0;
+    b->mode[k] = (uint8_t)mode;
+    b->t_break[k] = s->t;
+    b->fn[k] = b->fs[k] = b->mom[k] = 0.0;
+    b->px[k] = b->py[k] = b->ti[k] = b->tj[k] = 0.0;
+    if (mode == BREAK_TENSION || mode == BREAK_SAW) {
+        b->cfs[k] = 0.0;
+    } else {
+        /* the contact goes on: its tangential force, capped by friction */
+        const int i = b->i[k], j = b->j[k];
+        const double overlap = g->r[i] + g->r[j] - hypot(g->x[j] - g->x[i], g->y[j] - g->y[i]);
+        const double cap = s->law.mu * (overlap > 0.0 ? s->law.kn * overlap : 0.0);
+        b->cfs[k] = fmax(-cap, fmin(cap, b->cfs[k]));
+    }
+    b->handover[k] = 1;
+    b->n_broken[b->kind[k]]++;
+    s->need_rebuild = 1;
+    bond_log(b, g, k, s->t);
+}
+
+void bond_apply_breaks(Sim *s)
+{
+    Bonds *b = &s->b;
+    for (int k = b->n_stable; k < b->n; k++) {
+        if (!b->flag[k]) continue;
+        int mode = b->flag[k];
+        b->flag[k] = 0;
+        bond_break(s, k, mode);
+    }
+}
+
+typedef struct { const Sim *s; } BondCtx;
+
+static double bond_energy_term(const void *ctx, int k)
+{
+    const Bonds *b = &((const BondCtx *)ctx)->s->b;
+    if (!b->intact[k]) return 0.0;
+    const BondKindParams *kp = &b->kp[b->kind[k]];
+    const double fc = b->fn[k] * kp->kcn / kp->kn; /* contact part of the normal spring */
+    return 0.5 * (b->fn[k] * b->fn[k] / kp->kn + b->fs[k] * b->fs[k] / kp->ks + b->mom[k] * b->mom[k] / kp->km
+                  + fc * fc / kp->kcn + b->cfs[k] * b->cfs[k] / kp->kcs);
+}
+
+double bond_elastic_energy(const Sim *s)
+{
+    BondCtx ctx = {s};
+    return det_sum(s->b.n, bond_energy_term, &ctx);
+}
+
+int bonds_intact(const Bonds *b)
+{
+    int n = 0;
+    for (int k = 0; k < b->n; k++) n += b->intact[k];
+    return n;
+}

@@ -1,0 +1,43 @@
+/* bond.h -- the parallel bond (Potyondy & Cundall 2004, as used in PFC2D; paper Eqs. 1-3).
+ *
+ * A bond glues two grains.  While intact, the pair carries
+ *   - the bond: normal force fn = kbar_n (L - L0) (tension > 0), shear force
+ *     fs += kbar_s v_t dt (incremental), moment M += k_m (omega_j - omega_i) dt;
+ *   - the contact springs in parallel (k_tot = k_n + kbar_n, Eq. 3), acting in
+ *     tension too while glued, plus the contact dashpot when damping is named.
+ * Rim stresses (tension > 0):  sigma = fn/A + |M| rb/I,  tau = |fs|/A, with
+ * A = 2 rb d and I = 2 d rb^3 / 3 (rectangular section of the 2D slice of depth d).
+ * Failure (checked only on breakable bonds, flagged in the force loop and
+ * applied serially in bond-id order):
+ *   sigma >= sigma_t^b and fn > 0      -> TENSION: contact forces reset to zero
+ *   sigma >= sigma_t^b and fn <= 0     -> BENDING (|M| rb/I >= sigma_t^b): contact goes on
+ *   tau >= sigma_s^b                   -> SHEAR: contact goes on, friction-capped
+ */
+#ifndef SNOWDEM_BOND_H
+#define SNOWDEM_BOND_H
+
+#include "sim.h"
+
+void bonds_alloc(Bonds *b, int cap);
+void bonds_free(Bonds *b);
+/* Append a bond between grains a and b of the given kind; rest length from
+ * the current positions.  Returns its index. */
+int bonds_add(Bonds *b, const Grains *g, int a, int c, int kind);
+/* Order bonds so that unbreakable kinds come first (breakable[kind] = 0/1),
+ * then build the per-grain incidence list. */
+void bonds_finalize(Bonds *b, int n_grains, const int breakable[N_BOND_KINDS]);
+
+/* Force stages: unbreakable range, breakable range with failure checks. */
+void bond_forces_stable(Sim *s);
+void bond_forces_breakable(Sim *s);
+void bond_forces_stable_undamped(Sim *s);
+void bond_forces_breakable_undamped(Sim *s);
+/* Apply the flagged breakages in bond-id order and log them. */
+void bond_apply_breaks(Sim *s);
+/* Break bond k now (the saw's cut uses it too). */
+void bond_break(Sim *s, int k, int mode);
+
+double bond_elastic_energy(const Sim *s);
+int bonds_intact(const Bonds *b);
+
+#endif

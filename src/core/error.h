@@ -1,0 +1,25 @@
+/* error.h -- fail fast with location; checked allocation.
+ *
+ * dem_fatal(): configuration or user errors (exit status 2 for bad input is
+ * decided by the caller through dem_fail_status).  DEM_CHECK is always on;
+ * assert() is kept for internal invariants only.
+ */
+#ifndef SNOWDEM_ERROR_H
+#define SNOWDEM_ERROR_H
+
+#include <stddef.h>
+
+#define DEM_EXIT_BADINPUT 2
+#define DEM_EXIT_RUNTIME 3
+
+_Noreturn void dem_fatal_at(const char *file, int line, int status, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+
+#define dem_fatal(...) dem_fatal_at(__FILE__, __LINE__, DEM_EXIT_RUNTIME, __VA_ARGS__)
+#define DEM_CHECK(cond, ...) do { if (!(cond)) dem_fatal(__VA_ARGS__); } while (0)
+
+void *dem_malloc(size_t n);             /* never returns NULL */
+void *dem_calloc(size_t count, size_t size);
+void *dem_realloc(void *p, size_t n);
+
+#endif

@@ -1,0 +1,808 @@
+/* params.c -- scene parameters: table, INI reader, overrides, checks, writers.
+ *
+ * Owns everything params.h declares.  Knowledge of individual keys lives only
+ * in params.def; this file knows the six value types (DBL, DBLINF, INT, BOOL,
+ * SAWMODE, TIMES) and how to read, check and print them.  User errors are
+ * returned as one-line messages and never exit: the caller chooses the exit
+ * status (DEM_EXIT_BADINPUT) and makes sure no output is written.
+ */
+#include "params.h"
+#include "error.h"
+
+#include <ini.h>
+
+#include <ctype.h>
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/types.h>
+
+/* M_PI is not part of C11 or plain POSIX. */
+static const double PARAMS_PI = 3.14159265358979323846;
+
+/* ---- the table ------------------------------------------------------------ */
+
+typedef enum { T_DBL, T_DBLINF, T_INT, T_BOOL, T_SAWMODE, T_TIMES } ParamType;
+
+typedef struct {
+    const char *section;
+    const char *key;
+    ParamType type;
+    const char *def;
+    double lo, hi;
+    const char *unit;
+    const char *doc;
+    size_t offset; /* of the field in Params */
+} ParamInfo;
+
+static const ParamInfo TABLE[] = {
+#define PARAM(sec, key, type, def, lo, hi, unit, doc) \
+    { #sec, #key, T_##type, def, lo, hi, unit, doc, offsetof(Params, sec##_##key) },
+#include "params.def"
+#undef PARAM
+};
+#define N_PARAMS (sizeof TABLE / sizeof TABLE[0])
+
+typedef struct {
+    const char *word;
+    int value;
+} Word;
+
+static const Word BOOL_WORDS[] = {
+    { "on", 1 }, { "off", 0 }, { "yes", 1 }, { "no", 0 },
+    { "true", 1 }, { "false", 0 }, { "1", 1 }, { "0", 0 },
+};
+static const char BOOL_ALLOWED[] = "on/off, yes/no, true/false, 1/0";
+
+static const Word SAWMODE_WORDS[] = { { "blade", SAW_BLADE }, { "cut", SAW_CUT } };
+static const char SAWMODE_ALLOWED[] = "blade, cut";
+
+/* A parsed value before it is stored, so a failed parse changes nothing. */
+typedef struct {
+    double d;
+    int i;
+    TimeList t;
+} Value;
+
+/* ---- messages ------------------------------------------------------------- */
+
+/* Appends to a caller's fixed buffer, truncating silently: a long list of
+ * known keys must never overflow err. */
+typedef struct {
+    char *buf;
+    size_t cap;
+    size_t len;
+} Msg;
+
+static Msg msg_begin(char *buf, size_t cap)
+{
+    if (buf && cap) buf[0] = '\0';
+    return (Msg){ buf, buf ? cap : 0, 0 };
+}
+
+static void msg_clear(Msg *m)
+{
+    m->len = 0;
+    if (m->cap) m->buf[0] = '\0';
+}
+
+__attribute__((format(printf, 2, 0)))
+static void msg_vadd(Msg *m, const char *fmt, va_list ap)
+{
+    if (m->len + 1 >= m->cap) return;
+    int n = vsnprintf(m->buf + m->len, m->cap - m->len, fmt, ap);
+    if (n < 0) return;
+    m->len += (size_t)n;
+    if (m->len > m->cap - 1) m->len = m->cap - 1;
+}
+
+__attribute__((format(printf, 2, 3)))
+static void msg_add(Msg *m, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    msg_vadd(m, fmt, ap);
+    va_end(ap);
+}
+
+/* Where a value came from: a scene file line or one --set argument. */
+typedef struct {
+    const char *file;
+    int line;
+    const char *set;
+} Where;
+
+static void msg_where(Msg *m, const Where *w)
+{
+    if (w->set) msg_add(m, "--set %s: ", w->set);
+    else msg_add(m, "%s:%d: ", w->file, w->line);
+}
+
+static int has_unit(const ParamInfo *pi) { return strcmp(pi->unit, "-") != 0; }
+
+/* "20 .. 900 kg/m^3", "0 .. 1e+07 Pa or inf"; dimensionless keys get no unit. */
+static void msg_range(Msg *m, const ParamInfo *pi, int with_unit)
+{
+    msg_add(m, "%g .. %g", pi->lo, pi->hi);
+    if (with_unit && has_unit(pi)) msg_add(m, " %s", pi->unit);
+    if (pi->type == T_DBLINF) msg_add(m, " or inf");
+}
+
+static void msg_not(Msg *why, const ParamInfo *pi, const char *what)
+{
+    msg_add(why, " is not %s (allowed ", what);
+    msg_range(why, pi, 1);
+    msg_add(why, ")");
+}
+
+static void msg_out_of_range(Msg *why, const ParamInfo *pi)
+{
+    msg_add(why, " is out of range: allowed ");
+    msg_range(why, pi, 1);
+}
+
+/* ---- table lookups -------------------------------------------------------- */
+
+static int section_known_n(const char *name, size_t n)
+{
+    for (size_t i = 0; i < N_PARAMS; i++)
+        if (strlen(TABLE[i].section) == n && strncmp(TABLE[i].section, name, n) == 0) return 1;
+    return 0;
+}
+
+static int section_known(const char *name) { return section_known_n(name, strlen(name)); }
+
+static const ParamInfo *find_param(const char *section, const char *key)
+{
+    for (size_t i = 0; i < N_PARAMS; i++)
+        if (strcmp(TABLE[i].section, section) == 0 && strcmp(TABLE[i].key, key) == 0) return &TABLE[i];
+    return NULL;
+}
+
+/* Sections are listed in the order they first appear in the table; this does
+ * not rely on params.def keeping each section's rows together. */
+static int first_of_section(size_t i)
+{
+    for (size_t j = 0; j < i; j++)
+        if (strcmp(TABLE[j].section, TABLE[i].section) == 0) return 0;
+    return 1;
+}
+
+static void msg_known_sections(Msg *m)
+{
+    const char *sep = "";
+    for (size_t i = 0; i < N_PARAMS; i++) {
+        if (!first_of_section(i)) continue;
+        msg_add(m, "%s%s", sep, TABLE[i].section);
+        sep = ", ";
+    }
+}
+
+static void msg_known_keys(Msg *m, const char *section)
+{
+    const char *sep = "";
+    for (size_t i = 0; i < N_PARAMS; i++) {
+        if (strcmp(TABLE[i].section, section) != 0) continue;
+        msg_add(m, "%s%s", sep, TABLE[i].key);
+        sep = ", ";
+    }
+}
+
+static void *field_of(Params *p, const ParamInfo *pi) { return (char *)p + pi->offset; }
+
+static const void *field_of_const(const Params *p, const ParamInfo *pi)
+{
+    return (const char *)p + pi->offset;
+}
+
+/* ---- value parsers: on failure each appends to why the reason, starting with
+ * its own separator (" is not ...", ": entry 2 ..."), to follow "key = value". */
+
+enum { NUM_OK, NUM_BAD, NUM_NONFINITE };
+
+/* The whole string must be one number; strtod's "inf"/"nan" and overflow to
+ * HUGE_VAL come back as NUM_NONFINITE so DBL keys can say why. */
+static int parse_number(const char *s, double *x)
+{
+    char *end;
+    *x = strtod(s, &end);
+    if (end == s || *end != '\0') return NUM_BAD;
+    return isfinite(*x) ? NUM_OK : NUM_NONFINITE;
+}
+
+static int in_range(const ParamInfo *pi, double x) { return x >= pi->lo && x <= pi->hi; }
+
+static int parse_dbl(const ParamInfo *pi, const char *text, Value *v, Msg *why)
+{
+    int r = parse_number(text, &v->d);
+    if (r != NUM_OK) {
+        msg_not(why, pi, r == NUM_BAD ? "a number" : "a finite number");
+        return 1;
+    }
+    if (!in_range(pi, v->d)) {
+        msg_out_of_range(why, pi);
+        return 1;
+    }
+    return 0;
+}
+
+/* Only the word "inf" means infinity: "-inf", "nan" or an overflowing literal
+ * are rejected rather than silently becoming a limit. */
+static int parse_dblinf(const ParamInfo *pi, const char *text, Value *v, Msg *why)
+{
+    if (strcasecmp(text, "inf") == 0) {
+        v->d = INFINITY;
+        return 0;
+    }
+    return parse_dbl(pi, text, v, why);
+}
+
+static int parse_int(const ParamInfo *pi, const char *text, Value *v, Msg *why)
+{
+    char *end;
+    errno = 0;
+    long x = strtol(text, &end, 10);
+    if (end == text || *end != '\0') {
+        msg_not(why, pi, "an integer");
+        return 1;
+    }
+    if (errno == ERANGE || x < INT_MIN || x > INT_MAX || !in_range(pi, (double)x)) {
+        msg_out_of_range(why, pi);
+        return 1;
+    }
+    v->i = (int)x;
+    return 0;
+}
+
+static int parse_word(const Word *words, size_t n, const char *text, const char *what,
+                      const char *allowed, Value *v, Msg *why)
+{
+    for (size_t k = 0; k < n; k++) {
+        if (strcasecmp(text, words[k].word) == 0) {
+            v->i = words[k].value;
+            return 0;
+        }
+    }
+    msg_add(why, " is not %s (allowed %s)", what, allowed);
+    return 1;
+}
+
+/* Length of one comma-separated entry with surrounding blanks removed, for
+ * quoting it in a message; *start is moved past the leading blanks. */
+static int entry_len(const char **start)
+{
+    const char *s = *start + strspn(*start, " \t");
+    size_t n = strcspn(s, ",");
+    while (n > 0 && isspace((unsigned char)s[n - 1])) n--;
+    *start = s;
+    return (int)n;
+}
+
+/* One entry of a TIMES list at s; sets *next to the text after its comma
+ * (NULL at the end of the list). */
+static int parse_time_entry(const ParamInfo *pi, const char *s, int index, double *x,
+                            const char **next, Msg *why)
+{
+    char *end;
+    *x = strtod(s, &end);
+    const char *after = end + strspn(end, " \t");
+    const char *quote = s;
+    int qlen = entry_len(&quote);
+    if (end == s || (*after != ',' && *after != '\0') || !isfinite(*x)) {
+        msg_add(why, ": entry %d '%.*s' is not a number (allowed ", index, qlen, quote);
+        msg_range(why, pi, 1);
+        msg_add(why, ")");
+        return 1;
+    }
+    if (!in_range(pi, *x)) {
+        msg_add(why, ": entry %d = %.*s is out of range: allowed ", index, qlen, quote);
+        msg_range(why, pi, 1);
+        return 1;
+    }
+    *next = *after == ',' ? after + 1 : NULL;
+    return 0;
+}
+
+/* Strictly ascending: a repeated time would only repeat an output. */
+static int parse_times(const ParamInfo *pi, const char *text, Value *v, Msg *why)
+{
+    TimeList *tl = &v->t;
+    memset(tl, 0, sizeof *tl);
+    const char *s = text + strspn(text, " \t");
+    if (*s == '\0') return 0;
+    while (s) {
+        if (tl->n == PARAM_MAX_TIMES) {
+            msg_add(why, " has more than %d entries (allowed at most %d times, each ",
+                    PARAM_MAX_TIMES, PARAM_MAX_TIMES);
+            msg_range(why, pi, 1);
+            msg_add(why, ")");
+            return 1;
+        }
+        double x;
+        if (parse_time_entry(pi, s, tl->n + 1, &x, &s, why) != 0) return 1;
+        if (tl->n > 0 && !(x > tl->t[tl->n - 1])) {
+            msg_add(why, " is not strictly ascending: entry %d = %g follows %g (allowed ascending "
+                    "times, each ", tl->n + 1, x, tl->t[tl->n - 1]);
+            msg_range(why, pi, 1);
+            msg_add(why, ")");
+            return 1;
+        }
+        tl->t[tl->n++] = x;
+    }
+    return 0;
+}
+
+static int parse_value(const ParamInfo *pi, const char *text, Value *v, Msg *why)
+{
+    switch (pi->type) {
+    case T_DBL: return parse_dbl(pi, text, v, why);
+    case T_DBLINF: return parse_dblinf(pi, text, v, why);
+    case T_INT: return parse_int(pi, text, v, why);
+    case T_BOOL:
+        return parse_word(BOOL_WORDS, sizeof BOOL_WORDS / sizeof BOOL_WORDS[0], text,
+                          "a boolean", BOOL_ALLOWED, v, why);
+    case T_SAWMODE:
+        return parse_word(SAWMODE_WORDS, sizeof SAWMODE_WORDS / sizeof SAWMODE_WORDS[0], text,
+                          "a saw mode", SAWMODE_ALLOWED, v, why);
+    case T_TIMES: return parse_times(pi, text, v, why);
+    }
+    return 1;
+}
+
+static void store_value(Params *p, const ParamInfo *pi, const Value *v)
+{
+    void *f = field_of(p, pi);
+    switch (pi->type) {
+    case T_DBL:
+    case T_DBLINF: *(double *)f = v->d; break;
+    case T_INT:
+    case T_BOOL:
+    case T_SAWMODE: *(int *)f = v->i; break;
+    case T_TIMES: *(TimeList *)f = v->t; break;
+    }
+}
+
+/* ---- assigning one key ---------------------------------------------------- */
+
+static int assign(Params *p, const ParamInfo *pi, const char *text, const Where *w, Msg *m)
+{
+    Value v;
+    char why_buf[512];
+    Msg why = msg_begin(why_buf, sizeof why_buf);
+    if (parse_value(pi, text, &v, &why) != 0) {
+        msg_where(m, w);
+        msg_add(m, "%s.%s = %s%s", pi->section, pi->key, text[0] ? text : "(empty)", why_buf);
+        return 1;
+    }
+    store_value(p, pi, &v);
+    return 0;
+}
+
+static int set_entry(Params *p, const char *section, const char *key, const char *value,
+                     const Where *w, Msg *m)
+{
+    if (!section_known(section)) {
+        msg_where(m, w);
+        msg_add(m, "unknown section [%s]; known sections: ", section);
+        msg_known_sections(m);
+        return 1;
+    }
+    const ParamInfo *pi = find_param(section, key);
+    if (!pi) {
+        msg_where(m, w);
+        msg_add(m, "unknown key '%s' in section [%s]; known keys: ", key, section);
+        msg_known_keys(m, section);
+        return 1;
+    }
+    return assign(p, pi, value, w, m);
+}
+
+/* ---- defaults ------------------------------------------------------------- */
+
+void params_defaults(Params *p)
+{
+    memset(p, 0, sizeof *p);
+    for (size_t i = 0; i < N_PARAMS; i++) {
+        char err[1024];
+        Msg m = msg_begin(err, sizeof err);
+        Where w = { "params.def", 0, NULL };
+        /* A default that fails its own range is a bug in params.def, not a
+         * user error, hence fatal. */
+        if (assign(p, &TABLE[i], TABLE[i].def, &w, &m) != 0) dem_fatal("bad default: %s", err);
+    }
+}
+
+/* ---- scene files ---------------------------------------------------------- */
+
+/* State shared by the line reader and the inih handler.  inih (as built by
+ * Debian) does not pass line numbers to handlers, so the reader counts lines;
+ * inih calls the reader once per line, so both counts agree. */
+typedef struct {
+    FILE *f;
+    const char *path;
+    Params *p;
+    Msg *m;
+    int line;      /* line inih is working on */
+    int failed;    /* a message is in m; feed no more lines */
+    int fail_line; /* line of that message */
+    int read_errno;
+} SceneReader;
+
+static void reader_fail(SceneReader *r)
+{
+    r->failed = 1;
+    r->fail_line = r->line;
+}
+
+/* fgets stopped without a newline: either end of file or a line that does not
+ * fit inih's buffer (which inih would split into bogus extra lines). */
+static int line_complete(const char *s, FILE *f)
+{
+    size_t n = strlen(s);
+    if (n > 0 && s[n - 1] == '\n') return 1;
+    int c = getc(f);
+    if (c == EOF) return 1;
+    ungetc(c, f);
+    return 0;
+}
+
+/* Leading blanks are dropped before inih sees the line: inih treats an
+ * indented line after a key as a configparser continuation line, which would
+ * turn an indented "key = value" into part of the previous key's value. */
+static void drop_indent(char *s)
+{
+    size_t k = strspn(s, " \t");
+    if (k) memmove(s, s + k, strlen(s + k) + 1);
+}
+
+static void drop_bom(char *s)
+{
+    static const char bom[] = "\xEF\xBB\xBF";
+    size_t n = strlen(s);
+    if (n >= 3 && memcmp(s, bom, 3) == 0) memmove(s, s + 3, n - 2);
+}
+
+/* inih calls the handler only for keys, so a misspelt section without keys
+ * would pass unnoticed, and a misspelt one with keys would be reported at a
+ * key line; the reader checks the header itself.  A header without ']' is left
+ * to inih's syntax error. */
+static void check_section_header(SceneReader *r, const char *s)
+{
+    const char *close = strchr(s, ']');
+    if (!close) return;
+    size_t n = (size_t)(close - (s + 1));
+    if (section_known_n(s + 1, n)) return;
+    msg_add(r->m, "%s:%d: unknown section [%.*s]; known sections: ", r->path, r->line, (int)n,
+            s + 1);
+    msg_known_sections(r->m);
+    reader_fail(r);
+}
+
+static char *read_line(char *str, int num, void *stream)
+{
+    SceneReader *r = stream;
+    if (r->failed) return NULL;
+    if (!fgets(str, num, r->f)) {
+        if (ferror(r->f)) r->read_errno = errno;
+        return NULL;
+    }
+    r->line++;
+    if (!line_complete(str, r->f)) {
+        msg_add(r->m, "%s:%d: line is longer than %d characters", r->path, r->line, num - 2);
+        reader_fail(r);
+        return NULL;
+    }
+    if (r->line == 1) drop_bom(str);
+    drop_indent(str);
+    if (str[0] == '[') check_section_header(r, str);
+    return r->failed ? NULL : str;
+}
+
+/* A key given twice in a file is simply assigned twice: the later one wins,
+ * like a --set after the file. */
+static int on_entry(void *user, const char *section, const char *name, const char *value)
+{
+    SceneReader *r = user;
+    Where w = { r->path, r->line, NULL };
+    if (section[0] == '\0') {
+        msg_add(r->m, "%s:%d: key outside any section: '%s' comes before the first [section] header",
+                r->path, r->line, name);
+        reader_fail(r);
+        return 0;
+    }
+    if (set_entry(r->p, section, name, value, &w, r->m) != 0) {
+        reader_fail(r);
+        return 0;
+    }
+    return 1;
+}
+
+static void strip_trailing_space(char *s)
+{
+    size_t n = strlen(s);
+    while (n > 0 && isspace((unsigned char)s[n - 1])) s[--n] = '\0';
+}
+
+/* inih only reports the number of a line it could not parse; quote that line
+ * so the user sees what was wrong with it. */
+static void msg_syntax_error(SceneReader *r, int line)
+{
+    char *text = NULL;
+    size_t cap = 0;
+    ssize_t got = -1;
+    rewind(r->f);
+    for (int i = 0; i < line; i++)
+        if ((got = getline(&text, &cap, r->f)) < 0) break;
+    const char *shown = "";
+    if (got >= 0) {
+        strip_trailing_space(text);
+        shown = text + strspn(text, " \t");
+    }
+    msg_clear(r->m);
+    msg_add(r->m, "%s:%d: syntax error: ", r->path, line);
+    if (shown[0] == '[') msg_add(r->m, "'%s' has no closing ']'", shown);
+    else msg_add(r->m, "'%s' is neither a [section] header nor key = value", shown);
+    free(text);
+}
+
+/* inih keeps going after a line it cannot parse and returns the first such
+ * line; our own errors stop the reading.  Report whichever came first. */
+static int finish_read(SceneReader *r, int ret)
+{
+    if (ret > 0 && (!r->failed || ret < r->fail_line)) {
+        msg_syntax_error(r, ret);
+        return 1;
+    }
+    if (r->failed) return 1;
+    if (r->read_errno) {
+        msg_add(r->m, "cannot read scene file '%s': %s", r->path, strerror(r->read_errno));
+        return 1;
+    }
+    if (ret != 0) {
+        msg_add(r->m, "%s: out of memory while parsing", r->path);
+        return 1;
+    }
+    return 0;
+}
+
+int params_read_file(Params *p, const char *path, char *err, size_t errlen)
+{
+    Msg m = msg_begin(err, errlen);
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        msg_add(&m, "cannot open scene file '%s': %s", path, strerror(errno));
+        return 1;
+    }
+    /* Parse into a copy so a bad file leaves *p untouched. */
+    Params work = *p;
+    SceneReader r = { .f = f, .path = path, .p = &work, .m = &m };
+    int ret = ini_parse_stream(read_line, &r, on_entry, &r);
+    int status = finish_read(&r, ret);
+    fclose(f);
+    if (status == 0) *p = work;
+    return status;
+}
+
+/* ---- --set overrides ------------------------------------------------------ */
+
+static char *trim(char *s)
+{
+    s += strspn(s, " \t");
+    strip_trailing_space(s);
+    return s;
+}
+
+/* Splits "section.key=value" in place (the key ends at the first '=', the
+ * section at the first '.' before it); 0 if the text has not that form. */
+static int split_assignment(char *s, char **section, char **key, char **value)
+{
+    char *eq = strchr(s, '=');
+    char *dot = eq ? memchr(s, '.', (size_t)(eq - s)) : NULL;
+    if (!dot) return 0;
+    *eq = '\0';
+    *dot = '\0';
+    *section = trim(s);
+    *key = trim(dot + 1);
+    *value = trim(eq + 1);
+    return (*section)[0] != '\0' && (*key)[0] != '\0';
+}
+
+int params_set(Params *p, const char *assignment, char *err, size_t errlen)
+{
+    Msg m = msg_begin(err, errlen);
+    Where w = { NULL, 0, assignment };
+    size_t n = strlen(assignment);
+    char *copy = dem_malloc(n + 1);
+    memcpy(copy, assignment, n + 1);
+    char *section, *key, *value;
+    int status = 1;
+    if (split_assignment(copy, &section, &key, &value)) {
+        status = set_entry(p, section, key, value, &w, &m);
+    } else {
+        msg_where(&m, &w);
+        msg_add(&m, "expected the form section.key=value");
+    }
+    free(copy);
+    return status;
+}
+
+/* ---- cross-key checks ----------------------------------------------------- */
+
+__attribute__((format(printf, 2, 3)))
+static int check_failed(Msg *m, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    msg_vadd(m, fmt, ap);
+    va_end(ap);
+    return 1;
+}
+
+/* Conditions are written as !(holds) so that a NaN fails them too. */
+int params_check(const Params *p, char *err, size_t errlen)
+{
+    Msg m = msg_begin(err, errlen);
+    double r = p->slab_grain_radius;
+    double e_min = p->contact_normal_stiffness / (PARAMS_PI * r);
+    if (!(p->weak_layer_thickness >= 2 * r))
+        return check_failed(&m, "weak_layer.thickness = %g m must be >= 2 * slab.grain_radius = %g m "
+                            "(two weak-layer grain diameters; weak-layer grains have radius "
+                            "slab.grain_radius / 2)", p->weak_layer_thickness, 2 * r);
+    if (!(p->slab_youngs_modulus > e_min))
+        return check_failed(&m, "slab.youngs_modulus = %g Pa must be > contact.normal_stiffness / "
+                            "(pi * slab.grain_radius) = %g Pa (else the slab bond stiffness "
+                            "E pi r - k_n is not positive)", p->slab_youngs_modulus, e_min);
+    if (!(p->slab_thickness >= 4 * r))
+        return check_failed(&m, "slab.thickness = %g m must be >= 4 * slab.grain_radius = %g m "
+                            "(at least two grain rows)", p->slab_thickness, 4 * r);
+    if (!(p->geometry_column_length >= 20 * r))
+        return check_failed(&m, "geometry.column_length = %g m must be >= 20 * slab.grain_radius = "
+                            "%g m (at least ten slab grains)", p->geometry_column_length, 20 * r);
+    if (!(p->saw_thickness < r))
+        return check_failed(&m, "saw.thickness = %g m must be < slab.grain_radius = %g m "
+                            "(the weak-layer grain diameter)", p->saw_thickness, r);
+    return 0;
+}
+
+/* ---- JSON ----------------------------------------------------------------- */
+
+/* Shortest %g text that reads back to the same double (%.17g always does, but
+ * prints 0.2 as 0.20000000000000001). */
+static void format_exact(char *buf, size_t n, double x)
+{
+    for (int prec = 15; prec < 17; prec++) {
+        snprintf(buf, n, "%.*g", prec, x);
+        if (strtod(buf, NULL) == x) return;
+    }
+    snprintf(buf, n, "%.17g", x);
+}
+
+/* JSON has no infinity; "inf" is written as a string, as the scene file
+ * spells it. */
+static void write_json_number(FILE *f, double x)
+{
+    char buf[40];
+    if (isinf(x) && x > 0) {
+        fputs("\"inf\"", f);
+    } else if (!isfinite(x)) {
+        fputs("null", f);
+    } else {
+        format_exact(buf, sizeof buf, x);
+        fputs(buf, f);
+    }
+}
+
+static void write_json_times(FILE *f, const TimeList *tl)
+{
+    fputc('[', f);
+    for (int k = 0; k < tl->n; k++) {
+        if (k) fputs(", ", f);
+        write_json_number(f, tl->t[k]);
+    }
+    fputc(']', f);
+}
+
+static void write_json_value(FILE *f, const Params *p, const ParamInfo *pi)
+{
+    const void *v = field_of_const(p, pi);
+    switch (pi->type) {
+    case T_DBL:
+    case T_DBLINF: write_json_number(f, *(const double *)v); break;
+    case T_INT: fprintf(f, "%d", *(const int *)v); break;
+    case T_BOOL: fputs(*(const int *)v ? "true" : "false", f); break;
+    case T_SAWMODE: fputs(*(const int *)v == SAW_CUT ? "\"cut\"" : "\"blade\"", f); break;
+    case T_TIMES: write_json_times(f, v); break;
+    }
+}
+
+static void write_json_section(FILE *f, const Params *p, const char *section, const char *indent)
+{
+    const char *sep = "";
+    fprintf(f, "%s  \"%s\": {", indent, section);
+    for (size_t i = 0; i < N_PARAMS; i++) {
+        if (strcmp(TABLE[i].section, section) != 0) continue;
+        fprintf(f, "%s\n%s    \"%s\": ", sep, indent, TABLE[i].key);
+        write_json_value(f, p, &TABLE[i]);
+        sep = ",";
+    }
+    fprintf(f, "\n%s  }", indent);
+}
+
+/* Every line starts with indent; the closing brace ends without a newline so
+ * the caller can follow it with "," or "\n" when embedding the object. */
+void params_write_json(FILE *f, const Params *p, const char *indent)
+{
+    const char *sep = "";
+    fprintf(f, "%s{", indent);
+    for (size_t i = 0; i < N_PARAMS; i++) {
+        if (!first_of_section(i)) continue;
+        fprintf(f, "%s\n", sep);
+        write_json_section(f, p, TABLE[i].section, indent);
+        sep = ",";
+    }
+    fprintf(f, "\n%s}", indent);
+}
+
+/* ---- Markdown ------------------------------------------------------------- */
+
+/* A '|' in a doc string would end the table cell. */
+static void write_md_cell(FILE *f, const char *s)
+{
+    for (; *s; s++) {
+        if (*s == '|') fputc('\\', f);
+        fputc(*s, f);
+    }
+}
+
+static void write_md_allowed(FILE *f, const ParamInfo *pi)
+{
+    char buf[160];
+    Msg m = msg_begin(buf, sizeof buf);
+    switch (pi->type) {
+    case T_DBL:
+    case T_DBLINF: msg_range(&m, pi, 0); break;
+    case T_INT:
+        msg_add(&m, "integer ");
+        msg_range(&m, pi, 0);
+        break;
+    case T_BOOL: msg_add(&m, "%s", BOOL_ALLOWED); break;
+    case T_SAWMODE: msg_add(&m, "%s", SAWMODE_ALLOWED); break;
+    case T_TIMES:
+        msg_add(&m, "up to %d ascending times, each ", PARAM_MAX_TIMES);
+        msg_range(&m, pi, 0);
+        msg_add(&m, "; empty: none");
+        break;
+    }
+    fputs(buf, f);
+}
+
+static void write_md_row(FILE *f, const ParamInfo *pi)
+{
+    fprintf(f, "| `%s` | ", pi->key);
+    if (pi->def[0]) fprintf(f, "`%s`", pi->def);
+    else fputs("(empty)", f);
+    fputs(" | ", f);
+    write_md_allowed(f, pi);
+    fprintf(f, " | %s | ", pi->unit);
+    write_md_cell(f, pi->doc);
+    fputs(" |\n", f);
+}
+
+void params_write_markdown(FILE *f)
+{
+    for (size_t i = 0; i < N_PARAMS; i++) {
+        if (!first_of_section(i)) continue;
+        const char *section = TABLE[i].section;
+        fprintf(f, "## [%s]\n\n", section);
+        fputs("| key | default | allowed | unit | meaning |\n", f);
+        fputs("|-----|---------|---------|------|---------|\n", f);
+        for (size_t j = i; j < N_PARAMS; j++)
+            if (strcmp(TABLE[j].section, section) == 0) write_md_row(f, &TABLE[j]);
+        fputc('\n', f);
+    }
+}

@@ -1,0 +1,53 @@
+/* params.h -- scene parameters: struct, parsing, validation, printing.
+ *
+ * Owns: the Params struct generated from params.def, reading an INI scene
+ * (inih), command-line overrides (--set section.key=value), range checks and
+ * the errors they raise (file, line, key, allowed range), and writing the
+ * parameters back out (JSON run record, --list-keys documentation).
+ */
+#ifndef SNOWDEM_PARAMS_H
+#define SNOWDEM_PARAMS_H
+
+#include <stdio.h>
+
+enum { SAW_BLADE = 0, SAW_CUT = 1 };
+#define PARAM_MAX_TIMES 32
+
+typedef struct {
+    int n;
+    double t[PARAM_MAX_TIMES];
+} TimeList;
+
+#define PT_DBL double
+#define PT_DBLINF double
+#define PT_INT int
+#define PT_BOOL int
+#define PT_SAWMODE int
+#define PT_TIMES TimeList
+
+typedef struct {
+#define PARAM(sec, key, type, def, lo, hi, unit, doc) PT_##type sec##_##key;
+#include "params.def"
+#undef PARAM
+} Params;
+
+/* Set every field to its table default. */
+void params_defaults(Params *p);
+
+/* Read an INI scene over the current values.  On error writes one message to
+ * err (file:line: key ... allowed ...) and returns nonzero. */
+int params_read_file(Params *p, const char *path, char *err, size_t errlen);
+
+/* Apply one "section.key=value" override; on error fills err, returns nonzero. */
+int params_set(Params *p, const char *assignment, char *err, size_t errlen);
+
+/* Cross-key consistency checks that need no scene (e.g. D_wl >= 2 r). */
+int params_check(const Params *p, char *err, size_t errlen);
+
+/* JSON object of all parameters ("section": {"key": value, ...}). */
+void params_write_json(FILE *f, const Params *p, const char *indent);
+
+/* Markdown table of every key: section, key, default, allowed range, unit, doc. */
+void params_write_markdown(FILE *f);
+
+#endif

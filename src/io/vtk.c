@@ -1,0 +1,97 @@
+/* vtk.c -- owns the visual outputs of a run: legacy VTK polydata of the grains
+ * and of the bonds (for ParaView), and the grain snapshots as CSV (for gnuplot,
+ * paper Fig. 7).  See vtk.h for the contents of each file.
+ *
+ * Format: VTK legacy ASCII, version 3.0, DATASET POLYDATA; every number is
+ * printed with %.9g and z = 0 (the model is 2D).  Every file goes through
+ * atomic_open()/atomic_commit(), so a reader never sees a half-written file.
+ */
+#include "vtk.h"
+
+#include <stdio.h>
+
+#include "atomic.h"
+
+/* Header and POINTS block shared by both polydata files: the grain centres. */
+static void write_header_points(FILE *f, const Sim *s, const char *what)
+{
+    const Grains *g = &s->g;
+    fprintf(f, "# vtk DataFile Version 3.0\n");
+    fprintf(f, "snowdem %s t=%.9g s step=%ld\n", what, s->t, s->step);
+    fprintf(f, "ASCII\n");
+    fprintf(f, "DATASET POLYDATA\n");
+    fprintf(f, "POINTS %d double\n", g->n);
+    for (int k = 0; k < g->n; k++) fprintf(f, "%.9g %.9g 0\n", g->x[k], g->y[k]);
+}
+
+void vtk_write_grains(const Sim *s, const char *dir, const char *name)
+{
+    const Grains *g = &s->g;
+    const int n = g->n;
+    AtomicFile a;
+    FILE *f = atomic_open(&a, dir, name);
+
+    write_header_points(f, s, "grains");
+    if (n > 0) {
+        /* one vertex cell per grain, so ParaView renders the points */
+        fprintf(f, "VERTICES %d %d\n", n, 2 * n);
+        for (int k = 0; k < n; k++) fprintf(f, "1 %d\n", k);
+
+        fprintf(f, "POINT_DATA %d\n", n);
+        fprintf(f, "SCALARS radius double 1\nLOOKUP_TABLE default\n");
+        for (int k = 0; k < n; k++) fprintf(f, "%.9g\n", g->r[k]);
+        fprintf(f, "SCALARS layer int 1\nLOOKUP_TABLE default\n");
+        for (int k = 0; k < n; k++) fprintf(f, "%d\n", (int)g->layer[k]);
+        fprintf(f, "SCALARS omega double 1\nLOOKUP_TABLE default\n");
+        for (int k = 0; k < n; k++) fprintf(f, "%.9g\n", g->om[k]);
+        fprintf(f, "VECTORS velocity double\n");
+        for (int k = 0; k < n; k++) fprintf(f, "%.9g %.9g 0\n", g->vx[k], g->vy[k]);
+        fprintf(f, "VECTORS displacement double\n");
+        for (int k = 0; k < n; k++)
+            fprintf(f, "%.9g %.9g 0\n", g->x[k] - g->x_ref[k], g->y[k] - g->y_ref[k]);
+    }
+    atomic_commit(&a);
+}
+
+void vtk_write_bonds(const Sim *s, const char *dir, const char *name)
+{
+    const Bonds *b = &s->b;
+    const int nb = b->n;
+    AtomicFile a;
+    FILE *f = atomic_open(&a, dir, name);
+
+    write_header_points(f, s, "bonds");
+    if (nb > 0) {
+        /* one line cell per bond, broken ones included */
+        fprintf(f, "LINES %d %d\n", nb, 3 * nb);
+        for (int k = 0; k < nb; k++) fprintf(f, "2 %d %d\n", b->i[k], b->j[k]);
+
+        fprintf(f, "CELL_DATA %d\n", nb);
+        fprintf(f, "SCALARS intact int 1\nLOOKUP_TABLE default\n");
+        for (int k = 0; k < nb; k++) fprintf(f, "%d\n", b->intact[k] ? 1 : 0);
+        fprintf(f, "SCALARS mode int 1\nLOOKUP_TABLE default\n");
+        for (int k = 0; k < nb; k++) fprintf(f, "%d\n", (int)b->mode[k]);
+        fprintf(f, "SCALARS kind int 1\nLOOKUP_TABLE default\n");
+        for (int k = 0; k < nb; k++) fprintf(f, "%d\n", (int)b->kind[k]);
+        fprintf(f, "SCALARS fn double 1\nLOOKUP_TABLE default\n");
+        for (int k = 0; k < nb; k++) fprintf(f, "%.9g\n", b->fn[k]);
+        fprintf(f, "SCALARS fs double 1\nLOOKUP_TABLE default\n");
+        for (int k = 0; k < nb; k++) fprintf(f, "%.9g\n", b->fs[k]);
+        fprintf(f, "SCALARS moment double 1\nLOOKUP_TABLE default\n");
+        for (int k = 0; k < nb; k++) fprintf(f, "%.9g\n", b->mom[k]);
+    }
+    atomic_commit(&a);
+}
+
+void snapshot_write(const Sim *s, const char *dir, const char *name)
+{
+    const Grains *g = &s->g;
+    AtomicFile a;
+    FILE *f = atomic_open(&a, dir, name);
+
+    fprintf(f, "x_m,y_m,r_m,layer,dx_m,dy_m\n");
+    for (int k = 0; k < g->n; k++)
+        fprintf(f, "%.9g,%.9g,%.9g,%d,%.9g,%.9g\n", g->x[k], g->y[k], g->r[k], (int)g->layer[k],
+                g->x[k] - g->x_ref[k], g->y[k] - g->y_ref[k]);
+    atomic_commit(&a);
+}

@@ -1,0 +1,30 @@
+/* neigh.h -- cell-linked neighbour search and the potential-contact (Verlet) list.
+ *
+ * The list holds every unbonded pair with centre distance below
+ * r_i + r_j + skin, sorted by i then j (i < j).  It is rebuilt only when some
+ * grain has moved more than skin/2 since the last build (then no pair can
+ * have come into contact unseen), or when a bond broke (its pair joins the
+ * list).  Tangential contact history is carried over by pair at each rebuild
+ * (STYLE 5, 6).
+ */
+#ifndef SNOWDEM_NEIGH_H
+#define SNOWDEM_NEIGH_H
+
+#include "sim.h"
+
+/* Set up the cell grid for the domain [x0,x1] x [y0,y1] (m) with margin. */
+void cells_init(Cells *c, double x0, double x1, double y0, double y1, double size);
+void cells_free(Cells *c);
+void cells_bin(Cells *c, const Grains *g);
+/* Cell index of a point, clamped into the grid. */
+int cells_index(const Cells *c, double x, double y);
+
+void contacts_free(Contacts *c);
+/* Rebuild the potential-contact list (cells binned first). */
+void neigh_rebuild(Sim *s);
+/* Stage: rebuild if needed (displacement > skin/2 or a bond broke). */
+void neigh_update(Sim *s);
+/* Brute-force list of the same pairs, for tests: returns count, fills pairs (2 ints each). */
+int neigh_brute_force(const Sim *s, int *pairs, int cap);
+
+#endif

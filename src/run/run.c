@@ -1,0 +1,209 @@
+/* run.c -- see run.h. */
+#include "run.h"
+
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "atomic.h"
+#include "bond.h"
+#include "contact.h"
+#include "grains.h"
+#include "integrate.h"
+#include "markers.h"
+#include "micro.h"
+#include "neigh.h"
+#include "record.h"
+#include "saw.h"
+#include "scene.h"
+#include "step.h"
+#include "vtk.h"
+
+volatile int run_interrupted = 0;
+
+static double now(void)
+{
+#ifdef _OPENMP
+    return omp_get_wtime();
+#else
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+#endif
+}
+
+int run_prepare(Sim *s, TimestepReport *tr, char *err, size_t errlen)
+{
+    const Params *p = &s->p;
+    if (p->effects_saw && p->saw_mode == SAW_BLADE && !p->effects_contacts) {
+        snprintf(err, errlen, "saw.mode = blade needs effects.contacts = on (the blade acts through the contact law); "
+                              "use saw.mode = cut or switch contacts on");
+        return 1;
+    }
+    scene_build_pst(s);
+    *tr = timestep_bound(s);
+    if (p->run_dt_factor > 1.0) {
+        snprintf(err, errlen,
+                 "run.dt_factor = %g exceeds the stable bound: dt = %.4g s > dt_crit = %.4g s "
+                 "(translation %.4g s, rotation %.4g s, damping factor %.3f); allowed 0.001 .. 1",
+                 p->run_dt_factor, p->run_dt_factor * tr->dt_crit, tr->dt_crit, tr->dt_trans, tr->dt_rot,
+                 tr->damping_factor);
+        return 1;
+    }
+    s->dt_crit = tr->dt_crit;
+    s->dt = p->run_dt_factor * tr->dt_crit;
+    return 0;
+}
+
+void run_settle(Sim *s)
+{
+    const long n = (long)ceil(s->p.run_settle_time / s->dt);
+    s->local_damping = s->p.run_settle_damping;
+    s->t = -(double)n * s->dt;
+    step_assemble(s, 1);
+    step_prime(s);
+    for (long k = 0; k < n && !run_interrupted; k++) step_once(s);
+    Grains *g = &s->g;
+    for (int q = 0; q < g->n_mobile; q++) g->vx[q] = g->vy[q] = g->om[q] = 0.0;
+    grains_set_reference(g);
+    s->t = 0.0;
+    s->local_damping = 0.0;
+    step_assemble(s, 0);
+    step_prime(s);
+}
+
+/* Files streamed during the run, committed together at the end. */
+typedef struct {
+    AtomicFile ts, mk;
+    Markers markers;
+    int next_vtk, next_snap;
+    double next_out;
+} Streams;
+
+static void timeseries_header(FILE *f)
+{
+    fprintf(f, "t_s,saw_x_m,kinetic_j,bond_elastic_j,contact_elastic_j,gravity_potential_j,"
+               "broken_slab,broken_wl,contacts,saw_force_n\n");
+}
+
+static void timeseries_row(const Sim *s, FILE *f)
+{
+    fprintf(f, "%.6f,%.6f,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%.9g\n", s->t, s->saw.x_tip, kinetic_energy(s),
+            bond_elastic_energy(s), s->p.effects_contacts ? contact_elastic_energy(s) : 0.0, gravity_potential(s),
+            s->b.n_broken[BOND_SLAB], s->b.n_broken[BOND_WL], s->c.n, s->saw.fx_total);
+}
+
+static void write_outputs_due(Sim *s, Streams *st, const char *dir)
+{
+    const double eps = 0.5 * s->dt;
+    char name[64];
+    if (s->t + eps >= st->next_out) {
+        timeseries_row(s, st->ts.f);
+        markers_write(&st->markers, s, st->mk.f);
+        st->next_out += s->p.output_interval;
+    }
+    const TimeList *vt = &s->p.output_vtk_times, *sn = &s->p.output_snapshot_times;
+    while (st->next_vtk < vt->n && s->t + eps >= vt->t[st->next_vtk]) {
+        snprintf(name, sizeof name, "grains_%.3f.vtk", vt->t[st->next_vtk]);
+        vtk_write_grains(s, dir, name);
+        snprintf(name, sizeof name, "bonds_%.3f.vtk", vt->t[st->next_vtk]);
+        vtk_write_bonds(s, dir, name);
+        st->next_vtk++;
+    }
+    while (st->next_snap < sn->n && s->t + eps >= sn->t[st->next_snap]) {
+        snprintf(name, sizeof name, "snap_%.3f.csv", sn->t[st->next_snap]);
+        snapshot_write(s, dir, name);
+        st->next_snap++;
+    }
+}
+
+static void progress_bar(const Sim *s, double t_end, double wall0, int final)
+{
+    double frac = fmin(1.0, s->t / t_end), el = now() - wall0;
+    double eta = frac > 0.0 ? el * (1.0 - frac) / frac : 0.0;
+    char bar[41];
+    int fill = (int)(40 * frac);
+    for (int k = 0; k < 40; k++) bar[k] = k < fill ? '#' : '.';
+    bar[40] = '\0';
+    fprintf(stderr, "\r[%s] %3.0f%%  t = %.3f s  ETA %.0f s ", bar, 100 * frac, s->t, eta);
+    if (final) fputc('\n', stderr);
+}
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    run_interrupted = 1;
+}
+
+static void draw_plots(const Sim *s, const char *dir)
+{
+    char exe[4096], cmd[16384];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n <= 0) return;
+    exe[n] = '\0';
+    char *slash = strrchr(exe, '/');
+    if (slash) *slash = '\0';
+    snprintf(cmd, sizeof cmd, "gnuplot -e \"dir='%s'\" '%s/../plots/fig8_markers.gp' 2>>'%s/plots.log'", dir, exe, dir);
+    if (system(cmd) != 0) fprintf(stderr, "pst: warning: gnuplot failed for fig8 (see %s/plots.log)\n", dir);
+    const TimeList *sn = &s->p.output_snapshot_times;
+    if (sn->n == 0) return;
+    char files[4096] = "", times[2048] = "";
+    for (int k = 0; k < sn->n; k++) {
+        char one[64];
+        snprintf(one, sizeof one, "%ssnap_%.3f.csv", k ? " " : "", sn->t[k]);
+        strncat(files, one, sizeof files - strlen(files) - 1);
+        snprintf(one, sizeof one, "%s%.3f", k ? " " : "", sn->t[k]);
+        strncat(times, one, sizeof times - strlen(times) - 1);
+    }
+    snprintf(cmd, sizeof cmd, "gnuplot -e \"dir='%s'; files='%s'; times='%s'\" '%s/../plots/fig7_snapshots.gp' 2>>'%s/plots.log'",
+             dir, files, times, exe, dir);
+    if (system(cmd) != 0) fprintf(stderr, "pst: warning: gnuplot failed for fig7 (see %s/plots.log)\n", dir);
+}
+
+int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
+{
+    const char *dir = opt->out_dir;
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    double wall0 = now();
+    run_settle(s);
+    double wall_settle = now() - wall0;
+    long step0 = s->step;
+    Streams st;
+    memset(&st, 0, sizeof st);
+    markers_init(&st.markers, s);
+    timeseries_header(atomic_open(&st.ts, dir, "timeseries.csv"));
+    markers_write_header(atomic_open(&st.mk, dir, "markers.csv"));
+    const double t_end = s->p.run_t_end;
+    double last_bar = 0.0;
+    write_outputs_due(s, &st, dir);
+    while (s->t < t_end - 0.5 * s->dt && !run_interrupted) {
+        step_once(s);
+        double t0 = now();
+        write_outputs_due(s, &st, dir);
+        s->timer[T_OUTPUT] += now() - t0;
+        if (opt->progress && now() - last_bar > 0.25) {
+            progress_bar(s, t_end, wall0, 0);
+            last_bar = now();
+        }
+    }
+    if (opt->progress) progress_bar(s, t_end, wall0, 1);
+    int ok = atomic_commit(&st.ts) == 0;
+    ok &= atomic_commit(&st.mk) == 0;
+    RunRecord rec = {opt->scene_path, now() - wall0, wall_settle, s->step - step0, run_interrupted};
+    ok &= record_write_breaks(s, dir) == 0;
+    ok &= record_write_summary(s, tr, &rec, dir) == 0;
+    markers_free(&st.markers);
+    if (s->p.output_plots && !run_interrupted) draw_plots(s, dir);
+    fprintf(stderr, "pst: %s %d grains, %d bonds (%d broken), %ld steps of %.3g s, %.1f s wall -> %s\n",
+            run_interrupted ? "INTERRUPTED at t = ..." : "done:", s->g.n, s->b.n,
+            s->b.n_broken[BOND_SLAB] + s->b.n_broken[BOND_WL], s->step - step0, s->dt, rec.wall_time_s, dir);
+    if (run_interrupted) return 130;
+    return ok ? 0 : 3;
+}

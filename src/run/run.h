@@ -1,0 +1,32 @@
+/* run.h -- one PST from parameters to outputs: build, settle, run, record.
+ *
+ * Settling: the scene is built unstressed, gravity is switched on and the
+ * packing relaxes with local damping (run.settle_damping) for run.settle_time;
+ * velocities are then zeroed, the rest positions recorded (displacements are
+ * measured from them, as the field uses the marker positions before
+ * movement), and the clock starts at t = 0 with the saw approaching.
+ */
+#ifndef SNOWDEM_RUN_H
+#define SNOWDEM_RUN_H
+
+#include "sim.h"
+#include "timestep.h"
+
+typedef struct {
+    const char *scene_path;
+    const char *out_dir;
+    int progress;           /* 1: progress bar on stderr */
+} RunOptions;
+
+/* Build the scene and compute the time step; returns 0 or writes a message
+ * to err and returns nonzero (bad input: nothing is written). */
+int run_prepare(Sim *s, TimestepReport *tr, char *err, size_t errlen);
+/* Settle the scene under gravity (t goes from -settle_time to 0). */
+void run_settle(Sim *s);
+/* The whole run with outputs in opt->out_dir.  Returns the exit status. */
+int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt);
+
+/* Set by SIGINT/SIGTERM: the run stops at the next step and commits its outputs. */
+extern volatile int run_interrupted;
+
+#endif

@@ -1,0 +1,104 @@
+/* step.c -- stage list of one time step.  See step.h. */
+#include "step.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#define wall_clock() omp_get_wtime()
+#else
+#include <time.h>
+static double wall_clock(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+#endif
+
+#include "bond.h"
+#include "contact.h"
+#include "error.h"
+#include "integrate.h"
+#include "neigh.h"
+#include "saw.h"
+
+void step_add(Sim *s, const char *name, StageFn fn, int timer)
+{
+    DEM_CHECK(s->n_stages < MAX_STAGES, "too many stages");
+    s->stage[s->n_stages++] = (Stage){name, fn, timer};
+}
+
+static StageFn pick_contacts(const Params *p)
+{
+    if (p->effects_friction) return p->effects_damping ? contact_forces : contact_forces_undamped;
+    return p->effects_damping ? contact_forces_frictionless : contact_forces_frictionless_undamped;
+}
+
+static StageFn pick_gather(int bonds, int contacts)
+{
+    if (bonds) return contacts ? gather_forces : gather_forces_bonds_only;
+    return contacts ? gather_forces_contacts_only : gather_forces_none;
+}
+
+static StageFn pick_kick(int gravity, int settling)
+{
+    if (gravity) return settling ? integrate_kick_gravity_damped : integrate_kick_gravity;
+    return settling ? integrate_kick_damped : integrate_kick;
+}
+
+void step_assemble(Sim *s, int settling)
+{
+    const Params *p = &s->p;
+    const int contacts = p->effects_contacts, bonds = s->b.n > 0;
+    const int saw = p->effects_saw && !settling, damp = p->effects_damping;
+    s->n_stages = 0;
+    if (contacts) step_add(s, "neighbours", neigh_update, T_NEIGH);
+    if (saw && s->saw.mode == SAW_CUT) step_add(s, "saw_cut", saw_cut, T_SAW);
+    if (contacts) step_add(s, "contacts", pick_contacts(p), T_CONTACT);
+    if (s->b.n_stable > 0)
+        step_add(s, "bonds", damp ? bond_forces_stable : bond_forces_stable_undamped, T_BOND);
+    if (s->b.n_stable < s->b.n)
+        step_add(s, "bonds_breakable", damp ? bond_forces_breakable : bond_forces_breakable_undamped, T_BOND);
+    step_add(s, "gather", pick_gather(bonds, contacts), T_GATHER);
+    if (saw && s->saw.mode == SAW_BLADE)
+        step_add(s, "saw_blade", p->effects_friction ? saw_blade : saw_blade_frictionless, T_SAW);
+    step_add(s, "kick", pick_kick(p->effects_gravity, settling), T_INTEGRATE);
+    if (s->b.n_stable < s->b.n) step_add(s, "breaks", bond_apply_breaks, T_BREAK);
+}
+
+static void run_stages(Sim *s)
+{
+    for (int k = 0; k < s->n_stages; k++) {
+        double t0 = wall_clock();
+        s->stage[k].fn(s);
+        s->timer[s->stage[k].timer] += wall_clock() - t0;
+    }
+}
+
+void step_prime(Sim *s)
+{
+    double dt = s->dt;
+    s->dt = 0.0; /* no history increments, no velocity change: forces only */
+    run_stages(s);
+    s->dt = dt;
+}
+
+void step_once(Sim *s)
+{
+    double t0 = wall_clock();
+    integrate_kick_drift(s);
+    s->timer[T_INTEGRATE] += wall_clock() - t0;
+    run_stages(s);
+    s->step++;
+    s->t += s->dt;
+}
+
+void step_describe(const Sim *s, char *buf, size_t len)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int k = 0; k < s->n_stages && used < len; k++)
+        used += (size_t)snprintf(buf + used, len - used, "%s%s", k ? "," : "", s->stage[k].name);
+}

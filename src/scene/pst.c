@@ -1,0 +1,177 @@
+/* pst.c -- the numerical propagation saw test scene.
+ *
+ * Coordinates: x along the slope (pointing upslope; the saw enters at x = 0,
+ * the downslope end), y slope-normal; the substratum surface is y = 0.
+ *  - substratum: fixed grains of radius r/2 at y = -r/2, every r in x;
+ *  - weak layer, y in [0, D_wl]: isosceles triangles of WL grains (radius
+ *    r/2) every 3 slab grains (pitch 6r).  Base: 5 grains spaced r, each
+ *    bonded to the substratum grain below; legs: evenly spaced grains (no
+ *    closer than r) from the base corners to the apex, which is bonded to the
+ *    slab grain directly above.  Thin layers (D_wl < 3r) use a 3-grain base.
+ *  - slab, y in [D_wl, D_wl + D]: square packing, bonds to the 4 neighbours.
+ */
+#include "scene.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bond.h"
+#include "builder.h"
+#include "error.h"
+#include "grains.h"
+#include "micro.h"
+#include "neigh.h"
+#include "saw.h"
+
+typedef struct {
+    double r, rw, dwl, L;
+    int nx, ny;
+    int *slab_id;           /* builder id of slab grain (ix, iy) */
+    int *sub_id;            /* builder id of substratum grain k at x = k r */
+    int n_sub;
+} PstLayout;
+
+static void build_substratum(Builder *bl, PstLayout *lay)
+{
+    lay->n_sub = (int)floor(lay->L / lay->r + 0.5) + 1;
+    lay->sub_id = dem_malloc((size_t)lay->n_sub * sizeof(int));
+    for (int k = 0; k < lay->n_sub; k++)
+        lay->sub_id[k] = builder_grain(bl, k * lay->r, -lay->rw, lay->rw, 1000.0, LAYER_SUBSTRATUM, 1);
+}
+
+static void build_slab(Builder *bl, PstLayout *lay, double rho_p)
+{
+    lay->slab_id = dem_malloc((size_t)lay->nx * (size_t)lay->ny * sizeof(int));
+    for (int iy = 0; iy < lay->ny; iy++)
+        for (int ix = 0; ix < lay->nx; ix++)
+            lay->slab_id[iy * lay->nx + ix] = builder_grain(bl, lay->r + 2.0 * lay->r * ix,
+                                                            lay->dwl + lay->r + 2.0 * lay->r * iy, lay->r, rho_p, LAYER_SLAB, 0);
+    for (int iy = 0; iy < lay->ny; iy++)
+        for (int ix = 0; ix < lay->nx; ix++) {
+            int id = lay->slab_id[iy * lay->nx + ix];
+            if (ix + 1 < lay->nx) builder_bond(bl, id, lay->slab_id[iy * lay->nx + ix + 1], BOND_SLAB);
+            if (iy + 1 < lay->ny) builder_bond(bl, id, lay->slab_id[(iy + 1) * lay->nx + ix], BOND_SLAB);
+        }
+}
+
+/* Grains on the segment (x0,y0)-(x1,y1), ends excluded, evenly spaced no closer
+ * than `gap`; bonded in a chain from `first` to `last`. */
+static void build_chain(Builder *bl, int first, int last, double gap, double rho, double rw)
+{
+    double x0 = bl->x[first], y0 = bl->y[first], x1 = bl->x[last], y1 = bl->y[last];
+    int nseg = (int)floor(hypot(x1 - x0, y1 - y0) / gap * (1.0 + 1e-12));
+    if (nseg < 1) nseg = 1;
+    int prev = first;
+    for (int k = 1; k < nseg; k++) {
+        double f = (double)k / nseg;
+        int id = builder_grain(bl, x0 + f * (x1 - x0), y0 + f * (y1 - y0), rw, rho, LAYER_WL, 0);
+        builder_bond(bl, prev, id, BOND_WL);
+        prev = id;
+    }
+    builder_bond(bl, prev, last, BOND_WL);
+}
+
+/* One triangle with apex under slab column ix; returns its grain count. */
+static int build_triangle(Builder *bl, const PstLayout *lay, int ix, double rho)
+{
+    const double r = lay->r, rw = lay->rw;
+    const double xa = r + 2.0 * r * ix;
+    const int half = lay->dwl >= 3.0 * r - 1e-12 ? 2 : 1; /* base half-width in units of r */
+    const int ka = (int)floor(xa / r + 0.5);
+    int n0 = bl->n, base[5];
+    for (int m = -half; m <= half; m++) {
+        int id = builder_grain(bl, (ka + m) * r, rw, rw, rho, LAYER_WL, 0);
+        base[m + half] = id;
+        builder_bond(bl, id, lay->sub_id[ka + m], BOND_WL);
+        if (m > -half) builder_bond(bl, base[m + half - 1], id, BOND_WL);
+    }
+    int apex = builder_grain(bl, xa, lay->dwl - rw, rw, rho, LAYER_WL, 0);
+    builder_bond(bl, apex, lay->slab_id[ix], BOND_WL);
+    build_chain(bl, base[0], apex, 2.0 * rw, rho, rw);
+    build_chain(bl, base[2 * half], apex, 2.0 * rw, rho, rw);
+    return bl->n - n0;
+}
+
+static void build_weak_layer(Builder *bl, const PstLayout *lay, double rho, double *solid_area)
+{
+    *solid_area = 0.0;
+    for (int ix = 1; ix + 1 < lay->nx; ix += 3) {
+        int ng = build_triangle(bl, lay, ix, rho);
+        *solid_area += ng * M_PI * lay->rw * lay->rw;
+    }
+}
+
+static void set_materials(Sim *s)
+{
+    s->depth = micro_depth(&s->p);
+    s->law = micro_contact_law(&s->p);
+    s->b.kp[BOND_SLAB] = micro_slab_bond(&s->p);
+    s->b.kp[BOND_WL] = micro_wl_bond(&s->p);
+}
+
+void scene_build_pst(Sim *s)
+{
+    const Params *p = &s->p;
+    set_materials(s);
+    PstLayout lay = {0};
+    lay.r = p->slab_grain_radius;
+    lay.rw = 0.5 * lay.r;
+    lay.dwl = p->weak_layer_thickness;
+    lay.nx = (int)floor(p->geometry_column_length / (2.0 * lay.r) + 0.5);
+    lay.ny = (int)floor(p->slab_thickness / (2.0 * lay.r) + 0.5);
+    lay.L = 2.0 * lay.r * lay.nx;
+    Builder bl;
+    builder_init(&bl);
+    build_substratum(&bl, &lay);
+    build_slab(&bl, &lay, micro_slab_grain_density(p));
+    double wl_solid;
+    build_weak_layer(&bl, &lay, p->weak_layer_grain_density, &wl_solid);
+    int breakable[N_BOND_KINDS] = {
+        p->effects_bonds && p->effects_slab_fracture && !isinf(s->b.kp[BOND_SLAB].sig_t),
+        p->effects_bonds && p->effects_wl_fracture && !isinf(s->b.kp[BOND_WL].sig_t)};
+    builder_commit(&bl, s, breakable);
+    builder_free(&bl);
+    s->column_length = lay.L;
+    s->slab_thickness = 2.0 * lay.r * lay.ny;
+    s->wl_y0 = 0.0;
+    s->wl_y1 = lay.dwl;
+    s->slab_y0 = lay.dwl;
+    s->slab_y1 = lay.dwl + s->slab_thickness;
+    s->porosity_slab = 1.0 - (lay.nx * lay.ny * M_PI * lay.r * lay.r) / (lay.L * s->slab_thickness);
+    s->porosity_wl = 1.0 - wl_solid / (lay.L * lay.dwl);
+    free(lay.slab_id);
+    free(lay.sub_id);
+    double x0 = fmin(0.0, p->saw_start_x) - 2.0 * lay.r;
+    scene_finish(s, x0, lay.L + 2.0 * lay.r, -2.0 * lay.r, s->slab_y1 + 2.0 * lay.r);
+    saw_init(s);
+}
+
+void scene_finish(Sim *s, double x0, double x1, double y0, double y1)
+{
+    const Grains *g = &s->g;
+    double rmin = INFINITY, rmax = 0.0;
+    for (int k = 0; k < g->n; k++) {
+        rmin = fmin(rmin, g->r[k]);
+        rmax = fmax(rmax, g->r[k]);
+    }
+    s->skin = s->p.run_skin * rmin;
+    s->x_min = x0;
+    s->x_max = x1;
+    /* margin: grains may rise or fall somewhat; farther ones are clamped */
+    double pad = 0.5 * (y1 - y0);
+    cells_init(&s->cells, x0, x1, y0 - pad, y1 + pad, 2.0 * rmax + s->skin);
+    const double psi = s->p.geometry_slope_deg * M_PI / 180.0;
+    s->gx = s->p.effects_gravity ? -G_ACCEL * sin(psi) : 0.0; /* downslope is -x */
+    s->gy = s->p.effects_gravity ? -G_ACCEL * cos(psi) : 0.0;
+    if (s->p.effects_contacts) neigh_rebuild(s);
+}
+
+void sim_free(Sim *s)
+{
+    grains_free(&s->g);
+    bonds_free(&s->b);
+    contacts_free(&s->c);
+    cells_free(&s->cells);
+    saw_free(&s->saw);
+}

@@ -1,0 +1,25 @@
+/* saw.h -- the saw: a rigid blade pushing grains, or an idealised cut.
+ *
+ * The kerf is the band y in [y_c - h/2, y_c + h/2], y_c = saw.height_fraction * D_wl.
+ * Its tip moves as x_tip(t) = start_x + v t for t >= 0, until saw.stop_x.
+ *  - blade: a rigid rectangle [x_tip - blade_length, x_tip] x kerf acting on
+ *    grains through the contact law (src/contact/contact.h); the force the
+ *    grains exert on it is recorded.
+ *  - cut:   every weak-layer bond whose rest segment crosses the kerf is
+ *    removed (BREAK_SAW) when the tip passes its crossing point; no forces.
+ */
+#ifndef SNOWDEM_SAW_H
+#define SNOWDEM_SAW_H
+
+#include "sim.h"
+
+void saw_init(Sim *s);
+void saw_free(Saw *w);
+/* Stages. */
+void saw_blade(Sim *s);
+void saw_blade_frictionless(Sim *s);
+void saw_cut(Sim *s);
+/* Tip position at time t (s), m. */
+double saw_tip(const Sim *s, double t);
+
+#endif

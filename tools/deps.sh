@@ -1,0 +1,23 @@
+#!/bin/sh
+# deps.sh -- make sure the Debian packages snowdem needs are installed.
+# Installs them with apt-get when run as root (or through sudo without a
+# password); otherwise prints the exact command to run and fails.
+set -u
+PKGS="build-essential libgsl-dev libinih-dev libcmocka-dev gnuplot-nox"
+missing=""
+for p in $PKGS; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+done
+[ -z "$missing" ] && exit 0
+echo "snowdem: missing Debian packages:$missing" >&2
+if [ "$(id -u)" = 0 ]; then SUDO=""
+elif command -v sudo >/dev/null 2>&1 && sudo -n true 2>/dev/null; then SUDO="sudo -n"
+else
+    echo "snowdem: run:  sudo apt-get update && sudo apt-get install -y$missing" >&2
+    exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q >/dev/null || true
+$SUDO apt-get install -y -q $missing >/dev/null || {
+    echo "snowdem: apt-get install failed; run: apt-get install -y$missing" >&2; exit 1; }
+echo "snowdem: installed$missing" >&2
