@@ -20,7 +20,10 @@ set datafile missing NaN   # a computed NaN skips the row without breaking the l
 
 # largest marker x
 stats infile skip 1 using 1 nooutput
-if (STATS_records < 1) { print "fig8_markers.gp: no data in " . infile; exit }
+if (!exists("STATS_records") || STATS_records < 1) {
+    print "fig8_markers.gp: no marker data in " . infile
+    exit status 1
+}
 xmax = STATS_max
 
 # For each target fraction, the marker x nearest to it, and a selection
@@ -44,7 +47,9 @@ set output outfile
 set title "Slab displacement at the surface markers (Fig. 8)"
 set xlabel "t (s)"
 set ylabel "Δy (cm)"
-set key top left box opaque
+set key bottom right box opaque
+set autoscale yfix
+set offsets graph 0, 0, 0.05, 0.05
 set grid
 set mxtics
 set mytics

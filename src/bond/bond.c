@@ -44,13 +44,30 @@ int bonds_add(Bonds *b, const Grains *g, int a, int c, int kind)
     return k;
 }
 
-/* Stable partition by breakability, keeping the creation order inside each part. */
+static const Bonds *order_ctx;
+static const int *order_breakable;
+
+/* Unbreakable kinds first; inside each part by (i, j): a thread's share of
+ * bonds then touches mostly the grains it gathers, so little data crosses
+ * between cores. */
+static int by_group_then_pair(const void *pa, const void *pb)
+{
+    const Bonds *b = order_ctx;
+    int p = *(const int *)pa, q = *(const int *)pb;
+    int gp = order_breakable[b->kind[p]] != 0, gq = order_breakable[b->kind[q]] != 0;
+    if (gp != gq) return gp - gq;
+    if (b->i[p] != b->i[q]) return b->i[p] - b->i[q];
+    if (b->j[p] != b->j[q]) return b->j[p] - b->j[q];
+    return p - q;
+}
+
 void bonds_finalize(Bonds *b, int n_grains, const int breakable[N_BOND_KINDS])
 {
-    int n = b->n, *perm = dem_malloc((size_t)(n ? n : 1) * sizeof(int)), m = 0;
-    for (int pass = 0; pass < 2; pass++)
-        for (int k = 0; k < n; k++)
-            if ((breakable[b->kind[k]] != 0) == pass) perm[m++] = k;
+    int n = b->n, *perm = dem_malloc((size_t)(n ? n : 1) * sizeof(int));
+    for (int k = 0; k < n; k++) perm[k] = k;
+    order_ctx = b;
+    order_breakable = breakable;
+    qsort(perm, (size_t)n, sizeof(int), by_group_then_pair);
     b->n_stable = 0;
     for (int k = 0; k < n; k++) b->n_stable += !breakable[b->kind[k]];
     int *ii = dem_malloc((size_t)(n ? n : 1) * sizeof(int)), *jj = dem_malloc((size_t)(n ? n : 1) * sizeof(int));
@@ -121,7 +138,7 @@ static inline void bond_pair(Sim *s, int k, const int CHECK, const int DAMPING)
 
 static inline void bond_range(Sim *s, int lo, int hi, const int CHECK, const int DAMPING)
 {
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
     for (int k = lo; k < hi; k++) bond_pair(s, k, CHECK, DAMPING);
 }
 
@@ -172,14 +189,18 @@ void bond_break(Sim *s, int k, int mode)
     bond_log(b, g, k, s->t);
 }
 
+/* Serial, in bond-id order (run by one thread of the team). */
 void bond_apply_breaks(Sim *s)
 {
-    Bonds *b = &s->b;
-    for (int k = b->n_stable; k < b->n; k++) {
-        if (!b->flag[k]) continue;
-        int mode = b->flag[k];
-        b->flag[k] = 0;
-        bond_break(s, k, mode);
+#pragma omp single
+    {
+        Bonds *b = &s->b;
+        for (int k = b->n_stable; k < b->n; k++) {
+            if (!b->flag[k]) continue;
+            int mode = b->flag[k];
+            b->flag[k] = 0;
+            bond_break(s, k, mode);
+        }
     }
 }
 

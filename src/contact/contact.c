@@ -13,7 +13,7 @@ static inline void contact_pairs(Sim *s, const int FRICTION, const int DAMPING)
     Contacts *c = &s->c;
     const ContactLaw *law = &s->law;
     const double dt = s->dt;
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
     for (int k = 0; k < c->n; k++) {
         const int i = c->i[k], j = c->j[k];
         const double dx = g->x[j] - g->x[i], dy = g->y[j] - g->y[i];

@@ -28,7 +28,7 @@ static inline void gather(Sim *s, const int BONDS, const int CONTACTS)
     Grains *g = &s->g;
     const Bonds *b = &s->b;
     const Contacts *c = &s->c;
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
     for (int q = 0; q < g->n_mobile; q++) {
         double fx = 0.0, fy = 0.0, tq = 0.0;
         if (BONDS) gather_set(&b->inc, b->px, b->py, b->ti, b->tj, q, &fx, &fy, &tq);
@@ -49,7 +49,7 @@ void integrate_kick_drift(Sim *s)
     Grains *g = &s->g;
     const double h = 0.5 * s->dt, dt = s->dt;
     const double gx = s->gx, gy = s->gy;
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
     for (int q = 0; q < g->n_mobile; q++) {
         /* forces of the previous step are still in fx, fy, tq (gravity and
          * damping were folded in by the last integrate_kick*) */
@@ -73,7 +73,7 @@ static inline void kick(Sim *s, const int GRAVITY, const int LOCAL_DAMPING)
 {
     Grains *g = &s->g;
     const double h = 0.5 * s->dt, alpha = s->local_damping;
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
     for (int q = 0; q < g->n_mobile; q++) {
         double fx = g->fx[q], fy = g->fy[q], tq = g->tq[q];
         if (GRAVITY) {

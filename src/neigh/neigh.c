@@ -118,25 +118,35 @@ static int collect_partners(const Sim *s, int i, int *out, int cap)
     return n;
 }
 
+/* Shared flags of the orphaned work-sharing loops below (one team at a time). */
+static int overflow_shared;
+static double max2_shared;
+
 static void gather_candidates(Sim *s)
 {
     Contacts *c = &s->c;
-    int n = s->g.n;
+    const int n = s->g.n;
+#pragma omp single
     if (!c->tmp_n) {
         c->tmp_cap = 8;
         c->tmp_n = dem_malloc((size_t)n * sizeof(int));
         c->tmp = dem_malloc((size_t)n * (size_t)c->tmp_cap * sizeof(int));
     }
     for (;;) {
-        int overflow = 0;
-#pragma omp parallel for schedule(static) reduction(|| : overflow)
+#pragma omp single
+        overflow_shared = 0;
+#pragma omp for schedule(static) reduction(|| : overflow_shared)
         for (int i = 0; i < n; i++) {
             c->tmp_n[i] = collect_partners(s, i, c->tmp + (size_t)i * (size_t)c->tmp_cap, c->tmp_cap);
-            if (c->tmp_n[i] < 0) overflow = 1;
+            if (c->tmp_n[i] < 0) overflow_shared = 1;
         }
-        if (!overflow) return;
-        c->tmp_cap = c->tmp_cap * 6 / 5 + 2; /* grow and retry (STYLE 6) */
-        c->tmp = dem_realloc(c->tmp, (size_t)n * (size_t)c->tmp_cap * sizeof(int));
+        if (!overflow_shared) return;
+#pragma omp barrier
+#pragma omp single
+        {
+            c->tmp_cap = c->tmp_cap * 6 / 5 + 2; /* grow and retry (STYLE 6) */
+            c->tmp = dem_realloc(c->tmp, (size_t)n * (size_t)c->tmp_cap * sizeof(int));
+        }
     }
 }
 
@@ -189,43 +199,53 @@ static void fill_pairs_of(Sim *s, int i)
     }
 }
 
+/* Callable inside or outside a parallel region: loops are orphaned
+ * work-sharing constructs, serial parts run in `single`. */
 void neigh_rebuild(Sim *s)
 {
     Grains *g = &s->g;
     Contacts *c = &s->c;
-    int n = g->n;
+    const int n = g->n;
+#pragma omp single
     cells_bin(&s->cells, g);
     gather_candidates(s);
-    save_old_list(c, n);
-    int total = 0;
-    for (int i = 0; i < n; i++) total += c->tmp_n[i];
-    ensure_capacity(c, total, n);
-    c->first[0] = 0;
-    for (int i = 0; i < n; i++) c->first[i + 1] = c->first[i] + c->tmp_n[i];
-#pragma omp parallel for schedule(static)
+#pragma omp single
+    {
+        save_old_list(c, n);
+        int total = 0;
+        for (int i = 0; i < n; i++) total += c->tmp_n[i];
+        ensure_capacity(c, total, n);
+        c->first[0] = 0;
+        for (int i = 0; i < n; i++) c->first[i + 1] = c->first[i] + c->tmp_n[i];
+        c->n = total;
+    }
+#pragma omp for schedule(static)
     for (int i = 0; i < n; i++) fill_pairs_of(s, i);
-    c->n = total;
-    /* broken bonds have handed their contact history over (or lost it) */
-    if (s->b.handover) memset(s->b.handover, 0, (size_t)s->b.n);
-    incidence_build(&c->inc, n, c->n, c->i, c->j);
-    memcpy(g->x_build, g->x, (size_t)n * sizeof(double));
-    memcpy(g->y_build, g->y, (size_t)n * sizeof(double));
-    s->need_rebuild = 0;
-    s->n_rebuilds++;
+#pragma omp single
+    {
+        /* broken bonds have handed their contact history over (or lost it) */
+        if (s->b.handover) memset(s->b.handover, 0, (size_t)s->b.n);
+        incidence_build(&c->inc, n, c->n, c->i, c->j);
+        memcpy(g->x_build, g->x, (size_t)n * sizeof(double));
+        memcpy(g->y_build, g->y, (size_t)n * sizeof(double));
+        s->need_rebuild = 0;
+        s->n_rebuilds++;
+    }
 }
 
 void neigh_update(Sim *s)
 {
     const Grains *g = &s->g;
-    double max2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max2)
+#pragma omp single
+    max2_shared = 0.0;
+#pragma omp for schedule(static) reduction(max : max2_shared)
     for (int k = 0; k < g->n_mobile; k++) {
         double dx = g->x[k] - g->x_build[k], dy = g->y[k] - g->y_build[k];
         double d2 = dx * dx + dy * dy;
-        if (d2 > max2) max2 = d2;
+        if (d2 > max2_shared) max2_shared = d2;
     }
-    double half = 0.5 * s->skin;
-    if (s->need_rebuild || max2 > half * half) neigh_rebuild(s);
+    const double half = 0.5 * s->skin;
+    if (s->need_rebuild || max2_shared > half * half) neigh_rebuild(s);
 }
 
 int neigh_brute_force(const Sim *s, int *pairs, int cap)

@@ -68,7 +68,14 @@ void run_settle(Sim *s)
     s->t = -(double)n * s->dt;
     step_assemble(s, 1);
     step_prime(s);
-    for (long k = 0; k < n && !run_interrupted; k++) step_once(s);
+    int stop = 0;
+#pragma omp parallel shared(stop)
+    for (long k = 0;; k++) {
+#pragma omp single
+        stop = k >= n || run_interrupted; /* one decision for the whole team */
+        if (stop) break;
+        step_once(s);
+    }
     Grains *g = &s->g;
     for (int q = 0; q < g->n_mobile; q++) g->vx[q] = g->vy[q] = g->om[q] = 0.0;
     grains_set_reference(g);
@@ -183,14 +190,23 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
     const double t_end = s->p.run_t_end;
     double last_bar = 0.0;
     write_outputs_due(s, &st, dir);
-    while (s->t < t_end - 0.5 * s->dt && !run_interrupted) {
+    int stop = 0;
+    /* one parallel region around the whole loop (STYLE 10): no fork/join per stage */
+#pragma omp parallel shared(stop, last_bar)
+    for (;;) {
+#pragma omp single
+        stop = !(s->t < t_end - 0.5 * s->dt) || run_interrupted;
+        if (stop) break;
         step_once(s);
-        double t0 = now();
-        write_outputs_due(s, &st, dir);
-        s->timer[T_OUTPUT] += now() - t0;
-        if (opt->progress && now() - last_bar > 0.25) {
-            progress_bar(s, t_end, wall0, 0);
-            last_bar = now();
+#pragma omp single
+        {
+            double t0 = now();
+            write_outputs_due(s, &st, dir);
+            s->timer[T_OUTPUT] += now() - t0;
+            if (opt->progress && now() - last_bar > 0.25) {
+                progress_bar(s, t_end, wall0, 0);
+                last_bar = now();
+            }
         }
     }
     if (opt->progress) progress_bar(s, t_end, wall0, 1);

@@ -68,11 +68,15 @@ void step_assemble(Sim *s, int settling)
     if (s->b.n_stable < s->b.n) step_add(s, "breaks", bond_apply_breaks, T_BREAK);
 }
 
+/* Every thread of the team runs every stage; stages share out their loops
+ * (orphaned `omp for`, implicit barrier at the end) and run serial parts in
+ * `omp single`.  Timers are kept by the primary thread. */
 static void run_stages(Sim *s)
 {
     for (int k = 0; k < s->n_stages; k++) {
         double t0 = wall_clock();
         s->stage[k].fn(s);
+#pragma omp master
         s->timer[s->stage[k].timer] += wall_clock() - t0;
     }
 }
@@ -85,14 +89,19 @@ void step_prime(Sim *s)
     s->dt = dt;
 }
 
+/* Call from every thread of a parallel region (or serially). */
 void step_once(Sim *s)
 {
     double t0 = wall_clock();
     integrate_kick_drift(s);
+#pragma omp master
     s->timer[T_INTEGRATE] += wall_clock() - t0;
     run_stages(s);
-    s->step++;
-    s->t += s->dt;
+#pragma omp single
+    {
+        s->step++;
+        s->t += s->dt;
+    }
 }
 
 void step_describe(const Sim *s, char *buf, size_t len)

@@ -102,7 +102,7 @@ static void build_weak_layer(Builder *bl, const PstLayout *lay, double rho, doub
     }
 }
 
-static void set_materials(Sim *s)
+void scene_set_materials(Sim *s)
 {
     s->depth = micro_depth(&s->p);
     s->law = micro_contact_law(&s->p);
@@ -113,7 +113,7 @@ static void set_materials(Sim *s)
 void scene_build_pst(Sim *s)
 {
     const Params *p = &s->p;
-    set_materials(s);
+    scene_set_materials(s);
     PstLayout lay = {0};
     lay.r = p->slab_grain_radius;
     lay.rw = 0.5 * lay.r;

@@ -150,15 +150,28 @@ static inline void blade_stage(Sim *s, const int FRICTION)
     w->fx_total = -fx;
 }
 
-void saw_blade(Sim *s) { blade_stage(s, 1); }
-void saw_blade_frictionless(Sim *s) { blade_stage(s, 0); }
+/* Stages run by every thread of the team; the blade and the cut are serial. */
+void saw_blade(Sim *s)
+{
+#pragma omp single
+    blade_stage(s, 1);
+}
+
+void saw_blade_frictionless(Sim *s)
+{
+#pragma omp single
+    blade_stage(s, 0);
+}
 
 void saw_cut(Sim *s)
 {
-    Saw *w = &s->saw;
-    w->x_tip = saw_tip(s, s->t + s->dt);
-    while (w->next_cut < w->n_cut && w->cut_x[w->next_cut] <= w->x_tip) {
-        const int k = w->cut_bond[w->next_cut++];
-        bond_break(s, k, BREAK_SAW);
+#pragma omp single
+    {
+        Saw *w = &s->saw;
+        w->x_tip = saw_tip(s, s->t + s->dt);
+        while (w->next_cut < w->n_cut && w->cut_x[w->next_cut] <= w->x_tip) {
+            const int k = w->cut_bond[w->next_cut++];
+            bond_break(s, k, BREAK_SAW);
+        }
     }
 }
