@@ -32,12 +32,19 @@ typedef struct {
     int n_sub;
 } PstLayout;
 
+/* The substratum runs SUB_MARGIN slab grains beyond both column ends, as the
+ * snowpack does around a field column: debris and slab ends that fall off the
+ * column land on it instead of falling forever. */
+#define SUB_MARGIN 20
+
 static void build_substratum(Builder *bl, PstLayout *lay)
 {
     lay->n_sub = (int)floor(lay->L / lay->r + 0.5) + 1;
     lay->sub_id = dem_malloc((size_t)lay->n_sub * sizeof(int));
-    for (int k = 0; k < lay->n_sub; k++)
-        lay->sub_id[k] = builder_grain(bl, k * lay->r, -lay->rw, lay->rw, 1000.0, LAYER_SUBSTRATUM, 1);
+    for (int k = -SUB_MARGIN; k < lay->n_sub + SUB_MARGIN; k++) {
+        int id = builder_grain(bl, k * lay->r, -lay->rw, lay->rw, 1000.0, LAYER_SUBSTRATUM, 1);
+        if (k >= 0 && k < lay->n_sub) lay->sub_id[k] = id;
+    }
 }
 
 static void build_slab(Builder *bl, PstLayout *lay, double rho_p)
@@ -142,8 +149,9 @@ void scene_build_pst(Sim *s)
     s->porosity_wl = 1.0 - wl_solid / (lay.L * lay.dwl);
     free(lay.slab_id);
     free(lay.sub_id);
-    double x0 = fmin(0.0, p->saw_start_x) - 2.0 * lay.r;
-    scene_finish(s, x0, lay.L + 2.0 * lay.r, -2.0 * lay.r, s->slab_y1 + 2.0 * lay.r);
+    const double margin = (SUB_MARGIN + 2) * lay.r;
+    double x0 = fmin(-margin, p->saw_start_x - 2.0 * lay.r);
+    scene_finish(s, x0, lay.L + margin, -2.0 * lay.r, s->slab_y1 + 2.0 * lay.r);
     saw_init(s);
 }
 

@@ -144,7 +144,7 @@ static inline void blade_stage(Sim *s, const int FRICTION)
             const int cell = cy * c->nx + cx;
             for (int m = c->start[cell]; m < c->start[cell + 1]; m++) {
                 const int q = c->idx[m];
-                if (q < g->n_mobile) fx += blade_grain(s, q, v_wall, FRICTION, s->p.effects_damping);
+                if (q < g->n_mobile && g->layer[q] == LAYER_WL) fx += blade_grain(s, q, v_wall, FRICTION, s->p.effects_damping);
             }
         }
     w->fx_total = -fx;

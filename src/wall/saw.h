@@ -3,8 +3,11 @@
  * The kerf is the band y in [y_c - h/2, y_c + h/2], y_c = saw.height_fraction * D_wl.
  * Its tip moves as x_tip(t) = start_x + v t for t >= 0, until saw.stop_x.
  *  - blade: a rigid rectangle [x_tip - blade_length, x_tip] x kerf acting on
- *    grains through the contact law (src/contact/contact.h); the force the
- *    grains exert on it is recorded.
+ *    weak-layer grains through the contact law (src/contact/contact.h); the
+ *    force the grains exert on it is recorded.  Slab grains are not sawn: once
+ *    the WL has collapsed the slab bottom sinks to the kerf height, and a
+ *    blade that kept ploughing through it would fracture the slab from below,
+ *    which a field saw (drawn along the WL, its teeth never in the slab) does not.
  *  - cut:   every weak-layer bond whose rest segment crosses the kerf is
  *    removed (BREAK_SAW) when the tip passes its crossing point; no forces.
  */
