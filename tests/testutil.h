@@ -44,4 +44,137 @@ static inline void tu_assert_contains_(const char *text, const char *needle, con
     _fail(file, line);
 }
 
+
+/* ---- small simulations --------------------------------------------------------
+ *
+ * A scene for a unit test, in this order:
+ *     static Sim s;  tu_sim_defaults(&s);      (quiet baseline, see below)
+ *     s.p.<section_key> = ...;                 (adjust effects and materials)
+ *     Builder bl; builder_init(&bl); builder_grain(&bl, ...); builder_bond(...);
+ *     tu_sim_commit(&s, &bl, x0, x1, y0, y1);  (materials, commit, cells, saw)
+ *     ... set velocities, change kp, ...
+ *     tu_sim_start(&s, dt);                    (dt <= 0: 0.5 dt_crit; assemble, prime)
+ *     step_once(&s) ...;  sim_free(&s);
+ * Grain indices after the commit are re-ordered (mobile first, by x then y):
+ * find grains with tu_grain_at.  step_once outside a parallel region runs
+ * serially (the engine's loops are orphaned work-sharing constructs).
+ */
+#include <math.h>
+
+#include "bond.h"
+#include "builder.h"
+#include "contact.h"
+#include "integrate.h"
+#include "neigh.h"
+#include "saw.h"
+#include "scene.h"
+#include "sim.h"
+#include "step.h"
+#include "timestep.h"
+
+/* Zeroed Sim with the table defaults, then no gravity, no damping, no saw. */
+static inline void tu_sim_defaults(Sim *s)
+{
+    memset(s, 0, sizeof *s);
+    params_defaults(&s->p);
+    s->p.effects_gravity = 0;
+    s->p.effects_damping = 0;
+    s->p.effects_saw = 0;
+}
+
+/* Which bond kinds are breakable, by the same rule as the PST scene. */
+static inline void tu_breakable(const Sim *s, int breakable[N_BOND_KINDS])
+{
+    breakable[BOND_SLAB] = s->p.effects_bonds && s->p.effects_slab_fracture && !isinf(s->b.kp[BOND_SLAB].sig_t);
+    breakable[BOND_WL] = s->p.effects_bonds && s->p.effects_wl_fracture && !isinf(s->b.kp[BOND_WL].sig_t);
+}
+
+/* Materials from s->p, builder committed (and freed), cells and first
+ * contact list over the box [x0,x1] x [y0,y1] (m), saw initialised. */
+static inline void tu_sim_commit(Sim *s, Builder *bl, double x0, double x1, double y0, double y1)
+{
+    int breakable[N_BOND_KINDS];
+    scene_set_materials(s);
+    tu_breakable(s, breakable);
+    builder_commit(bl, s, breakable);
+    builder_free(bl);
+    scene_finish(s, x0, x1, y0, y1);
+    saw_init(s);
+}
+
+/* Time step (dt <= 0: half the stable bound), stages, forces of the current state. */
+static inline void tu_sim_start(Sim *s, double dt)
+{
+    s->dt_crit = timestep_bound(s).dt_crit;
+    s->dt = dt > 0.0 ? dt : 0.5 * s->dt_crit;
+    step_assemble(s, 0);
+    step_prime(s);
+}
+
+/* Index of the grain whose centre is nearest to (x, y). */
+static inline int tu_grain_at(const Sim *s, double x, double y)
+{
+    int best = -1;
+    double d2best = INFINITY;
+    for (int k = 0; k < s->g.n; k++) {
+        double dx = s->g.x[k] - x, dy = s->g.y[k] - y, d2 = dx * dx + dy * dy;
+        if (d2 < d2best) { d2best = d2; best = k; }
+    }
+    assert_true(best >= 0);
+    return best;
+}
+
+/* Index of pair (a, b) in the contact list, or -1. */
+static inline int tu_contact_of(const Sim *s, int a, int b)
+{
+    int i = a < b ? a : b, j = a < b ? b : a;
+    for (int k = 0; k < s->c.n; k++)
+        if (s->c.i[k] == i && s->c.j[k] == j) return k;
+    return -1;
+}
+
+/* Index of the bond between a and b, or -1. */
+static inline int tu_bond_of(const Sim *s, int a, int b)
+{
+    int i = a < b ? a : b, j = a < b ? b : a;
+    for (int k = 0; k < s->b.n; k++)
+        if (s->b.i[k] == i && s->b.j[k] == j) return k;
+    return -1;
+}
+
+/* Prescribed kinematics for the next step_once: zeroing the stored forces
+ * makes the first half kick a no-op, so the forces of that step are
+ * evaluated at x + dt v with exactly the velocities set here. */
+static inline void tu_prescribe(Sim *s, int q, double vx, double vy, double om)
+{
+    s->g.vx[q] = vx;
+    s->g.vy[q] = vy;
+    s->g.om[q] = om;
+    s->g.fx[q] = s->g.fy[q] = s->g.tq[q] = 0.0;
+}
+
+/* ---- numbers ------------------------------------------------------------------ */
+
+/* Fails unless |actual - expected| <= rel |expected| + abs, showing both. */
+#define tu_assert_close(actual, expected, rel, abs) \
+    tu_assert_close_((actual), (expected), (rel), (abs), #actual, __FILE__, __LINE__)
+
+static inline void tu_assert_close_(double actual, double expected, double rel, double abs_tol,
+                                    const char *what, const char *file, int line)
+{
+    double err = fabs(actual - expected);
+    if (err <= rel * fabs(expected) + abs_tol) return;
+    print_error("%s = %.17g, expected %.17g (error %.3g, relative %.3g; allowed rel %.3g + abs %.3g)\n",
+                what, actual, expected, err, expected != 0.0 ? err / fabs(expected) : INFINITY, rel,
+                abs_tol);
+    _fail(file, line);
+}
+
+/* Deterministic uniform numbers in [0, 1) (64-bit LCG, Knuth's MMIX constants). */
+static inline double tu_uniform(uint64_t *state)
+{
+    *state = *state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double)(*state >> 11) * (1.0 / 9007199254740992.0);
+}
+
 #endif
