@@ -140,6 +140,15 @@ typedef struct {
 /* Timers of the step phases (s), accumulated over the run. */
 enum Timer { T_NEIGH, T_CONTACT, T_BOND, T_SAW, T_GATHER, T_INTEGRATE, T_BREAK, T_OUTPUT, N_TIMERS };
 
+/* The slab's square lattice, for analyses that need neighbours in x and y:
+ * grain[iy*nx + ix] is the grain in column ix, row iy (row ny-1 on top);
+ * hbond[iy*(nx-1) + ix] the bond between columns ix and ix+1 of row iy. */
+typedef struct {
+    int nx, ny;
+    double x0, y0, pitch;   /* centre of grain (0,0) and lattice spacing 2r (m) */
+    int *grain, *hbond;
+} SlabLattice;
+
 typedef struct Sim Sim;
 typedef void (*StageFn)(Sim *s);
 
@@ -172,6 +181,7 @@ struct Sim {
     /* geometry of the built scene (m) */
     double slab_y0, slab_y1, wl_y0, wl_y1, x_min, x_max;
     double slab_thickness, column_length, porosity_slab, porosity_wl;
+    SlabLattice lattice;
     /* the assembled step: stages named by the scene's effects */
     Stage stage[MAX_STAGES];
     int n_stages;

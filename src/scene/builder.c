@@ -12,7 +12,7 @@ void builder_init(Builder *b) { memset(b, 0, sizeof *b); }
 
 void builder_free(Builder *b)
 {
-    void *all[] = {b->x, b->y, b->r, b->rho, b->layer, b->fixed, b->bi, b->bj, b->bkind};
+    void *all[] = {b->x, b->y, b->r, b->rho, b->layer, b->fixed, b->bi, b->bj, b->bkind, b->rank};
     for (size_t k = 0; k < sizeof all / sizeof all[0]; k++) free(all[k]);
     memset(b, 0, sizeof *b);
 }
@@ -84,5 +84,5 @@ void builder_commit(Builder *b, Sim *s, const int breakable[N_BOND_KINDS])
     for (int e = 0; e < b->nb; e++) bonds_add(&s->b, &s->g, rank[b->bi[e]], rank[b->bj[e]], b->bkind[e]);
     bonds_finalize(&s->b, n, breakable);
     free(order);
-    free(rank);
+    b->rank = rank;
 }

@@ -15,6 +15,7 @@ typedef struct {
     int nb, cap_b;
     int *bi, *bj;
     uint8_t *bkind;
+    int *rank;              /* after commit: engine index of builder grain k */
 } Builder;
 
 void builder_init(Builder *b);

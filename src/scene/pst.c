@@ -109,6 +109,28 @@ static void build_weak_layer(Builder *bl, const PstLayout *lay, double rho, doub
     }
 }
 
+/* Engine indices of the slab lattice and of its horizontal bonds. */
+static void lattice_build(SlabLattice *lt, const Bonds *b, const PstLayout *lay, const int *rank)
+{
+    lt->nx = lay->nx;
+    lt->ny = lay->ny;
+    lt->pitch = 2.0 * lay->r;
+    lt->x0 = lay->r;
+    lt->y0 = lay->dwl + lay->r;
+    lt->grain = dem_malloc((size_t)lt->nx * (size_t)lt->ny * sizeof(int));
+    lt->hbond = dem_malloc((size_t)(lt->nx > 1 ? lt->nx - 1 : 1) * (size_t)lt->ny * sizeof(int));
+    for (int k = 0; k < lt->nx * lt->ny; k++) lt->grain[k] = rank[lay->slab_id[k]];
+    for (int k = 0; k < (lt->nx - 1) * lt->ny; k++) lt->hbond[k] = -1;
+    for (int iy = 0; iy < lt->ny; iy++)
+        for (int ix = 0; ix + 1 < lt->nx; ix++) {
+            const int a = lt->grain[iy * lt->nx + ix], c = lt->grain[iy * lt->nx + ix + 1];
+            for (int e = b->inc.off[a]; b->inc.off && e < b->inc.off[a + 1]; e++) {
+                const int k = b->inc.ent[e] >> 1;
+                if ((b->i[k] == a && b->j[k] == c) || (b->i[k] == c && b->j[k] == a)) lt->hbond[iy * (lt->nx - 1) + ix] = k;
+            }
+        }
+}
+
 void scene_set_materials(Sim *s)
 {
     s->depth = micro_depth(&s->p);
@@ -137,7 +159,9 @@ void scene_build_pst(Sim *s)
     int breakable[N_BOND_KINDS] = {
         p->effects_bonds && p->effects_slab_fracture && !isinf(s->b.kp[BOND_SLAB].sig_t),
         p->effects_bonds && p->effects_wl_fracture && !isinf(s->b.kp[BOND_WL].sig_t)};
+    if (!p->effects_bonds) bl.nb = 0;
     builder_commit(&bl, s, breakable);
+    lattice_build(&s->lattice, &s->b, &lay, bl.rank);
     builder_free(&bl);
     s->column_length = lay.L;
     s->slab_thickness = 2.0 * lay.r * lay.ny;
@@ -182,4 +206,7 @@ void sim_free(Sim *s)
     contacts_free(&s->c);
     cells_free(&s->cells);
     saw_free(&s->saw);
+    free(s->lattice.grain);
+    free(s->lattice.hbond);
+    memset(&s->lattice, 0, sizeof s->lattice);
 }

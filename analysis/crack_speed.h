@@ -1,0 +1,54 @@
+/* crack_speed.h -- crack-tip tracking and propagation speed from marker tracks
+ * (paper Appendix A, van Herwijnen & Jamieson 2005).
+ *
+ * Input: marker tracks in long format (one row per marker per time: marker x
+ * position, time, vertical displacement toward the substratum), from the
+ * simulation's markers (analysis/markers.c) or from a field video.  For each
+ * displacement threshold s the crack-tip position x_s(t) is the furthest
+ * marker x whose displacement exceeds s at time t; a least-squares line
+ * (GSL) through x_s(t) over the dynamic phase gives c(s); the reported speed
+ * is the mean of c(s) over the plateau thresholds (where c(s) is stable).
+ * The same functions serve the in-run module and `pst speed MARKERS.csv`.
+ */
+#ifndef SNOWDEM_CRACK_SPEED_H
+#define SNOWDEM_CRACK_SPEED_H
+
+#include <stddef.h>
+
+typedef struct {
+    int n, cap;
+    double *x, *t, *dy;     /* m, s, m (positive toward the substratum) */
+} MarkerTracks;
+
+#define CS_MAX_THRESHOLDS 64
+
+typedef struct {
+    int n_thr;
+    double thr[CS_MAX_THRESHOLDS];     /* thresholds s (m) */
+    double speed[CS_MAX_THRESHOLDS];   /* c(s) (m/s); NAN where no fit */
+    double r2[CS_MAX_THRESHOLDS];      /* coefficient of determination of each fit */
+    int n_fit[CS_MAX_THRESHOLDS];      /* points used in each fit */
+    double t_fit0[CS_MAX_THRESHOLDS], t_fit1[CS_MAX_THRESHOLDS]; /* time window of each fit (s) */
+    int plateau_lo, plateau_hi;        /* plateau thresholds [lo, hi] (indices), -1 if none */
+    double speed_mean;                 /* mean c(s) over the plateau (m/s); NAN if none */
+    double speed_std;                  /* standard deviation over the plateau (m/s) */
+} CrackSpeed;
+
+void tracks_init(MarkerTracks *m);
+void tracks_free(MarkerTracks *m);
+void tracks_add(MarkerTracks *m, double x, double t, double dy);
+/* Read a CSV with a header line naming x_m, t_s, dy_m (any order; other
+ * columns ignored).  Returns 0, or nonzero with a message (file, line). */
+int tracks_read_csv(const char *path, MarkerTracks *m, char *err, size_t errlen);
+
+/* Tip position x_s(t) for threshold s at each distinct time of the tracks
+ * (NAN before any marker exceeds s).  *times, *tips are malloc'd, length *n. */
+void crack_tip_series(const MarkerTracks *m, double s, double **times, double **tips, int *n);
+
+/* Default thresholds: n evenly spaced from s_min to s_max (m). */
+void crack_default_thresholds(double s_min, double s_max, int n, double *thr);
+/* c(s) for every threshold and the plateau mean.  Returns 0, or nonzero with
+ * a message when no threshold gives a usable fit. */
+int crack_speed(const MarkerTracks *m, const double *thr, int n_thr, CrackSpeed *out, char *err, size_t errlen);
+
+#endif
