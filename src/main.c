@@ -14,6 +14,7 @@
 #endif
 
 #include "atomic.h"
+#include "calibrate.h"
 #include "error.h"
 #include "params.h"
 #include "run.h"
@@ -23,6 +24,8 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: pst run SCENE.ini [--out DIR] [--threads N] [--set section.key=value]... [--quiet]\n"
+            "       pst calibrate slab SCENE.ini [--out DIR] [--set ...]...\n"
+            "       pst calibrate weak-layer SCENE.ini [--out DIR] [--triangles N] [--set ...]...\n"
             "       pst --list-keys      all scene keys with defaults, ranges and units (Markdown)\n"
             "       pst --help\n\n"
             "Runs a numerical propagation saw test (2D DEM after Gaume et al. 2015) described by\n"
@@ -39,16 +42,18 @@ static int bad_input(const char *msg)
 
 typedef struct {
     const char *scene, *out;
-    int threads, quiet;
+    int threads, quiet, triangles;
     const char *sets[256];
     int n_sets;
 } Cli;
 
-static int parse_cli(int argc, char **argv, Cli *cli, char *err, size_t len)
+/* Options from argv[first] on. */
+static int parse_cli(int argc, char **argv, int first, Cli *cli, char *err, size_t len)
 {
     memset(cli, 0, sizeof *cli);
     cli->threads = -1;
-    for (int k = 2; k < argc; k++) {
+    cli->triangles = 6;
+    for (int k = first; k < argc; k++) {
         const char *a = argv[k];
         int has_value = k + 1 < argc;
         if (!strcmp(a, "--out") && has_value) cli->out = argv[++k];
@@ -63,6 +68,14 @@ static int parse_cli(int argc, char **argv, Cli *cli, char *err, size_t len)
         } else if (!strcmp(a, "--set") && has_value) {
             if (cli->n_sets == 256) { snprintf(err, len, "too many --set options (256 at most)"); return 1; }
             cli->sets[cli->n_sets++] = argv[++k];
+        } else if (!strcmp(a, "--triangles") && has_value) {
+            char *end;
+            long v = strtol(argv[++k], &end, 10);
+            if (*end || v < 1 || v > 100) {
+                snprintf(err, len, "--triangles %s: allowed 1 .. 100", argv[k]);
+                return 1;
+            }
+            cli->triangles = (int)v;
         } else if (!strcmp(a, "--quiet")) cli->quiet = 1;
         else if (a[0] == '-' ) {
             snprintf(err, len, "unknown or incomplete option '%s' (see pst --help)", a);
@@ -85,18 +98,61 @@ static void default_out_dir(const char *scene, char *buf, size_t len)
     snprintf(buf, len, "runs/%.*s", (int)n, base);
 }
 
+/* Cross-key errors concern the scene as a whole (keys from the file and from
+ * --set): prefix the scene path. */
+static int scene_error(const Cli *cli, char *err, size_t len)
+{
+    char msg[1536];
+    snprintf(msg, sizeof msg, "%.1500s", err);
+    snprintf(err, len, "%.400s: %s", cli->scene, msg);
+    return 1;
+}
+
+/* Defaults, then the scene file, then the overrides, then the cross checks. */
+static int load_params(const Cli *cli, Params *p, char *err, size_t len)
+{
+    params_defaults(p);
+    if (params_read_file(p, cli->scene, err, len)) return 1;
+    for (int k = 0; k < cli->n_sets; k++)
+        if (params_set(p, cli->sets[k], err, len)) return 1;
+    if (params_check(p, err, len)) return scene_error(cli, err, len);
+    return 0;
+}
+
+static int cmd_calibrate(int argc, char **argv)
+{
+    Cli cli;
+    char err[2048], out[4096];
+    const char *what = argc > 2 ? argv[2] : "";
+    int slab = !strcmp(what, "slab"), wl = !strcmp(what, "weak-layer");
+    if (!slab && !wl) return bad_input("pst calibrate needs 'slab' or 'weak-layer' (see pst --help)");
+    if (parse_cli(argc, argv, 3, &cli, err, sizeof err)) return bad_input(err);
+    static Params p;
+    if (load_params(&cli, &p, err, sizeof err)) return bad_input(err);
+    if (cli.out) snprintf(out, sizeof out, "%s", cli.out);
+    else snprintf(out, sizeof out, "runs/calibrate-%s", what);
+    if (make_dirs(out) != 0) {
+        fprintf(stderr, "pst: error: cannot create output directory '%s'\n", out);
+        return DEM_EXIT_RUNTIME;
+    }
+#ifdef _OPENMP
+    omp_set_num_threads(1); /* small samples: one thread is fastest */
+#endif
+    CalibrateOptions o;
+    calibrate_defaults(&o);
+    o.scene_path = cli.scene;
+    o.wl_triangles = cli.triangles;
+    return slab ? calibrate_slab(&p, &o, out) : calibrate_weak_layer(&p, &o, out);
+}
+
 static int cmd_run(int argc, char **argv)
 {
     Cli cli;
     char err[2048], out[4096];
-    if (parse_cli(argc, argv, &cli, err, sizeof err)) return bad_input(err);
+    if (parse_cli(argc, argv, 2, &cli, err, sizeof err)) return bad_input(err);
     static Sim sim;
     Params *p = &sim.p;
-    params_defaults(p);
-    if (params_read_file(p, cli.scene, err, sizeof err)) return bad_input(err);
-    for (int k = 0; k < cli.n_sets; k++)
-        if (params_set(p, cli.sets[k], err, sizeof err)) return bad_input(err);
-    if (params_check(p, err, sizeof err)) return bad_input(err);
+    if (load_params(&cli, p, err, sizeof err)) return bad_input(err);
     int threads = cli.threads > 0 ? cli.threads : p->run_threads;
 #ifdef _OPENMP
     if (threads > 0) omp_set_num_threads(threads);
@@ -105,7 +161,10 @@ static int cmd_run(int argc, char **argv)
     sim.threads = 1;
 #endif
     TimestepReport tr;
-    if (run_prepare(&sim, &tr, err, sizeof err)) return bad_input(err);
+    if (run_prepare(&sim, &tr, err, sizeof err)) {
+        scene_error(&cli, err, sizeof err);
+        return bad_input(err);
+    }
     if (cli.out) snprintf(out, sizeof out, "%s", cli.out);
     else default_out_dir(cli.scene, out, sizeof out);
     if (make_dirs(out) != 0) {
@@ -129,6 +188,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (!strcmp(argv[1], "run")) return cmd_run(argc, argv);
+    if (!strcmp(argv[1], "calibrate")) return cmd_calibrate(argc, argv);
     fprintf(stderr, "pst: error: unknown command '%s' (see pst --help)\n", argv[1]);
     return DEM_EXIT_BADINPUT;
 }

@@ -6,15 +6,15 @@
  *   - static overlap: F_n = k_n delta along the line of centres, repulsive,
  *     no torque (after step_prime, i.e. through the whole stage list);
  *   - viscous damping: c = 2 xi sqrt(m_eff k_n), xi = -ln e / sqrt(pi^2 + ln^2 e),
- *     and the clamp F_n >= 0 (no attraction);
+ *     unclamped (a separating pair may pull briefly, see contact.h);
  *   - incremental tangential spring F_t = k_s v_t dt with the contact-point
  *     velocity (translation and spins), torques a_i F_t and a_j F_t with
  *     a = r - delta/2, both with the stage called on a frozen state and
  *     through one full step_once (hand-made kick-drift);
  *   - the Coulomb cap |F_t| <= mu F_n, and elastic unloading from it;
  *   - separated pairs: zero force and the tangential history dropped;
- *   - a binary head-on collision: the measured restitution against the
- *     analytic value of the clamped linear dashpot.
+ *   - a binary head-on collision: the measured restitution equals e (the
+ *     clamped dashpot's 0.2527 is computed beside it: the engine once clamped).
  * Why: every grain-grain and grain-blade interaction goes through this one
  * kernel; sign or lever-arm mistakes here would bias every run silently.
  *
@@ -30,9 +30,9 @@
 
 static Sim s;
 
-/* Two slab grains of radius R: i at the origin, j at distance L along angle a.
- * Grain i sorts first (x then y), so i = 0, j = 1.  Returns nothing; the
- * scene is started (dt = dt or half the bound) and primed. */
+/* Two slab grains of radius R: i at the origin, j at distance L along angle a
+ * (|a| < pi/2, so i sorts first by x: i = 0, j = 1).  The scene is started
+ * (time step dt, or half the bound if dt = 0) and primed. */
 static void make_pair(double L, double a, int damping, int friction, double dt)
 {
     tu_sim_defaults(&s);
@@ -43,7 +43,7 @@ static void make_pair(double L, double a, int damping, int friction, double dt)
     builder_init(&bl);
     const double rho = micro_slab_grain_density(&s.p);
     builder_grain(&bl, 0.0, 0.0, R, rho, LAYER_SLAB, 0);
-    builder_grain(&bl, L * cos(a), L * sin(a) + 1e-15, R, rho, LAYER_SLAB, 0); /* +1e-15: j sorts after i even at a = pi/2 */
+    builder_grain(&bl, L * cos(a), L * sin(a), R, rho, LAYER_SLAB, 0);
     tu_sim_commit(&s, &bl, -0.05, 0.05, -0.05, 0.05);
     assert_int_equal(s.g.n, 2);
     assert_true(s.g.x[0] == 0.0 && s.g.y[0] == 0.0);
@@ -157,14 +157,18 @@ static void test_damping_force(void **state)
     tu_assert_close(s.c.px[0], -fn_sep * q.nx, 1e-12, 0.0);
     tu_assert_close(s.c.py[0], -fn_sep * q.ny, 1e-12, 0.0);
 
-    /* separating fast: k_n delta - c v_n < 0 is clamped to zero (no attraction) */
+    /* separating fast: k_n delta - c v_n < 0 is not clamped (contact.h: the
+     * linear dashpot keeps the restitution e); the pair pulls briefly */
     const double vfast = 1.0; /* 2 c vfast = 9.37 N > 1 N */
     s.g.vx[0] = -vfast * q.nx;
     s.g.vy[0] = -vfast * q.ny;
     s.g.vx[1] = vfast * q.nx;
     s.g.vy[1] = vfast * q.ny;
     step_prime(&s);
-    assert_true(s.c.px[0] == 0.0 && s.c.py[0] == 0.0);
+    const double fn_fast = s.law.kn * q.delta - c * 2.0 * vfast;
+    assert_true(fn_fast < 0.0);
+    tu_assert_close(s.c.px[0], -fn_fast * q.nx, 1e-12, 0.0);
+    tu_assert_close(s.c.py[0], -fn_fast * q.ny, 1e-12, 0.0);
     sim_free(&s);
 }
 
@@ -277,7 +281,7 @@ static void test_friction_cap(void **state)
     s.g.vy[0] = v * q.ny; /* v_n = -v: approaching */
     contact_forces(&s);
     const double fn_d = fn + 2.0 * s.law.damp_ratio * sqrt(q.m_eff * s.law.kn) * v;
-    tu_assert_close(s.c.ft[0], s.law.mu * fn_d, 1e-12, 0.0);
+    tu_assert_close(s.c.ft[0], -s.law.mu * fn_d, 1e-12, 0.0);
     sim_free(&s);
 }
 
@@ -286,7 +290,7 @@ static void test_friction_cap(void **state)
 static void test_separated_pair(void **state)
 {
     (void)state;
-    make_pair(2.0 * R + 1e-3, 2.0, 0, 1, 0.0); /* gap 1 mm < skin 5 mm: in the list */
+    make_pair(2.0 * R + 1e-3, 1.2, 0, 1, 0.0); /* gap 1 mm < skin 5 mm: in the list */
     assert_true(s.skin == 0.5 * R);
     s.dt = 1e-5;
     s.c.ft[0] = 0.123; /* stale history */
@@ -334,12 +338,12 @@ static double restitution_clamped(double xi)
 static void test_binary_collision(void **state)
 {
     (void)state;
-    const double v = 0.1, gap = 1e-5, dt = 1e-7;
+    const double v = 0.1, gap = 1e-5, dt = 2.5e-8;
     make_pair(2.0 * R + gap, 0.0, 1, 0, dt);
     s.g.vx[0] = v;
     s.g.vx[1] = -v;
     const double v_in = s.g.vx[1] - s.g.vx[0]; /* -0.2 m/s */
-    /* w = sqrt(1e4 / 1.5708e-3) = 2523 rad/s: contact ~ 0.9 ms = 9300 steps; w dt = 2.5e-4 */
+    /* w = sqrt(1e4 / 1.5708e-3) = 2523 rad/s: contact ~ 0.9 ms = 37000 steps; w dt = 6.3e-5 */
     int touched = 0, steps = 0;
     for (; steps < 100000; steps++) {
         step_once(&s);
@@ -356,14 +360,15 @@ static void test_binary_collision(void **state)
     print_message("    restitution: measured %.9f, clamped-dashpot theory %.9f, parameter e = %.3g "
                   "(unclamped theory %.9f); %d steps\n", e_meas, e_cl, e, e_lin, steps);
     tu_assert_close(e_lin, e, 1e-12, 0.0);
-    /* The engine clamps F_n >= 0, so the contact ends early (phi = 1.8766 instead of
-     * pi) and the measured restitution is 0.25273, not e = 0.1: 150 % off, far
-     * outside 2 %.  The clamped theory is the correct expectation of the code as
-     * written; it is asserted here.  (With the clamp, e = 0.1 needs xi = 1.2432,
-     * an overdamped contact.)  Tolerance 1e-4: Verlet error O((w dt)^2) ~ 1e-8
-     * and the force zero-crossing found to within one step, where the
-     * acceleration vanishes, so its velocity error is O(dt^2) as well. */
-    tu_assert_close(e_meas, e_cl, 1e-4, 0.0);
+    /* The normal force is not clamped (contact.h): the contact lasts until the
+     * overlap is zero again and the rebound is the linear dashpot's e.  A
+     * clamped F_n >= 0 would end it early and give e_cl = 0.2527 (the engine
+     * did that first; this test found it).  Tolerance 2e-4 from the time grid:
+     * the dashpot force jumps from 0 to c |v_n| at touch-down, which the steps
+     * resolve only to within dt, an impulse error up to c dt / m_eff = 2 xi w dt
+     * = 7.5e-5 relative at dt = 2.5e-8 s; the Verlet error of the smooth part
+     * is O((w dt)^2) ~ 4e-9. */
+    tu_assert_close(e_meas, e, 2e-4, 0.0);
     tu_assert_close(e_cl, 0.2527293795876888, 1e-12, 0.0);
     /* momentum of the head-on collision is conserved exactly (equal masses) */
     tu_assert_close(s.g.vx[0] + s.g.vx[1], 0.0, 0.0, 1e-15);
@@ -371,17 +376,26 @@ static void test_binary_collision(void **state)
     sim_free(&s);
 }
 
+/* Frees the scene even when an assertion ended the test early (sim_free of a
+ * freed or empty Sim is a no-op). */
+static int teardown(void **state)
+{
+    (void)state;
+    sim_free(&s);
+    return 0;
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_static_overlap),
-        cmocka_unit_test(test_damping_ratio_value),
-        cmocka_unit_test(test_damping_force),
-        cmocka_unit_test(test_tangential_spring_stage),
-        cmocka_unit_test(test_tangential_spring_step),
-        cmocka_unit_test(test_friction_cap),
-        cmocka_unit_test(test_separated_pair),
-        cmocka_unit_test(test_binary_collision),
+        cmocka_unit_test_teardown(test_static_overlap, teardown),
+        cmocka_unit_test_teardown(test_damping_ratio_value, teardown),
+        cmocka_unit_test_teardown(test_damping_force, teardown),
+        cmocka_unit_test_teardown(test_tangential_spring_stage, teardown),
+        cmocka_unit_test_teardown(test_tangential_spring_step, teardown),
+        cmocka_unit_test_teardown(test_friction_cap, teardown),
+        cmocka_unit_test_teardown(test_separated_pair, teardown),
+        cmocka_unit_test_teardown(test_binary_collision, teardown),
     };
     return cmocka_run_group_tests_name("contact", tests, NULL, NULL);
 }

@@ -196,13 +196,10 @@ static void test_threads_blade(void **state)
     check_mode(SAW_BLADE);
 }
 
-/* ENGINE BUG? With saw.mode = cut and 2 threads this fails in most runs (the
- * step count, breaks and rebuilds differ): neigh_update() (src/neigh/neigh.c)
- * reads s->need_rebuild after its `omp for` barrier, and the next stage,
- * saw_cut(), sets it in an `omp single` with no barrier in between, so one
- * thread may call neigh_rebuild() while the other does not; the team then
- * meets different work-sharing constructs.  A barrier between the decision
- * and the rebuild makes the runs bitwise identical. */
+/* This test found a race: neigh_update() read s->need_rebuild after its
+ * `omp for` barrier while saw_cut(), the next stage, could already set it in
+ * an `omp single`, so one thread rebuilt and the other did not.  The decision
+ * is now taken once in an `omp single` (src/neigh/neigh.c). */
 static void test_threads_cut(void **state)
 {
     (void)state;

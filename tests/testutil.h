@@ -82,20 +82,25 @@ static inline void tu_sim_defaults(Sim *s)
     s->p.effects_saw = 0;
 }
 
-/* Which bond kinds are breakable, by the same rule as the PST scene. */
+/* Which bond kinds are breakable, by the rule of the scenes (src/scene/pst.c):
+ * bonds on, the kind's fracture effect on (slab_fracture for the slab kind,
+ * wl_fracture for every weak-layer kind) and a finite strength. */
 static inline void tu_breakable(const Sim *s, int breakable[N_BOND_KINDS])
 {
-    breakable[BOND_SLAB] = s->p.effects_bonds && s->p.effects_slab_fracture && !isinf(s->b.kp[BOND_SLAB].sig_t);
-    breakable[BOND_WL] = s->p.effects_bonds && s->p.effects_wl_fracture && !isinf(s->b.kp[BOND_WL].sig_t);
+    for (int k = 0; k < N_BOND_KINDS; k++)
+        breakable[k] = s->p.effects_bonds && (k == BOND_SLAB ? s->p.effects_slab_fracture : s->p.effects_wl_fracture)
+                       && !isinf(s->b.kp[k].sig_t);
 }
 
-/* Materials from s->p, builder committed (and freed), cells and first
- * contact list over the box [x0,x1] x [y0,y1] (m), saw initialised. */
+/* Materials from s->p, builder committed (and freed; its bonds dropped when
+ * effects.bonds is off, as the scenes do), cells and first contact list over
+ * the box [x0,x1] x [y0,y1] (m), saw initialised. */
 static inline void tu_sim_commit(Sim *s, Builder *bl, double x0, double x1, double y0, double y1)
 {
     int breakable[N_BOND_KINDS];
     scene_set_materials(s);
     tu_breakable(s, breakable);
+    if (!s->p.effects_bonds) bl->nb = 0;
     builder_commit(bl, s, breakable);
     builder_free(bl);
     scene_finish(s, x0, x1, y0, y1);

@@ -171,7 +171,9 @@ void bond_break(Sim *s, int k, int mode)
     if (!b->intact[k]) return;
     b->intact[k] = 0;
     b->mode[k] = (uint8_t)mode;
-    b->t_break[k] = s->t;
+    /* forces are evaluated in the state of time t + dt (step_once advances t after) */
+    const double t_state = s->t + s->dt;
+    b->t_break[k] = t_state;
     b->fn[k] = b->fs[k] = b->mom[k] = 0.0;
     b->px[k] = b->py[k] = b->ti[k] = b->tj[k] = 0.0;
     if (mode == BREAK_TENSION || mode == BREAK_SAW) {
@@ -186,7 +188,7 @@ void bond_break(Sim *s, int k, int mode)
     b->handover[k] = 1;
     b->n_broken[b->kind[k]]++;
     s->need_rebuild = 1;
-    bond_log(b, g, k, s->t);
+    bond_log(b, g, k, t_state);
 }
 
 /* Serial, in bond-id order (run by one thread of the team). */

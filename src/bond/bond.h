@@ -38,6 +38,8 @@ void bond_apply_breaks(Sim *s);
 void bond_break(Sim *s, int k, int mode);
 
 double bond_elastic_energy(const Sim *s);
+/* Broken bonds of the weak layer, its interfaces included. */
+static inline int bonds_broken_weak_layer(const Bonds *b) { return b->n_broken[BOND_WL] + b->n_broken[BOND_INTERFACE]; }
 int bonds_intact(const Bonds *b);
 
 #endif

@@ -53,7 +53,9 @@ typedef struct {
 } Incidence;
 
 /* Bond kinds: the material a bond belongs to (stiffness, strength, cross-section). */
-enum BondKind { BOND_SLAB = 0, BOND_WL = 1, N_BOND_KINDS = 2 };
+/* BOND_INTERFACE: weak-layer bonds to the slab and to the substratum (WL
+ * stiffness; strengths times weak_layer.interface_strength_factor). */
+enum BondKind { BOND_SLAB = 0, BOND_WL = 1, BOND_INTERFACE = 2, N_BOND_KINDS = 3 };
 enum BreakMode { BREAK_NONE = 0, BREAK_TENSION = 1, BREAK_SHEAR = 2, BREAK_BENDING = 3, BREAK_SAW = 4 };
 
 /* Per-kind constants of the parallel bond (docs/MODEL.md, "Parallel bond"). */
@@ -149,6 +151,15 @@ typedef struct {
     int *grain, *hbond;
 } SlabLattice;
 
+/* A rigid plate of the virtual laboratory: fixed grains moved at a prescribed
+ * velocity by the rig stage; the force the sample exerts on it is measured. */
+#define MAX_RIGS 2
+typedef struct {
+    int n;
+    int *grain;
+    double vx, vy;          /* prescribed velocity (m/s) */
+} Rig;
+
 typedef struct Sim Sim;
 typedef void (*StageFn)(Sim *s);
 
@@ -169,7 +180,8 @@ struct Sim {
     ContactLaw law;
     Saw saw;
     double depth;           /* out-of-plane depth of the 2D model (m) */
-    double gx, gy;          /* gravity (m/s^2) */
+    double gx, gy;          /* gravity in force now (m/s^2) */
+    double gx_full, gy_full; /* gravity of the scene (m/s^2); ramped up while settling */
     double dt, dt_crit;     /* time step and its stable bound (s) */
     double t;               /* time (s); negative during settling */
     long step;
@@ -182,6 +194,8 @@ struct Sim {
     double slab_y0, slab_y1, wl_y0, wl_y1, x_min, x_max;
     double slab_thickness, column_length, porosity_slab, porosity_wl;
     SlabLattice lattice;
+    Rig rig[MAX_RIGS];
+    int n_rigs;
     /* the assembled step: stages named by the scene's effects */
     Stage stage[MAX_STAGES];
     int n_stages;

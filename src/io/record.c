@@ -10,6 +10,12 @@
 #include "micro.h"
 #include "step.h"
 
+static const char *bond_kind_name(int k)
+{
+    static const char *names[N_BOND_KINDS] = {"slab", "wl", "interface"};
+    return k >= 0 && k < N_BOND_KINDS ? names[k] : "?";
+}
+
 static const char *break_mode_name(int m)
 {
     static const char *names[] = {"none", "tension", "shear", "bending", "saw"};
@@ -62,8 +68,8 @@ int record_write_summary(const Sim *s, const TimestepReport *tr, const RunRecord
     fprintf(f, "{\n  \"program\": \"snowdem pst\",\n  \"scene\": \"%s\",\n", rec->scene_path ? rec->scene_path : "");
     fprintf(f, "  \"interrupted\": %s,\n", rec->interrupted ? "true" : "false");
     fprintf(f, "  \"particles\": %d,\n  \"particles_mobile\": %d,\n", s->g.n, s->g.n_mobile);
-    fprintf(f, "  \"bonds_initial\": %d,\n  \"bonds_broken\": %d,\n", s->b.n, s->b.n_broken[BOND_SLAB] + s->b.n_broken[BOND_WL]);
-    fprintf(f, "  \"bonds_broken_slab\": %d,\n  \"bonds_broken_weak_layer\": %d,\n", s->b.n_broken[BOND_SLAB], s->b.n_broken[BOND_WL]);
+    fprintf(f, "  \"bonds_initial\": %d,\n  \"bonds_broken\": %d,\n", s->b.n, s->b.n_broken[BOND_SLAB] + bonds_broken_weak_layer(&s->b));
+    fprintf(f, "  \"bonds_broken_slab\": %d,\n  \"bonds_broken_weak_layer\": %d,\n", s->b.n_broken[BOND_SLAB], bonds_broken_weak_layer(&s->b));
     fprintf(f, "  \"steps\": %ld,\n", rec->steps_run);
     jnum(f, "dt_s", s->dt, 0);
     jnum(f, "dt_crit_s", tr->dt_crit, 0);
@@ -88,7 +94,8 @@ int record_write_summary(const Sim *s, const TimestepReport *tr, const RunRecord
     fprintf(f, "  \"micro\": {\n    \"slab_grain_density_kg_m3\": %.10g,\n    \"contact_kn_n_per_m\": %.10g,\n"
                "    \"contact_damping_ratio\": %.10g,\n", micro_slab_grain_density(p), s->law.kn, s->law.damp_ratio);
     write_bond_kind(f, "slab_bond", &s->b.kp[BOND_SLAB], 0);
-    write_bond_kind(f, "wl_bond", &s->b.kp[BOND_WL], 1);
+    write_bond_kind(f, "wl_bond", &s->b.kp[BOND_WL], 0);
+    write_bond_kind(f, "interface_bond", &s->b.kp[BOND_INTERFACE], 1);
     fprintf(f, "  },\n");
     jnum(f, "elastic_wave_speed_mps", sqrt(p->slab_youngs_modulus / p->slab_density), 0);
     write_timers(f, s);
@@ -105,7 +112,7 @@ int record_write_breaks(const Sim *s, const char *dir)
     fprintf(f, "t_s,bond,i,j,kind,mode,x_m,y_m\n");
     for (int k = 0; k < s->b.n_log; k++) {
         const BreakEvent *e = &s->b.log[k];
-        fprintf(f, "%.6f,%d,%d,%d,%s,%s,%.6f,%.6f\n", e->t, e->bond, e->i, e->j, e->kind == BOND_SLAB ? "slab" : "wl",
+        fprintf(f, "%.6f,%d,%d,%d,%s,%s,%.6f,%.6f\n", e->t, e->bond, e->i, e->j, bond_kind_name(e->kind),
                 break_mode_name(e->mode), e->x, e->y);
     }
     return atomic_commit(&af);

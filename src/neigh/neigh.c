@@ -119,7 +119,7 @@ static int collect_partners(const Sim *s, int i, int *out, int cap)
 }
 
 /* Shared flags of the orphaned work-sharing loops below (one team at a time). */
-static int overflow_shared;
+static int overflow_shared, rebuild_shared;
 static double max2_shared;
 
 static void gather_candidates(Sim *s)
@@ -238,14 +238,19 @@ void neigh_update(Sim *s)
     const Grains *g = &s->g;
 #pragma omp single
     max2_shared = 0.0;
+    /* all grains: rig plates (fixed grains) move too */
 #pragma omp for schedule(static) reduction(max : max2_shared)
-    for (int k = 0; k < g->n_mobile; k++) {
+    for (int k = 0; k < g->n; k++) {
         double dx = g->x[k] - g->x_build[k], dy = g->y[k] - g->y_build[k];
         double d2 = dx * dx + dy * dy;
         if (d2 > max2_shared) max2_shared = d2;
     }
     const double half = 0.5 * s->skin;
-    if (s->need_rebuild || max2_shared > half * half) neigh_rebuild(s);
+    /* one decision for the team, taken before any thread moves on: a later
+     * stage (the saw's cut) may set need_rebuild while others still read it */
+#pragma omp single
+    rebuild_shared = s->need_rebuild || max2_shared > half * half;
+    if (rebuild_shared) neigh_rebuild(s);
 }
 
 int neigh_brute_force(const Sim *s, int *pairs, int cap)

@@ -61,12 +61,34 @@ int run_prepare(Sim *s, TimestepReport *tr, char *err, size_t errlen)
     return 0;
 }
 
+/* Settling stage: gravity rises linearly over the first SETTLE_RAMP of the
+ * settling time, then holds; a load applied at once would overshoot its
+ * static value by up to 2x and could break the weak layer before the saw. */
+#define SETTLE_RAMP 0.6
+static double settle_t0;
+
+static void gravity_ramp(Sim *s)
+{
+#pragma omp single
+    {
+        const double ramp = SETTLE_RAMP * s->p.run_settle_time;
+        const double f = ramp > 0.0 ? fmin(1.0, (s->t + s->dt - settle_t0) / ramp) : 1.0;
+        s->gx = f * s->gx_full;
+        s->gy = f * s->gy_full;
+    }
+}
+
 void run_settle(Sim *s)
 {
     const long n = (long)ceil(s->p.run_settle_time / s->dt);
     s->local_damping = s->p.run_settle_damping;
     s->t = -(double)n * s->dt;
+    settle_t0 = s->t;
     step_assemble(s, 1);
+    if (n > 0) {
+        step_prepend(s, "gravity_ramp", gravity_ramp, T_INTEGRATE); /* before any force */
+        s->gx = s->gy = 0.0;
+    }
     step_prime(s);
     int stop = 0;
 #pragma omp parallel shared(stop)
@@ -81,6 +103,8 @@ void run_settle(Sim *s)
     grains_set_reference(g);
     s->t = 0.0;
     s->local_damping = 0.0;
+    s->gx = s->gx_full;
+    s->gy = s->gy_full;
     step_assemble(s, 0);
     step_prime(s);
 }
@@ -103,7 +127,7 @@ static void timeseries_row(const Sim *s, FILE *f)
 {
     fprintf(f, "%.6f,%.6f,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%.9g\n", s->t, s->saw.x_tip, kinetic_energy(s),
             bond_elastic_energy(s), s->p.effects_contacts ? contact_elastic_energy(s) : 0.0, gravity_potential(s),
-            s->b.n_broken[BOND_SLAB], s->b.n_broken[BOND_WL], s->c.n, s->saw.fx_total);
+            s->b.n_broken[BOND_SLAB], bonds_broken_weak_layer(&s->b), s->c.n, s->saw.fx_total);
 }
 
 static void write_outputs_due(Sim *s, Streams *st, const char *dir)
@@ -219,7 +243,7 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
     if (s->p.output_plots && !run_interrupted) draw_plots(s, dir);
     fprintf(stderr, "pst: %s %d grains, %d bonds (%d broken), %ld steps of %.3g s, %.1f s wall -> %s\n",
             run_interrupted ? "INTERRUPTED at t = ..." : "done:", s->g.n, s->b.n,
-            s->b.n_broken[BOND_SLAB] + s->b.n_broken[BOND_WL], s->step - step0, s->dt, rec.wall_time_s, dir);
+            s->b.n_broken[BOND_SLAB] + bonds_broken_weak_layer(&s->b), s->step - step0, s->dt, rec.wall_time_s, dir);
     if (run_interrupted) return 130;
     return ok ? 0 : 3;
 }

@@ -22,12 +22,21 @@ static double wall_clock(void)
 #include "error.h"
 #include "integrate.h"
 #include "neigh.h"
+#include "rig.h"
 #include "saw.h"
 
 void step_add(Sim *s, const char *name, StageFn fn, int timer)
 {
     DEM_CHECK(s->n_stages < MAX_STAGES, "too many stages");
     s->stage[s->n_stages++] = (Stage){name, fn, timer};
+}
+
+void step_prepend(Sim *s, const char *name, StageFn fn, int timer)
+{
+    DEM_CHECK(s->n_stages < MAX_STAGES, "too many stages");
+    memmove(s->stage + 1, s->stage, (size_t)s->n_stages * sizeof(Stage));
+    s->stage[0] = (Stage){name, fn, timer};
+    s->n_stages++;
 }
 
 static StageFn pick_contacts(const Params *p)
@@ -54,6 +63,7 @@ void step_assemble(Sim *s, int settling)
     const int contacts = p->effects_contacts, bonds = s->b.n > 0;
     const int saw = p->effects_saw && !settling, damp = p->effects_damping;
     s->n_stages = 0;
+    if (s->n_rigs > 0) step_add(s, "rig", rig_move, T_SAW);
     if (contacts) step_add(s, "neighbours", neigh_update, T_NEIGH);
     if (saw && s->saw.mode == SAW_CUT) step_add(s, "saw_cut", saw_cut, T_SAW);
     if (contacts) step_add(s, "contacts", pick_contacts(p), T_CONTACT);

@@ -15,6 +15,7 @@
 /* settling = 1: no saw, local damping on.  Rigs may append stages of their own. */
 void step_assemble(Sim *s, int settling);
 void step_add(Sim *s, const char *name, StageFn fn, int timer);
+void step_prepend(Sim *s, const char *name, StageFn fn, int timer);
 /* Evaluate forces at the current state without moving (fills fx, fy, tq). */
 void step_prime(Sim *s);
 void step_once(Sim *s);

@@ -36,7 +36,7 @@ BondKindParams micro_slab_bond(const Params *p)
 {
     const double kbar = micro_slab_bond_stiffness(p);
     BondKindParams k = bond_kind(p, kbar, p->slab_grain_radius);
-    const double share = (kbar + p->contact_normal_stiffness) / kbar;
+    const double share = kbar / (kbar + p->contact_normal_stiffness); /* the bond's part of the chain force */
     k.sig_t = isinf(p->slab_tensile_strength) ? INFINITY : p->slab_tensile_strength * share;
     k.sig_s = k.sig_t / p->slab_strength_ratio;
     return k;
@@ -47,6 +47,14 @@ BondKindParams micro_wl_bond(const Params *p)
     BondKindParams k = bond_kind(p, p->weak_layer_bond_stiffness, 0.5 * p->slab_grain_radius);
     k.sig_t = p->weak_layer_bond_tensile_strength;
     k.sig_s = k.sig_t / p->weak_layer_strength_ratio;
+    return k;
+}
+
+BondKindParams micro_interface_bond(const Params *p)
+{
+    BondKindParams k = micro_wl_bond(p);
+    k.sig_t *= p->weak_layer_interface_strength_factor;
+    k.sig_s *= p->weak_layer_interface_strength_factor;
     return k;
 }
 

@@ -6,7 +6,7 @@
  * (paper Eq. 4).  Bonds have the rectangular section A = 2 rb d, I = 2 d rb^3/3,
  * so a chain in uniaxial tension breaks when the bond's share of the chain
  * force, kbar_n / k_tot, reaches sigma_t^b A:
- *     sigma_t^b = sigma_t * k_tot / kbar_n,   sigma_s^b = sigma_t^b / ratio.
+ *     sigma_t^b = sigma_t * kbar_n / k_tot,   sigma_s^b = sigma_t^b / ratio.
  * Bending stiffness k_m = kbar_n I / A = kbar_n rb^2 / 3 (PFC's kbar I with
  * kbar per unit area).  Derivation and verification: docs/MODEL.md.
  */
@@ -21,6 +21,7 @@ double micro_slab_bond_stiffness(const Params *p);   /* kbar_n, N/m */
 /* Bond-kind constants for the slab and the weak layer. */
 BondKindParams micro_slab_bond(const Params *p);
 BondKindParams micro_wl_bond(const Params *p);
+BondKindParams micro_interface_bond(const Params *p);
 /* Macroscopic Young's modulus implied by a slab bond stiffness (Eq. 4), Pa. */
 double micro_youngs_modulus(double kn, double kbar_n, double r);
 ContactLaw micro_contact_law(const Params *p);

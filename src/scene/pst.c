@@ -22,43 +22,47 @@
 #include "grains.h"
 #include "micro.h"
 #include "neigh.h"
+#include "rig.h"
+#include "layout.h"
 #include "saw.h"
 
-typedef struct {
-    double r, rw, dwl, L;
-    int nx, ny;
-    int *slab_id;           /* builder id of slab grain (ix, iy) */
-    int *sub_id;            /* builder id of substratum grain k at x = k r */
-    int n_sub;
-} PstLayout;
 
 /* The substratum runs SUB_MARGIN slab grains beyond both column ends, as the
  * snowpack does around a field column: debris and slab ends that fall off the
  * column land on it instead of falling forever. */
-#define SUB_MARGIN 20
-
-static void build_substratum(Builder *bl, PstLayout *lay)
+void build_substratum(Builder *bl, PstLayout *lay)
 {
     lay->n_sub = (int)floor(lay->L / lay->r + 0.5) + 1;
     lay->sub_id = dem_malloc((size_t)lay->n_sub * sizeof(int));
-    for (int k = -SUB_MARGIN; k < lay->n_sub + SUB_MARGIN; k++) {
+    for (int k = -lay->sub_margin; k < lay->n_sub + lay->sub_margin; k++) {
         int id = builder_grain(bl, k * lay->r, -lay->rw, lay->rw, 1000.0, LAYER_SUBSTRATUM, 1);
         if (k >= 0 && k < lay->n_sub) lay->sub_id[k] = id;
     }
 }
 
-static void build_slab(Builder *bl, PstLayout *lay, double rho_p)
+/* Rig grains (rigid plates) are fixed grains of layer LAYER_RIG moved by
+ * the rig stage; bonds between two of them would carry nothing and are skipped. */
+static int slab_is_rig(const PstLayout *lay, int ix)
+{
+    return lay->slab_rig == SLAB_RIG_ALL || (lay->slab_rig == SLAB_RIG_ENDS && (ix == 0 || ix == lay->nx - 1));
+}
+
+void build_slab(Builder *bl, PstLayout *lay, double rho_p)
 {
     lay->slab_id = dem_malloc((size_t)lay->nx * (size_t)lay->ny * sizeof(int));
     for (int iy = 0; iy < lay->ny; iy++)
-        for (int ix = 0; ix < lay->nx; ix++)
-            lay->slab_id[iy * lay->nx + ix] = builder_grain(bl, lay->r + 2.0 * lay->r * ix,
-                                                            lay->dwl + lay->r + 2.0 * lay->r * iy, lay->r, rho_p, LAYER_SLAB, 0);
+        for (int ix = 0; ix < lay->nx; ix++) {
+            const int rig = slab_is_rig(lay, ix);
+            lay->slab_id[iy * lay->nx + ix] = builder_grain(bl, lay->r + 2.0 * lay->r * ix, lay->dwl + lay->r + 2.0 * lay->r * iy,
+                                                            lay->r, rho_p, rig ? LAYER_RIG : LAYER_SLAB, rig);
+        }
     for (int iy = 0; iy < lay->ny; iy++)
         for (int ix = 0; ix < lay->nx; ix++) {
             int id = lay->slab_id[iy * lay->nx + ix];
-            if (ix + 1 < lay->nx) builder_bond(bl, id, lay->slab_id[iy * lay->nx + ix + 1], BOND_SLAB);
-            if (iy + 1 < lay->ny) builder_bond(bl, id, lay->slab_id[(iy + 1) * lay->nx + ix], BOND_SLAB);
+            if (ix + 1 < lay->nx && !(slab_is_rig(lay, ix) && slab_is_rig(lay, ix + 1)))
+                builder_bond(bl, id, lay->slab_id[iy * lay->nx + ix + 1], BOND_SLAB);
+            if (iy + 1 < lay->ny && !slab_is_rig(lay, ix))
+                builder_bond(bl, id, lay->slab_id[(iy + 1) * lay->nx + ix], BOND_SLAB);
         }
 }
 
@@ -90,17 +94,17 @@ static int build_triangle(Builder *bl, const PstLayout *lay, int ix, double rho)
     for (int m = -half; m <= half; m++) {
         int id = builder_grain(bl, (ka + m) * r, rw, rw, rho, LAYER_WL, 0);
         base[m + half] = id;
-        builder_bond(bl, id, lay->sub_id[ka + m], BOND_WL);
+        builder_bond(bl, id, lay->sub_id[ka + m], BOND_INTERFACE);
         if (m > -half) builder_bond(bl, base[m + half - 1], id, BOND_WL);
     }
     int apex = builder_grain(bl, xa, lay->dwl - rw, rw, rho, LAYER_WL, 0);
-    builder_bond(bl, apex, lay->slab_id[ix], BOND_WL);
+    builder_bond(bl, apex, lay->slab_id[ix], BOND_INTERFACE);
     build_chain(bl, base[0], apex, 2.0 * rw, rho, rw);
     build_chain(bl, base[2 * half], apex, 2.0 * rw, rho, rw);
     return bl->n - n0;
 }
 
-static void build_weak_layer(Builder *bl, const PstLayout *lay, double rho, double *solid_area)
+void build_weak_layer(Builder *bl, const PstLayout *lay, double rho, double *solid_area)
 {
     *solid_area = 0.0;
     for (int ix = 1; ix + 1 < lay->nx; ix += 3) {
@@ -110,7 +114,7 @@ static void build_weak_layer(Builder *bl, const PstLayout *lay, double rho, doub
 }
 
 /* Engine indices of the slab lattice and of its horizontal bonds. */
-static void lattice_build(SlabLattice *lt, const Bonds *b, const PstLayout *lay, const int *rank)
+void lattice_build(SlabLattice *lt, const Bonds *b, const PstLayout *lay, const int *rank)
 {
     lt->nx = lay->nx;
     lt->ny = lay->ny;
@@ -137,6 +141,7 @@ void scene_set_materials(Sim *s)
     s->law = micro_contact_law(&s->p);
     s->b.kp[BOND_SLAB] = micro_slab_bond(&s->p);
     s->b.kp[BOND_WL] = micro_wl_bond(&s->p);
+    s->b.kp[BOND_INTERFACE] = micro_interface_bond(&s->p);
 }
 
 void scene_build_pst(Sim *s)
@@ -144,10 +149,14 @@ void scene_build_pst(Sim *s)
     const Params *p = &s->p;
     scene_set_materials(s);
     PstLayout lay = {0};
+    lay.sub_margin = SUB_MARGIN;
     lay.r = p->slab_grain_radius;
     lay.rw = 0.5 * lay.r;
     lay.dwl = p->weak_layer_thickness;
-    lay.nx = (int)floor(p->geometry_column_length / (2.0 * lay.r) + 0.5);
+    /* whole triangles (pitch 3 slab grains): the end triangles then carry the
+     * same tributary length as the others, 1.5 grains beyond each apex */
+    lay.nx = 3 * (int)floor(p->geometry_column_length / (6.0 * lay.r) + 0.5);
+    if (lay.nx < 3) lay.nx = 3;
     lay.ny = (int)floor(p->slab_thickness / (2.0 * lay.r) + 0.5);
     lay.L = 2.0 * lay.r * lay.nx;
     Builder bl;
@@ -156,11 +165,7 @@ void scene_build_pst(Sim *s)
     build_slab(&bl, &lay, micro_slab_grain_density(p));
     double wl_solid;
     build_weak_layer(&bl, &lay, p->weak_layer_grain_density, &wl_solid);
-    int breakable[N_BOND_KINDS] = {
-        p->effects_bonds && p->effects_slab_fracture && !isinf(s->b.kp[BOND_SLAB].sig_t),
-        p->effects_bonds && p->effects_wl_fracture && !isinf(s->b.kp[BOND_WL].sig_t)};
-    if (!p->effects_bonds) bl.nb = 0;
-    builder_commit(&bl, s, breakable);
+    scene_commit(s, &bl);
     lattice_build(&s->lattice, &s->b, &lay, bl.rank);
     builder_free(&bl);
     s->column_length = lay.L;
@@ -173,10 +178,21 @@ void scene_build_pst(Sim *s)
     s->porosity_wl = 1.0 - wl_solid / (lay.L * lay.dwl);
     free(lay.slab_id);
     free(lay.sub_id);
-    const double margin = (SUB_MARGIN + 2) * lay.r;
+    const double margin = (lay.sub_margin + 2) * lay.r;
     double x0 = fmin(-margin, p->saw_start_x - 2.0 * lay.r);
     scene_finish(s, x0, lay.L + margin, -2.0 * lay.r, s->slab_y1 + 2.0 * lay.r);
     saw_init(s);
+}
+
+void scene_commit(Sim *s, Builder *bl)
+{
+    const Params *p = &s->p;
+    int breakable[N_BOND_KINDS] = {
+        p->effects_bonds && p->effects_slab_fracture && !isinf(s->b.kp[BOND_SLAB].sig_t),
+        p->effects_bonds && p->effects_wl_fracture && !isinf(s->b.kp[BOND_WL].sig_t),
+        p->effects_bonds && p->effects_wl_fracture && !isinf(s->b.kp[BOND_INTERFACE].sig_t)};
+    if (!p->effects_bonds) bl->nb = 0;
+    builder_commit(bl, s, breakable);
 }
 
 void scene_finish(Sim *s, double x0, double x1, double y0, double y1)
@@ -196,6 +212,8 @@ void scene_finish(Sim *s, double x0, double x1, double y0, double y1)
     const double psi = s->p.geometry_slope_deg * M_PI / 180.0;
     s->gx = s->p.effects_gravity ? -G_ACCEL * sin(psi) : 0.0; /* downslope is -x */
     s->gy = s->p.effects_gravity ? -G_ACCEL * cos(psi) : 0.0;
+    s->gx_full = s->gx;
+    s->gy_full = s->gy;
     if (s->p.effects_contacts) neigh_rebuild(s);
 }
 
@@ -206,6 +224,7 @@ void sim_free(Sim *s)
     contacts_free(&s->c);
     cells_free(&s->cells);
     saw_free(&s->saw);
+    rig_free(s);
     free(s->lattice.grain);
     free(s->lattice.hbond);
     memset(&s->lattice, 0, sizeof s->lattice);

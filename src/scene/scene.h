@@ -17,4 +17,13 @@ void scene_set_materials(Sim *s);
 void scene_finish(Sim *s, double x0, double x1, double y0, double y1);
 void sim_free(Sim *s);
 
+/* Virtual-laboratory samples (src/scene/samples.c), from the scene's slab and
+ * weak-layer parameters, gravity as the effects say:
+ *  - slab: nx x ny square packing whose end columns are plates (rig 0 left,
+ *    rig 1 right); the lattice is in s->lattice;
+ *  - weak layer: n_tri triangles between the substratum and a rigid top plate
+ *    (rig 0) of slab-size grains bonded to the apexes. */
+void scene_build_slab_sample(Sim *s, int nx, int ny);
+void scene_build_wl_sample(Sim *s, int n_tri);
+
 #endif

@@ -36,7 +36,7 @@ static void saw_collect_cut_bonds(Sim *s)
     int *list = dem_malloc((size_t)(b->n ? b->n : 1) * sizeof(int)), n = 0;
     const double yc = 0.5 * (w->y_lo + w->y_hi);
     for (int k = 0; k < b->n; k++) {
-        if (b->kind[k] != BOND_WL) continue;
+        if (b->kind[k] == BOND_SLAB) continue;
         double xi = g->x[b->i[k]], yi = g->y[b->i[k]], xj = g->x[b->j[k]], yj = g->y[b->j[k]];
         if (fmax(yi, yj) < w->y_lo || fmin(yi, yj) > w->y_hi) continue;
         double f = fabs(yj - yi) > 1e-12 ? (yc - yi) / (yj - yi) : 0.5;

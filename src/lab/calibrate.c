@@ -1,0 +1,271 @@
+/* calibrate.c -- see calibrate.h. */
+#include "calibrate.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "atomic.h"
+#include "lab.h"
+#include "micro.h"
+
+#define ROOT_REL_TOL 2e-3
+#define ROOT_MAX_ITER 40
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void calibrate_defaults(CalibrateOptions *o)
+{
+    o->slab_nx = 20;
+    o->slab_ny = 10;
+    o->wl_triangles = 6;
+    o->angle_step_deg = 15.0;
+    o->range = 1;
+    o->scene_path = "";
+}
+
+static double rel_err(double measured, double target) { return measured / target - 1.0; }
+
+/* gnuplot script plots/NAME with dir set; a failure is a warning only. */
+static void draw(const char *dir, const char *script)
+{
+    char exe[4096], cmd[8192];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n <= 0) return;
+    exe[n] = '\0';
+    char *slash = strrchr(exe, '/');
+    if (slash) *slash = '\0';
+    snprintf(cmd, sizeof cmd, "gnuplot -e \"dir='%s'\" '%s/../plots/%s' 2>>'%s/plots.log'", dir, exe, script, dir);
+    if (system(cmd) != 0) fprintf(stderr, "pst: warning: gnuplot failed for %s (see %s/plots.log)\n", script, dir);
+}
+
+static void json_num(FILE *f, const char *key, double v, const char *tail)
+{
+    if (isfinite(v)) fprintf(f, "  \"%s\": %.8g%s\n", key, v, tail);
+    else fprintf(f, "  \"%s\": %s%s\n", key, isinf(v) ? "\"inf\"" : "null", tail);
+}
+
+/* ---- slab ------------------------------------------------------------- */
+
+static void write_curve(FILE *f, const char *name, const Curve *c)
+{
+    for (int k = 0; k < c->n; k++) fprintf(f, "%s,%.9g,%.9g\n", name, c->strain[k], c->stress[k]);
+}
+
+int calibrate_slab(const Params *p, const CalibrateOptions *o, const char *dir)
+{
+    const double t0 = wall_now();
+    SlabTest main_test;
+    int bad = lab_slab_test(p, o->slab_nx, o->slab_ny, &main_test);
+    AtomicFile cf;
+    FILE *f = atomic_open(&cf, dir, "stress_strain.csv");
+    fprintf(f, "test,strain,stress_pa\n");
+    write_curve(f, "tension", &main_test.tension);
+    write_curve(f, "compression", &main_test.compression);
+    bad |= atomic_commit(&cf);
+    static const double range_kbar[] = {1e3, 1e4, 1e5, 1e6, 1.5e6};
+    const int n_range = o->range ? (int)(sizeof range_kbar / sizeof range_kbar[0]) : 0;
+    SlabTest rt[5];
+    for (int k = 0; k < n_range; k++) {
+        Params q = *p;
+        q.slab_youngs_modulus = micro_youngs_modulus(p->contact_normal_stiffness, range_kbar[k], p->slab_grain_radius);
+        bad |= lab_slab_test(&q, o->slab_nx, o->slab_ny, &rt[k]);
+    }
+    const double wall = wall_now() - t0;
+    AtomicFile jf;
+    f = atomic_open(&jf, dir, "calibration.json");
+    fprintf(f, "{\n  \"test\": \"slab uniaxial tension and compression along x\",\n  \"scene\": \"%s\",\n", o->scene_path);
+    fprintf(f, "  \"sample_grains\": [%d, %d],\n", o->slab_nx, o->slab_ny);
+    fprintf(f, "  \"relation\": \"E = (k_n + kbar_n) / (pi r); sigma_t^b = sigma_t kbar_n / (k_n + kbar_n)\",\n");
+    json_num(f, "kbar_n_n_per_m", main_test.kbar_n, ",");
+    json_num(f, "youngs_modulus_target_pa", main_test.youngs_target, ",");
+    json_num(f, "youngs_modulus_measured_pa", main_test.youngs_tension, ",");
+    json_num(f, "youngs_modulus_compression_pa", main_test.youngs_compression, ",");
+    json_num(f, "youngs_modulus_rel_error", rel_err(main_test.youngs_tension, main_test.youngs_target), ",");
+    json_num(f, "youngs_modulus_compression_rel_error", rel_err(main_test.youngs_compression, main_test.youngs_target), ",");
+    json_num(f, "tensile_strength_target_pa", main_test.tensile_target, ",");
+    json_num(f, "tensile_strength_measured_pa", main_test.tensile_measured, ",");
+    json_num(f, "tensile_strength_rel_error",
+             isinf(main_test.tensile_target) ? 0.0 : rel_err(main_test.tensile_measured, main_test.tensile_target), ",");
+    fprintf(f, "  \"range\": [");
+    for (int k = 0; k < n_range; k++)
+        fprintf(f, "%s\n    {\"kbar_n_n_per_m\": %.6g, \"youngs_modulus_target_pa\": %.8g, \"youngs_modulus_measured_pa\": %.8g, "
+                   "\"youngs_modulus_compression_pa\": %.8g, \"rel_error\": %.3e, \"tensile_strength_measured_pa\": %.8g}",
+                k ? "," : "", range_kbar[k], rt[k].youngs_target, rt[k].youngs_tension, rt[k].youngs_compression,
+                rel_err(rt[k].youngs_tension, rt[k].youngs_target), rt[k].tensile_measured);
+    fprintf(f, "\n  ],\n");
+    json_num(f, "wall_time_s", wall, "\n}");
+    bad |= atomic_commit(&jf);
+    printf("slab calibration (%d x %d grains, %.1f s)\n", o->slab_nx, o->slab_ny, wall);
+    printf("  E target %.4g Pa   tension %.4g Pa (%+.2f %%)   compression %.4g Pa (%+.2f %%)\n", main_test.youngs_target,
+           main_test.youngs_tension, 100 * rel_err(main_test.youngs_tension, main_test.youngs_target), main_test.youngs_compression,
+           100 * rel_err(main_test.youngs_compression, main_test.youngs_target));
+    if (isfinite(main_test.tensile_target))
+        printf("  sigma_t target %.4g Pa   measured %.4g Pa (%+.2f %%)\n", main_test.tensile_target, main_test.tensile_measured,
+               100 * rel_err(main_test.tensile_measured, main_test.tensile_target));
+    for (int k = 0; k < n_range; k++)
+        printf("  kbar_n = %-7.3g N/m: E target %.4g Pa, measured %.4g Pa (%+.2f %%)\n", range_kbar[k], rt[k].youngs_target,
+               rt[k].youngs_tension, 100 * rel_err(rt[k].youngs_tension, rt[k].youngs_target));
+    curve_free(&main_test.tension);
+    curve_free(&main_test.compression);
+    for (int k = 0; k < n_range; k++) {
+        curve_free(&rt[k].tension);
+        curve_free(&rt[k].compression);
+    }
+    draw(dir, "calib_slab.gp");
+    return bad ? 3 : 0;
+}
+
+/* ---- weak layer ------------------------------------------------------- */
+
+typedef struct {
+    Params p;
+    int n_tri;
+    double angle, target;
+    int vary_interface;     /* 0: vary the WL bond strength, 1: the interface factor */
+    int evaluations;
+} StrengthProblem;
+
+static double strength_at(double x, void *ctx)
+{
+    StrengthProblem *sp = ctx;
+    Params q = sp->p;
+    if (sp->vary_interface) q.weak_layer_interface_strength_factor = x;
+    else q.weak_layer_bond_tensile_strength = x;
+    EnvelopePoint e;
+    lab_wl_test(&q, sp->angle, sp->n_tri, &e, NULL);
+    sp->evaluations++;
+    return e.peak_pa - sp->target;
+}
+
+/* Brent's method on x > 0, bracket grown geometrically from the linear guess. */
+static int solve_strength(StrengthProblem *sp, double x_guess, double *x_out)
+{
+    double lo = 0.7 * x_guess, hi = 1.4 * x_guess, flo = strength_at(lo, sp), fhi = strength_at(hi, sp);
+    for (int k = 0; k < 12 && flo * fhi > 0.0; k++) {
+        if (flo > 0.0) { hi = lo; fhi = flo; lo *= 0.6; flo = strength_at(lo, sp); }
+        else { lo = hi; flo = fhi; hi *= 1.6; fhi = strength_at(hi, sp); }
+    }
+    if (flo * fhi > 0.0) return 1;
+    gsl_function F = {strength_at, sp};
+    gsl_root_fsolver *slv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    gsl_root_fsolver_set(slv, &F, lo, hi);
+    int status = GSL_CONTINUE;
+    for (int it = 0; it < ROOT_MAX_ITER && status == GSL_CONTINUE; it++) {
+        gsl_root_fsolver_iterate(slv);
+        status = gsl_root_test_interval(gsl_root_fsolver_x_lower(slv), gsl_root_fsolver_x_upper(slv), 0.0, ROOT_REL_TOL);
+    }
+    *x_out = gsl_root_fsolver_root(slv);
+    gsl_root_fsolver_free(slv);
+    return status != GSL_SUCCESS;
+}
+
+static int envelope(const Params *p, int n_tri, double step, EnvelopePoint *pts, FILE *curves)
+{
+    int n = 0;
+    for (double a = 0.0; a <= 180.0 + 1e-9; a += step, n++) {
+        Curve c = {0};
+        lab_wl_test(p, a, n_tri, &pts[n], curves ? &c : NULL);
+        for (int k = 0; curves && k < c.n; k++)
+            fprintf(curves, "%g,%.6e,%.6g,%.6g,%.6g\n", a, c.strain[k], c.stress[k], c.normal[k], c.shear[k]);
+        curve_free(&c);
+    }
+    return n;
+}
+
+static void write_envelope_json(FILE *f, const EnvelopePoint *e, int n)
+{
+    fprintf(f, "  \"envelope\": [");
+    for (int k = 0; k < n; k++)
+        fprintf(f, "%s\n    {\"angle_deg\": %g, \"normal_pa\": %.6g, \"shear_pa\": %.6g, \"peak_pa\": %.6g, \"displacement_at_peak_m\": %.4g}",
+                k ? "," : "", e[k].angle_deg, e[k].normal_pa, e[k].shear_pa, e[k].peak_pa, e[k].disp_at_peak_m);
+    fprintf(f, "\n  ],\n");
+}
+
+int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char *dir)
+{
+    const double t0 = wall_now();
+    StrengthProblem sp = {*p, o->wl_triangles, 0.0, p->weak_layer_compressive_strength, 0, 0};
+    double s = p->weak_layer_bond_tensile_strength, lam = p->weak_layer_interface_strength_factor;
+    int fail = 0;
+    for (int round = 0; round < 3; round++) {
+        /* compression is governed by the triangles, tension by the interfaces:
+         * solve each in turn until both hold (they barely interact) */
+        sp.p.weak_layer_interface_strength_factor = lam;
+        sp.angle = 0.0; sp.target = p->weak_layer_compressive_strength; sp.vary_interface = 0;
+        const double sc = strength_at(s, &sp) + sp.target;
+        fail |= solve_strength(&sp, s * sp.target / sc, &s);
+        sp.p.weak_layer_bond_tensile_strength = s;
+        sp.angle = 180.0; sp.target = p->weak_layer_tensile_strength; sp.vary_interface = 1;
+        const double stn = strength_at(lam, &sp) + sp.target;
+        const double lam_old = lam;
+        fail |= solve_strength(&sp, lam * sp.target / stn, &lam);
+        sp.p.weak_layer_interface_strength_factor = lam;
+        if (fabs(lam / lam_old - 1.0) < ROOT_REL_TOL && round > 0) break;
+    }
+    Params q = *p;
+    q.weak_layer_bond_tensile_strength = s;
+    q.weak_layer_interface_strength_factor = lam;
+    EnvelopePoint env[32], env2[32];
+    AtomicFile cf;
+    FILE *curves = atomic_open(&cf, dir, "curves.csv");
+    fprintf(curves, "angle_deg,displacement_m,resisting_pa,normal_pa,shear_pa\n");
+    const double step = fmin(15.0, o->angle_step_deg);
+    const int n = envelope(&q, o->wl_triangles, step, env, curves);
+    fail |= atomic_commit(&cf);
+    /* linearity: doubling both strengths must double the envelope */
+    Params q2 = q;
+    q2.weak_layer_bond_tensile_strength = 2.0 * s;
+    envelope(&q2, o->wl_triangles, 45.0, env2, NULL);
+    double lin_max = 0.0;
+    for (int k = 0; k * 45.0 <= 180.0; k++) {
+        const int j = (int)(k * 45.0 / step + 0.5);
+        lin_max = fmax(lin_max, fabs(env2[k].peak_pa / (2.0 * env[j].peak_pa) - 1.0));
+    }
+    const double sig_c = env[0].peak_pa, sig_t = env[n - 1].peak_pa, wall = wall_now() - t0;
+    AtomicFile ef;
+    FILE *f = atomic_open(&ef, dir, "envelope.csv");
+    fprintf(f, "angle_deg,normal_pa,shear_pa,peak_pa,displacement_at_peak_m\n");
+    for (int k = 0; k < n; k++)
+        fprintf(f, "%g,%.6g,%.6g,%.6g,%.4g\n", env[k].angle_deg, env[k].normal_pa, env[k].shear_pa, env[k].peak_pa, env[k].disp_at_peak_m);
+    fail |= atomic_commit(&ef);
+    AtomicFile jf;
+    f = atomic_open(&jf, dir, "calibration.json");
+    fprintf(f, "{\n  \"test\": \"weak layer mixed-mode loading, rigid top plate, angles 0 (compression) .. 180 (tension)\",\n");
+    fprintf(f, "  \"scene\": \"%s\",\n  \"triangles\": %d,\n", o->scene_path, o->wl_triangles);
+    json_num(f, "compressive_strength_target_pa", p->weak_layer_compressive_strength, ",");
+    json_num(f, "compressive_strength_pa", sig_c, ",");
+    json_num(f, "compressive_strength_rel_error", rel_err(sig_c, p->weak_layer_compressive_strength), ",");
+    json_num(f, "tensile_strength_target_pa", p->weak_layer_tensile_strength, ",");
+    json_num(f, "tensile_strength_pa", sig_t, ",");
+    json_num(f, "tensile_strength_rel_error", rel_err(sig_t, p->weak_layer_tensile_strength), ",");
+    json_num(f, "bond_tensile_strength_pa", s, ",");
+    json_num(f, "bond_strength_per_compressive_strength", s / p->weak_layer_compressive_strength, ",");
+    json_num(f, "interface_strength_factor", lam, ",");
+    json_num(f, "linearity_max_rel_deviation", lin_max, ",");
+    fprintf(f, "  \"root_evaluations\": %d,\n  \"converged\": %s,\n", sp.evaluations, fail ? "false" : "true");
+    write_envelope_json(f, env, n);
+    json_num(f, "wall_time_s", wall, "\n}");
+    fail |= atomic_commit(&jf);
+    printf("weak-layer calibration (%d triangles, %d test runs, %.1f s)%s\n", o->wl_triangles, sp.evaluations + 2 * n, wall,
+           fail ? "  -- NOT CONVERGED" : "");
+    printf("  compressive strength %.1f Pa (target %.0f, %+.2f %%)   tensile strength %.1f Pa (target %.0f, %+.2f %%)\n", sig_c,
+           p->weak_layer_compressive_strength, 100 * rel_err(sig_c, p->weak_layer_compressive_strength), sig_t,
+           p->weak_layer_tensile_strength, 100 * rel_err(sig_t, p->weak_layer_tensile_strength));
+    printf("  found: weak_layer.bond_tensile_strength = %.6g   weak_layer.interface_strength_factor = %.6g\n", s, lam);
+    printf("  envelope (angle, normal Pa, shear Pa):\n");
+    for (int k = 0; k < n; k++) printf("    %5.1f  %8.1f  %8.1f\n", env[k].angle_deg, env[k].normal_pa, env[k].shear_pa);
+    printf("  linearity (strengths x2): max deviation %.2f %%\n", 100 * lin_max);
+    draw(dir, "calib_envelope.gp");
+    return fail ? 3 : 0;
+}

@@ -1,0 +1,83 @@
+/* samples.c -- the virtual laboratory's samples, built with the PST's own
+ * lattice code (layout.h) so that a sample is exactly a piece of a PST. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "error.h"
+#include "layout.h"
+#include "micro.h"
+#include "rig.h"
+#include "scene.h"
+
+static int *plate_column(const SlabLattice *lt, int ix)
+{
+    int *g = dem_malloc((size_t)lt->ny * sizeof(int));
+    for (int iy = 0; iy < lt->ny; iy++) g[iy] = lt->grain[iy * lt->nx + ix];
+    return g;
+}
+
+void scene_build_slab_sample(Sim *s, int nx, int ny)
+{
+    scene_set_materials(s);
+    PstLayout lay = {0};
+    lay.r = s->p.slab_grain_radius;
+    lay.rw = 0.5 * lay.r;
+    lay.nx = nx;
+    lay.ny = ny;
+    lay.L = 2.0 * lay.r * nx;
+    lay.slab_rig = SLAB_RIG_ENDS;
+    Builder bl;
+    builder_init(&bl);
+    build_slab(&bl, &lay, micro_slab_grain_density(&s->p));
+    scene_commit(s, &bl);
+    lattice_build(&s->lattice, &s->b, &lay, bl.rank);
+    builder_free(&bl);
+    free(lay.slab_id);
+    s->column_length = lay.L;
+    s->slab_thickness = 2.0 * lay.r * ny;
+    s->slab_y0 = 0.0;
+    s->slab_y1 = s->slab_thickness;
+    s->porosity_slab = 1.0 - M_PI / 4.0;
+    scene_finish(s, -2.0 * lay.r, lay.L + 2.0 * lay.r, -2.0 * lay.r, s->slab_y1 + 2.0 * lay.r);
+    for (int side = 0; side < 2; side++) {
+        int *col = plate_column(&s->lattice, side ? nx - 1 : 0);
+        rig_add(s, col, ny, 0.0, 0.0);
+        free(col);
+    }
+}
+
+void scene_build_wl_sample(Sim *s, int n_tri)
+{
+    scene_set_materials(s);
+    PstLayout lay = {0};
+    lay.r = s->p.slab_grain_radius;
+    lay.rw = 0.5 * lay.r;
+    lay.dwl = s->p.weak_layer_thickness;
+    lay.nx = 3 * n_tri;
+    lay.ny = 1;
+    lay.L = 2.0 * lay.r * lay.nx;
+    lay.slab_rig = SLAB_RIG_ALL;
+    lay.sub_margin = 2;
+    Builder bl;
+    builder_init(&bl);
+    build_substratum(&bl, &lay);
+    build_slab(&bl, &lay, micro_slab_grain_density(&s->p));
+    double solid;
+    build_weak_layer(&bl, &lay, s->p.weak_layer_grain_density, &solid);
+    scene_commit(s, &bl);
+    lattice_build(&s->lattice, &s->b, &lay, bl.rank);
+    builder_free(&bl);
+    free(lay.slab_id);
+    free(lay.sub_id);
+    s->column_length = lay.L;
+    s->wl_y0 = 0.0;
+    s->wl_y1 = lay.dwl;
+    s->slab_y0 = lay.dwl;
+    s->slab_y1 = lay.dwl + 2.0 * lay.r;
+    s->porosity_wl = 1.0 - solid / (lay.L * lay.dwl);
+    scene_finish(s, -4.0 * lay.r, lay.L + 4.0 * lay.r, -2.0 * lay.r, s->slab_y1 + 2.0 * lay.r);
+    int *plate = dem_malloc((size_t)lay.nx * sizeof(int));
+    for (int ix = 0; ix < lay.nx; ix++) plate[ix] = s->lattice.grain[ix];
+    rig_add(s, plate, lay.nx, 0.0, 0.0);
+    free(plate);
+}

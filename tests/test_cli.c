@@ -1,0 +1,677 @@
+/* test_cli.c -- the `pst` command line, run as a child process.
+ *
+ * Verifies src/main.c end to end by running bin/pst (found under
+ * $SNOWDEM_ROOT, default ".") on scene files written to a mkdtemp directory:
+ *   - bad input: exit status 2, exactly one message on stderr naming where
+ *     the error is (scene path and line, or the --set argument), the key
+ *     (section.key) and what is allowed (range, known names or the bound),
+ *     and no output directory created.  Cases: unknown section, unknown key,
+ *     value out of range, value not a number, missing scene file, --set out
+ *     of range / malformed / unknown key, contradictory settings
+ *     (weak_layer.thickness < 2 slab.grain_radius, slab.youngs_modulus too
+ *     low for a positive bond stiffness, saw.mode = blade without contacts),
+ *     run.dt_factor = 1.5 above the stable bound, unknown option, bad
+ *     --threads, no scene argument, no command, unknown command;
+ *   - --help and --list-keys exit 0 and print usage / one row per key;
+ *   - a tiny valid run exits 0 and commits summary.json (with its main keys),
+ *     timeseries.csv, markers.csv and breaks.csv, leaving no temporaries;
+ *   - SIGINT during a longer run: exit status 130, summary.json complete and
+ *     marked "interrupted": true, timeseries.csv ending with a whole line.
+ */
+#include "testutil.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#define PATH_LEN 4096
+
+static char g_pst[PATH_LEN];  /* the binary under test */
+static char g_root[PATH_LEN - 64]; /* repository root */
+static char *g_dir;           /* mkdtemp directory of this test binary */
+
+/* Number of keys in params.def, for the --list-keys row count. */
+static const char *const ALL_KEYS[] = {
+#define PARAM(sec, key, type, def, lo, hi, unit, doc) #sec "." #key,
+#include "params.def"
+#undef PARAM
+};
+#define N_KEYS (sizeof ALL_KEYS / sizeof ALL_KEYS[0])
+
+/* Settings of a tiny but complete run (80 mobile grains, a few hundred steps). */
+#define TINY_SETS                                                                           \
+    "--set", "geometry.column_length=0.3", "--set", "slab.thickness=0.04", "--set",         \
+        "run.settle_time=0.001", "--set", "output.plots=off", "--set", "output.vtk_times=", \
+        "--set", "output.snapshot_times="
+
+/* ---- small helpers -------------------------------------------------------- */
+
+static void sleep_ms(long ms)
+{
+    struct timespec ts = { ms / 1000, (ms % 1000) * 1000000L };
+    while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {}
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+/* Whole file as a malloc'd string (NULL if it cannot be read). */
+static char *slurp_file(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    size_t cap = 4096, n = 0;
+    char *text = malloc(cap);
+    assert_non_null(text);
+    for (;;) {
+        n += fread(text + n, 1, cap - n - 1, f);
+        if (n < cap - 1) break;
+        cap *= 2;
+        text = realloc(text, cap);
+        assert_non_null(text);
+    }
+    text[n] = '\0';
+    fclose(f);
+    return text;
+}
+
+/* rm -rf of what the tests create (plain files and directories). */
+static void remove_tree(const char *path)
+{
+    struct stat st;
+    if (lstat(path, &st) != 0) return;
+    if (S_ISDIR(st.st_mode)) {
+        DIR *d = opendir(path);
+        if (d) {
+            struct dirent *e;
+            char sub[PATH_LEN];
+            while ((e = readdir(d)) != NULL) {
+                if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+                snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
+                remove_tree(sub);
+            }
+            closedir(d);
+        }
+        rmdir(path);
+    } else {
+        unlink(path);
+    }
+}
+
+/* A fresh directory per test case: scene files go in, `out` must (not) appear. */
+typedef struct {
+    char dir[PATH_LEN], out[PATH_LEN + 8], scene[PATH_LEN + 16];
+} Case;
+
+static void case_init(Case *c, const char *name)
+{
+    snprintf(c->dir, sizeof c->dir, "%s/%s", g_dir, name);
+    remove_tree(c->dir);
+    assert_int_equal(mkdir(c->dir, 0700), 0);
+    snprintf(c->out, sizeof c->out, "%s/out", c->dir);
+    snprintf(c->scene, sizeof c->scene, "%s/scene.ini", c->dir);
+}
+
+static void case_scene(Case *c, const char *text)
+{
+    char *path = tu_write_temp(c->dir, "scene.ini", text);
+    assert_string_equal(path, c->scene);
+    free(path);
+}
+
+/* ---- running bin/pst ------------------------------------------------------- */
+
+typedef struct {
+    int status;   /* exit status; 128 + signal if killed; -1 if not run */
+    char *out, *err;
+} Result;
+
+static void result_free(Result *r)
+{
+    free(r->out);
+    free(r->err);
+    r->out = r->err = NULL;
+}
+
+/* Starts bin/pst args... (NULL-terminated, without argv[0]) with stdout and
+ * stderr redirected to the given files. */
+static pid_t spawn(const char *const *args, const char *out_path, const char *err_path)
+{
+    const char *argv[64];
+    int n = 0;
+    argv[n++] = g_pst;
+    for (int k = 0; args[k]; k++) {
+        assert_true(n < 63);
+        argv[n++] = args[k];
+    }
+    argv[n] = NULL;
+    fflush(NULL);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        if (!freopen(out_path, "w", stdout) || !freopen(err_path, "w", stderr)) _exit(126);
+        execv(g_pst, (char *const *)argv);
+        _exit(127);
+    }
+    return pid;
+}
+
+static int decode_status(int wstatus)
+{
+    if (WIFEXITED(wstatus)) return WEXITSTATUS(wstatus);
+    if (WIFSIGNALED(wstatus)) return 128 + WTERMSIG(wstatus);
+    return -1;
+}
+
+/* Waits at most timeout_s for pid, then kills it (and fails the test). */
+static int wait_for(pid_t pid, double timeout_s)
+{
+    double t0 = now_s();
+    int wstatus;
+    for (;;) {
+        pid_t got = waitpid(pid, &wstatus, WNOHANG);
+        if (got == pid) return decode_status(wstatus);
+        assert_true(got == 0);
+        if (now_s() - t0 > timeout_s) {
+            kill(pid, SIGKILL);
+            waitpid(pid, &wstatus, 0);
+            print_error("bin/pst did not finish within %.0f s\n", timeout_s);
+            fail();
+        }
+        sleep_ms(10);
+    }
+}
+
+static Result run_pst(const char *const *args)
+{
+    char out_path[PATH_LEN + 16], err_path[PATH_LEN + 16];
+    snprintf(out_path, sizeof out_path, "%s/stdout.txt", g_dir);
+    snprintf(err_path, sizeof err_path, "%s/stderr.txt", g_dir);
+    pid_t pid = spawn(args, out_path, err_path);
+    Result r = { wait_for(pid, 60.0), slurp_file(out_path), slurp_file(err_path) };
+    assert_non_null(r.out);
+    assert_non_null(r.err);
+    unlink(out_path);
+    unlink(err_path);
+    if (r.status == 126 || r.status == 127) {
+        print_error("could not run %s (status %d)\n", g_pst, r.status);
+        fail();
+    }
+    return r;
+}
+
+#define ARGS(...) ((const char *const[]){ __VA_ARGS__, NULL })
+
+/* Bad input: status 2, nothing on stdout, one line "pst: error: ..." on
+ * stderr holding every fragment, and no output directory.  Returns the
+ * result (freed by the caller) for further checks. */
+static Result expect_bad_input_(const char *const *args, const char *out_dir,
+                                const char *const *frags)
+{
+    Result r = run_pst(args);
+    if (r.status != 2) print_error("stderr: %s\n", r.err);
+    assert_int_equal(r.status, 2);
+    assert_string_equal(r.out, "");
+    assert_int_equal(strncmp(r.err, "pst: error: ", 12), 0);
+    size_t n = strlen(r.err);
+    assert_true(n > 12 && r.err[n - 1] == '\n');
+    if (strchr(r.err, '\n') != r.err + n - 1) print_error("more than one line: %s", r.err);
+    assert_true(strchr(r.err, '\n') == r.err + n - 1);
+    for (; *frags; frags++) tu_assert_contains(r.err, *frags);
+    if (out_dir && exists(out_dir)) print_error("output directory '%s' was created\n", out_dir);
+    if (out_dir) assert_false(exists(out_dir));
+    return r;
+}
+
+#define FRAGS(...) ((const char *const[]){ __VA_ARGS__, NULL })
+
+static void expect_bad_input(const char *const *args, const char *out_dir, const char *const *frags)
+{
+    Result r = expect_bad_input_(args, out_dir, frags);
+    result_free(&r);
+}
+
+/* file:line: prefix of a message about line `line` of the case's scene. */
+static const char *where(const Case *c, int line)
+{
+    static char buf[PATH_LEN + 64];
+    snprintf(buf, sizeof buf, "%s:%d: ", c->scene, line);
+    return buf;
+}
+
+/* ---- bad scene files -------------------------------------------------------- */
+
+static void test_unknown_section(void **state)
+{
+    (void)state;
+    Case c;
+    case_init(&c, "unknown_section");
+    case_scene(&c, "[slab]\ndensity = 250\n\n[foo]\nx = 1\n");
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out), c.out,
+                     FRAGS(where(&c, 4), "unknown section [foo]",
+                           "known sections: slab, weak_layer, contact, geometry, saw, run, effects, output"));
+}
+
+static void test_unknown_key(void **state)
+{
+    (void)state;
+    Case c;
+    case_init(&c, "unknown_key");
+    case_scene(&c, "[slab]\ndensity = 250\nfoo = 1\n");
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out), c.out,
+                     FRAGS(where(&c, 3), "unknown key 'foo' in section [slab]",
+                           "known keys: density, youngs_modulus, tensile_strength"));
+}
+
+static void test_out_of_range(void **state)
+{
+    (void)state;
+    Case c;
+    case_init(&c, "out_of_range");
+    case_scene(&c, "# comment\n[slab]\n\ndensity = 2000\n");
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out), c.out,
+                     FRAGS(where(&c, 4), "slab.density = 2000 is out of range: allowed 20 .. 900 kg/m^3"));
+    /* an integer key and a key with "inf" allowed */
+    case_scene(&c, "[run]\nthreads = 300\n");
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out), c.out,
+                     FRAGS(where(&c, 2), "run.threads = 300", "allowed 0 .. 256"));
+    case_scene(&c, "[saw]\nspeed = 2\nstop_x = 60\n");
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out), c.out,
+                     FRAGS(where(&c, 3), "saw.stop_x = 60", "allowed 0 .. 50 m or inf"));
+}
+
+static void test_not_a_number(void **state)
+{
+    (void)state;
+    Case c;
+    case_init(&c, "not_a_number");
+    case_scene(&c, "[geometry]\ncolumn_length = two\n");
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out), c.out,
+                     FRAGS(where(&c, 2), "geometry.column_length = two is not a number",
+                           "allowed 0.1 .. 50 m"));
+    case_scene(&c, "[effects]\ngravity = maybe\n");
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out), c.out,
+                     FRAGS(where(&c, 2), "effects.gravity = maybe", "allowed on/off"));
+}
+
+static void test_missing_scene(void **state)
+{
+    (void)state;
+    Case c;
+    case_init(&c, "missing_scene");
+    char expected[2 * PATH_LEN];
+    snprintf(expected, sizeof expected, "cannot open scene file '%s': %s", c.scene, strerror(ENOENT));
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out), c.out, FRAGS(expected));
+}
+
+/* ---- --set ------------------------------------------------------------------ */
+
+/* A --set error names the --set argument (the source of the value) instead
+ * of a file line. */
+static void test_set_out_of_range(void **state)
+{
+    (void)state;
+    Case c;
+    case_init(&c, "set_out_of_range");
+    case_scene(&c, "[slab]\ndensity = 250\n");
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--set", "saw.speed=500"), c.out,
+                     FRAGS("--set saw.speed=500: saw.speed = 500 is out of range: allowed 0.01 .. 100 m/s"));
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--set", "slab.density=300", "--set",
+                          "output.vtk_times=0.1,200"),
+                     c.out, FRAGS("--set output.vtk_times=0.1,200: ", "output.vtk_times", "allowed 0 .. 100 s"));
+}
+
+static void test_set_malformed(void **state)
+{
+    (void)state;
+    Case c;
+    case_init(&c, "set_malformed");
+    case_scene(&c, "[slab]\ndensity = 250\n");
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--set", "slab.density"), c.out,
+                     FRAGS("--set slab.density: expected the form section.key=value"));
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--set", "density=300"), c.out,
+                     FRAGS("--set density=300: expected the form section.key=value"));
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--set", "slab.foo=1"), c.out,
+                     FRAGS("--set slab.foo=1: ", "unknown key 'foo' in section [slab]", "known keys: density"));
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--set", "slab.density=abc"), c.out,
+                     FRAGS("--set slab.density=abc: ", "slab.density = abc is not a number",
+                           "allowed 20 .. 900 kg/m^3"));
+    /* --set without its argument */
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--set"), c.out,
+                     FRAGS("unknown or incomplete option '--set'"));
+}
+
+/* ---- contradictory settings ---------------------------------------------------- */
+
+/* The cross-key checks name the keys and the bound.  The values come from the
+ * scene file, so the message should also name that file.
+ * (main.c prefixes params_check() and run_prepare() messages with the scene
+ * path; it did not at first, and this test found it.) */
+static void expect_contradiction(const Case *c, const char *const *frags)
+{
+    Result r = expect_bad_input_(ARGS("run", c->scene, "--out", c->out), c->out, frags);
+    tu_assert_contains(r.err, c->scene);
+    result_free(&r);
+}
+
+static void test_contradiction_wl_thickness(void **state)
+{
+    (void)state;
+    Case c;
+    case_init(&c, "contradiction_wl");
+    case_scene(&c, "[slab]\ngrain_radius = 0.01\n[weak_layer]\nthickness = 0.015\n");
+    expect_contradiction(&c, FRAGS("weak_layer.thickness = 0.015 m",
+                                   "must be >= 2 * slab.grain_radius = 0.02 m"));
+}
+
+static void test_contradiction_youngs_modulus(void **state)
+{
+    (void)state;
+    Case c;
+    case_init(&c, "contradiction_e");
+    case_scene(&c, "[slab]\nyoungs_modulus = 2e5\n");
+    expect_contradiction(&c, FRAGS("slab.youngs_modulus = 200000 Pa",
+                                   "must be > contact.normal_stiffness / (pi * slab.grain_radius) = 318310 Pa"));
+}
+
+static void test_contradiction_blade_without_contacts(void **state)
+{
+    (void)state;
+    Case c;
+    case_init(&c, "contradiction_blade");
+    case_scene(&c, "[saw]\nmode = blade\n[effects]\ncontacts = off\n");
+    expect_contradiction(&c, FRAGS("saw.mode = blade", "effects.contacts = on", "saw.mode = cut"));
+}
+
+static void test_dt_factor_above_bound(void **state)
+{
+    (void)state;
+    Case c;
+    case_init(&c, "dt_factor");
+    case_scene(&c, "[geometry]\ncolumn_length = 0.3\n[run]\ndt_factor = 1.5\n");
+    Result r = expect_bad_input_(ARGS("run", c.scene, "--out", c.out), c.out,
+                                 FRAGS("run.dt_factor = 1.5", "stable bound", "dt_crit = ", "allowed 0.001 .. 1"));
+    /* the bound is a number, and dt = 1.5 dt_crit exceeds it */
+    const char *b = strstr(r.err, "dt_crit = ");
+    char *end;
+    double dt_crit = strtod(b + strlen("dt_crit = "), &end);
+    assert_true(end != b + strlen("dt_crit = "));
+    assert_true(dt_crit > 0 && dt_crit < 1e-2);
+    const char *d = strstr(r.err, "dt = ");
+    assert_non_null(d);
+    double dt = strtod(d + strlen("dt = "), NULL);
+    assert_true(dt > dt_crit);
+    tu_assert_contains(r.err, c.scene);
+    result_free(&r);
+}
+
+/* ---- the command line itself ---------------------------------------------------- */
+
+static void test_unknown_option(void **state)
+{
+    (void)state;
+    Case c;
+    case_init(&c, "unknown_option");
+    case_scene(&c, "[slab]\ndensity = 250\n");
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--bogus"), c.out,
+                     FRAGS("unknown or incomplete option '--bogus'", "pst --help"));
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--threads", "0"), c.out,
+                     FRAGS("--threads 0: allowed 1 .. 256"));
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--threads", "two"), c.out,
+                     FRAGS("--threads two: allowed 1 .. 256"));
+    expect_bad_input(ARGS("run", c.scene, c.scene, "--out", c.out), c.out,
+                     FRAGS("unexpected argument"));
+}
+
+static void test_no_scene(void **state)
+{
+    (void)state;
+    Case c;
+    case_init(&c, "no_scene");
+    expect_bad_input(ARGS("run", "--out", c.out), c.out, FRAGS("needs a scene file"));
+    expect_bad_input(ARGS("run"), NULL, FRAGS("needs a scene file"));
+    expect_bad_input(ARGS("frobnicate"), NULL, FRAGS("unknown command 'frobnicate'"));
+    /* no command at all: usage on stderr, status 2 */
+    const char *const none[] = { NULL };
+    Result r = run_pst(none);
+    assert_int_equal(r.status, 2);
+    tu_assert_contains(r.err, "usage: pst run SCENE.ini");
+    assert_string_equal(r.out, "");
+    result_free(&r);
+}
+
+static void test_help(void **state)
+{
+    (void)state;
+    Result r = run_pst(ARGS("--help"));
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.out, "usage: pst run SCENE.ini [--out DIR] [--threads N] [--set section.key=value]");
+    tu_assert_contains(r.out, "--list-keys");
+    tu_assert_contains(r.out, "Exit status");
+    assert_string_equal(r.err, "");
+    result_free(&r);
+}
+
+static void test_list_keys(void **state)
+{
+    (void)state;
+    Result r = run_pst(ARGS("--list-keys"));
+    assert_int_equal(r.status, 0);
+    assert_string_equal(r.err, "");
+    tu_assert_contains(r.out, "## [slab]\n");
+    tu_assert_contains(r.out, "## [output]\n");
+    tu_assert_contains(r.out, "| key | default | allowed | unit | meaning |");
+    tu_assert_contains(r.out, "| `density` | `250` | 20 .. 900 | kg/m^3 |");
+    tu_assert_contains(r.out, "| `dt_factor` | `0.5` |");
+    /* one row per key of params.def, each under its section */
+    size_t rows = 0;
+    for (const char *s = strstr(r.out, "\n| `"); s; s = strstr(s + 1, "\n| `")) rows++;
+    assert_int_equal(rows, N_KEYS);
+    for (size_t k = 0; k < N_KEYS; k++) {
+        char head[64], row[80];
+        const char *dot = strchr(ALL_KEYS[k], '.');
+        snprintf(head, sizeof head, "## [%.*s]\n", (int)(dot - ALL_KEYS[k]), ALL_KEYS[k]);
+        snprintf(row, sizeof row, "\n| `%s` | ", dot + 1);
+        const char *h = strstr(r.out, head);
+        assert_non_null(h);
+        const char *next = strstr(h + 1, "## [");
+        const char *w = strstr(h, row);
+        if (!w || (next && w > next)) print_error("no row for %s\n", ALL_KEYS[k]);
+        assert_true(w && (!next || w < next));
+    }
+    result_free(&r);
+}
+
+/* ---- runs ------------------------------------------------------------------------ */
+
+/* No ".NAME.tmp" left in dir. */
+static void assert_no_temporaries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    assert_non_null(d);
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        size_t n = strlen(e->d_name);
+        int tmp = e->d_name[0] == '.' && n > 4 && !strcmp(e->d_name + n - 4, ".tmp");
+        if (tmp) print_error("temporary file left in %s: %s\n", dir, e->d_name);
+        assert_false(tmp);
+    }
+    closedir(d);
+}
+
+static char *read_output(const Case *c, const char *name)
+{
+    char path[2 * PATH_LEN];
+    snprintf(path, sizeof path, "%s/%s", c->out, name);
+    char *text = slurp_file(path);
+    if (!text) print_error("cannot read %s\n", path);
+    assert_non_null(text);
+    return text;
+}
+
+static int ends_with(const char *s, const char *tail)
+{
+    size_t n = strlen(s), m = strlen(tail);
+    return n >= m && !strcmp(s + n - m, tail);
+}
+
+static void test_tiny_run(void **state)
+{
+    (void)state;
+    Case c;
+    char scene[PATH_LEN + 32];
+    case_init(&c, "tiny_run");
+    snprintf(scene, sizeof scene, "%s/params/pst_default.ini", g_root);
+    Result r = run_pst(ARGS("run", scene, "--out", c.out, "--threads", "2", "--quiet", TINY_SETS,
+                            "--set", "run.t_end=0.002"));
+    if (r.status != 0) print_error("stderr: %s\n", r.err);
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.err, "pst: done:");
+    result_free(&r);
+
+    static const char *const files[] = { "summary.json", "timeseries.csv", "markers.csv", "breaks.csv" };
+    for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) {
+        char *text = read_output(&c, files[k]);
+        assert_true(strlen(text) > 0 && ends_with(text, "\n"));
+        free(text);
+    }
+    assert_no_temporaries(c.out);
+
+    char *json = read_output(&c, "summary.json");
+    static const char *const keys[] = { "\"particles\"", "\"bonds_initial\"", "\"bonds_broken\"",
+                                        "\"steps\"", "\"dt_s\"", "\"t_end_s\"", "\"wall_time_s\"",
+                                        "\"threads\"", "\"effects\"", "\"porosity\"", "\"analysis\"" };
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) tu_assert_contains(json, keys[k]);
+    tu_assert_contains(json, "\"interrupted\": false");
+    tu_assert_contains(json, "\"threads\": 2,");
+    assert_int_equal(json[0], '{');
+    assert_true(ends_with(json, "}\n"));
+    free(json);
+
+    char *ts = read_output(&c, "timeseries.csv");
+    assert_int_equal(strncmp(ts, "t_s,", 4), 0);
+    size_t lines = 0;
+    for (const char *s = ts; (s = strchr(s, '\n')) != NULL; s++) lines++;
+    assert_true(lines >= 3); /* header, t = 0, t = 0.001 s (output.interval) */
+    free(ts);
+    char *br = read_output(&c, "breaks.csv");
+    assert_int_equal(strncmp(br, "t_s,bond,i,j,kind,mode,x_m,y_m\n", 31), 0);
+    free(br);
+}
+
+static void test_interrupted_run(void **state)
+{
+    (void)state;
+    Case c;
+    char scene[PATH_LEN + 32], tmp[2 * PATH_LEN], out_path[PATH_LEN + 16], err_path[PATH_LEN + 16];
+    case_init(&c, "interrupted");
+    snprintf(scene, sizeof scene, "%s/params/pst_default.ini", g_root);
+    snprintf(out_path, sizeof out_path, "%s/stdout.txt", c.dir);
+    snprintf(err_path, sizeof err_path, "%s/stderr.txt", c.dir);
+    double t0 = now_s();
+    pid_t pid = spawn(ARGS("run", scene, "--out", c.out, "--threads", "2", "--quiet", TINY_SETS,
+                           "--set", "run.t_end=5"),
+                      out_path, err_path);
+    /* The streamed timeseries appears once run_pst has installed its signal
+     * handlers and settled; interrupt ~1 s after the start, not before. */
+    snprintf(tmp, sizeof tmp, "%s/.timeseries.csv.tmp", c.out);
+    int running = 1;
+    while (!exists(tmp) && now_s() - t0 < 30.0) {
+        if (waitpid(pid, NULL, WNOHANG) == pid) { running = 0; break; }
+        sleep_ms(10);
+    }
+    if (!running || !exists(tmp)) {
+        if (running) { kill(pid, SIGKILL); waitpid(pid, NULL, 0); }
+        print_error("the run did not start streaming %s\n", tmp);
+        fail();
+    }
+    double waited = now_s() - t0;
+    if (waited < 1.0) sleep_ms((long)(1000.0 * (1.0 - waited)));
+    assert_int_equal(kill(pid, SIGINT), 0);
+    int status = wait_for(pid, 30.0);
+    char *err = slurp_file(err_path);
+    if (status != 130) print_error("stderr: %s\n", err ? err : "(none)");
+    free(err);
+    assert_int_equal(status, 130);
+
+    char *json = read_output(&c, "summary.json");
+    assert_int_equal(json[0], '{');
+    assert_true(ends_with(json, "}\n"));
+    tu_assert_contains(json, "\"interrupted\": true");
+    tu_assert_contains(json, "\"analysis\"");
+    /* stopped early: the clock is well short of t_end = 5 s */
+    const char *te = strstr(json, "\"t_end_s\": ");
+    assert_non_null(te);
+    double t_end = strtod(te + strlen("\"t_end_s\": "), NULL);
+    assert_true(t_end >= 0.0 && t_end < 5.0);
+    free(json);
+
+    char *ts = read_output(&c, "timeseries.csv");
+    assert_int_equal(strncmp(ts, "t_s,", 4), 0);
+    assert_true(ends_with(ts, "\n"));
+    free(ts);
+    assert_no_temporaries(c.out);
+}
+
+/* ---- main ------------------------------------------------------------------------ */
+
+static int setup(void **state)
+{
+    (void)state;
+    const char *root = getenv("SNOWDEM_ROOT");
+    if (!root || !root[0]) root = ".";
+    snprintf(g_root, sizeof g_root, "%s", root);
+    snprintf(g_pst, sizeof g_pst, "%s/bin/pst", g_root);
+    if (access(g_pst, X_OK) != 0) {
+        fprintf(stderr, "test_cli: %s not found (build it with make bin/pst, or set SNOWDEM_ROOT)\n", g_pst);
+        return -1;
+    }
+    return 0;
+}
+
+int main(void)
+{
+    char tmpl[] = "/tmp/snowdem-test-cli-XXXXXX";
+    g_dir = mkdtemp(tmpl);
+    if (!g_dir) {
+        perror("mkdtemp");
+        return 1;
+    }
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_unknown_section),
+        cmocka_unit_test(test_unknown_key),
+        cmocka_unit_test(test_out_of_range),
+        cmocka_unit_test(test_not_a_number),
+        cmocka_unit_test(test_missing_scene),
+        cmocka_unit_test(test_set_out_of_range),
+        cmocka_unit_test(test_set_malformed),
+        cmocka_unit_test(test_contradiction_wl_thickness),
+        cmocka_unit_test(test_contradiction_youngs_modulus),
+        cmocka_unit_test(test_contradiction_blade_without_contacts),
+        cmocka_unit_test(test_dt_factor_above_bound),
+        cmocka_unit_test(test_unknown_option),
+        cmocka_unit_test(test_no_scene),
+        cmocka_unit_test(test_help),
+        cmocka_unit_test(test_list_keys),
+        cmocka_unit_test(test_tiny_run),
+        cmocka_unit_test(test_interrupted_run),
+    };
+    int failed = cmocka_run_group_tests_name("cli", tests, setup, NULL);
+    remove_tree(g_dir);
+    return failed;
+}
