@@ -8,7 +8,7 @@
  * built exactly as src/main.c does (params_defaults, overrides, params_check,
  * run_prepare, run_settle) and stepped exactly as run_pst's loop does (one
  * parallel region, team-wide stop decision in `omp single`).  A weak layer
- * with weak bonds (weak_layer.bond_tensile_strength = 500 Pa) collapses
+ * with weak bonds (weak_layer.compressive_strength = 150 Pa) collapses
  * under the saw, so breakage and contacts are exercised; both saw modes
  * (blade and cut) are checked.
  */
@@ -50,7 +50,7 @@ static void build_and_run(Sim *s, int threads, int saw_mode)
     p->saw_start_x = -0.01;
     p->saw_speed = 2;
     p->saw_mode = saw_mode;
-    p->weak_layer_bond_tensile_strength = 500;
+    p->weak_layer_compressive_strength = 150;
     p->run_settle_time = 0.005;
     p->output_plots = 0;
     int status = params_check(p, err, sizeof err);

@@ -320,12 +320,12 @@ static void test_inf_only_for_dblinf(void **state)
     params_defaults(&p);
     int status = read_scene(&p, "inf.ini",
                             "[slab]\ntensile_strength = inf\n[weak_layer]\n"
-                            "bond_tensile_strength = Inf\n[saw]\nstop_x = 2\n",
+                            "compressive_strength = Inf\n[saw]\nstop_x = 2\n",
                             err);
     if (status) print_error("%s\n", err);
     assert_int_equal(status, 0);
     assert_true(isinf(p.slab_tensile_strength));
-    assert_true(isinf(p.weak_layer_bond_tensile_strength));
+    assert_true(isinf(p.weak_layer_compressive_strength));
     assert_true(p.saw_stop_x == 2);
     p = set_ok("saw.stop_x=INF");
     assert_true(isinf(p.saw_stop_x));

@@ -53,8 +53,8 @@ typedef struct {
 } Incidence;
 
 /* Bond kinds: the material a bond belongs to (stiffness, strength, cross-section). */
-/* BOND_INTERFACE: weak-layer bonds to the slab and to the substratum (WL
- * stiffness; strengths times weak_layer.interface_strength_factor). */
+/* BOND_INTERFACE: the weak layer's bonds to the slab (WL properties; a kind
+ * of their own so that breakage at the interface is logged apart). */
 enum BondKind { BOND_SLAB = 0, BOND_WL = 1, BOND_INTERFACE = 2, N_BOND_KINDS = 3 };
 enum BreakMode { BREAK_NONE = 0, BREAK_TENSION = 1, BREAK_SHEAR = 2, BREAK_BENDING = 3, BREAK_SAW = 4 };
 

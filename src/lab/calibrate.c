@@ -128,11 +128,12 @@ int calibrate_slab(const Params *p, const CalibrateOptions *o, const char *dir)
 
 /* ---- weak layer ------------------------------------------------------- */
 
+/* One calibration constant against one target strength at one angle. */
 typedef struct {
     Params p;
     int n_tri;
     double angle, target;
-    int vary_interface;     /* 0: vary the WL bond strength, 1: the interface factor */
+    int shear_constant;     /* 0: vary bond_tension_per_pa, 1: bond_shear_per_pa */
     int evaluations;
 } StrengthProblem;
 
@@ -140,8 +141,8 @@ static double strength_at(double x, void *ctx)
 {
     StrengthProblem *sp = ctx;
     Params q = sp->p;
-    if (sp->vary_interface) q.weak_layer_interface_strength_factor = x;
-    else q.weak_layer_bond_tensile_strength = x;
+    if (sp->shear_constant) q.weak_layer_bond_shear_per_pa = x;
+    else q.weak_layer_bond_tension_per_pa = x;
     EnvelopePoint e;
     lab_wl_test(&q, sp->angle, sp->n_tri, &e, NULL);
     sp->evaluations++;
@@ -170,6 +171,20 @@ static int solve_strength(StrengthProblem *sp, double x_guess, double *x_out)
     return status != GSL_SUCCESS;
 }
 
+/* Solve the constant in *x so that the strength at `angle` meets `target`,
+ * starting from the proportional guess (strengths scale with the bonds). */
+static int solve_constant(StrengthProblem *sp, int shear_constant, double angle, double target, double *x)
+{
+    sp->shear_constant = shear_constant;
+    sp->angle = angle;
+    sp->target = target;
+    const double now = strength_at(*x, sp) + target;
+    int fail = solve_strength(sp, *x * target / now, x);
+    if (shear_constant) sp->p.weak_layer_bond_shear_per_pa = *x;
+    else sp->p.weak_layer_bond_tension_per_pa = *x;
+    return fail;
+}
+
 static int envelope(const Params *p, int n_tri, double step, EnvelopePoint *pts, FILE *curves)
 {
     int n = 0;
@@ -195,27 +210,20 @@ static void write_envelope_json(FILE *f, const EnvelopePoint *e, int n)
 int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char *dir)
 {
     const double t0 = wall_now();
-    StrengthProblem sp = {*p, o->wl_triangles, 0.0, p->weak_layer_compressive_strength, 0, 0};
-    double s = p->weak_layer_bond_tensile_strength, lam = p->weak_layer_interface_strength_factor;
-    int fail = 0;
-    for (int round = 0; round < 3; round++) {
-        /* compression is governed by the triangles, tension by the interfaces:
-         * solve each in turn until both hold (they barely interact) */
-        sp.p.weak_layer_interface_strength_factor = lam;
-        sp.angle = 0.0; sp.target = p->weak_layer_compressive_strength; sp.vary_interface = 0;
-        const double sc = strength_at(s, &sp) + sp.target;
-        fail |= solve_strength(&sp, s * sp.target / sc, &s);
-        sp.p.weak_layer_bond_tensile_strength = s;
-        sp.angle = 180.0; sp.target = p->weak_layer_tensile_strength; sp.vary_interface = 1;
-        const double stn = strength_at(lam, &sp) + sp.target;
-        const double lam_old = lam;
-        fail |= solve_strength(&sp, lam * sp.target / stn, &lam);
-        sp.p.weak_layer_interface_strength_factor = lam;
-        if (fabs(lam / lam_old - 1.0) < ROOT_REL_TOL && round > 0) break;
+    const double sc_target = p->weak_layer_compressive_strength;
+    const double st_target = p->weak_layer_tension_compression_ratio * sc_target;
+    StrengthProblem sp = {*p, o->wl_triangles, 0.0, 0.0, 0, 0};
+    double bt = p->weak_layer_bond_tension_per_pa, bs = p->weak_layer_bond_shear_per_pa;
+    int fail = !isfinite(sc_target);
+    /* tension fails the legs (bond tensile strength), compression the feet
+     * (bond shear strength): solve each in turn until neither moves */
+    for (int round = 0; round < 4 && !fail; round++) {
+        const double bt_old = bt, bs_old = bs;
+        fail |= solve_constant(&sp, 0, 180.0, st_target, &bt);
+        fail |= solve_constant(&sp, 1, 0.0, sc_target, &bs);
+        if (fabs(bt / bt_old - 1.0) < ROOT_REL_TOL && fabs(bs / bs_old - 1.0) < ROOT_REL_TOL) break;
     }
-    Params q = *p;
-    q.weak_layer_bond_tensile_strength = s;
-    q.weak_layer_interface_strength_factor = lam;
+    Params q = sp.p;
     EnvelopePoint env[32], env2[32];
     AtomicFile cf;
     FILE *curves = atomic_open(&cf, dir, "curves.csv");
@@ -223,9 +231,9 @@ int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char 
     const double step = fmin(15.0, o->angle_step_deg);
     const int n = envelope(&q, o->wl_triangles, step, env, curves);
     fail |= atomic_commit(&cf);
-    /* linearity: doubling both strengths must double the envelope */
+    /* linearity: doubling sigma_c^WL (both bond strengths) must double the envelope */
     Params q2 = q;
-    q2.weak_layer_bond_tensile_strength = 2.0 * s;
+    q2.weak_layer_compressive_strength = 2.0 * sc_target;
     envelope(&q2, o->wl_triangles, 45.0, env2, NULL);
     double lin_max = 0.0;
     for (int k = 0; k * 45.0 <= 180.0; k++) {
@@ -243,29 +251,33 @@ int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char 
     f = atomic_open(&jf, dir, "calibration.json");
     fprintf(f, "{\n  \"test\": \"weak layer mixed-mode loading, rigid top plate, angles 0 (compression) .. 180 (tension)\",\n");
     fprintf(f, "  \"scene\": \"%s\",\n  \"triangles\": %d,\n", o->scene_path, o->wl_triangles);
-    json_num(f, "compressive_strength_target_pa", p->weak_layer_compressive_strength, ",");
+    json_num(f, "compressive_strength_target_pa", sc_target, ",");
     json_num(f, "compressive_strength_pa", sig_c, ",");
-    json_num(f, "compressive_strength_rel_error", rel_err(sig_c, p->weak_layer_compressive_strength), ",");
-    json_num(f, "tensile_strength_target_pa", p->weak_layer_tensile_strength, ",");
+    json_num(f, "compressive_strength_rel_error", rel_err(sig_c, sc_target), ",");
+    json_num(f, "tensile_strength_target_pa", st_target, ",");
     json_num(f, "tensile_strength_pa", sig_t, ",");
-    json_num(f, "tensile_strength_rel_error", rel_err(sig_t, p->weak_layer_tensile_strength), ",");
-    json_num(f, "bond_tensile_strength_pa", s, ",");
-    json_num(f, "bond_strength_per_compressive_strength", s / p->weak_layer_compressive_strength, ",");
-    json_num(f, "interface_strength_factor", lam, ",");
+    json_num(f, "tensile_strength_rel_error", rel_err(sig_t, st_target), ",");
+    json_num(f, "bond_tension_per_pa", bt, ",");
+    json_num(f, "bond_shear_per_pa", bs, ",");
+    json_num(f, "bond_tensile_strength_pa", micro_wl_bond(&q).sig_t, ",");
+    json_num(f, "bond_shear_strength_pa", micro_wl_bond(&q).sig_s, ",");
+    json_num(f, "bond_strength_ratio", micro_wl_bond(&q).sig_t / micro_wl_bond(&q).sig_s, ",");
+    json_num(f, "porosity", env[0].porosity, ",");
     json_num(f, "linearity_max_rel_deviation", lin_max, ",");
     fprintf(f, "  \"root_evaluations\": %d,\n  \"converged\": %s,\n", sp.evaluations, fail ? "false" : "true");
     write_envelope_json(f, env, n);
     json_num(f, "wall_time_s", wall, "\n}");
     fail |= atomic_commit(&jf);
-    printf("weak-layer calibration (%d triangles, %d test runs, %.1f s)%s\n", o->wl_triangles, sp.evaluations + 2 * n, wall,
+    printf("weak-layer calibration (%d triangles, %d test runs, %.1f s)%s\n", o->wl_triangles, sp.evaluations + n + 5, wall,
            fail ? "  -- NOT CONVERGED" : "");
     printf("  compressive strength %.1f Pa (target %.0f, %+.2f %%)   tensile strength %.1f Pa (target %.0f, %+.2f %%)\n", sig_c,
-           p->weak_layer_compressive_strength, 100 * rel_err(sig_c, p->weak_layer_compressive_strength), sig_t,
-           p->weak_layer_tensile_strength, 100 * rel_err(sig_t, p->weak_layer_tensile_strength));
-    printf("  found: weak_layer.bond_tensile_strength = %.6g   weak_layer.interface_strength_factor = %.6g\n", s, lam);
+           sc_target, 100 * rel_err(sig_c, sc_target), sig_t, st_target, 100 * rel_err(sig_t, st_target));
+    printf("  found: weak_layer.bond_tension_per_pa = %.6g   weak_layer.bond_shear_per_pa = %.6g\n", bt, bs);
+    printf("         (bond strengths %.5g Pa in tension, %.5g Pa in shear: ratio %.3f)\n", micro_wl_bond(&q).sig_t,
+           micro_wl_bond(&q).sig_s, micro_wl_bond(&q).sig_t / micro_wl_bond(&q).sig_s);
     printf("  envelope (angle, normal Pa, shear Pa):\n");
     for (int k = 0; k < n; k++) printf("    %5.1f  %8.1f  %8.1f\n", env[k].angle_deg, env[k].normal_pa, env[k].shear_pa);
-    printf("  linearity (strengths x2): max deviation %.2f %%\n", 100 * lin_max);
+    printf("  linearity (sigma_c^WL x2): max deviation %.2f %%\n", 100 * lin_max);
     draw(dir, "calib_envelope.gp");
     return fail ? 3 : 0;
 }

@@ -155,7 +155,7 @@ int lab_wl_test(const Params *p, double angle_deg, int n_tri, EnvelopePoint *out
     scene_build_wl_sample(&s, n_tri);
     lab_start(&s);
     const double th = angle_deg * M_PI / 180.0, ux = sin(th), uy = -cos(th);
-    const double area = s.column_length * s.depth, speed = 0.025 * p->weak_layer_thickness; /* m/s */
+    const double area = s.column_length * s.depth, speed = 0.00625 * p->weak_layer_thickness; /* m/s: 4x slower changes the constants by < 0.3 % */
     s.rig[0].vx = speed * ux;
     s.rig[0].vy = speed * uy;
     const double d_max = 0.25 * p->weak_layer_thickness;
@@ -164,6 +164,7 @@ int lab_wl_test(const Params *p, double angle_deg, int n_tri, EnvelopePoint *out
     double peak = -INFINITY;
     memset(out, 0, sizeof *out);
     out->angle_deg = angle_deg;
+    out->porosity = s.porosity_wl;
     for (long k = 1; k <= n_max; k++) {
         step_once(&s);
         if (k % every) continue;

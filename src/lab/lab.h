@@ -39,6 +39,7 @@ typedef struct {
     double shear_pa;          /* shear stress at peak */
     double peak_pa;           /* peak stress along the loading direction */
     double disp_at_peak_m;
+    double porosity;          /* of the sample's weak layer */
     long steps;
 } EnvelopePoint;
 

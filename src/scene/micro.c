@@ -42,21 +42,22 @@ BondKindParams micro_slab_bond(const Params *p)
     return k;
 }
 
+/* The WL's bond strengths scale with its macroscopic strengths through the two
+ * constants found by the virtual mixed-mode tests (src/lab/calibrate.c): the
+ * triangles fail in tension at their legs (tensile strength of the bonds) and
+ * in compression at their feet (shear strength of the bonds). */
 BondKindParams micro_wl_bond(const Params *p)
 {
     BondKindParams k = bond_kind(p, p->weak_layer_bond_stiffness, 0.5 * p->slab_grain_radius);
-    k.sig_t = p->weak_layer_bond_tensile_strength;
-    k.sig_s = k.sig_t / p->weak_layer_strength_ratio;
+    const double sc = p->weak_layer_compressive_strength;
+    k.sig_t = isinf(sc) ? INFINITY : p->weak_layer_bond_tension_per_pa * p->weak_layer_tension_compression_ratio * sc;
+    k.sig_s = isinf(sc) ? INFINITY : p->weak_layer_bond_shear_per_pa * sc;
     return k;
 }
 
-BondKindParams micro_interface_bond(const Params *p)
-{
-    BondKindParams k = micro_wl_bond(p);
-    k.sig_t *= p->weak_layer_interface_strength_factor;
-    k.sig_s *= p->weak_layer_interface_strength_factor;
-    return k;
-}
+/* The apex-to-slab bonds are WL bonds; a kind of their own only so that
+ * breakage of the interface is logged apart. */
+BondKindParams micro_interface_bond(const Params *p) { return micro_wl_bond(p); }
 
 ContactLaw micro_contact_law(const Params *p)
 {

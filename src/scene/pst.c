@@ -83,24 +83,23 @@ static void build_chain(Builder *bl, int first, int last, double gap, double rho
     builder_bond(bl, prev, last, BOND_WL);
 }
 
-/* One triangle with apex under slab column ix; returns its grain count. */
+/* One Lambda with apex under slab column ix; returns its grain count. */
 static int build_triangle(Builder *bl, const PstLayout *lay, int ix, double rho)
 {
     const double r = lay->r, rw = lay->rw;
     const double xa = r + 2.0 * r * ix;
-    const int half = lay->dwl >= 3.0 * r - 1e-12 ? 2 : 1; /* base half-width in units of r */
+    const int half = lay->dwl >= 3.0 * r - 1e-12 ? 2 : 1; /* half-width at the feet, in units of r */
     const int ka = (int)floor(xa / r + 0.5);
-    int n0 = bl->n, base[5];
-    for (int m = -half; m <= half; m++) {
-        int id = builder_grain(bl, (ka + m) * r, rw, rw, rho, LAYER_WL, 0);
-        base[m + half] = id;
-        builder_bond(bl, id, lay->sub_id[ka + m], BOND_INTERFACE);
-        if (m > -half) builder_bond(bl, base[m + half - 1], id, BOND_WL);
+    int n0 = bl->n, feet[2];
+    for (int side = 0; side < 2; side++) {
+        const int m = side ? half : -half;
+        feet[side] = builder_grain(bl, (ka + m) * r, rw, rw, rho, LAYER_WL, 0);
+        builder_bond(bl, feet[side], lay->sub_id[ka + m], BOND_WL);
     }
     int apex = builder_grain(bl, xa, lay->dwl - rw, rw, rho, LAYER_WL, 0);
     builder_bond(bl, apex, lay->slab_id[ix], BOND_INTERFACE);
-    build_chain(bl, base[0], apex, 2.0 * rw, rho, rw);
-    build_chain(bl, base[2 * half], apex, 2.0 * rw, rho, rw);
+    build_chain(bl, feet[0], apex, 2.0 * rw, rho, rw);
+    build_chain(bl, feet[1], apex, 2.0 * rw, rho, rw);
     return bl->n - n0;
 }
 
