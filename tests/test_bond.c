@@ -103,8 +103,13 @@ static void test_kind_constants(void **state)
     tu_assert_close(w->kn, 8e5, 1e-15, 0.0);
     tu_assert_close(w->rb, 0.5 * R, 1e-15, 0.0);
     tu_assert_close(w->km, 8e5 * 0.25 * R * R / 3.0, 1e-12, 0.0);
-    tu_assert_close(w->sig_t, 2150.0, 1e-15, 0.0);
-    tu_assert_close(w->sig_s, 1075.0, 1e-15, 0.0);
+    /* WL strengths from the macroscopic ones and the calibrated constants:
+     * sigma_t^b = c_t * (sigma_t^WL / sigma_c^WL) * sigma_c^WL, sigma_s^b = c_s * sigma_c^WL */
+    const double sc = s.p.weak_layer_compressive_strength;
+    tu_assert_close(w->sig_t, s.p.weak_layer_bond_tension_per_pa * s.p.weak_layer_tension_compression_ratio * sc, 1e-15, 0.0);
+    tu_assert_close(w->sig_s, s.p.weak_layer_bond_shear_per_pa * sc, 1e-15, 0.0);
+    /* the interface bonds (apex to slab) are WL bonds */
+    assert_memory_equal(&s.b.kp[BOND_INTERFACE], w, sizeof *w);
 }
 
 /* ---- (a) normal force ----------------------------------------------------- */
