@@ -638,3 +638,50 @@ int crack_speed(const MarkerTracks *m, const double *thr, int n_thr, CrackSpeed 
     plateau_stats(out);
     return 0;
 }
+
+/* ---- collapse height ---------------------------------------------------- */
+
+static int cmp_dbl(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* h_c: the median final displacement of the markers that collapsed (final dy
+ * above a quarter of the largest final dy).  The final displacement is the
+ * one at each marker's latest sample time. */
+double tracks_collapse_height(const MarkerTracks *m)
+{
+    Grid g;
+    grid_build(m, &g);
+    if (g.nx == 0 || g.nt == 0) {
+        grid_free(&g);
+        return NAN;
+    }
+    double *last = dem_malloc((size_t)g.nx * sizeof(double)), top = -INFINITY;
+    for (int j = 0; j < g.nx; j++) {
+        last[j] = NAN;
+        for (int k = g.nt - 1; k >= 0 && isnan(last[j]); k--)
+            if (isfinite(grid_dy(&g, k, j))) last[j] = grid_dy(&g, k, j);
+        if (isfinite(last[j])) top = fmax(top, last[j]);
+    }
+    int n = 0;
+    for (int j = 0; j < g.nx; j++)
+        if (isfinite(last[j]) && top > 0.0 && last[j] > 0.25 * top) last[n++] = last[j];
+    double h = NAN;
+    if (n > 0) {
+        qsort(last, (size_t)n, sizeof(double), cmp_dbl);
+        h = n % 2 ? last[n / 2] : 0.5 * (last[n / 2 - 1] + last[n / 2]);
+    }
+    free(last);
+    grid_free(&g);
+    return h;
+}
+
+int crack_auto_thresholds(const MarkerTracks *m, double *thr)
+{
+    const double h = tracks_collapse_height(m);
+    if (!(h > 0.0)) return 0;
+    crack_default_thresholds(0.1 * h, 0.8 * h, CS_AUTO_THRESHOLDS, thr);
+    return CS_AUTO_THRESHOLDS;
+}

@@ -51,4 +51,13 @@ void crack_default_thresholds(double s_min, double s_max, int n, double *thr);
  * a message when no threshold gives a usable fit. */
 int crack_speed(const MarkerTracks *m, const double *thr, int n_thr, CrackSpeed *out, char *err, size_t errlen);
 
+/* Collapse height h_c (m): median final displacement of the markers that
+ * collapsed (final dy > a quarter of the largest); NAN if none moved. */
+double tracks_collapse_height(const MarkerTracks *m);
+/* The default thresholds, CS_AUTO_THRESHOLDS from 0.1 h_c to 0.8 h_c, the same
+ * for the in-run module and `pst speed`; returns their count (0 if h_c is not
+ * positive). */
+#define CS_AUTO_THRESHOLDS 8
+int crack_auto_thresholds(const MarkerTracks *m, double *thr);
+
 #endif

@@ -14,6 +14,7 @@
 
 #include <stdio.h>
 
+#include "crack_speed.h"
 #include "sim.h"
 
 typedef struct {
@@ -24,6 +25,9 @@ typedef struct {
 void markers_init(Markers *mk, const Sim *s);
 void markers_free(Markers *mk);
 void markers_write_header(FILE *f);
-void markers_write(const Markers *mk, const Sim *s, FILE *f);
+/* Append the current displacements to f and, as written (the same rounded
+ * values, so that `pst speed markers.csv` repeats the in-run result
+ * exactly), to tracks (may be NULL). */
+void markers_write(const Markers *mk, const Sim *s, FILE *f, MarkerTracks *tracks);
 
 #endif

@@ -11,6 +11,12 @@
  * with weak bonds (weak_layer.compressive_strength = 150 Pa) collapses
  * under the saw, so breakage and contacts are exercised; both saw modes
  * (blade and cut) are checked.
+ *
+ * A watchdog (alarm) ends the binary with a message if one test takes longer
+ * than $SNOWDEM_TEST_TIMEOUT seconds (default 120): a team of threads that
+ * meets different work-sharing constructs deadlocks instead of failing.
+ * Under valgrind, set OMP_WAIT_POLICY=passive (spinning threads are very
+ * slow there) and a larger timeout if needed.
  */
 #include "testutil.h"
 
@@ -19,6 +25,9 @@
 #include "scene.h"
 #include "sim.h"
 #include "step.h"
+
+#include <signal.h>
+#include <unistd.h>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -206,10 +215,36 @@ static void test_threads_cut(void **state)
     check_mode(SAW_CUT);
 }
 
+/* ---- watchdog --------------------------------------------------------------- */
+
+static char g_timeout_msg[256];
+static unsigned g_timeout_s = 120;
+
+static void on_alarm(int sig)
+{
+    (void)sig;
+    ssize_t w = write(2, g_timeout_msg, strlen(g_timeout_msg));
+    (void)w;
+    _exit(1);
+}
+
+static int setup(void **state)
+{
+    const char *name = *state ? (const char *)*state : "a test";
+    snprintf(g_timeout_msg, sizeof g_timeout_msg,
+             "\ntest_determinism: %s did not finish within %u s: the threads are probably "
+             "deadlocked (see ENGINE BUG? in tests/test_determinism.c)\n", name, g_timeout_s);
+    *state = NULL;
+    signal(SIGALRM, on_alarm);
+    alarm(g_timeout_s);
+    return 0;
+}
+
 /* Releases whatever a failed test left allocated. */
 static int teardown(void **state)
 {
     (void)state;
+    alarm(0);
     for (int k = 0; k < 2; k++) sim_free(&g_sims[k]);
     memset(g_sims, 0, sizeof g_sims);
     return 0;
@@ -217,9 +252,11 @@ static int teardown(void **state)
 
 int main(void)
 {
+    const char *t = getenv("SNOWDEM_TEST_TIMEOUT");
+    if (t && atoi(t) > 0) g_timeout_s = (unsigned)atoi(t);
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test_teardown(test_threads_blade, teardown),
-        cmocka_unit_test_teardown(test_threads_cut, teardown),
+        cmocka_unit_test_prestate_setup_teardown(test_threads_blade, setup, teardown, "test_threads_blade"),
+        cmocka_unit_test_prestate_setup_teardown(test_threads_cut, setup, teardown, "test_threads_cut"),
     };
     return cmocka_run_group_tests_name("determinism", tests, NULL, NULL);
 }

@@ -101,7 +101,7 @@ int record_write_summary(const Sim *s, const TimestepReport *tr, const RunRecord
     write_timers(f, s);
     fprintf(f, "  \"parameters\": ");
     params_write_json(f, p, "  ");
-    fprintf(f, ",\n  \"analysis\": {}\n}\n");
+    fprintf(f, ",\n  \"analysis\": %s\n}\n", rec->analysis_json ? rec->analysis_json : "{}");
     return atomic_commit(&af);
 }
 

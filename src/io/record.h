@@ -12,6 +12,7 @@ typedef struct {
     double wall_time_s, settle_wall_s;
     long steps_run;
     int interrupted;
+    const char *analysis_json; /* body of "analysis" (an object), or NULL for {} */
 } RunRecord;
 
 int record_write_summary(const Sim *s, const TimestepReport *tr, const RunRecord *rec, const char *dir);

@@ -15,6 +15,7 @@
 #include "bond.h"
 #include "contact.h"
 #include "grains.h"
+#include "insitu.h"
 #include "integrate.h"
 #include "markers.h"
 #include "micro.h"
@@ -113,6 +114,8 @@ void run_settle(Sim *s)
 typedef struct {
     AtomicFile ts, mk;
     Markers markers;
+    MarkerTracks tracks;    /* markers.csv as written, for the crack analysis */
+    Insitu ana;
     int next_vtk, next_snap;
     double next_out;
 } Streams;
@@ -136,7 +139,7 @@ static void write_outputs_due(Sim *s, Streams *st, const char *dir)
     char name[64];
     if (s->t + eps >= st->next_out) {
         timeseries_row(s, st->ts.f);
-        markers_write(&st->markers, s, st->mk.f);
+        markers_write(&st->markers, s, st->mk.f, &st->tracks);
         st->next_out += s->p.output_interval;
     }
     const TimeList *vt = &s->p.output_vtk_times, *sn = &s->p.output_snapshot_times;
@@ -150,8 +153,28 @@ static void write_outputs_due(Sim *s, Streams *st, const char *dir)
     while (st->next_snap < sn->n && s->t + eps >= sn->t[st->next_snap]) {
         snprintf(name, sizeof name, "snap_%.3f.csv", sn->t[st->next_snap]);
         snapshot_write(s, dir, name);
+        insitu_stress_map(&st->ana, s, dir, sn->t[st->next_snap]);
         st->next_snap++;
     }
+}
+
+static int snapshot_due(const Sim *s, const Streams *st)
+{
+    const TimeList *sn = &s->p.output_snapshot_times;
+    return st->next_snap < sn->n && s->t + 0.5 * s->dt >= sn->t[st->next_snap];
+}
+
+/* The analyses' results as a JSON object, in memory for the run record. */
+static char *analysis_results(Streams *st, const Sim *s, const char *dir)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    if (!f) return NULL;
+    if (st->ana.any) insitu_finish(&st->ana, s, dir, f);
+    else fprintf(f, "{}");
+    fclose(f);
+    return buf;
 }
 
 static void progress_bar(const Sim *s, double t_end, double wall0, int final)
@@ -206,9 +229,11 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
     run_settle(s);
     double wall_settle = now() - wall0;
     long step0 = s->step;
-    Streams st;
+    static Streams st;
     memset(&st, 0, sizeof st);
     markers_init(&st.markers, s);
+    tracks_init(&st.tracks);
+    insitu_init(&st.ana, s, &st.tracks);
     timeseries_header(atomic_open(&st.ts, dir, "timeseries.csv"));
     markers_write_header(atomic_open(&st.mk, dir, "markers.csv"));
     const double t_end = s->p.run_t_end;
@@ -222,6 +247,9 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
         stop = !(s->t < t_end - 0.5 * s->dt) || run_interrupted;
         if (stop) break;
         step_once(s);
+        /* analyses at their interval and at snapshot steps (all threads
+         * decide alike: step, t and next_snap are shared and settled) */
+        if (st.ana.any && (s->step % st.ana.interval == 0 || snapshot_due(s, &st))) insitu_sample(&st.ana, s);
 #pragma omp single
         {
             double t0 = now();
@@ -236,10 +264,14 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
     if (opt->progress) progress_bar(s, t_end, wall0, 1);
     int ok = atomic_commit(&st.ts) == 0;
     ok &= atomic_commit(&st.mk) == 0;
-    RunRecord rec = {opt->scene_path, now() - wall0, wall_settle, s->step - step0, run_interrupted};
+    char *analysis = analysis_results(&st, s, dir);
+    RunRecord rec = {opt->scene_path, now() - wall0, wall_settle, s->step - step0, run_interrupted, analysis};
     ok &= record_write_breaks(s, dir) == 0;
     ok &= record_write_summary(s, tr, &rec, dir) == 0;
+    free(analysis);
     markers_free(&st.markers);
+    tracks_free(&st.tracks);
+    insitu_free(&st.ana);
     if (s->p.output_plots && !run_interrupted) draw_plots(s, dir);
     fprintf(stderr, "pst: %s %d grains, %d bonds (%d broken), %ld steps of %.3g s, %.1f s wall -> %s\n",
             run_interrupted ? "INTERRUPTED at t = ..." : "done:", s->g.n, s->b.n,

@@ -1,0 +1,296 @@
+/* insitu.c -- scheduling and bookkeeping of the in-situ analyses.  See insitu.h. */
+#include "insitu.h"
+
+#include <gsl/gsl_fit.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "arrest.h"
+#include "atomic.h"
+#include "beam.h"
+#include "error.h"
+#include "love.h"
+
+/* ---- series ------------------------------------------------------------- */
+
+static void series_add(Series *r, double t, double saw, double front, double smax, double smax_x, double sbeam)
+{
+    if (r->n == r->cap) {
+        r->cap = r->cap ? 2 * r->cap : 1024;
+        double **v[] = {&r->t, &r->saw_x, &r->front_x, &r->sxx_max, &r->sxx_max_x, &r->sxx_beam};
+        for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) *v[k] = dem_realloc(*v[k], (size_t)r->cap * sizeof(double));
+    }
+    r->t[r->n] = t;
+    r->saw_x[r->n] = saw;
+    r->front_x[r->n] = front;
+    r->sxx_max[r->n] = smax;
+    r->sxx_max_x[r->n] = smax_x;
+    r->sxx_beam[r->n] = sbeam;
+    r->n++;
+}
+
+static void series_free(Series *r)
+{
+    void *v[] = {r->t, r->saw_x, r->front_x, r->sxx_max, r->sxx_max_x, r->sxx_beam};
+    for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) free(v[k]);
+    memset(r, 0, sizeof *r);
+}
+
+/* ---- set-up ------------------------------------------------------------- */
+
+/* Lambda of each weak-layer bond, from its rest midpoint: form m spans
+ * [m pitch, (m+1) pitch) of the column (src/scene/pst.c). */
+static void map_bonds_to_lambdas(Insitu *a, const Sim *s)
+{
+    const Bonds *b = &s->b;
+    const Grains *g = &s->g;
+    a->bond_tri = dem_malloc((size_t)(b->n ? b->n : 1) * sizeof(int));
+    for (int k = 0; k < b->n; k++) {
+        a->bond_tri[k] = -1;
+        if (b->kind[k] == BOND_SLAB) continue;
+        const double xm = 0.5 * (g->x_ref[b->i[k]] + g->x_ref[b->j[k]]);
+        const int m = (int)floor(xm / a->pitch);
+        if (m >= 0 && m < a->n_tri) a->bond_tri[k] = m;
+    }
+}
+
+void insitu_init(Insitu *a, const Sim *s, MarkerTracks *tracks)
+{
+    const Params *p = &s->p;
+    memset(a, 0, sizeof *a);
+    a->crack = p->analysis_crack;
+    a->stress = p->analysis_stress;
+    a->arrest = p->analysis_arrest;
+    a->beam = p->analysis_beam;
+    a->any = a->crack || a->stress || a->arrest || a->beam;
+    a->interval = p->analysis_interval;
+    a->onset_gap_m = p->analysis_onset_gap;
+    a->tracks = tracks;
+    a->pitch = 3.0 * s->lattice.pitch;
+    a->n_tri = s->lattice.nx / 3;
+    a->tri_failed = dem_calloc((size_t)(a->n_tri ? a->n_tri : 1), 1);
+    map_bonds_to_lambdas(a, s);
+    a->t_attached = a->saw_attached = a->t_onset = a->a_c = NAN;
+    if (a->stress) {
+        a->sxx = dem_calloc((size_t)s->g.n, sizeof(double));
+        a->syy = dem_calloc((size_t)s->g.n, sizeof(double));
+        a->sxy = dem_calloc((size_t)s->g.n, sizeof(double));
+    }
+}
+
+void insitu_free(Insitu *a)
+{
+    free(a->bond_tri);
+    free(a->tri_failed);
+    free(a->sxx);
+    free(a->syy);
+    free(a->sxy);
+    series_free(&a->ser);
+    memset(a, 0, sizeof *a);
+}
+
+/* ---- sampling ----------------------------------------------------------- */
+
+/* New breakages since the last sample mark their Lambda failed; the front
+ * is the end of the run of failed forms starting at the saw's end (x = 0). */
+static double wl_front(Insitu *a, const Sim *s)
+{
+    const Bonds *b = &s->b;
+    for (; a->log_seen < b->n_log; a->log_seen++) {
+        const int m = a->bond_tri[b->log[a->log_seen].bond];
+        if (m >= 0) a->tri_failed[m] = 1;
+    }
+    while (a->n_contig < a->n_tri && a->tri_failed[a->n_contig]) a->n_contig++;
+    return a->n_contig * a->pitch;
+}
+
+static void track_onset(Insitu *a, double t, double saw, double front)
+{
+    if (a->onset_found) return;
+    const double tip = fmax(saw, 0.0), lead = front - tip;
+    if (lead <= a->pitch) {
+        a->t_attached = t;
+        a->saw_attached = tip;
+    } else if (lead > a->onset_gap_m) {
+        a->onset_found = 1;
+        a->t_onset = t;
+        a->a_c = isnan(a->saw_attached) ? 0.0 : a->saw_attached;
+    }
+}
+
+void insitu_sample(Insitu *a, const Sim *s)
+{
+    if (a->stress) love_stress(s, a->sxx, a->syy, a->sxy);
+#pragma omp single
+    {
+        const Params *p = &s->p;
+        const double front = wl_front(a, s);
+        double smax = NAN, smax_x = NAN, sbeam = NAN;
+        if (a->stress) smax = love_surface_max(s, a->sxx, front, &smax_x);
+        if (a->beam) sbeam = beam_sigma_xx(p->slab_density, s->slab_thickness, p->geometry_slope_deg * M_PI / 180.0, front);
+        if (a->crack) track_onset(a, s->t, s->saw.x_tip, front);
+        series_add(&a->ser, s->t, s->saw.x_tip, front, smax, smax_x, sbeam);
+    }
+}
+
+void insitu_stress_map(Insitu *a, const Sim *s, const char *dir, double t_snap)
+{
+    if (!a->stress) return;
+    char name[64];
+    snprintf(name, sizeof name, "stress_%.3f.csv", t_snap);
+    love_write_map(s, a->sxx, s->p.analysis_map_spacing, dir, name);
+}
+
+/* ---- results ------------------------------------------------------------ */
+
+static void jnum(FILE *f, const char *key, double v, int last)
+{
+    if (isfinite(v)) fprintf(f, "    \"%s\": %.8g%s\n", key, v, last ? "" : ",");
+    else fprintf(f, "    \"%s\": null%s\n", key, last ? "" : ",");
+}
+
+static void write_series(const Insitu *a, const char *dir)
+{
+    AtomicFile af;
+    FILE *f = atomic_open(&af, dir, "analysis.csv");
+    fprintf(f, "t_s,saw_x_m,wl_front_x_m,sigma_xx_max_pa,sigma_xx_max_x_m,sigma_xx_beam_pa\n");
+    const Series *r = &a->ser;
+    for (int k = 0; k < r->n; k++)
+        fprintf(f, "%.6f,%.6f,%.6f,%.6g,%.6g,%.6g\n", r->t[k], r->saw_x[k], r->front_x[k], r->sxx_max[k], r->sxx_max_x[k],
+                r->sxx_beam[k]);
+    atomic_commit(&af);
+}
+
+/* Speed of the WL front: least squares over the samples after the onset
+ * while the front is between 10 % and 90 % of the column. */
+static double front_speed(const Insitu *a, double L)
+{
+    const Series *r = &a->ser;
+    double *t = dem_malloc((size_t)(r->n ? r->n : 1) * sizeof(double)), *x = dem_malloc((size_t)(r->n ? r->n : 1) * sizeof(double));
+    size_t m = 0;
+    for (int k = 0; k < r->n; k++)
+        if (a->onset_found && r->t[k] >= a->t_onset && r->front_x[k] > 0.1 * L && r->front_x[k] < 0.9 * L) {
+            if (m > 0 && x[m - 1] == r->front_x[k]) continue; /* one point per advance of the front */
+            t[m] = r->t[k];
+            x[m] = r->front_x[k];
+            m++;
+        }
+    double c0, c1 = NAN, v00, v01, v11, ss;
+    if (m < 3 || gsl_fit_linear(t, 1, x, 1, m, &c0, &c1, &v00, &v01, &v11, &ss) != 0) c1 = NAN;
+    free(t);
+    free(x);
+    return c1;
+}
+
+static void write_speed_files(const CrackSpeed *cs, const MarkerTracks *m, const char *dir)
+{
+    AtomicFile af;
+    FILE *f = atomic_open(&af, dir, "crack_speed.csv");
+    fprintf(f, "threshold_m,speed_mps,r2,n_fit,plateau\n");
+    for (int k = 0; k < cs->n_thr; k++)
+        fprintf(f, "%.6g,%.6g,%.6g,%d,%d\n", cs->thr[k], cs->speed[k], cs->r2[k], cs->n_fit[k],
+                k >= cs->plateau_lo && k <= cs->plateau_hi && cs->plateau_lo >= 0);
+    atomic_commit(&af);
+    f = atomic_open(&af, dir, "crack_tip.csv");
+    fprintf(f, "t_s,threshold_m,x_m\n");
+    for (int k = 0; k < cs->n_thr; k++) {
+        double *t, *x;
+        int n;
+        crack_tip_series(m, cs->thr[k], &t, &x, &n);
+        for (int q = 0; q < n; q++)
+            if (isfinite(x[q])) fprintf(f, "%.6g,%.6g,%.6g\n", t[q], cs->thr[k], x[q]);
+        free(t);
+        free(x);
+    }
+    atomic_commit(&af);
+}
+
+static void finish_crack(Insitu *a, const Sim *s, const char *dir, FILE *json)
+{
+    const Params *p = &s->p;
+    double thr[CS_MAX_THRESHOLDS];
+    int n_thr = p->analysis_thresholds.n;
+    if (n_thr > 0) memcpy(thr, p->analysis_thresholds.t, (size_t)n_thr * sizeof(double));
+    else n_thr = crack_auto_thresholds(a->tracks, thr);
+    CrackSpeed cs;
+    char err[512] = "";
+    memset(&cs, 0, sizeof cs);
+    cs.speed_mean = NAN;
+    if (n_thr > 0 && crack_speed(a->tracks, thr, n_thr, &cs, err, sizeof err) == 0) write_speed_files(&cs, a->tracks, dir);
+    jnum(json, "critical_length_m", a->a_c, 0);
+    jnum(json, "onset_time_s", a->t_onset, 0);
+    jnum(json, "crack_speed_mps", cs.speed_mean, 0);
+    jnum(json, "crack_speed_std_mps", cs.speed_std, 0);
+    fprintf(json, "    \"crack_speed_by_threshold\": [");
+    for (int k = 0; k < cs.n_thr; k++)
+        fprintf(json, "%s{\"threshold_m\": %.6g, \"speed_mps\": %s%.6g%s, \"plateau\": %s}", k ? ", " : "", cs.thr[k],
+                isfinite(cs.speed[k]) ? "" : "\"", cs.speed[k], isfinite(cs.speed[k]) ? "" : "\"",
+                k >= cs.plateau_lo && k <= cs.plateau_hi && cs.plateau_lo >= 0 ? "true" : "false");
+    fprintf(json, "],\n");
+    if (err[0]) fprintf(json, "    \"crack_speed_note\": \"%s\",\n", err);
+    jnum(json, "crack_speed_wl_front_mps", front_speed(a, s->column_length), 0);
+}
+
+static Arrest finish_arrest(const Sim *s)
+{
+    const SlabLattice *lt = &s->lattice;
+    const int nb = (lt->nx - 1) * lt->ny;
+    double *tb = dem_malloc((size_t)(nb > 0 ? nb : 1) * sizeof(double));
+    for (int k = 0; k < nb; k++) {
+        const int bond = lt->hbond[k];
+        tb[k] = bond >= 0 && !s->b.intact[bond] ? s->b.t_break[bond] : INFINITY;
+    }
+    Arrest r = arrest_detect(tb, lt->nx, lt->ny, lt->x0, lt->pitch, s->p.analysis_crack_depth);
+    free(tb);
+    return r;
+}
+
+static void finish_stress(const Insitu *a, FILE *json)
+{
+    const Series *r = &a->ser;
+    int best = -1;
+    for (int k = 0; k < r->n; k++)
+        if (isfinite(r->sxx_max[k]) && (best < 0 || r->sxx_max[k] > r->sxx_max[best])) best = k;
+    jnum(json, "sigma_xx_max_pa", best >= 0 ? r->sxx_max[best] : NAN, 0);
+    jnum(json, "sigma_xx_max_x_m", best >= 0 ? r->sxx_max_x[best] : NAN, 0);
+    jnum(json, "sigma_xx_max_time_s", best >= 0 ? r->t[best] : NAN, 0);
+}
+
+static void finish_beam(const Sim *s, double hc, FILE *json)
+{
+    const Params *p = &s->p;
+    const double psi = p->geometry_slope_deg * M_PI / 180.0, D = s->slab_thickness, rho = p->slab_density;
+    const double l0 = beam_touchdown_length(p->slab_youngs_modulus, D, hc, rho, psi);
+    double lstar = NAN;
+    const int none = beam_propagation_distance(rho, D, psi, p->slab_tensile_strength, 1e3, &lstar);
+    fprintf(json, "    \"beam_theory\": {\"l0_m\": ");
+    fprintf(json, isfinite(l0) ? "%.8g" : "null", l0);
+    const double smax = beam_sigma_xx(rho, D, psi, l0);
+    fprintf(json, ", \"sigma_xx_max_pa\": ");
+    fprintf(json, isfinite(smax) ? "%.8g" : "null", smax);
+    fprintf(json, ", \"propagation_distance_m\": ");
+    if (none == 0 && isfinite(lstar)) fprintf(json, "%.8g}", lstar);
+    else fprintf(json, "%s}", none == 1 ? "\"inf\"" : "null");
+    fprintf(json, ",\n");
+}
+
+void insitu_finish(Insitu *a, const Sim *s, const char *dir, FILE *json)
+{
+    write_series(a, dir);
+    const double hc = tracks_collapse_height(a->tracks);
+    fprintf(json, "{\n");
+    if (a->crack) finish_crack(a, s, dir, json);
+    if (a->arrest) {
+        const Arrest r = finish_arrest(s);
+        fprintf(json, "    \"outcome\": \"%s\",\n", r.outcome == ARREST_SF ? "SF" : "END");
+        jnum(json, "propagation_distance_m", r.l_star, 0);
+        jnum(json, "slab_fracture_time_s", r.t_fracture, 0);
+        fprintf(json, "    \"slab_cracks\": %d,\n", r.n_cracks);
+    }
+    if (a->stress) finish_stress(a, json);
+    if (a->beam) finish_beam(s, hc, json);
+    jnum(json, "collapse_height_m", hc, 0);
+    jnum(json, "elastic_wave_speed_mps", sqrt(s->p.slab_youngs_modulus / s->p.slab_density), 1);
+    fprintf(json, "  }");
+}

@@ -1,0 +1,64 @@
+/* insitu.h -- the in-situ analyses of a PST run, scheduled every
+ * analysis.interval steps inside the time-step loop (SPEC section 6).
+ *
+ * Reads the live grain, bond and contact arrays (never writes them):
+ *  - crack: the weak-layer front (furthest x up to which every Lambda form
+ *    has a broken bond, counted from the saw's end), the critical cut length
+ *    a_c (see below), and at the end the crack speed c(s) of the Appendix-A
+ *    method from the surface markers (analysis/crack_speed.c, the same code as
+ *    `pst speed`) and the speed of the WL front;
+ *  - stress: Love stress per grain, sigma_xx^m = the largest sigma_xx of the
+ *    slab's top row ahead of the WL front, and sigma_xx maps at the snapshot
+ *    times (analysis/love.c);
+ *  - arrest: at the end, the slab tensile crack from the break times of the
+ *    slab's horizontal bonds (analysis/arrest.c): SF or END, l*;
+ *  - beam: Eqs. 7, 8 with the measured collapse height (analysis/beam.c).
+ * Critical length: self-propagation starts when the WL front first leads the
+ * saw tip by more than analysis.onset_gap; a_c is the saw travel (tip x) at
+ * the last sample before that when the front was within one Lambda pitch of
+ * the tip (the crack was still attached to the saw).
+ */
+#ifndef SNOWDEM_INSITU_H
+#define SNOWDEM_INSITU_H
+
+#include <stdio.h>
+
+#include "crack_speed.h"
+#include "sim.h"
+
+typedef struct {
+    int n, cap;
+    double *t, *saw_x, *front_x, *sxx_max, *sxx_max_x, *sxx_beam;
+} Series;
+
+typedef struct {
+    int any;                /* at least one analysis named */
+    int crack, stress, arrest, beam, interval;
+    double onset_gap_m;
+    /* WL front */
+    int n_tri;
+    double pitch;           /* Lambda pitch (m) */
+    int *bond_tri;          /* Lambda index of each WL bond, -1 for others */
+    uint8_t *tri_failed;
+    int n_contig, log_seen;
+    /* critical length */
+    int onset_found;
+    double t_attached, saw_attached, t_onset, a_c;
+    /* stress */
+    double *sxx, *syy, *sxy;
+    Series ser;
+    MarkerTracks *tracks;   /* the markers as written to markers.csv */
+} Insitu;
+
+void insitu_init(Insitu *a, const Sim *s, MarkerTracks *tracks);
+void insitu_free(Insitu *a);
+/* Every thread of the team calls it at analysis steps (Love stress is a
+ * work-shared loop, the rest runs in one thread). */
+void insitu_sample(Insitu *a, const Sim *s);
+/* sigma_xx map at a snapshot time (stress analysis), DIR/stress_T.csv, from
+ * the stresses of the last sample (the run samples at every snapshot step). */
+void insitu_stress_map(Insitu *a, const Sim *s, const char *dir, double t_snap);
+/* Results: CSV files in dir and the body of summary.json's "analysis" object. */
+void insitu_finish(Insitu *a, const Sim *s, const char *dir, FILE *json);
+
+#endif
