@@ -685,3 +685,29 @@ int crack_auto_thresholds(const MarkerTracks *m, double *thr)
     crack_default_thresholds(0.1 * h, 0.8 * h, CS_AUTO_THRESHOLDS, thr);
     return CS_AUTO_THRESHOLDS;
 }
+
+/* ---- JSON --------------------------------------------------------------- */
+
+static void json_number(FILE *f, double v)
+{
+    if (isfinite(v)) fprintf(f, "%.8g", v);
+    else fprintf(f, "null");
+}
+
+void crack_speed_write_json(FILE *f, const CrackSpeed *cs, const char *indent)
+{
+    fprintf(f, "%s\"crack_speed_mps\": ", indent);
+    json_number(f, cs->speed_mean);
+    fprintf(f, ",\n%s\"crack_speed_std_mps\": ", indent);
+    json_number(f, cs->speed_std);
+    fprintf(f, ",\n%s\"crack_speed_by_threshold\": [", indent);
+    for (int k = 0; k < cs->n_thr; k++) {
+        const int plateau = cs->plateau_lo >= 0 && k >= cs->plateau_lo && k <= cs->plateau_hi;
+        fprintf(f, "%s{\"threshold_m\": %.6g, \"speed_mps\": ", k ? ", " : "", cs->thr[k]);
+        json_number(f, cs->speed[k]);
+        fprintf(f, ", \"r2\": ");
+        json_number(f, cs->r2[k]);
+        fprintf(f, ", \"points\": %d, \"plateau\": %s}", cs->n_fit[k], plateau ? "true" : "false");
+    }
+    fprintf(f, "],\n");
+}

@@ -14,6 +14,7 @@
 #define SNOWDEM_CRACK_SPEED_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 typedef struct {
     int n, cap;
@@ -59,5 +60,9 @@ double tracks_collapse_height(const MarkerTracks *m);
  * positive). */
 #define CS_AUTO_THRESHOLDS 8
 int crack_auto_thresholds(const MarkerTracks *m, double *thr);
+/* The JSON members crack_speed_mps, crack_speed_std_mps and
+ * crack_speed_by_threshold (a list), each line prefixed by indent, each
+ * followed by a comma (the caller closes the object).  NAN -> null. */
+void crack_speed_write_json(FILE *f, const CrackSpeed *cs, const char *indent);
 
 #endif

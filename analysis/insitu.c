@@ -220,14 +220,7 @@ static void finish_crack(Insitu *a, const Sim *s, const char *dir, FILE *json)
     if (n_thr > 0 && crack_speed(a->tracks, thr, n_thr, &cs, err, sizeof err) == 0) write_speed_files(&cs, a->tracks, dir);
     jnum(json, "critical_length_m", a->a_c, 0);
     jnum(json, "onset_time_s", a->t_onset, 0);
-    jnum(json, "crack_speed_mps", cs.speed_mean, 0);
-    jnum(json, "crack_speed_std_mps", cs.speed_std, 0);
-    fprintf(json, "    \"crack_speed_by_threshold\": [");
-    for (int k = 0; k < cs.n_thr; k++)
-        fprintf(json, "%s{\"threshold_m\": %.6g, \"speed_mps\": %s%.6g%s, \"plateau\": %s}", k ? ", " : "", cs.thr[k],
-                isfinite(cs.speed[k]) ? "" : "\"", cs.speed[k], isfinite(cs.speed[k]) ? "" : "\"",
-                k >= cs.plateau_lo && k <= cs.plateau_hi && cs.plateau_lo >= 0 ? "true" : "false");
-    fprintf(json, "],\n");
+    crack_speed_write_json(json, &cs, "    ");
     if (err[0]) fprintf(json, "    \"crack_speed_note\": \"%s\",\n", err);
     jnum(json, "crack_speed_wl_front_mps", front_speed(a, s->column_length), 0);
 }

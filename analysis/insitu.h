@@ -31,7 +31,7 @@ typedef struct {
     double *t, *saw_x, *front_x, *sxx_max, *sxx_max_x, *sxx_beam;
 } Series;
 
-typedef struct {
+typedef struct Insitu {
     int any;                /* at least one analysis named */
     int crack, stress, arrest, beam, interval;
     double onset_gap_m;

@@ -5,6 +5,7 @@
  * step bounded; only then is the output directory created.  Bad input exits
  * with status 2 and one message naming file, line, key and allowed range.
  */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,6 +16,8 @@
 
 #include "atomic.h"
 #include "calibrate.h"
+#include "crack_speed.h"
+#include "critical.h"
 #include "error.h"
 #include "params.h"
 #include "run.h"
@@ -26,6 +29,9 @@ static void usage(FILE *f)
             "usage: pst run SCENE.ini [--out DIR] [--threads N] [--set section.key=value]... [--quiet]\n"
             "       pst calibrate slab SCENE.ini [--out DIR] [--set ...]...\n"
             "       pst calibrate weak-layer SCENE.ini [--out DIR] [--triangles N] [--set ...]...\n"
+            "       pst speed MARKERS.csv [--json] [--thresholds S1,S2,...]\n"
+            "       pst critical-length SCENE.ini [--set ...]...      a_c by bisection on the saw's stop\n"
+            "       pst calibrate critical-length SCENE.ini --target A_C [--set ...]...\n"
             "       pst --list-keys      all scene keys with defaults, ranges and units (Markdown)\n"
             "       pst --help\n\n"
             "Runs a numerical propagation saw test (2D DEM after Gaume et al. 2015) described by\n"
@@ -43,6 +49,7 @@ static int bad_input(const char *msg)
 typedef struct {
     const char *scene, *out;
     int threads, quiet, triangles;
+    double target;
     const char *sets[256];
     int n_sets;
 } Cli;
@@ -76,6 +83,13 @@ static int parse_cli(int argc, char **argv, int first, Cli *cli, char *err, size
                 return 1;
             }
             cli->triangles = (int)v;
+        } else if (!strcmp(a, "--target") && has_value) {
+            char *end;
+            cli->target = strtod(argv[++k], &end);
+            if (*end || !(cli->target > 0.0 && cli->target < 50.0)) {
+                snprintf(err, len, "--target %s: allowed 0 .. 50 m", argv[k]);
+                return 1;
+            }
         } else if (!strcmp(a, "--quiet")) cli->quiet = 1;
         else if (a[0] == '-' ) {
             snprintf(err, len, "unknown or incomplete option '%s' (see pst --help)", a);
@@ -125,7 +139,7 @@ static int cmd_calibrate(int argc, char **argv)
     char err[2048], out[4096];
     const char *what = argc > 2 ? argv[2] : "";
     int slab = !strcmp(what, "slab"), wl = !strcmp(what, "weak-layer");
-    if (!slab && !wl) return bad_input("pst calibrate needs 'slab' or 'weak-layer' (see pst --help)");
+    if (!slab && !wl) return bad_input("pst calibrate needs 'slab', 'weak-layer' or 'critical-length' (see pst --help)");
     if (parse_cli(argc, argv, 3, &cli, err, sizeof err)) return bad_input(err);
     static Params p;
     if (load_params(&cli, &p, err, sizeof err)) return bad_input(err);
@@ -143,6 +157,95 @@ static int cmd_calibrate(int argc, char **argv)
     o.scene_path = cli.scene;
     o.wl_triangles = cli.triangles;
     return slab ? calibrate_slab(&p, &o, out) : calibrate_weak_layer(&p, &o, out);
+}
+
+/* Thresholds "a,b,c" (m), ascending and positive. */
+static int parse_thresholds(const char *text, double *thr, int *n, char *err, size_t len)
+{
+    *n = 0;
+    const char *p = text;
+    while (*p) {
+        char *end;
+        double v = strtod(p, &end);
+        if (end == p || !(v > 0.0) || (*n > 0 && v <= thr[*n - 1]) || *n == CS_MAX_THRESHOLDS) {
+            snprintf(err, len, "--thresholds %s: expected up to %d ascending positive numbers (m), e.g. 0.002,0.004,0.008",
+                     text, CS_MAX_THRESHOLDS);
+            return 1;
+        }
+        thr[(*n)++] = v;
+        p = *end == ',' ? end + 1 : end;
+        if (*end && *end != ',') { snprintf(err, len, "--thresholds %s: '%s' is not a number", text, end); return 1; }
+    }
+    return 0;
+}
+
+static void print_speed_text(const char *path, const CrackSpeed *cs, double hc)
+{
+    printf("%s: crack speed c = %.2f m/s (std %.2f over the plateau thresholds), collapse height %.4g m\n", path,
+           cs->speed_mean, cs->speed_std, hc);
+    printf("  threshold_mm  c(s)_m/s      r2  points plateau\n");
+    for (int k = 0; k < cs->n_thr; k++)
+        printf("  %11.3f  %8.2f  %6.4f  %6d  %s\n", 1e3 * cs->thr[k], cs->speed[k], cs->r2[k], cs->n_fit[k],
+               cs->plateau_lo >= 0 && k >= cs->plateau_lo && k <= cs->plateau_hi ? "yes" : "");
+}
+
+/* pst speed: the in-run crack-speed method on marker tracks from a file. */
+static int cmd_speed(int argc, char **argv)
+{
+    char err[1024];
+    const char *path = NULL;
+    int json = 0, n_thr = 0;
+    double thr[CS_MAX_THRESHOLDS];
+    for (int k = 2; k < argc; k++) {
+        if (!strcmp(argv[k], "--json")) json = 1;
+        else if (!strcmp(argv[k], "--thresholds") && k + 1 < argc) {
+            if (parse_thresholds(argv[++k], thr, &n_thr, err, sizeof err)) return bad_input(err);
+        } else if (argv[k][0] == '-') {
+            snprintf(err, sizeof err, "unknown or incomplete option '%s' (see pst --help)", argv[k]);
+            return bad_input(err);
+        } else if (!path) path = argv[k];
+        else return bad_input("pst speed takes one marker file");
+    }
+    if (!path) return bad_input("pst speed needs a marker file (columns x_m, t_s, dy_m; see README)");
+    MarkerTracks m;
+    tracks_init(&m);
+    if (tracks_read_csv(path, &m, err, sizeof err)) {
+        tracks_free(&m);
+        return bad_input(err);
+    }
+    const double hc = tracks_collapse_height(&m);
+    if (n_thr == 0) n_thr = crack_auto_thresholds(&m, thr);
+    CrackSpeed cs;
+    memset(&cs, 0, sizeof cs);
+    cs.speed_mean = cs.speed_std = NAN;
+    int bad = n_thr == 0 || crack_speed(&m, thr, n_thr, &cs, err, sizeof err);
+    if (n_thr == 0) snprintf(err, sizeof err, "%s: no marker moved: no thresholds, no speed", path);
+    if (json) {
+        printf("{\n");
+        crack_speed_write_json(stdout, &cs, "  ");
+        printf("  \"collapse_height_m\": ");
+        printf(isfinite(hc) ? "%.8g" : "null", hc);
+        printf(",\n  \"markers_file\": \"%s\"\n}\n", path);
+    } else if (!bad) print_speed_text(path, &cs, hc);
+    if (bad) fprintf(stderr, "pst: %s\n", err);
+    tracks_free(&m);
+    return bad ? DEM_EXIT_RUNTIME : 0;
+}
+
+static int cmd_critical(int argc, char **argv, int calibrate)
+{
+    Cli cli;
+    char err[2048];
+    if (parse_cli(argc, argv, calibrate ? 3 : 2, &cli, err, sizeof err)) return bad_input(err);
+    static Params p;
+    if (load_params(&cli, &p, err, sizeof err)) return bad_input(err);
+    if (calibrate && !(cli.target > 0.0)) return bad_input("pst calibrate critical-length needs --target A_C (m), e.g. --target 0.15");
+    if (cli.threads > 0) {
+#ifdef _OPENMP
+        omp_set_num_threads(cli.threads);
+#endif
+    }
+    return calibrate ? critical_calibrate(&p, cli.scene, cli.target) : critical_bisect_cmd(&p, cli.scene);
 }
 
 static int cmd_run(int argc, char **argv)
@@ -188,7 +291,12 @@ int main(int argc, char **argv)
         return 0;
     }
     if (!strcmp(argv[1], "run")) return cmd_run(argc, argv);
-    if (!strcmp(argv[1], "calibrate")) return cmd_calibrate(argc, argv);
+    if (!strcmp(argv[1], "calibrate")) {
+        if (argc > 2 && !strcmp(argv[2], "critical-length")) return cmd_critical(argc, argv, 1);
+        return cmd_calibrate(argc, argv);
+    }
+    if (!strcmp(argv[1], "speed")) return cmd_speed(argc, argv);
+    if (!strcmp(argv[1], "critical-length")) return cmd_critical(argc, argv, 0);
     fprintf(stderr, "pst: error: unknown command '%s' (see pst --help)\n", argv[1]);
     return DEM_EXIT_BADINPUT;
 }

@@ -359,9 +359,9 @@ static void test_set_malformed(void **state)
 /* ---- contradictory settings ---------------------------------------------------- */
 
 /* The cross-key checks name the keys and the bound.  The values come from the
- * scene file, so the message should also name that file.
- * (main.c prefixes params_check() and run_prepare() messages with the scene
- * path; it did not at first, and this test found it.) */
+ * scene file (or --set), so the message also names the scene.  (Before main.c
+ * prefixed cross-key and run_prepare() messages with the scene path, the
+ * scene-path assertions below failed.) */
 static void expect_contradiction(const Case *c, const char *const *frags)
 {
     Result r = expect_bad_input_(ARGS("run", c->scene, "--out", c->out), c->out, frags);

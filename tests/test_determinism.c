@@ -233,7 +233,7 @@ static int setup(void **state)
     const char *name = *state ? (const char *)*state : "a test";
     snprintf(g_timeout_msg, sizeof g_timeout_msg,
              "\ntest_determinism: %s did not finish within %u s: the threads are probably "
-             "deadlocked (see ENGINE BUG? in tests/test_determinism.c)\n", name, g_timeout_s);
+             "deadlocked (work-sharing constructs met in different orders)\n", name, g_timeout_s);
     *state = NULL;
     signal(SIGALRM, on_alarm);
     alarm(g_timeout_s);

@@ -220,6 +220,48 @@ static void draw_plots(const Sim *s, const char *dir)
     if (system(cmd) != 0) fprintf(stderr, "pst: warning: gnuplot failed for fig7 (see %s/plots.log)\n", dir);
 }
 
+void run_until(Sim *s, double t_end, Insitu *ana, const RunHooks *h)
+{
+    int stop = 0, hook_stop = 0;
+    /* one parallel region around the whole loop (STYLE 10): no fork/join per stage */
+#pragma omp parallel shared(stop, hook_stop)
+    for (;;) {
+#pragma omp single
+        stop = !(s->t < t_end - 0.5 * s->dt) || run_interrupted || hook_stop;
+        if (stop) break;
+        step_once(s);
+        /* analyses at their interval and when the hook asks (all threads
+         * decide alike: step, t and the hook's state are shared and settled) */
+        if (ana && ana->any && (s->step % ana->interval == 0 || (h->sample_now && h->sample_now(s, h->ctx))))
+            insitu_sample(ana, s);
+#pragma omp single
+        hook_stop = h->after_step ? h->after_step(s, h->ctx) : 0;
+    }
+}
+
+/* The PST run's hooks: outputs, snapshots, progress. */
+typedef struct {
+    Streams *st;
+    const char *dir;
+    const RunOptions *opt;
+    double wall0, last_bar, t_end;
+} PstHook;
+
+static int pst_sample_now(const Sim *s, void *ctx) { return snapshot_due(s, ((PstHook *)ctx)->st); }
+
+static int pst_after_step(Sim *s, void *ctx)
+{
+    PstHook *h = ctx;
+    double t0 = now();
+    write_outputs_due(s, h->st, h->dir);
+    s->timer[T_OUTPUT] += now() - t0;
+    if (h->opt->progress && now() - h->last_bar > 0.25) {
+        progress_bar(s, h->t_end, h->wall0, 0);
+        h->last_bar = now();
+    }
+    return 0;
+}
+
 int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
 {
     const char *dir = opt->out_dir;
@@ -237,30 +279,10 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
     timeseries_header(atomic_open(&st.ts, dir, "timeseries.csv"));
     markers_write_header(atomic_open(&st.mk, dir, "markers.csv"));
     const double t_end = s->p.run_t_end;
-    double last_bar = 0.0;
     write_outputs_due(s, &st, dir);
-    int stop = 0;
-    /* one parallel region around the whole loop (STYLE 10): no fork/join per stage */
-#pragma omp parallel shared(stop, last_bar)
-    for (;;) {
-#pragma omp single
-        stop = !(s->t < t_end - 0.5 * s->dt) || run_interrupted;
-        if (stop) break;
-        step_once(s);
-        /* analyses at their interval and at snapshot steps (all threads
-         * decide alike: step, t and next_snap are shared and settled) */
-        if (st.ana.any && (s->step % st.ana.interval == 0 || snapshot_due(s, &st))) insitu_sample(&st.ana, s);
-#pragma omp single
-        {
-            double t0 = now();
-            write_outputs_due(s, &st, dir);
-            s->timer[T_OUTPUT] += now() - t0;
-            if (opt->progress && now() - last_bar > 0.25) {
-                progress_bar(s, t_end, wall0, 0);
-                last_bar = now();
-            }
-        }
-    }
+    PstHook hk = {&st, dir, opt, wall0, 0.0, t_end};
+    RunHooks hooks = {pst_sample_now, pst_after_step, &hk};
+    run_until(s, t_end, &st.ana, &hooks);
     if (opt->progress) progress_bar(s, t_end, wall0, 1);
     int ok = atomic_commit(&st.ts) == 0;
     ok &= atomic_commit(&st.mk) == 0;

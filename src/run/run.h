@@ -26,6 +26,20 @@ void run_settle(Sim *s);
 /* The whole run with outputs in opt->out_dir.  Returns the exit status. */
 int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt);
 
+/* Hooks of run_until: sample_now (read-only, evaluated by every thread on
+ * shared state, so all decide alike) asks for an analysis sample at this
+ * step; after_step runs in one thread after each step and returns 1 to stop. */
+struct Insitu;
+typedef struct {
+    int (*sample_now)(const Sim *s, void *ctx);
+    int (*after_step)(Sim *s, void *ctx);
+    void *ctx;
+} RunHooks;
+
+/* Step from the current time to t_end inside one parallel region, sampling
+ * the analyses (may be NULL) at their interval. */
+void run_until(Sim *s, double t_end, struct Insitu *ana, const RunHooks *h);
+
 /* Set by SIGINT/SIGTERM: the run stops at the next step and commits its outputs. */
 extern volatile int run_interrupted;
 

@@ -1,0 +1,122 @@
+/* critical.c -- see critical.h. */
+#include "critical.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "insitu.h"
+#include "run.h"
+#include "scene.h"
+
+#define CRIT_SPEED_MIN 10.0  /* m/s: the slowest crack we wait for to cross the column */
+
+typedef struct {
+    Insitu *ana;
+    double cut, lead, L;
+} TrialHook;
+
+/* Stop as soon as the answer is known: the front has run away. */
+static int trial_after_step(Sim *s, void *ctx)
+{
+    (void)s;
+    const TrialHook *h = ctx;
+    const Series *r = &h->ana->ser;
+    if (r->n == 0) return 0;
+    const double front = r->front_x[r->n - 1];
+    return front > h->cut + h->lead || front >= h->L - 1e-9;
+}
+
+int critical_trial(const Params *p, double cut, double *front, double *ac_inrun)
+{
+    static Sim s;
+    memset(&s, 0, sizeof s);
+    s.p = *p;
+    s.p.saw_stop_x = cut;
+    s.p.analysis_crack = 1;
+    s.p.analysis_stress = s.p.analysis_arrest = s.p.analysis_beam = 0;
+    TimestepReport tr;
+    char err[1024];
+    if (run_prepare(&s, &tr, err, sizeof err)) {
+        fprintf(stderr, "pst: error: %s\n", err);
+        sim_free(&s);
+        return -1;
+    }
+    run_settle(&s);
+    static Insitu ana;
+    insitu_init(&ana, &s, NULL);
+    TrialHook h = {&ana, cut, 3.0 * p->analysis_onset_gap, s.column_length};
+    RunHooks hooks = {NULL, trial_after_step, &h};
+    const double t_saw = (cut - p->saw_start_x) / p->saw_speed;
+    run_until(&s, t_saw + s.column_length / CRIT_SPEED_MIN + 0.05, &ana, &hooks);
+    *front = ana.ser.n ? ana.ser.front_x[ana.ser.n - 1] : 0.0;
+    *ac_inrun = ana.a_c;
+    const int propagates = *front > cut + h.lead || *front >= s.column_length - 1e-9;
+    insitu_free(&ana);
+    sim_free(&s);
+    return propagates;
+}
+
+double critical_bisect(const Params *p, double tol, int *runs)
+{
+    double front, ac, lo = 0.0, hi = 0.5 * p->geometry_column_length;
+    *runs = 0;
+    int r = critical_trial(p, hi, &front, &ac);
+    (*runs)++;
+    if (r <= 0) return NAN;
+    while (hi - lo > tol) {
+        const double mid = 0.5 * (lo + hi);
+        r = critical_trial(p, mid, &front, &ac);
+        (*runs)++;
+        if (r < 0) return NAN;
+        if (r) hi = mid;
+        else lo = mid;
+    }
+    return hi;
+}
+
+int critical_bisect_cmd(const Params *p, const char *scene)
+{
+    int runs;
+    double front, ac_inrun;
+    critical_trial(p, 0.5 * p->geometry_column_length, &front, &ac_inrun);
+    const double ac = critical_bisect(p, 0.01, &runs);
+    printf("{\n  \"scene\": \"%s\",\n  \"critical_length_bisection_m\": ", scene);
+    printf(isfinite(ac) ? "%.4f" : "null", ac);
+    printf(",\n  \"bisection_tolerance_m\": 0.01,\n  \"trial_runs\": %d,\n  \"critical_length_inrun_m\": ", runs);
+    printf(isfinite(ac_inrun) ? "%.4f" : "null", ac_inrun);
+    printf("\n}\n");
+    return isfinite(ac) ? 0 : 3;
+}
+
+/* In-run a_c of one full saw pass at WL strength sc (Pa). */
+static double inrun_ac(const Params *p, double sc)
+{
+    Params q = *p;
+    q.weak_layer_compressive_strength = sc;
+    double front, ac;
+    critical_trial(&q, 0.5 * q.geometry_column_length, &front, &ac);
+    return ac;
+}
+
+int critical_calibrate(const Params *p, const char *scene, double target)
+{
+    double lo = 0.2 * p->weak_layer_compressive_strength, hi = 5.0 * p->weak_layer_compressive_strength;
+    double a_lo = inrun_ac(p, lo), a_hi = inrun_ac(p, hi);
+    int runs = 2;
+    if (!(a_lo <= target) || !(isnan(a_hi) || a_hi >= target)) {
+        fprintf(stderr, "pst: error: %s: a_c = %.3f m at sigma_c^WL = %.0f Pa and %.3f m at %.0f Pa do not bracket the "
+                        "target %.3f m\n", scene, a_lo, lo, a_hi, hi, target);
+        return 3;
+    }
+    for (; runs < 40 && hi / lo > 1.005; runs++) {
+        const double mid = sqrt(lo * hi), a = inrun_ac(p, mid);
+        if (isnan(a) || a >= target) hi = mid;
+        else lo = mid;
+    }
+    const double sc = sqrt(lo * hi), a_found = inrun_ac(p, sc);
+    printf("{\n  \"scene\": \"%s\",\n  \"target_critical_length_m\": %.4f,\n", scene, target);
+    printf("  \"compressive_strength_pa\": %.6g,\n  \"critical_length_m\": %.4f,\n  \"runs\": %d\n}\n", sc, a_found, runs + 1);
+    fprintf(stderr, "pst: set weak_layer.compressive_strength = %.6g (a_c = %.3f m, target %.3f m)\n", sc, a_found, target);
+    return 0;
+}
