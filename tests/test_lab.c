@@ -24,7 +24,13 @@
  *     density such that rho g D = 700 Pa < sigma_c^WL = 750 Pa, breaks no
  *     weak-layer or interface bond while settling nor in the following 1 s
  *     of simulated time; the counter-check at rho g D = 850 Pa > 750 Pa must
- *     break weak-layer bonds (so the first check can fail).
+ *     break weak-layer bonds (so the first check can fail).  The margin of
+ *     the 700 Pa check is small: with the default settling (gravity ramped
+ *     over 0.03 s) the weak layer first breaks between 700 and 705 Pa (slow
+ *     ramp, settle_time 0.5 s: between 705 and 710 Pa), i.e. where the slab's
+ *     weight plus the weak layer's own weight (36 Pa, carried by the Lambda
+ *     feet too) reaches the rig's sigma_c = 751 Pa; measured once while
+ *     writing this test, not asserted.
  * Why: the PST's outcome hangs on the slab's stiffness and strength and on
  * the weak layer's envelope; the user gives macroscopic values and trusts
  * the program's micro parameters to deliver them.

@@ -8,13 +8,13 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-#include <unistd.h>
 
 #include "atomic.h"
 #include "lab.h"
 #include "micro.h"
+#include "plot.h"
 
-#define ROOT_REL_TOL 2e-3
+#define ROOT_REL_TOL 5e-4
 #define ROOT_MAX_ITER 40
 
 static double wall_now(void)
@@ -36,18 +36,6 @@ void calibrate_defaults(CalibrateOptions *o)
 
 static double rel_err(double measured, double target) { return measured / target - 1.0; }
 
-/* gnuplot script plots/NAME with dir set; a failure is a warning only. */
-static void draw(const char *dir, const char *script)
-{
-    char exe[4096], cmd[8192];
-    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n <= 0) return;
-    exe[n] = '\0';
-    char *slash = strrchr(exe, '/');
-    if (slash) *slash = '\0';
-    snprintf(cmd, sizeof cmd, "gnuplot -e \"dir='%s'\" '%s/../plots/%s' 2>>'%s/plots.log'", dir, exe, script, dir);
-    if (system(cmd) != 0) fprintf(stderr, "pst: warning: gnuplot failed for %s (see %s/plots.log)\n", script, dir);
-}
 
 static void json_num(FILE *f, const char *key, double v, const char *tail)
 {
@@ -122,7 +110,7 @@ int calibrate_slab(const Params *p, const CalibrateOptions *o, const char *dir)
         curve_free(&rt[k].tension);
         curve_free(&rt[k].compression);
     }
-    draw(dir, "calib_slab.gp");
+    plot_run(dir, "", "calib_slab.gp");
     return bad ? 3 : 0;
 }
 
@@ -278,6 +266,6 @@ int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char 
     printf("  envelope (angle, normal Pa, shear Pa):\n");
     for (int k = 0; k < n; k++) printf("    %5.1f  %8.1f  %8.1f\n", env[k].angle_deg, env[k].normal_pa, env[k].shear_pa);
     printf("  linearity (sigma_c^WL x2): max deviation %.2f %%\n", 100 * lin_max);
-    draw(dir, "calib_envelope.gp");
+    plot_run(dir, "", "calib_envelope.gp");
     return fail ? 3 : 0;
 }

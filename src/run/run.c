@@ -20,6 +20,7 @@
 #include "markers.h"
 #include "micro.h"
 #include "neigh.h"
+#include "plot.h"
 #include "record.h"
 #include "saw.h"
 #include "scene.h"
@@ -195,29 +196,42 @@ static void on_signal(int sig)
     run_interrupted = 1;
 }
 
-static void draw_plots(const Sim *s, const char *dir)
+/* WL front at time t from the analysis series (NAN without it). */
+static double front_at(const Insitu *a, double t)
 {
-    char exe[4096], cmd[16384];
-    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-    if (n <= 0) return;
-    exe[n] = '\0';
-    char *slash = strrchr(exe, '/');
-    if (slash) *slash = '\0';
-    snprintf(cmd, sizeof cmd, "gnuplot -e \"dir='%s'\" '%s/../plots/fig8_markers.gp' 2>>'%s/plots.log'", dir, exe, dir);
-    if (system(cmd) != 0) fprintf(stderr, "pst: warning: gnuplot failed for fig8 (see %s/plots.log)\n", dir);
+    double x = NAN;
+    for (int k = 0; k < a->ser.n && a->ser.t[k] <= t + 1e-12; k++) x = a->ser.front_x[k];
+    return x;
+}
+
+static void draw_plots(const Sim *s, const Streams *st, const char *dir)
+{
+    char vars[4096], one[256];
+    plot_run(dir, "", "fig8_markers.gp");
     const TimeList *sn = &s->p.output_snapshot_times;
-    if (sn->n == 0) return;
-    char files[4096] = "", times[2048] = "";
-    for (int k = 0; k < sn->n; k++) {
-        char one[64];
-        snprintf(one, sizeof one, "%ssnap_%.3f.csv", k ? " " : "", sn->t[k]);
-        strncat(files, one, sizeof files - strlen(files) - 1);
-        snprintf(one, sizeof one, "%s%.3f", k ? " " : "", sn->t[k]);
-        strncat(times, one, sizeof times - strlen(times) - 1);
+    if (sn->n > 0) {
+        char files[2048] = "", times[1024] = "";
+        for (int k = 0; k < sn->n; k++) {
+            snprintf(one, sizeof one, "%ssnap_%.3f.csv", k ? " " : "", sn->t[k]);
+            strncat(files, one, sizeof files - strlen(files) - 1);
+            snprintf(one, sizeof one, "%s%.3f", k ? " " : "", sn->t[k]);
+            strncat(times, one, sizeof times - strlen(times) - 1);
+        }
+        snprintf(vars, sizeof vars, "files='%s'; times='%s'", files, times);
+        plot_run(dir, vars, "fig7_snapshots.gp");
     }
-    snprintf(cmd, sizeof cmd, "gnuplot -e \"dir='%s'; files='%s'; times='%s'\" '%s/../plots/fig7_snapshots.gp' 2>>'%s/plots.log'",
-             dir, files, times, exe, dir);
-    if (system(cmd) != 0) fprintf(stderr, "pst: warning: gnuplot failed for fig7 (see %s/plots.log)\n", dir);
+    if (st->ana.crack) plot_run(dir, "", "figA1_speed.gp");
+    for (int k = 0; st->ana.stress && k < sn->n; k++) {
+        const double xt = front_at(&st->ana, sn->t[k]);
+        snprintf(vars, sizeof vars, "file='stress_%.3f.csv'; t=%.3f; xtip=%.4f", sn->t[k], sn->t[k], isfinite(xt) ? xt : NAN);
+        if (!isfinite(xt)) snprintf(vars, sizeof vars, "file='stress_%.3f.csv'; t=%.3f", sn->t[k], sn->t[k]);
+        plot_run(dir, vars, "fig14_stress.gp");
+    }
+    if (st->ana.any) {
+        if (isfinite(s->p.slab_tensile_strength)) snprintf(vars, sizeof vars, "sigma_t=%.6g", s->p.slab_tensile_strength);
+        else vars[0] = '\0';
+        plot_run(dir, vars, "fig_analysis.gp");
+    }
 }
 
 void run_until(Sim *s, double t_end, Insitu *ana, const RunHooks *h)
@@ -291,12 +305,13 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
     ok &= record_write_breaks(s, dir) == 0;
     ok &= record_write_summary(s, tr, &rec, dir) == 0;
     free(analysis);
+    if (s->p.output_plots && !run_interrupted) draw_plots(s, &st, dir);
     markers_free(&st.markers);
     tracks_free(&st.tracks);
     insitu_free(&st.ana);
-    if (s->p.output_plots && !run_interrupted) draw_plots(s, dir);
+    if (run_interrupted) fprintf(stderr, "pst: INTERRUPTED at t = %.4f s: outputs are complete up to that time\n", s->t);
     fprintf(stderr, "pst: %s %d grains, %d bonds (%d broken), %ld steps of %.3g s, %.1f s wall -> %s\n",
-            run_interrupted ? "INTERRUPTED at t = ..." : "done:", s->g.n, s->b.n,
+            run_interrupted ? "stopped:" : "done:", s->g.n, s->b.n,
             s->b.n_broken[BOND_SLAB] + bonds_broken_weak_layer(&s->b), s->step - step0, s->dt, rec.wall_time_s, dir);
     if (run_interrupted) return 130;
     return ok ? 0 : 3;
