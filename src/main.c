@@ -259,9 +259,6 @@ static int cmd_run(int argc, char **argv)
     int threads = cli.threads > 0 ? cli.threads : p->run_threads;
 #ifdef _OPENMP
     if (threads > 0) omp_set_num_threads(threads);
-    sim.threads = omp_get_max_threads();
-#else
-    sim.threads = 1;
 #endif
     TimestepReport tr;
     if (run_prepare(&sim, &tr, err, sizeof err)) {

@@ -558,7 +558,9 @@ static void test_tiny_run(void **state)
                                         "\"threads\"", "\"effects\"", "\"porosity\"", "\"analysis\"" };
     for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) tu_assert_contains(json, keys[k]);
     tu_assert_contains(json, "\"interrupted\": false");
-    tu_assert_contains(json, "\"threads\": 2,");
+    /* a scene this small runs on one thread whatever the machine has
+     * (src/run/run.c, RUN_PARALLEL_MIN_GRAINS), and the record says so */
+    tu_assert_contains(json, "\"threads\": 1,");
     assert_int_equal(json[0], '{');
     assert_true(ends_with(json, "}\n"));
     free(json);

@@ -28,6 +28,10 @@ for th in 1 2; do run_case "default, slab fracture not named" "$th" --set run.t_
     --set effects.slab_fracture=off; done
 for th in 1 2; do run_case "default, no saw (settle + rest)" "$th" --set run.t_end="$T_END" \
     --set effects.saw=off; done
+for n in 1 10 100; do run_case "default, analyses every $n steps" 1 --set run.t_end="$T_END" \
+    --set analysis.interval=$n; done
+run_case "default, no analysis named" 1 --set run.t_end="$T_END" --set analysis.crack=off \
+    --set analysis.stress=off --set analysis.arrest=off --set analysis.beam=off
 s1=$(field "$OUT/long column (L=10 m, D=0.5 m)-1" particle_steps_per_second)
 s2=$(field "$OUT/long column (L=10 m, D=0.5 m)-2" particle_steps_per_second)
 awk -v a="$s1" -v b="$s2" 'BEGIN { if (a > 0) printf "2-thread speed-up on the long column: %.2f\n", b / a }'

@@ -29,6 +29,12 @@
 
 volatile int run_interrupted = 0;
 
+/* Below this many mobile grains a step is ~30 us and its ten barriers cost a
+ * good part of what a second thread saves (default PST, idle machine: 2.75 s
+ * on 1 thread, 2.2 s on 2); on a busy machine 2 threads there took 109 s
+ * against 2.8 s, so small scenes run on one thread. */
+#define RUN_PARALLEL_MIN_GRAINS 4000
+
 static double now(void)
 {
 #ifdef _OPENMP
@@ -38,6 +44,30 @@ static double now(void)
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 #endif
+}
+
+int run_team_size(const Sim *s)
+{
+#ifdef _OPENMP
+    return s->g.n_mobile >= RUN_PARALLEL_MIN_GRAINS ? omp_get_max_threads() : 1;
+#else
+    (void)s;
+    return 1;
+#endif
+}
+
+/* A second thread only helps when a core is free for it. */
+static void warn_if_busy(int threads)
+{
+    FILE *f = fopen("/proc/loadavg", "r");
+    double load = 0.0;
+    if (!f) return;
+    int ok = fscanf(f, "%lf", &load) == 1;
+    fclose(f);
+    const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    if (ok && threads > 1 && load > (double)(cores - threads) + 1.0)
+        fprintf(stderr, "pst: warning: load average %.1f on %ld cores: %d threads may run far slower than 1 "
+                        "(barriers wait for descheduled threads); consider --threads 1\n", load, cores, threads);
 }
 
 int run_prepare(Sim *s, TimestepReport *tr, char *err, size_t errlen)
@@ -60,6 +90,8 @@ int run_prepare(Sim *s, TimestepReport *tr, char *err, size_t errlen)
     }
     s->dt_crit = tr->dt_crit;
     s->dt = p->run_dt_factor * tr->dt_crit;
+    s->threads = run_team_size(s);
+    warn_if_busy(s->threads);
     return 0;
 }
 
@@ -237,8 +269,9 @@ static void draw_plots(const Sim *s, const Streams *st, const char *dir)
 void run_until(Sim *s, double t_end, Insitu *ana, const RunHooks *h)
 {
     int stop = 0, hook_stop = 0;
-    /* one parallel region around the whole loop (STYLE 10): no fork/join per stage */
-#pragma omp parallel shared(stop, hook_stop)
+    /* one parallel region around the whole loop (STYLE 10): no fork/join per
+     * stage; small scenes run on one thread (RUN_PARALLEL_MIN_GRAINS) */
+#pragma omp parallel shared(stop, hook_stop) if (s->g.n_mobile >= RUN_PARALLEL_MIN_GRAINS)
     for (;;) {
 #pragma omp single
         stop = !(s->t < t_end - 0.5 * s->dt) || run_interrupted || hook_stop;

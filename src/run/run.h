@@ -21,6 +21,8 @@ typedef struct {
 /* Build the scene and compute the time step; returns 0 or writes a message
  * to err and returns nonzero (bad input: nothing is written). */
 int run_prepare(Sim *s, TimestepReport *tr, char *err, size_t errlen);
+/* Threads the run loop will use: all for large scenes, 1 for small ones. */
+int run_team_size(const Sim *s);
 /* Settle the scene under gravity (t goes from -settle_time to 0). */
 void run_settle(Sim *s);
 /* The whole run with outputs in opt->out_dir.  Returns the exit status. */

@@ -1,0 +1,532 @@
+/* test_insitu.c -- the in-situ analyses (analysis/insitu.c) end to end, through bin/pst.
+ *
+ * Runs bin/pst (found under $SNOWDEM_ROOT, default ".") as a child process in
+ * a mkdtemp directory, on the default scene shortened to a 0.9 m column and
+ * 0.35 s (the default weak layer propagates almost at once), and checks:
+ *   - summary.json's "analysis" object has every documented member
+ *     (critical_length_m, crack_speed_mps, crack_speed_by_threshold,
+ *     crack_speed_wl_front_mps, outcome, propagation_distance_m,
+ *     sigma_xx_max_pa, sigma_xx_max_x_m, collapse_height_m, beam_theory with
+ *     l0_m / sigma_xx_max_pa / propagation_distance_m, elastic_wave_speed_mps);
+ *     a_c is a number in [0, L], outcome is "SF" or "END", the elastic wave
+ *     speed is sqrt(E / rho) of the defaults to 1e-6; stress_0.200.csv exists
+ *     with header x_m,y_m,sxx_pa and data rows;
+ *   - the field twin: `pst speed OUT/markers.csv --json` gives exactly the
+ *     summary's crack_speed_mps and the same per-threshold speeds (same
+ *     printed numbers, equal as doubles);
+ *   - `pst speed` errors: a missing file and a file without the dy_m column
+ *     exit with status 2 naming the file / the column;
+ *   - `pst critical-length` on the same scene prints
+ *     critical_length_bisection_m and critical_length_inrun_m, both numbers
+ *     agreeing within 0.07 m (one Lambda pitch of 6 cm + bisection tolerance);
+ *   - an elastic slab on an unbreakable weak layer does not propagate:
+ *     critical_length_m is null and the outcome is "END".
+ * JSON is read with a tiny scanner below (member lookup at one object's top
+ * level, then strtod), no JSON library.  Every child runs with --threads 1:
+ * at 686 grains one thread is as fast as two, and a 2-thread team on a
+ * machine whose cores are busy with other jobs spends a scheduler quantum at
+ * each barrier (measured: 1.9 s -> 125 s for the short run).  About 12 s in
+ * all on an idle 2-core machine.
+ */
+#include "testutil.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#define PATH_LEN 4096
+#define CHILD_TIMEOUT_S 300.0 /* generous: the machine may be shared */
+
+static char g_pst[PATH_LEN];       /* the binary under test */
+static char g_root[PATH_LEN - 64]; /* repository root */
+static char g_scene[PATH_LEN];     /* params/pst_default.ini */
+static char *g_dir;                /* mkdtemp directory of this test binary */
+
+/* The short scene of every run here. */
+#define COLUMN_LENGTH 0.9
+#define SHORT_SETS                                                                            \
+    "--set", "geometry.column_length=0.9", "--set", "run.t_end=0.35", "--set", "output.plots=off", \
+        "--set", "output.vtk_times=", "--set", "output.snapshot_times=0.2"
+
+/* ---- small helpers (after tests/test_cli.c) -------------------------------- */
+
+static void sleep_ms(long ms)
+{
+    struct timespec ts = { ms / 1000, (ms % 1000) * 1000000L };
+    while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {}
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+/* Whole file as a malloc'd string (NULL if it cannot be read). */
+static char *slurp_file(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    size_t cap = 4096, n = 0;
+    char *text = malloc(cap);
+    assert_non_null(text);
+    for (;;) {
+        n += fread(text + n, 1, cap - n - 1, f);
+        if (n < cap - 1) break;
+        cap *= 2;
+        text = realloc(text, cap);
+        assert_non_null(text);
+    }
+    text[n] = '\0';
+    fclose(f);
+    return text;
+}
+
+/* rm -rf of what the tests create (plain files and directories). */
+static void remove_tree(const char *path)
+{
+    struct stat st;
+    if (lstat(path, &st) != 0) return;
+    if (S_ISDIR(st.st_mode)) {
+        DIR *d = opendir(path);
+        if (d) {
+            struct dirent *e;
+            char sub[PATH_LEN];
+            while ((e = readdir(d)) != NULL) {
+                if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+                snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
+                remove_tree(sub);
+            }
+            closedir(d);
+        }
+        rmdir(path);
+    } else {
+        unlink(path);
+    }
+}
+
+/* ---- running bin/pst --------------------------------------------------------- */
+
+typedef struct {
+    int status; /* exit status; 128 + signal if killed */
+    char *out, *err;
+    double wall_s;
+} Result;
+
+static void result_free(Result *r)
+{
+    free(r->out);
+    free(r->err);
+    r->out = r->err = NULL;
+}
+
+static int decode_status(int wstatus)
+{
+    if (WIFEXITED(wstatus)) return WEXITSTATUS(wstatus);
+    if (WIFSIGNALED(wstatus)) return 128 + WTERMSIG(wstatus);
+    return -1;
+}
+
+/* bin/pst args... (NULL-terminated, without argv[0]); stdout and stderr
+ * captured; killed (and the test failed) after CHILD_TIMEOUT_S. */
+static Result run_pst(const char *const *args)
+{
+    char out_path[PATH_LEN + 16], err_path[PATH_LEN + 16];
+    snprintf(out_path, sizeof out_path, "%s/stdout.txt", g_dir);
+    snprintf(err_path, sizeof err_path, "%s/stderr.txt", g_dir);
+    const char *argv[64];
+    int n = 0;
+    argv[n++] = g_pst;
+    for (int k = 0; args[k]; k++) {
+        assert_true(n < 63);
+        argv[n++] = args[k];
+    }
+    argv[n] = NULL;
+    fflush(NULL);
+    const double t0 = now_s();
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        if (!freopen(out_path, "w", stdout) || !freopen(err_path, "w", stderr)) _exit(126);
+        execv(g_pst, (char *const *)argv);
+        _exit(127);
+    }
+    int wstatus, status;
+    for (;;) {
+        pid_t got = waitpid(pid, &wstatus, WNOHANG);
+        if (got == pid) { status = decode_status(wstatus); break; }
+        assert_true(got == 0);
+        if (now_s() - t0 > CHILD_TIMEOUT_S) {
+            kill(pid, SIGKILL);
+            waitpid(pid, &wstatus, 0);
+            print_error("bin/pst %s did not finish within %.0f s\n", args[0], CHILD_TIMEOUT_S);
+            fail();
+        }
+        sleep_ms(10);
+    }
+    Result r = { status, slurp_file(out_path), slurp_file(err_path), now_s() - t0 };
+    assert_non_null(r.out);
+    assert_non_null(r.err);
+    unlink(out_path);
+    unlink(err_path);
+    if (r.status == 126 || r.status == 127) {
+        print_error("could not run %s (status %d)\n", g_pst, r.status);
+        fail();
+    }
+    return r;
+}
+
+#define ARGS(...) ((const char *const[]){ __VA_ARGS__, NULL })
+
+/* ---- minimal JSON scanning --------------------------------------------------- */
+
+static const char *skip_ws(const char *p)
+{
+    while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r') p++;
+    return p;
+}
+
+/* End of the string starting at p ('"'): the character after its closing quote. */
+static const char *skip_string(const char *p)
+{
+    for (p++; *p && *p != '"'; p++)
+        if (*p == '\\' && p[1]) p++;
+    return *p ? p + 1 : p;
+}
+
+/* The character after the JSON value starting at p. */
+static const char *skip_value(const char *p)
+{
+    p = skip_ws(p);
+    if (*p == '"') return skip_string(p);
+    if (*p == '{' || *p == '[') {
+        int depth = 0;
+        for (; *p; p++) {
+            if (*p == '"') { p = skip_string(p) - 1; continue; }
+            if (*p == '{' || *p == '[') depth++;
+            else if (*p == '}' || *p == ']') {
+                if (--depth == 0) return p + 1;
+            }
+        }
+        return p;
+    }
+    while (*p && *p != ',' && *p != '}' && *p != ']' && *p != ' ' && *p != '\n') p++;
+    return p;
+}
+
+/* The value of member `key` at the top level of the object at obj ('{'), or NULL. */
+static const char *json_member(const char *obj, const char *key)
+{
+    const char *p = skip_ws(obj);
+    if (*p != '{') return NULL;
+    const size_t n = strlen(key);
+    p++;
+    for (;;) {
+        p = skip_ws(p);
+        if (*p != '"') return NULL; /* '}' (end) or malformed */
+        const char *name = p + 1, *end = skip_string(p);
+        p = skip_ws(end);
+        if (*p != ':') return NULL;
+        const char *value = skip_ws(p + 1);
+        if ((size_t)(end - 1 - name) == n && !strncmp(name, key, n)) return value;
+        p = skip_ws(skip_value(value));
+        if (*p != ',') return NULL;
+        p++;
+    }
+}
+
+/* Fails the test unless obj has member key; returns its value. */
+static const char *need_member(const char *obj, const char *key)
+{
+    const char *v = json_member(obj, key);
+    if (!v) print_error("no member \"%s\" in\n%.2000s\n", key, obj);
+    assert_non_null(v);
+    return v;
+}
+
+/* A number value: returns 1 and *v (with its text in tok, if given), 0 for null, fails otherwise. */
+static int json_number(const char *value, double *v, char *tok, size_t toklen)
+{
+    if (!strncmp(value, "null", 4)) {
+        *v = NAN;
+        if (tok) snprintf(tok, toklen, "null");
+        return 0;
+    }
+    char *end;
+    *v = strtod(value, &end);
+    if (end == value) print_error("not a JSON number: %.60s\n", value);
+    assert_true(end != value);
+    if (tok) snprintf(tok, toklen, "%.*s", (int)(end - value), value);
+    return 1;
+}
+
+/* Number member key of obj (must be present and a number, not null). */
+static double need_number(const char *obj, const char *key)
+{
+    double v;
+    if (!json_number(need_member(obj, key), &v, NULL, 0)) print_error("\"%s\" is null\n", key);
+    assert_true(isfinite(v));
+    return v;
+}
+
+/* crack_speed_by_threshold as lists of threshold and speed texts. */
+#define MAX_THR 64
+typedef struct {
+    int n;
+    char thr[MAX_THR][48], speed[MAX_THR][48];
+    double thr_v[MAX_THR], speed_v[MAX_THR];
+} ThresholdList;
+
+static void read_thresholds(const char *obj, ThresholdList *l)
+{
+    const char *p = need_member(obj, "crack_speed_by_threshold");
+    assert_int_equal(*p, '[');
+    l->n = 0;
+    p = skip_ws(p + 1);
+    while (*p == '{') {
+        assert_true(l->n < MAX_THR);
+        assert_int_equal(json_number(need_member(p, "threshold_m"), &l->thr_v[l->n], l->thr[l->n], 48), 1);
+        json_number(need_member(p, "speed_mps"), &l->speed_v[l->n], l->speed[l->n], 48);
+        l->n++;
+        p = skip_ws(skip_value(p));
+        if (*p == ',') p = skip_ws(p + 1);
+    }
+    assert_int_equal(*p, ']');
+}
+
+/* ---- the short run, shared by the tests -------------------------------------- */
+
+static char g_out[PATH_LEN + 16]; /* its output directory */
+static int g_short_status = -1;   /* -1: not run yet */
+
+/* Runs the short PST once; fails unless it exited 0. */
+static void short_run(void)
+{
+    if (g_short_status < 0) {
+        snprintf(g_out, sizeof g_out, "%s/short", g_dir);
+        Result r = run_pst(ARGS("run", g_scene, "--out", g_out, "--threads", "1", "--quiet", SHORT_SETS));
+        g_short_status = r.status;
+        if (r.status != 0) print_error("pst run: status %d, stderr: %s\n", r.status, r.err);
+        else print_message("short run: %.1f s wall\n", r.wall_s);
+        result_free(&r);
+    }
+    assert_int_equal(g_short_status, 0);
+}
+
+/* summary.json of the short run (malloc'd) and its "analysis" object inside it. */
+static char *short_summary(const char **analysis)
+{
+    short_run();
+    char path[2 * PATH_LEN];
+    snprintf(path, sizeof path, "%s/summary.json", g_out);
+    char *json = slurp_file(path);
+    if (!json) print_error("cannot read %s\n", path);
+    assert_non_null(json);
+    *analysis = json_member(json, "analysis");
+    if (!*analysis) print_error("summary.json has no \"analysis\" member:\n%s\n", json);
+    assert_non_null(*analysis);
+    assert_int_equal(**analysis, '{');
+    return json;
+}
+
+/* ---- tests ------------------------------------------------------------------- */
+
+static void test_summary_analysis(void **state)
+{
+    (void)state;
+    const char *a;
+    char *json = short_summary(&a);
+    static const char *const keys[] = { "critical_length_m",  "crack_speed_mps",  "crack_speed_by_threshold",
+                                        "crack_speed_wl_front_mps", "outcome", "propagation_distance_m",
+                                        "sigma_xx_max_pa", "sigma_xx_max_x_m", "collapse_height_m",
+                                        "beam_theory",        "elastic_wave_speed_mps" };
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) need_member(a, keys[k]);
+    const char *beam = need_member(a, "beam_theory");
+    assert_int_equal(*beam, '{');
+    static const char *const beam_keys[] = { "l0_m", "sigma_xx_max_pa", "propagation_distance_m" };
+    for (size_t k = 0; k < sizeof beam_keys / sizeof beam_keys[0]; k++) need_member(beam, beam_keys[k]);
+
+    const double ac = need_number(a, "critical_length_m");
+    print_message("a_c (in run) = %.4f m\n", ac);
+    if (!(ac >= 0.0 && ac <= COLUMN_LENGTH)) print_error("critical_length_m = %g outside [0, %g]\n", ac, COLUMN_LENGTH);
+    assert_true(ac >= 0.0 && ac <= COLUMN_LENGTH);
+
+    const char *outcome = need_member(a, "outcome");
+    if (strncmp(outcome, "\"SF\"", 4) && strncmp(outcome, "\"END\"", 5)) print_error("outcome: %.20s\n", outcome);
+    assert_true(!strncmp(outcome, "\"SF\"", 4) || !strncmp(outcome, "\"END\"", 5));
+
+    tu_assert_close(need_number(a, "elastic_wave_speed_mps"), sqrt(7.8e6 / 250.0), 1e-6, 0.0);
+    /* the simulated stress is a number here (the slab bends under the cut) */
+    need_number(a, "sigma_xx_max_pa");
+    need_number(a, "sigma_xx_max_x_m");
+    free(json);
+
+    char path[2 * PATH_LEN];
+    snprintf(path, sizeof path, "%s/stress_0.200.csv", g_out);
+    char *map = slurp_file(path);
+    if (!map) print_error("no stress map %s\n", path);
+    assert_non_null(map);
+    assert_int_equal(strncmp(map, "x_m,y_m,sxx_pa\n", 15), 0);
+    double x, y, sxx;
+    assert_int_equal(sscanf(map + 15, "%lf,%lf,%lf", &x, &y, &sxx), 3);
+    free(map);
+}
+
+/* `pst speed markers.csv` repeats the in-run crack speed exactly. */
+static void test_speed_twin(void **state)
+{
+    (void)state;
+    const char *a;
+    char *json = short_summary(&a);
+    char markers[2 * PATH_LEN];
+    snprintf(markers, sizeof markers, "%s/markers.csv", g_out);
+    Result r = run_pst(ARGS("speed", markers, "--json"));
+    if (r.status != 0) print_error("pst speed: status %d, stderr: %s\n", r.status, r.err);
+    assert_int_equal(r.status, 0);
+
+    char tok_run[48], tok_cli[48];
+    double v_run, v_cli;
+    const int num_run = json_number(need_member(a, "crack_speed_mps"), &v_run, tok_run, sizeof tok_run);
+    const int num_cli = json_number(need_member(r.out, "crack_speed_mps"), &v_cli, tok_cli, sizeof tok_cli);
+    print_message("crack speed: in run %s m/s, pst speed %s m/s\n", tok_run, tok_cli);
+    assert_int_equal(num_run, 1); /* this scene does propagate */
+    assert_int_equal(num_cli, 1);
+    assert_string_equal(tok_cli, tok_run);
+    assert_true(v_cli == v_run);
+
+    static ThresholdList lr, lc;
+    read_thresholds(a, &lr);
+    read_thresholds(r.out, &lc);
+    assert_true(lr.n > 0);
+    assert_int_equal(lc.n, lr.n);
+    for (int k = 0; k < lr.n; k++) {
+        assert_string_equal(lc.thr[k], lr.thr[k]);
+        assert_true(lc.thr_v[k] == lr.thr_v[k]);
+        assert_string_equal(lc.speed[k], lr.speed[k]);
+        assert_true(isnan(lr.speed_v[k]) ? isnan(lc.speed_v[k]) : lc.speed_v[k] == lr.speed_v[k]);
+    }
+    result_free(&r);
+    free(json);
+}
+
+static void test_speed_errors(void **state)
+{
+    (void)state;
+    char missing[PATH_LEN + 32];
+    snprintf(missing, sizeof missing, "%s/no_such_markers.csv", g_dir);
+    Result r = run_pst(ARGS("speed", missing, "--json"));
+    if (r.status != 2) print_error("status %d, stderr: %s\n", r.status, r.err);
+    assert_int_equal(r.status, 2);
+    tu_assert_contains(r.err, "pst: error: ");
+    tu_assert_contains(r.err, missing);
+    result_free(&r);
+
+    char *nody = tu_write_temp(g_dir, "no_dy.csv", "x_m,t_s,dx_m\n0.03,0,0\n0.03,0.001,0.0001\n");
+    r = run_pst(ARGS("speed", nody));
+    if (r.status != 2) print_error("status %d, stderr: %s\n", r.status, r.err);
+    assert_int_equal(r.status, 2);
+    tu_assert_contains(r.err, "pst: error: ");
+    tu_assert_contains(r.err, nody);
+    tu_assert_contains(r.err, "'dy_m'");
+    result_free(&r);
+    free(nody);
+}
+
+/* The bisection on the saw's stop and the in-run onset detection agree. */
+static void test_critical_length(void **state)
+{
+    (void)state;
+    Result r = run_pst(ARGS("critical-length", g_scene, "--threads", "1", SHORT_SETS));
+    if (r.status != 0) print_error("pst critical-length: status %d, stderr: %s\n", r.status, r.err);
+    assert_int_equal(r.status, 0);
+    const double bis = need_number(r.out, "critical_length_bisection_m");
+    const double inrun = need_number(r.out, "critical_length_inrun_m");
+    print_message("a_c: bisection %.4f m, in run %.4f m, difference %.4f m (%.1f s wall)\n", bis, inrun,
+                  fabs(bis - inrun), r.wall_s);
+    assert_true(bis >= 0.0 && bis <= 0.5 * COLUMN_LENGTH);
+    assert_true(inrun >= 0.0 && inrun <= COLUMN_LENGTH);
+    tu_assert_close(inrun, bis, 0.0, 0.07);
+    result_free(&r);
+}
+
+/* Elastic slab on an unbreakable weak layer: no onset, no slab fracture. */
+static void test_no_propagation(void **state)
+{
+    (void)state;
+    char out[PATH_LEN + 16], path[2 * PATH_LEN];
+    snprintf(out, sizeof out, "%s/elastic", g_dir);
+    Result r = run_pst(ARGS("run", g_scene, "--out", out, "--threads", "1", "--quiet", SHORT_SETS, "--set",
+                            "weak_layer.compressive_strength=inf", "--set", "slab.tensile_strength=inf"));
+    if (r.status != 0) print_error("pst run: status %d, stderr: %s\n", r.status, r.err);
+    assert_int_equal(r.status, 0);
+    print_message("elastic run: %.1f s wall\n", r.wall_s);
+    result_free(&r);
+    snprintf(path, sizeof path, "%s/summary.json", out);
+    char *json = slurp_file(path);
+    assert_non_null(json);
+    const char *a = need_member(json, "analysis");
+    double ac;
+    if (json_number(need_member(a, "critical_length_m"), &ac, NULL, 0))
+        print_error("critical_length_m = %g, expected null (no propagation)\n", ac);
+    assert_true(isnan(ac));
+    const char *outcome = need_member(a, "outcome");
+    if (strncmp(outcome, "\"END\"", 5)) print_error("outcome: %.20s, expected \"END\"\n", outcome);
+    assert_int_equal(strncmp(outcome, "\"END\"", 5), 0);
+    free(json);
+}
+
+/* ---- main -------------------------------------------------------------------- */
+
+static int setup(void **state)
+{
+    (void)state;
+    const char *root = getenv("SNOWDEM_ROOT");
+    if (!root || !root[0]) root = ".";
+    snprintf(g_root, sizeof g_root, "%s", root);
+    snprintf(g_pst, sizeof g_pst, "%s/bin/pst", g_root);
+    snprintf(g_scene, sizeof g_scene, "%s/params/pst_default.ini", g_root);
+    if (access(g_pst, X_OK) != 0) {
+        fprintf(stderr, "test_insitu: %s not found (build it with make bin/pst, or set SNOWDEM_ROOT)\n", g_pst);
+        return -1;
+    }
+    if (!exists(g_scene)) {
+        fprintf(stderr, "test_insitu: %s not found\n", g_scene);
+        return -1;
+    }
+    return 0;
+}
+
+int main(void)
+{
+    char tmpl[] = "/tmp/snowdem-test-insitu-XXXXXX";
+    g_dir = mkdtemp(tmpl);
+    if (!g_dir) {
+        perror("mkdtemp");
+        return 1;
+    }
+    const double t0 = now_s();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_summary_analysis),
+        cmocka_unit_test(test_speed_twin),
+        cmocka_unit_test(test_speed_errors),
+        cmocka_unit_test(test_critical_length),
+        cmocka_unit_test(test_no_propagation),
+    };
+    int failed = cmocka_run_group_tests_name("insitu", tests, setup, NULL);
+    fprintf(stderr, "test_insitu: %.1f s wall in all\n", now_s() - t0);
+    remove_tree(g_dir);
+    return failed;
+}
