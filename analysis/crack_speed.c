@@ -647,9 +647,11 @@ static int cmp_dbl(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* h_c: the median final displacement of the markers that collapsed (final dy
- * above a quarter of the largest final dy).  The final displacement is the
- * one at each marker's latest sample time. */
+/* h_c: the median final displacement of the markers that collapsed, those
+ * whose final dy exceeds a quarter of the 75th percentile of all final dy.
+ * (A quarter of the *largest* was the first rule: slab ends that fall off the
+ * column then became the reference and h_c came out at 9.5 cm for a 4 cm
+ * layer.)  The final displacement is the one at each marker's latest sample. */
 double tracks_collapse_height(const MarkerTracks *m)
 {
     Grid g;
@@ -658,16 +660,19 @@ double tracks_collapse_height(const MarkerTracks *m)
         grid_free(&g);
         return NAN;
     }
-    double *last = dem_malloc((size_t)g.nx * sizeof(double)), top = -INFINITY;
+    double *last = dem_malloc((size_t)g.nx * sizeof(double));
+    int n_fin = 0;
     for (int j = 0; j < g.nx; j++) {
-        last[j] = NAN;
-        for (int k = g.nt - 1; k >= 0 && isnan(last[j]); k--)
-            if (isfinite(grid_dy(&g, k, j))) last[j] = grid_dy(&g, k, j);
-        if (isfinite(last[j])) top = fmax(top, last[j]);
+        double v = NAN;
+        for (int k = g.nt - 1; k >= 0 && isnan(v); k--)
+            if (isfinite(grid_dy(&g, k, j))) v = grid_dy(&g, k, j);
+        if (isfinite(v)) last[n_fin++] = v;
     }
+    qsort(last, (size_t)n_fin, sizeof(double), cmp_dbl);
+    const double ref = n_fin ? last[(3 * (n_fin - 1)) / 4] : NAN;
     int n = 0;
-    for (int j = 0; j < g.nx; j++)
-        if (isfinite(last[j]) && top > 0.0 && last[j] > 0.25 * top) last[n++] = last[j];
+    for (int j = 0; j < n_fin; j++)
+        if (ref > 0.0 && last[j] > 0.25 * ref) last[n++] = last[j];
     double h = NAN;
     if (n > 0) {
         qsort(last, (size_t)n, sizeof(double), cmp_dbl);
