@@ -686,7 +686,7 @@ double tracks_collapse_height(const MarkerTracks *m)
 int crack_auto_thresholds(const MarkerTracks *m, double *thr)
 {
     const double h = tracks_collapse_height(m);
-    if (!(h > 0.0)) return 0;
+    if (!(h >= CS_MIN_COLLAPSE)) return 0; /* elastic deflection only: no crack to time */
     crack_default_thresholds(0.1 * h, 0.8 * h, CS_AUTO_THRESHOLDS, thr);
     return CS_AUTO_THRESHOLDS;
 }

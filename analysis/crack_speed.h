@@ -56,9 +56,10 @@ int crack_speed(const MarkerTracks *m, const double *thr, int n_thr, CrackSpeed 
  * collapsed (final dy > a quarter of the largest); NAN if none moved. */
 double tracks_collapse_height(const MarkerTracks *m);
 /* The default thresholds, CS_AUTO_THRESHOLDS from 0.1 h_c to 0.8 h_c, the same
- * for the in-run module and `pst speed`; returns their count (0 if h_c is not
- * positive). */
+ * for the in-run module and `pst speed`; returns their count (0 if h_c is
+ * below CS_MIN_COLLAPSE: then there is no collapse front to time). */
 #define CS_AUTO_THRESHOLDS 8
+#define CS_MIN_COLLAPSE 1e-3 /* m: below this h_c nothing collapsed (field marker noise is ~0.1 mm) */
 int crack_auto_thresholds(const MarkerTracks *m, double *thr);
 /* The JSON members crack_speed_mps, crack_speed_std_mps and
  * crack_speed_by_threshold (a list), each line prefixed by indent, each

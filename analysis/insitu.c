@@ -221,6 +221,14 @@ static void finish_crack(Insitu *a, const Sim *s, const char *dir, FILE *json)
     jnum(json, "critical_length_m", a->a_c, 0);
     jnum(json, "onset_time_s", a->t_onset, 0);
     crack_speed_write_json(json, &cs, "    ");
+    if (n_thr == 0) snprintf(err, sizeof err, "no collapse (h_c below %g m): no crack speed", CS_MIN_COLLAPSE);
+    const double ce = sqrt(p->slab_youngs_modulus / p->slab_density);
+    /* a front faster than the slab's elastic waves is not a crack running
+     * under a bending slab (near-simultaneous collapse, broken slab): flag it */
+    if (!err[0] && cs.speed_mean > ce)
+        snprintf(err, sizeof err, "c = %.0f m/s exceeds the elastic wave speed %.0f m/s: the markers did not see a crack-like "
+                 "front (simultaneous collapse or broken slab); use crack_speed_wl_front_mps", cs.speed_mean, ce);
+    fprintf(json, "    \"crack_speed_valid\": %s,\n", !err[0] && isfinite(cs.speed_mean) ? "true" : "false");
     if (err[0]) fprintf(json, "    \"crack_speed_note\": \"%s\",\n", err);
     jnum(json, "crack_speed_wl_front_mps", front_speed(a, s->column_length), 0);
 }

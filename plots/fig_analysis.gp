@@ -38,7 +38,7 @@ if (!exists("STATS_records") || STATS_records < 1) {
     print "fig_analysis.gp: no analysis samples in " . infile
     exit status 1
 }
-tmin = STATS_min
+tmin = STATS_min > 0 ? 0 : STATS_min   # samples start just after t = 0
 tmax = STATS_max
 if (tmax <= tmin) tmax = tmin + 1e-3
 
@@ -75,7 +75,7 @@ set bmargin at screen 0.54
 set format x ""
 unset xlabel
 set ylabel "x (m)"
-set key top left box opaque
+set key bottom right box opaque
 set autoscale yfix
 set offsets 0, 0, graph 0.05, graph 0.05
 plot infile skip 1 using 1:2 with lines lw 2 lc rgb "#555555" title "saw tip", \
@@ -87,7 +87,9 @@ set bmargin at screen 0.09
 set format x "%g"
 set xlabel "t (s)"
 set ylabel "σ_{xx} (kPa)"
-set key top left box opaque
+# the key where the curves usually are not: low right on a log axis (stresses
+# grow once the crack runs), high left on a linear one
+if (logy) { set key bottom right box opaque } else { set key top left box opaque }
 set offsets 0, 0, 0, 0
 if (logy) {
     set logscale y
@@ -95,6 +97,7 @@ if (logy) {
 } else {
     unset logscale y
     set format y "%g"
+    set offsets 0, 0, graph 0.25, 0   # head room for the key
 }
 set autoscale y
 if (n_sim + n_beam == 0) {

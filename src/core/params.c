@@ -649,7 +649,7 @@ int params_check(const Params *p, char *err, size_t errlen)
     Msg m = msg_begin(err, errlen);
     double r = p->slab_grain_radius;
     double e_min = p->contact_normal_stiffness / (PARAMS_PI * r);
-    if (!(p->weak_layer_thickness >= 2 * r))
+    if (p->weak_layer_present && !(p->weak_layer_thickness >= 2 * r))
         return check_failed(&m, "weak_layer.thickness = %g m must be >= 2 * slab.grain_radius = %g m "
                             "(two weak-layer grain diameters; weak-layer grains have radius "
                             "slab.grain_radius / 2)", p->weak_layer_thickness, 2 * r);

@@ -88,7 +88,8 @@ int record_write_summary(const Sim *s, const TimestepReport *tr, const RunRecord
     step_describe(s, buf, sizeof buf);
     fprintf(f, "  \"stages\": \"%s\",\n", buf);
     fprintf(f, "  \"neighbour_rebuilds\": %ld,\n", s->n_rebuilds);
-    fprintf(f, "  \"porosity\": {\"slab\": %.6f, \"weak_layer\": %.6f},\n", s->porosity_slab, s->porosity_wl);
+    fprintf(f, "  \"porosity\": {\"slab\": %.6f, \"weak_layer\": ", s->porosity_slab);
+    fprintf(f, isfinite(s->porosity_wl) ? "%.6f},\n" : "null},\n", s->porosity_wl);
     fprintf(f, "  \"geometry\": {\"column_length_m\": %.6g, \"slab_thickness_m\": %.6g, \"weak_layer_thickness_m\": %.6g, "
                "\"depth_m\": %.6g},\n", s->column_length, s->slab_thickness, s->wl_y1 - s->wl_y0, s->depth);
     fprintf(f, "  \"micro\": {\n    \"slab_grain_density_kg_m3\": %.10g,\n    \"contact_kn_n_per_m\": %.10g,\n"

@@ -78,6 +78,10 @@ int run_prepare(Sim *s, TimestepReport *tr, char *err, size_t errlen)
                               "use saw.mode = cut or switch contacts on");
         return 1;
     }
+    if (p->effects_saw && !p->weak_layer_present) {
+        snprintf(err, errlen, "effects.saw = on needs weak_layer.present = on (the saw cuts the weak layer)");
+        return 1;
+    }
     scene_build_pst(s);
     *tr = timestep_bound(s);
     if (p->run_dt_factor > 1.0) {

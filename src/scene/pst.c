@@ -151,10 +151,12 @@ void scene_build_pst(Sim *s)
     lay.sub_margin = SUB_MARGIN;
     lay.r = p->slab_grain_radius;
     lay.rw = 0.5 * lay.r;
-    lay.dwl = p->weak_layer_thickness;
+    const int wl = p->weak_layer_present;
+    lay.dwl = wl ? p->weak_layer_thickness : 0.0;
     /* whole triangles (pitch 3 slab grains): the end triangles then carry the
      * same tributary length as the others, 1.5 grains beyond each apex */
-    lay.nx = 3 * (int)floor(p->geometry_column_length / (6.0 * lay.r) + 0.5);
+    lay.nx = wl ? 3 * (int)floor(p->geometry_column_length / (6.0 * lay.r) + 0.5)
+                : (int)floor(p->geometry_column_length / (2.0 * lay.r) + 0.5);
     if (lay.nx < 3) lay.nx = 3;
     lay.ny = (int)floor(p->slab_thickness / (2.0 * lay.r) + 0.5);
     lay.L = 2.0 * lay.r * lay.nx;
@@ -162,8 +164,8 @@ void scene_build_pst(Sim *s)
     builder_init(&bl);
     build_substratum(&bl, &lay);
     build_slab(&bl, &lay, micro_slab_grain_density(p));
-    double wl_solid;
-    build_weak_layer(&bl, &lay, p->weak_layer_grain_density, &wl_solid);
+    double wl_solid = 0.0;
+    if (wl) build_weak_layer(&bl, &lay, p->weak_layer_grain_density, &wl_solid);
     scene_commit(s, &bl);
     lattice_build(&s->lattice, &s->b, &lay, bl.rank);
     builder_free(&bl);
@@ -174,7 +176,7 @@ void scene_build_pst(Sim *s)
     s->slab_y0 = lay.dwl;
     s->slab_y1 = lay.dwl + s->slab_thickness;
     s->porosity_slab = 1.0 - (lay.nx * lay.ny * M_PI * lay.r * lay.r) / (lay.L * s->slab_thickness);
-    s->porosity_wl = 1.0 - wl_solid / (lay.L * lay.dwl);
+    s->porosity_wl = wl ? 1.0 - wl_solid / (lay.L * lay.dwl) : NAN;
     free(lay.slab_id);
     free(lay.sub_id);
     const double margin = (lay.sub_margin + 2) * lay.r;
