@@ -1,37 +1,247 @@
 #!/bin/sh
-# bench.sh -- `make bench`: particle-steps per second of bin/pst on the default
-# PST and on a long column, with 1 and 2 threads, and the cost of naming slab
-# fracture.  A benchmark, not a test: it asserts nothing about speed.
+# bench.sh -- `make bench`: how fast bin/pst runs.  A benchmark, not a test: it
+# asserts nothing about speed and exits 0 unless a run fails.
+#
 # Particle-steps = mobile grains x time steps (settling included), over the
-# wall time of settling + run (scene building and plots excluded).
+# wall time of settling + run (scene building and plots excluded); the numbers
+# are particle_steps_per_second, steps, wall_time_s and timers_s of each run's
+# summary.json.  Tables:
+#   1. the peer-comparison scene params/bench/slab_500x20.ini (issue #6) with
+#      1 and 2 threads, the 2-thread speed-up, and the same scene naming fewer
+#      effects;  1b. where its time goes (timers_s per stage);
+#   2. cost per particle-step against the column length L (grain count), with
+#      the same particle-step count in every run (t_end = 2 m s / L);
+#   3. memory: peak resident set size per grain (all grains, fixed included);
+#   4. the default PST (1 and 2 threads, slab fracture named or not, no saw,
+#      analyses every 1/10/100 steps or none) and a long column.
+# Scenes under 4000 mobile grains run on one thread whatever --threads says
+# (README "Threads"): the "used" column is the team size the run reports.
+# Timings are distorted by anything else running: the load average is printed
+# before and after, and rows whose run warned of a busy machine carry a '*'.
+#
+# Environment:
+#   BENCH_OUT      output directory (runs/bench)
+#   BENCH_T_END    simulated time of the default-scene runs after settling (0.3 s)
+#   BENCH_SLAB_T   simulated time of the slab_500x20 runs at L = 10 m (0.2 s)
+#   BENCH_REPEAT   runs per row, the fastest kept (1; use 3 on a noisy machine)
+#   BENCH_TABLES   which tables to run, e.g. "1 2 3" (all: "1 2 3 4")
+#   BENCH_RSS      auto | time (/usr/bin/time -f %M) | proc (poll VmHWM) | off
 set -u
 cd "$(dirname "$0")/.." || exit 1
 OUT=${BENCH_OUT:-runs/bench}
 T_END=${BENCH_T_END:-0.3}
+SLAB_T=${BENCH_SLAB_T:-0.2}
+REPEAT=${BENCH_REPEAT:-1}
+TABLES=${BENCH_TABLES:-1 2 3 4}
+RSS=${BENCH_RSS:-auto}
+SLAB=params/bench/slab_500x20.ini
+DEFAULT=params/pst_default.ini
+NOOUT="--set output.plots=off --set output.vtk_times= --set output.snapshot_times="
 mkdir -p "$OUT"
+status=0
+# Run a private copy: others may relink bin/pst while the benchmark runs.
+PST="$OUT/pst"
+cp bin/pst "$PST" || { echo "bench: no bin/pst (make bin/pst)" >&2; exit 1; }
+
+if [ "$RSS" = auto ]; then
+    if [ -x /usr/bin/time ] && /usr/bin/time -f %M true >/dev/null 2>&1; then RSS="time"
+    elif [ -r /proc/self/status ] && grep -q '^VmHWM:' /proc/self/status; then RSS=proc
+    else RSS=off; fi
+fi
+
+want() { case " $TABLES " in *" $1 "*) return 0 ;; esac; return 1; }
 field() { sed -n "s/^  \"$2\": \([^,]*\),*$/\1/p" "$1/summary.json"; }
+timer() { sed -n 's/^  "timers_s": {\(.*\)},*$/\1/p' "$1/summary.json" | tr ',' '\n' |
+          sed -n "s/^ *\"$2\": *\([0-9.eE+-]*\).*/\1/p"; }
+loadavg() { cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || uptime | sed 's/.*load average: //'; }
+busy() { grep -q 'warning: load' "$1/stderr.txt" 2>/dev/null && echo '*' || echo ' '; }
+
+# Run "$@" with the peak RSS (kB) written to $RSS_FILE (empty if not measured).
+measure() {
+    case $RSS in
+    time)
+        /usr/bin/time -f %M -o "$RSS_FILE" "$@"; rc=$?
+        tail -n 1 "$RSS_FILE" | grep -q '^[0-9][0-9]*$' || : >"$RSS_FILE"
+        return $rc ;;
+    proc) # poll VmHWM (the kernel's peak RSS) until the process exits
+        "$@" & pid=$!
+        hwm=
+        while st=$(sed -n 's/^State:[[:space:]]*\(.\).*/\1/p' "/proc/$pid/status" 2>/dev/null) &&
+              [ -n "$st" ] && [ "$st" != Z ]; do
+            v=$(sed -n 's/^VmHWM:[[:space:]]*\([0-9]*\) kB/\1/p' "/proc/$pid/status" 2>/dev/null)
+            [ -n "$v" ] && hwm=$v
+            sleep 0.1
+        done
+        wait "$pid"; rc=$?
+        echo "$hwm" >"$RSS_FILE"
+        return $rc ;;
+    *)  : >"$RSS_FILE"; "$@" ;;
+    esac
+}
+
+# bench_run DIR SCENE THREADS extra-args...: BENCH_REPEAT runs of the scene,
+# the one with the most particle-steps per second left in DIR.
+bench_run() {
+    dir=$1; scene=$2; th=$3; shift 3
+    rm -rf "$dir"
+    r=0
+    while [ "$r" -lt "$REPEAT" ]; do
+        r=$((r + 1))
+        try="$dir.try"
+        rm -rf "$try"; mkdir -p "$try"
+        RSS_FILE="$try.rss"
+        # shellcheck disable=SC2086
+        measure "$PST" run "$scene" --out "$try" --threads "$th" --quiet $NOOUT "$@" </dev/null 2>"$try.err" || {
+            echo "bench: run $dir failed:" >&2; cat "$try.err" >&2; status=1; rm -rf "$try"; return 1; }
+        mv "$try.err" "$try/stderr.txt"; mv "$RSS_FILE" "$try/rss_kb"
+        if [ ! -f "$dir/summary.json" ] ||
+           awk -v a="$(field "$try" particle_steps_per_second)" -v b="$(field "$dir" particle_steps_per_second)" \
+               'BEGIN { exit !(a > b) }'; then
+            rm -rf "$dir"; mv "$try" "$dir"
+        else
+            rm -rf "$try"
+        fi
+    done
+}
+pps() { field "$1" particle_steps_per_second; }
+stages() { sed -n 's/^  "stages": "\(.*\)",*$/\1/p' "$1/summary.json"; }
+ok() { [ -f "$1/summary.json" ]; }
+
+echo "snowdem benchmark: $(nproc) cores ($(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo 2>/dev/null | head -n 1))"
+echo "load average at start: $(loadavg); best of $REPEAT run(s) per row; peak RSS: $RSS"
+echo "(* = the run warned that the machine was busy: its 2-thread timing is not trustworthy)"
+
+# ---- 1. peer-comparison scene -------------------------------------------------
+# case|extra args (effects.damping also selects the undamped bond kernel)
+SLAB_ROWS="full|
+contacts=off|--set effects.contacts=off
+friction=off|--set effects.friction=off
+damping=off|--set effects.damping=off
+gravity=off|--set effects.gravity=off
+bonds only, undamped|--set effects.contacts=off --set effects.damping=off --set effects.gravity=off"
+if want 1 || want 2 || want 3; then
+    for th in 1 2; do bench_run "$OUT/slab-full-$th" "$SLAB" "$th" --set run.t_end="$SLAB_T"; done
+fi
+if want 1; then
+    echo
+    echo "== 1. slab_500x20 (10000 mobile grains, 19480 unbreakable bonds), t_end = $SLAB_T s: effects named, 1 and 2 threads"
+    printf '%-22s %-44s %6s %7s %9s %10s %10s %8s\n' case stages steps wall1_s pps_1thr wall2_s pps_2thr speedup
+    while IFS='|' read -r name args; do
+        tag=$(echo "$name" | tr -c 'a-z0-9\n' '_')
+        if [ "$name" != full ]; then
+            # shellcheck disable=SC2086
+            for th in 1 2; do bench_run "$OUT/slab-$tag-$th" "$SLAB" "$th" --set run.t_end="$SLAB_T" $args; done
+        fi
+        d1="$OUT/slab-$tag-1"; d2="$OUT/slab-$tag-2"
+        if ! ok "$d1" || ! ok "$d2"; then continue; fi
+        printf '%-22s %-44s %6s %7.2f %9.3e %9.2f%s %10.3e %8.2f\n' "$name" "$(stages "$d1")" \
+            "$(field "$d1" steps)" "$(field "$d1" wall_time_s)" "$(pps "$d1")" "$(field "$d2" wall_time_s)" "$(busy "$d2")" \
+            "$(pps "$d2")" "$(awk -v a="$(pps "$d1")" -v b="$(pps "$d2")" 'BEGIN { print (a > 0 ? b / a : 0) }')"
+    done <<ROWS
+$SLAB_ROWS
+ROWS
+    echo "   targets (issue #6, full physics): >= 1.6e7 pps on 1 thread, >= 3.0e7 on 2, speed-up >= 1.8"
+
+    echo
+    echo "== 1b. slab_500x20 full physics: time per stage (timers_s; ns per particle-step; 2 threads: primary thread, barrier waits included)"
+    printf '%-8s' threads
+    for st in neighbours contacts bonds gather integrate output; do printf ' %16s' "$st"; done
+    printf ' %10s\n' "sum ns/ps"
+    for th in 1 2; do
+        d="$OUT/slab-full-$th"; ok "$d" || continue
+        ps=$(awk -v n="$(field "$d" particles_mobile)" -v s="$(field "$d" steps)" 'BEGIN { print n * s }')
+        printf '%-8s' "$th"
+        tot=0
+        for st in neighbours contacts bonds gather integrate output; do
+            t=$(timer "$d" "$st"); t=${t:-0}
+            printf ' %7.3fs %5.1fns' "$t" "$(awk -v t="$t" -v p="$ps" 'BEGIN { print 1e9 * t / p }')"
+            tot=$(awk -v a="$tot" -v t="$t" 'BEGIN { print a + t }')
+        done
+        printf ' %10.1f\n' "$(awk -v t="$tot" -v p="$ps" 'BEGIN { print 1e9 * t / p }')"
+    done
+fi
+
+# ---- 2. cost against grain count ------------------------------------------------
+LS="2 5 10 20"
+if want 2 || want 3; then
+    for L in $LS; do
+        [ "$L" = 10 ] && continue # the table-1 runs
+        t=$(awk -v L="$L" -v T="$SLAB_T" 'BEGIN { printf "%.6g", T * 10 / L }')
+        for th in 1 2; do
+            bench_run "$OUT/slab-L$L-$th" "$SLAB" "$th" --set geometry.column_length="$L" --set run.t_end="$t"
+        done
+    done
+fi
+Ldir() { if [ "$1" = 10 ]; then echo "$OUT/slab-full-$2"; else echo "$OUT/slab-L$1-$2"; fi; }
+nsps() { awk -v p="$(pps "$1")" 'BEGIN { if (p > 0) printf "%.2f", 1e9 / p; else print 0 }'; }
+if want 2; then
+    echo
+    echo "== 2. slab_500x20: cost per particle-step against column length (same particle-steps per run: t_end = $SLAB_T s x 10 m / L)"
+    echo "   (under 4000 mobile grains pst runs one thread whatever --threads says: 'used')"
+    printf '%6s %8s %7s | %11s %7s | %4s %11s %7s\n' L_m grains steps ns/ps_1thr vs_L10 used ns/ps_2thr vs_L10
+    r1=$(nsps "$(Ldir 10 1)"); r2=$(nsps "$(Ldir 10 2)")
+    for L in $LS; do
+        d1=$(Ldir "$L" 1); d2=$(Ldir "$L" 2)
+        if ! ok "$d1" || ! ok "$d2"; then continue; fi
+        a=$(nsps "$d1"); b=$(nsps "$d2")
+        printf '%6s %8s %7s | %11s %7.3f | %3s%s %11s %7.3f\n' "$L" "$(field "$d1" particles_mobile)" "$(field "$d1" steps)" \
+            "$a" "$(awk -v a="$a" -v r="$r1" 'BEGIN { print (r > 0 ? a / r : 0) }')" \
+            "$(field "$d2" threads)" "$(busy "$d2")" "$b" "$(awk -v a="$b" -v r="$r2" 'BEGIN { print (r > 0 ? a / r : 0) }')"
+    done
+    echo "   target: flat within 15 % (0.85 .. 1.15 of L = 10 m) from L = 2 to 20 m"
+fi
+
+# ---- 3. memory per grain --------------------------------------------------------
+if want 3; then
+    echo
+    if [ "$RSS" = off ]; then
+        echo "== 3. memory per grain: skipped (neither /usr/bin/time nor /proc/PID/status VmHWM available)"
+    else
+        echo "== 3. slab_500x20: peak resident set size per grain (all grains incl. fixed; RSS by $RSS; 1 thread)"
+        printf '%6s %8s %8s %10s %14s %18s\n' L_m grains bonds peak_kB bytes/grain marginal_B/grain
+        pk=; pn=
+        for L in $LS; do
+            d=$(Ldir "$L" 1); ok "$d" || continue
+            n=$(field "$d" particles); kb=$(cat "$d/rss_kb" 2>/dev/null)
+            [ -n "$kb" ] || continue
+            marg=$(awk -v k="$kb" -v n="$n" -v pk="$pk" -v pn="$pn" \
+                'BEGIN { if (pk != "" && n > pn) printf "%.0f", 1024 * (k - pk) / (n - pn); else print "-" }')
+            printf '%6s %8s %8s %10s %14.0f %18s\n' "$L" "$n" "$(field "$d" bonds_initial)" "$kb" \
+                "$(awk -v k="$kb" -v n="$n" 'BEGIN { print 1024 * k / n }')" "$marg"
+            pk=$kb; pn=$n
+        done
+        echo "   target: < 1 KiB (1024 B) per grain; marginal = growth of the peak RSS from the previous row per added grain"
+    fi
+fi
+
+# ---- 4. default scene -----------------------------------------------------------
 run_case() { # name threads extra-args...
     name=$1; th=$2; shift 2
     dir="$OUT/$name-$th"
-    bin/pst run params/pst_default.ini --out "$dir" --threads "$th" --quiet \
-        --set output.plots=off --set output.vtk_times= --set output.snapshot_times= "$@" 2>/dev/null || {
-        echo "bench: run $name failed" >&2; return 1; }
-    printf '%-34s %7s %8s %9s %9s %12.3e\n' "$name" "$th" "$(field "$dir" particles_mobile)" \
-        "$(field "$dir" steps)" "$(field "$dir" wall_time_s | cut -c1-6)" "$(field "$dir" particle_steps_per_second)"
+    bench_run "$dir" "$DEFAULT" "$th" "$@" || return 1
+    printf '%-34s %7s %4s %8s %9s %8.2f%s %12.3e\n' "$name" "$th" "$(field "$dir" threads)" "$(field "$dir" particles_mobile)" \
+        "$(field "$dir" steps)" "$(field "$dir" wall_time_s)" "$(busy "$dir")" "$(pps "$dir")"
 }
-echo "snowdem benchmark ($(nproc) cores; t_end = $T_END s of simulated time after settling)"
-printf '%-34s %7s %8s %9s %9s %12s\n' scene threads grains steps wall_s pps
-for th in 1 2; do run_case "default (case #1, L=2 m)" "$th" --set run.t_end="$T_END"; done
-for th in 1 2; do run_case "long column (L=10 m, D=0.5 m)" "$th" --set run.t_end="$T_END" \
-    --set geometry.column_length=10 --set slab.thickness=0.5; done
-for th in 1 2; do run_case "default, slab fracture not named" "$th" --set run.t_end="$T_END" \
-    --set effects.slab_fracture=off; done
-for th in 1 2; do run_case "default, no saw (settle + rest)" "$th" --set run.t_end="$T_END" \
-    --set effects.saw=off; done
-for n in 1 10 100; do run_case "default, analyses every $n steps" 1 --set run.t_end="$T_END" \
-    --set analysis.interval=$n; done
-run_case "default, no analysis named" 1 --set run.t_end="$T_END" --set analysis.crack=off \
-    --set analysis.stress=off --set analysis.arrest=off --set analysis.beam=off
-s1=$(field "$OUT/long column (L=10 m, D=0.5 m)-1" particle_steps_per_second)
-s2=$(field "$OUT/long column (L=10 m, D=0.5 m)-2" particle_steps_per_second)
-awk -v a="$s1" -v b="$s2" 'BEGIN { if (a > 0) printf "2-thread speed-up on the long column: %.2f\n", b / a }'
+if want 4; then
+    echo
+    echo "== 4. default PST (case #1) and a long column: t_end = $T_END s of simulated time after 0.05 s of settling"
+    printf '%-34s %7s %4s %8s %9s %9s %12s\n' scene threads used grains run_steps wall_s pps
+    for th in 1 2; do run_case "default (case #1, L=2 m)" "$th" --set run.t_end="$T_END"; done
+    for th in 1 2; do run_case "long column (L=10 m, D=0.5 m)" "$th" --set run.t_end="$T_END" \
+        --set geometry.column_length=10 --set slab.thickness=0.5; done
+    for th in 1 2; do run_case "default, slab fracture not named" "$th" --set run.t_end="$T_END" \
+        --set effects.slab_fracture=off; done
+    for th in 1 2; do run_case "default, no saw (settle + rest)" "$th" --set run.t_end="$T_END" \
+        --set effects.saw=off; done
+    for n in 1 10 100; do run_case "default, analyses every $n steps" 1 --set run.t_end="$T_END" \
+        --set analysis.interval=$n; done
+    run_case "default, no analysis named" 1 --set run.t_end="$T_END" --set analysis.crack=off \
+        --set analysis.stress=off --set analysis.arrest=off --set analysis.beam=off
+    d1="$OUT/long column (L=10 m, D=0.5 m)-1"; d2="$OUT/long column (L=10 m, D=0.5 m)-2"
+    ok "$d1" && ok "$d2" && awk -v a="$(pps "$d1")" -v b="$(pps "$d2")" \
+        'BEGIN { if (a > 0) printf "2-thread speed-up on the long column: %.2f\n", b / a }'
+fi
+
+echo
+echo "load average at end: $(loadavg)"
+exit $status

@@ -19,14 +19,14 @@ void bonds_alloc(Bonds *b, int cap)
     b->mode = dem_calloc(n, 1);
     b->flag = dem_calloc(n, 1);
     b->handover = dem_calloc(n, 1);
-    double **dbl[] = {&b->L0, &b->fn, &b->fs, &b->mom, &b->cfs, &b->t_break, &b->px, &b->py, &b->ti, &b->tj};
+    double **dbl[] = {&b->L0, &b->fn, &b->fs, &b->mom, &b->cfs, &b->t_break, &b->px, &b->py, &b->ti, &b->tj, &b->diss, &b->fdp};
     for (size_t k = 0; k < sizeof dbl / sizeof dbl[0]; k++) *dbl[k] = dem_calloc(n, sizeof(double));
 }
 
 void bonds_free(Bonds *b)
 {
     void *all[] = {b->i, b->j, b->kind, b->intact, b->mode, b->flag, b->handover, b->L0, b->fn, b->fs,
-                   b->mom, b->cfs, b->t_break, b->px, b->py, b->ti, b->tj, b->log};
+                   b->mom, b->cfs, b->t_break, b->px, b->py, b->ti, b->tj, b->log, b->diss, b->fdp};
     for (size_t k = 0; k < sizeof all / sizeof all[0]; k++) free(all[k]);
     incidence_free(&b->inc);
     memset(b, 0, sizeof *b);
@@ -90,7 +90,7 @@ void bonds_finalize(Bonds *b, int n_grains, const int breakable[N_BOND_KINDS])
 /* One bonded pair: updates the history, writes the pair force and torques,
  * and with CHECK raises the failure flag.  CHECK and DAMPING are literal at
  * each call site (STYLE 12). */
-static inline void bond_pair(Sim *s, int k, const int CHECK, const int DAMPING)
+static inline void bond_pair(Sim *s, int k, const int CHECK, const int DAMPING, const int ENERGY)
 {
     Bonds *b = &s->b;
     const Grains *g = &s->g;
@@ -117,7 +117,12 @@ static inline void bond_pair(Sim *s, int k, const int CHECK, const int DAMPING)
     if (DAMPING) {
         const double vn = dvx * nx + dvy * ny;
         const double m_eff = 1.0 / (g->inv_m[i] + g->inv_m[j]);
-        f_normal += 2.0 * s->law.damp_ratio * sqrt(m_eff * kp->kcn) * vn;
+        const double fd = 2.0 * s->law.damp_ratio * sqrt(m_eff * kp->kcn) * vn;
+        f_normal += fd;
+        if (ENERGY) { /* mean of the two kicks' forces over the drift (contact.h) */
+            b->diss[k] += 0.5 * (b->fdp[k] + fd) * vn * dt;
+            b->fdp[k] = fd;
+        }
     }
     const double f_shear = fs + cfs;
     b->fn[k] = fn;
@@ -136,16 +141,27 @@ static inline void bond_pair(Sim *s, int k, const int CHECK, const int DAMPING)
     }
 }
 
-static inline void bond_range(Sim *s, int lo, int hi, const int CHECK, const int DAMPING)
+/* CHECK selects the range: the breakable bonds [n_stable, n) with failure
+ * checks, or the unbreakable ones [0, n_stable) without. */
+static inline void bond_range(Sim *s, const int CHECK, const int DAMPING, const int ENERGY)
 {
+    const int lo = CHECK ? s->b.n_stable : 0, hi = CHECK ? s->b.n : s->b.n_stable;
 #pragma omp for schedule(static)
-    for (int k = lo; k < hi; k++) bond_pair(s, k, CHECK, DAMPING);
+    for (int k = lo; k < hi; k++) bond_pair(s, k, CHECK, DAMPING, ENERGY);
 }
 
-void bond_forces_stable(Sim *s) { bond_range(s, 0, s->b.n_stable, 0, 1); }
-void bond_forces_breakable(Sim *s) { bond_range(s, s->b.n_stable, s->b.n, 1, 1); }
-void bond_forces_stable_undamped(Sim *s) { bond_range(s, 0, s->b.n_stable, 0, 0); }
-void bond_forces_breakable_undamped(Sim *s) { bond_range(s, s->b.n_stable, s->b.n, 1, 0); }
+#define BOND_VARIANT(C, D, E) \
+    static void bond_range_##C##D##E(Sim *s) { bond_range(s, C, D, E); }
+BOND_VARIANT(0, 0, 0) BOND_VARIANT(0, 0, 1) BOND_VARIANT(0, 1, 0) BOND_VARIANT(0, 1, 1)
+BOND_VARIANT(1, 0, 0) BOND_VARIANT(1, 0, 1) BOND_VARIANT(1, 1, 0) BOND_VARIANT(1, 1, 1)
+
+StageFn bond_stage(int breakable, int damping, int energy)
+{
+    static const StageFn table[2][2][2] = {
+        {{bond_range_000, bond_range_001}, {bond_range_010, bond_range_011}},
+        {{bond_range_100, bond_range_101}, {bond_range_110, bond_range_111}}};
+    return table[breakable != 0][damping != 0][energy != 0];
+}
 
 static void bond_log(Bonds *b, const Grains *g, int k, double t)
 {
@@ -164,11 +180,32 @@ static void bond_log(Bonds *b, const Grains *g, int k, double t)
     e->kind = b->kind[k];
 }
 
+/* Elastic energy of an intact bonded pair: bond springs and the contact springs
+ * glued to them (J). */
+static double bonded_pair_energy(const Bonds *b, int k)
+{
+    const BondKindParams *kp = &b->kp[b->kind[k]];
+    const double fc = b->fn[k] * kp->kcn / kp->kn; /* contact part of the normal spring */
+    return 0.5 * (b->fn[k] * b->fn[k] / kp->kn + b->fs[k] * b->fs[k] / kp->ks + b->mom[k] * b->mom[k] / kp->km
+                  + fc * fc / kp->kcn + b->cfs[k] * b->cfs[k] / kp->kcs);
+}
+
+/* Energy the pair keeps as an ordinary contact after breaking (J). */
+static double contact_energy_after(const Sim *s, int k)
+{
+    const Grains *g = &s->g;
+    const int i = s->b.i[k], j = s->b.j[k];
+    const double overlap = g->r[i] + g->r[j] - hypot(g->x[j] - g->x[i], g->y[j] - g->y[i]);
+    const double cf = s->b.cfs[k];
+    return (overlap > 0.0 ? 0.5 * s->law.kn * overlap * overlap : 0.0) + 0.5 * cf * cf / s->law.ks;
+}
+
 void bond_break(Sim *s, int k, int mode)
 {
     Bonds *b = &s->b;
     const Grains *g = &s->g;
     if (!b->intact[k]) return;
+    const double e_before = s->energy.on ? bonded_pair_energy(b, k) : 0.0;
     b->intact[k] = 0;
     b->mode[k] = (uint8_t)mode;
     /* forces are evaluated in the state of time t + dt (step_once advances t after) */
@@ -185,6 +222,7 @@ void bond_break(Sim *s, int k, int mode)
         const double cap = s->law.mu * (overlap > 0.0 ? s->law.kn * overlap : 0.0);
         b->cfs[k] = fmax(-cap, fmin(cap, b->cfs[k]));
     }
+    if (s->energy.on) s->energy.broken += e_before - contact_energy_after(s, k);
     b->handover[k] = 1;
     b->n_broken[b->kind[k]]++;
     s->need_rebuild = 1;
@@ -211,11 +249,15 @@ typedef struct { const Sim *s; } BondCtx;
 static double bond_energy_term(const void *ctx, int k)
 {
     const Bonds *b = &((const BondCtx *)ctx)->s->b;
-    if (!b->intact[k]) return 0.0;
-    const BondKindParams *kp = &b->kp[b->kind[k]];
-    const double fc = b->fn[k] * kp->kcn / kp->kn; /* contact part of the normal spring */
-    return 0.5 * (b->fn[k] * b->fn[k] / kp->kn + b->fs[k] * b->fs[k] / kp->ks + b->mom[k] * b->mom[k] / kp->km
-                  + fc * fc / kp->kcn + b->cfs[k] * b->cfs[k] / kp->kcs);
+    return b->intact[k] ? bonded_pair_energy(b, k) : 0.0;
+}
+
+static double bond_diss_term(const void *ctx, int k) { return ((const BondCtx *)ctx)->s->b.diss[k]; }
+
+double bond_dissipated(const Sim *s)
+{
+    BondCtx ctx = {s};
+    return det_sum(s->b.n, bond_diss_term, &ctx);
 }
 
 double bond_elastic_energy(const Sim *s)

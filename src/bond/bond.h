@@ -27,11 +27,12 @@ int bonds_add(Bonds *b, const Grains *g, int a, int c, int kind);
  * then build the per-grain incidence list. */
 void bonds_finalize(Bonds *b, int n_grains, const int breakable[N_BOND_KINDS]);
 
-/* Force stages: unbreakable range, breakable range with failure checks. */
-void bond_forces_stable(Sim *s);
-void bond_forces_breakable(Sim *s);
-void bond_forces_stable_undamped(Sim *s);
-void bond_forces_breakable_undamped(Sim *s);
+/* The bond stage for one range (breakable: [n_stable, n) with failure checks,
+ * else [0, n_stable) without), with or without the dashpot and the energy
+ * accounting: one of eight compiled variants of one kernel. */
+StageFn bond_stage(int breakable, int damping, int energy);
+/* Dashpot dissipation of all bonds so far (J, energy accounting). */
+double bond_dissipated(const Sim *s);
 /* Apply the flagged breakages in bond-id order and log them. */
 void bond_apply_breaks(Sim *s);
 /* Break bond k now (the saw's cut uses it too). */

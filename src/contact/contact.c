@@ -7,7 +7,7 @@
  */
 #include "contact.h"
 
-static inline void contact_pairs(Sim *s, const int FRICTION, const int DAMPING)
+static inline void contact_pairs(Sim *s, const int FRICTION, const int DAMPING, const int ENERGY)
 {
     const Grains *g = &s->g;
     Contacts *c = &s->c;
@@ -20,6 +20,11 @@ static inline void contact_pairs(Sim *s, const int FRICTION, const int DAMPING)
         const double rs = g->r[i] + g->r[j];
         const double L2 = dx * dx + dy * dy;
         if (L2 >= rs * rs) {
+            /* the pair opened: its tangential spring energy is released */
+            if (ENERGY) {
+                c->diss[k] += 0.5 * c->ft[k] * c->ft[k] / law->ks;
+                c->fdp[k] = 0.0;
+            }
             c->ft[k] = 0.0;
             c->px[k] = c->py[k] = c->ti[k] = c->tj[k] = 0.0;
             continue;
@@ -31,7 +36,8 @@ static inline void contact_pairs(Sim *s, const int FRICTION, const int DAMPING)
         const double vn = dvx * nx + dvy * ny;
         const double vt = dvx * tx + dvy * ty - g->om[j] * aj - g->om[i] * ai;
         const double m_eff = 1.0 / (g->inv_m[i] + g->inv_m[j]);
-        const double fn = contact_force(law, overlap, vn, vt, m_eff, dt, &c->ft[k], FRICTION, DAMPING);
+        const double fn = contact_force(law, overlap, vn, vt, m_eff, dt, &c->ft[k], ENERGY ? &c->diss[k] : NULL,
+                                        ENERGY ? &c->fdp[k] : NULL, FRICTION, DAMPING, ENERGY);
         const double ft = c->ft[k];
         c->px[k] = -fn * nx + ft * tx;
         c->py[k] = -fn * ny + ft * ty;
@@ -40,10 +46,18 @@ static inline void contact_pairs(Sim *s, const int FRICTION, const int DAMPING)
     }
 }
 
-void contact_forces(Sim *s) { contact_pairs(s, 1, 1); }
-void contact_forces_frictionless(Sim *s) { contact_pairs(s, 0, 1); }
-void contact_forces_undamped(Sim *s) { contact_pairs(s, 1, 0); }
-void contact_forces_frictionless_undamped(Sim *s) { contact_pairs(s, 0, 0); }
+#define CONTACT_VARIANT(F, D, E) \
+    static void contact_pairs_##F##D##E(Sim *s) { contact_pairs(s, F, D, E); }
+CONTACT_VARIANT(0, 0, 0) CONTACT_VARIANT(0, 0, 1) CONTACT_VARIANT(0, 1, 0) CONTACT_VARIANT(0, 1, 1)
+CONTACT_VARIANT(1, 0, 0) CONTACT_VARIANT(1, 0, 1) CONTACT_VARIANT(1, 1, 0) CONTACT_VARIANT(1, 1, 1)
+
+StageFn contact_stage(int friction, int damping, int energy)
+{
+    static const StageFn table[2][2][2] = {
+        {{contact_pairs_000, contact_pairs_001}, {contact_pairs_010, contact_pairs_011}},
+        {{contact_pairs_100, contact_pairs_101}, {contact_pairs_110, contact_pairs_111}}};
+    return table[friction != 0][damping != 0][energy != 0];
+}
 
 typedef struct { const Sim *s; } EnergyCtx;
 

@@ -34,17 +34,32 @@ static inline double contact_damping_ratio(double e)
  * tangential history (in/out).  Returns the normal force (N, repulsive > 0).
  * FRICTION and DAMPING are literal 0/1 at every call site, so the compiler
  * emits one specialised copy per combination (STYLE 12). */
+/* Energy accounting (ENERGY = 1, diss and fd_prev non-NULL): the work of a
+ * force over the drift of one step is the mean of the forces of the two kicks
+ * around it (velocity Verlet), so the dashpot dissipates (f_d,prev + f_d) v_n dt / 2
+ * (fd_prev keeps the last dashpot force) and friction (f_old + f)/2 times the
+ * slip (f_trial - f)/k_s.  With this pairing the balance error is of second
+ * order in dt; the first version, with c v_n^2 dt and the spring energy above
+ * the cap, was of first order (1.4 % at dt_factor 0.5 on the default PST). */
 static inline double contact_force(const ContactLaw *law, double overlap, double vn, double vt,
-                                   double m_eff, double dt, double *ft,
-                                   const int FRICTION, const int DAMPING)
+                                   double m_eff, double dt, double *ft, double *diss, double *fd_prev,
+                                   const int FRICTION, const int DAMPING, const int ENERGY)
 {
     double fn = law->kn * overlap;
-    if (DAMPING) fn -= 2.0 * law->damp_ratio * sqrt(m_eff * law->kn) * vn;
+    if (DAMPING) {
+        const double fd = 2.0 * law->damp_ratio * sqrt(m_eff * law->kn) * vn;
+        fn -= fd;
+        if (ENERGY) {
+            *diss += 0.5 * (*fd_prev + fd) * vn * dt;
+            *fd_prev = fd;
+        }
+    }
     if (FRICTION) {
-        double f = *ft + law->ks * vt * dt;
-        double cap = law->mu * (fn > 0.0 ? fn : 0.0);
-        if (f > cap) f = cap;
-        else if (f < -cap) f = -cap;
+        const double f_old = *ft, f_trial = *ft + law->ks * vt * dt;
+        const double cap = law->mu * (fn > 0.0 ? fn : 0.0);
+        const double f = f_trial > cap ? cap : (f_trial < -cap ? -cap : f_trial);
+        /* sliding: the slip is the part of the displacement the spring did not take */
+        if (ENERGY) *diss += 0.5 * (f_old + f) * (f_trial - f) / law->ks;
         *ft = f;
     } else {
         *ft = 0.0;
@@ -52,11 +67,9 @@ static inline double contact_force(const ContactLaw *law, double overlap, double
     return fn;
 }
 
-/* Grain-grain contact forces of all potential pairs in s->c (pair-indexed). */
-void contact_forces(Sim *s);
-void contact_forces_frictionless(Sim *s);
-void contact_forces_undamped(Sim *s);
-void contact_forces_frictionless_undamped(Sim *s);
+/* The grain-grain contact stage for the named effects (friction, damping,
+ * energy accounting): one of eight compiled variants of one kernel. */
+StageFn contact_stage(int friction, int damping, int energy);
 
 /* Elastic energy stored in the contact springs (J). */
 double contact_elastic_energy(const Sim *s);

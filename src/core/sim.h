@@ -86,6 +86,8 @@ typedef struct {
     double *fn, *fs, *mom;  /* bond history: normal (tension > 0, N), shear (N), moment (N m) */
     double *cfs;            /* contact tangential force carried while bonded (N) */
     double *t_break;        /* time of breakage (s) */
+    double *diss;           /* energy accounting: dashpot dissipation of each bond (J) */
+    double *fdp;            /* energy accounting: dashpot force of the last step (N) */
     double *px, *py, *ti, *tj; /* this step: force on i (N), torque on i and on j (N m) */
     Incidence inc;          /* per-grain incident bonds */
     BondKindParams kp[N_BOND_KINDS];
@@ -107,6 +109,8 @@ typedef struct {
     int *old_first, *old_j;
     double *old_ft;
     int old_cap;
+    double *diss;           /* energy accounting: dissipated by each pair since the last rebuild (J) */
+    double *fdp, *old_fdp;  /* energy accounting: dashpot force of the last step (N), carried over rebuilds */
 } Contacts;
 
 /* Cell list over the domain, rebuilt with the contact list. */
@@ -133,6 +137,10 @@ typedef struct {
     double length;          /* blade length behind the tip (m) */
     double *ft;             /* per-grain tangential history against the blade (N) */
     double fx_total;        /* force the grains exert on the blade (N), last step */
+    double work;            /* energy accounting: work of the blade on the grains (J) */
+    double diss;            /* energy dissipated in the blade contacts (J) */
+    double elastic;         /* energy in the blade contact springs now (J) */
+    double *fdp;            /* per grain: dashpot force against the blade, last step (N) */
     /* idealised cut: WL bonds that cross the kerf, sorted by crossing x */
     int n_cut, next_cut;
     int *cut_bond;
@@ -159,6 +167,16 @@ typedef struct {
     int *grain;
     double vx, vy;          /* prescribed velocity (m/s) */
 } Rig;
+
+/* Energy accounting (analysis.energy): where the work of gravity and of the saw
+ * went.  Dissipation is summed per pair in the kernels (no reductions in the
+ * loop), folded here in pair order at neighbour rebuilds. */
+typedef struct {
+    int on;
+    double contacts_folded; /* dissipation of contact pairs before the last rebuild (J) */
+    double broken;          /* elastic energy lost when bonds broke (J) */
+    double e0;              /* kinetic + elastic + potential energy at t = 0 (J) */
+} Energy;
 
 typedef struct Sim Sim;
 typedef void (*StageFn)(Sim *s);
@@ -196,6 +214,7 @@ struct Sim {
     SlabLattice lattice;
     Rig rig[MAX_RIGS];
     int n_rigs;
+    Energy energy;
     /* the assembled step: stages named by the scene's effects */
     Stage stage[MAX_STAGES];
     int n_stages;

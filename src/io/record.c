@@ -7,6 +7,7 @@
 
 #include "atomic.h"
 #include "bond.h"
+#include "energy.h"
 #include "micro.h"
 #include "step.h"
 
@@ -100,6 +101,12 @@ int record_write_summary(const Sim *s, const TimestepReport *tr, const RunRecord
     fprintf(f, "  },\n");
     jnum(f, "elastic_wave_speed_mps", sqrt(p->slab_youngs_modulus / p->slab_density), 0);
     write_timers(f, s);
+    if (s->energy.on) {
+        const EnergyReport e = energy_report(s);
+        fprintf(f, "  \"energy\": ");
+        energy_write_json(f, &e);
+        fprintf(f, ",\n");
+    }
     fprintf(f, "  \"parameters\": ");
     params_write_json(f, p, "  ");
     fprintf(f, ",\n  \"analysis\": %s\n}\n", rec->analysis_json ? rec->analysis_json : "{}");

@@ -64,7 +64,7 @@ void cells_bin(Cells *c, const Grains *g)
 void contacts_free(Contacts *c)
 {
     void *all[] = {c->i, c->j, c->ft, c->px, c->py, c->ti, c->tj, c->first, c->tmp, c->tmp_n,
-                   c->old_first, c->old_j, c->old_ft};
+                   c->old_first, c->old_j, c->old_ft, c->diss, c->fdp, c->old_fdp};
     for (size_t k = 0; k < sizeof all / sizeof all[0]; k++) free(all[k]);
     incidence_free(&c->inc);
     memset(c, 0, sizeof *c);
@@ -157,6 +157,7 @@ static void save_old_list(Contacts *c, int n_grains)
         c->old_cap = c->n + c->n / 4 + 16;
         c->old_j = dem_realloc(c->old_j, (size_t)c->old_cap * sizeof(int));
         c->old_ft = dem_realloc(c->old_ft, (size_t)c->old_cap * sizeof(double));
+        c->old_fdp = dem_realloc(c->old_fdp, (size_t)c->old_cap * sizeof(double));
     }
     if (!c->old_first) c->old_first = dem_calloc((size_t)n_grains + 1, sizeof(int));
     if (c->first) memcpy(c->old_first, c->first, ((size_t)n_grains + 1) * sizeof(int));
@@ -164,6 +165,7 @@ static void save_old_list(Contacts *c, int n_grains)
     if (c->n) {
         memcpy(c->old_j, c->j, (size_t)c->n * sizeof(int));
         memcpy(c->old_ft, c->ft, (size_t)c->n * sizeof(double));
+        memcpy(c->old_fdp, c->fdp, (size_t)c->n * sizeof(double));
     }
 }
 
@@ -174,8 +176,8 @@ static void ensure_capacity(Contacts *c, int n_pairs, int n_grains)
     c->cap = n_pairs + n_pairs / 4 + 64;
     int **iv[] = {&c->i, &c->j};
     for (int k = 0; k < 2; k++) *iv[k] = dem_realloc(*iv[k], (size_t)c->cap * sizeof(int));
-    double **dv[] = {&c->ft, &c->px, &c->py, &c->ti, &c->tj};
-    for (int k = 0; k < 5; k++) *dv[k] = dem_realloc(*dv[k], (size_t)c->cap * sizeof(double));
+    double **dv[] = {&c->ft, &c->px, &c->py, &c->ti, &c->tj, &c->diss, &c->fdp};
+    for (int k = 0; k < 7; k++) *dv[k] = dem_realloc(*dv[k], (size_t)c->cap * sizeof(double));
 }
 
 /* History of pair (i, j): from the old list (two sorted lists merged by j),
@@ -188,13 +190,19 @@ static void fill_pairs_of(Sim *s, int i)
     for (int a = 0; a < c->tmp_n[i]; a++) {
         int j = cand[a], k = base + a;
         while (o < o_end && c->old_j[o] < j) o++;
-        double ft = 0.0;
+        double ft = 0.0, fdp = 0.0;
         int handed = 0;
-        if (o < o_end && c->old_j[o] == j) ft = c->old_ft[o];
-        else bonded_pair(&s->b, i, j, &ft, &handed);
+        if (o < o_end && c->old_j[o] == j) {
+            ft = c->old_ft[o];
+            fdp = c->old_fdp[o];
+        } else {
+            bonded_pair(&s->b, i, j, &ft, &handed);
+        }
         c->i[k] = i;
         c->j[k] = j;
         c->ft[k] = ft;
+        c->diss[k] = 0.0;
+        c->fdp[k] = fdp;
         c->px[k] = c->py[k] = c->ti[k] = c->tj[k] = 0.0;
     }
 }
@@ -211,6 +219,8 @@ void neigh_rebuild(Sim *s)
     gather_candidates(s);
 #pragma omp single
     {
+        /* energy accounting: the pairs' dissipation so far, summed in pair order */
+        for (int k = 0; s->energy.on && k < c->n; k++) s->energy.contacts_folded += c->diss[k];
         save_old_list(c, n);
         int total = 0;
         for (int i = 0; i < n; i++) total += c->tmp_n[i];

@@ -14,6 +14,7 @@
 #include "atomic.h"
 #include "bond.h"
 #include "contact.h"
+#include "energy.h"
 #include "grains.h"
 #include "insitu.h"
 #include "integrate.h"
@@ -143,8 +144,10 @@ void run_settle(Sim *s)
     s->local_damping = 0.0;
     s->gx = s->gx_full;
     s->gy = s->gy_full;
+    s->energy.on = s->p.analysis_energy;
     step_assemble(s, 0);
     step_prime(s);
+    energy_begin(s);
 }
 
 /* Files streamed during the run, committed together at the end. */
@@ -160,14 +163,20 @@ typedef struct {
 static void timeseries_header(FILE *f)
 {
     fprintf(f, "t_s,saw_x_m,kinetic_j,bond_elastic_j,contact_elastic_j,gravity_potential_j,"
-               "broken_slab,broken_wl,contacts,saw_force_n\n");
+               "broken_slab,broken_wl,contacts,saw_force_n,work_gravity_j,work_saw_j,dissipated_j,energy_balance_error\n");
 }
 
 static void timeseries_row(const Sim *s, FILE *f)
 {
-    fprintf(f, "%.6f,%.6f,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%.9g\n", s->t, s->saw.x_tip, kinetic_energy(s),
+    fprintf(f, "%.6f,%.6f,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%.9g", s->t, s->saw.x_tip, kinetic_energy(s),
             bond_elastic_energy(s), s->p.effects_contacts ? contact_elastic_energy(s) : 0.0, gravity_potential(s),
             s->b.n_broken[BOND_SLAB], bonds_broken_weak_layer(&s->b), s->c.n, s->saw.fx_total);
+    if (s->energy.on) {
+        const EnergyReport e = energy_report(s);
+        fprintf(f, ",%.9g,%.9g,%.9g,%.6e\n", e.work_gravity, e.work_saw, e.dissipated, e.balance_error);
+    } else {
+        fprintf(f, ",nan,nan,nan,nan\n");
+    }
 }
 
 static void write_outputs_due(Sim *s, Streams *st, const char *dir)

@@ -39,12 +39,6 @@ void step_prepend(Sim *s, const char *name, StageFn fn, int timer)
     s->n_stages++;
 }
 
-static StageFn pick_contacts(const Params *p)
-{
-    if (p->effects_friction) return p->effects_damping ? contact_forces : contact_forces_undamped;
-    return p->effects_damping ? contact_forces_frictionless : contact_forces_frictionless_undamped;
-}
-
 static StageFn pick_gather(int bonds, int contacts)
 {
     if (bonds) return contacts ? gather_forces : gather_forces_bonds_only;
@@ -66,11 +60,10 @@ void step_assemble(Sim *s, int settling)
     if (s->n_rigs > 0) step_add(s, "rig", rig_move, T_SAW);
     if (contacts) step_add(s, "neighbours", neigh_update, T_NEIGH);
     if (saw && s->saw.mode == SAW_CUT) step_add(s, "saw_cut", saw_cut, T_SAW);
-    if (contacts) step_add(s, "contacts", pick_contacts(p), T_CONTACT);
-    if (s->b.n_stable > 0)
-        step_add(s, "bonds", damp ? bond_forces_stable : bond_forces_stable_undamped, T_BOND);
-    if (s->b.n_stable < s->b.n)
-        step_add(s, "bonds_breakable", damp ? bond_forces_breakable : bond_forces_breakable_undamped, T_BOND);
+    const int energy = s->energy.on && !settling;
+    if (contacts) step_add(s, "contacts", contact_stage(p->effects_friction, damp, energy), T_CONTACT);
+    if (s->b.n_stable > 0) step_add(s, "bonds", bond_stage(0, damp, energy), T_BOND);
+    if (s->b.n_stable < s->b.n) step_add(s, "bonds_breakable", bond_stage(1, damp, energy), T_BOND);
     step_add(s, "gather", pick_gather(bonds, contacts), T_GATHER);
     if (saw && s->saw.mode == SAW_BLADE)
         step_add(s, "saw_blade", p->effects_friction ? saw_blade : saw_blade_frictionless, T_SAW);

@@ -68,13 +68,17 @@ void saw_init(Sim *s)
     w->y_hi = yc + 0.5 * p->saw_thickness;
     w->x_tip = saw_tip(s, 0.0);
     if (!p->effects_saw) return;
-    if (w->mode == SAW_BLADE) w->ft = dem_calloc((size_t)s->g.n, sizeof(double));
+    if (w->mode == SAW_BLADE) {
+        w->ft = dem_calloc((size_t)s->g.n, sizeof(double));
+        w->fdp = dem_calloc((size_t)s->g.n, sizeof(double));
+    }
     else saw_collect_cut_bonds(s);
 }
 
 void saw_free(Saw *w)
 {
     free(w->ft);
+    free(w->fdp);
     free(w->cut_bond);
     free(w->cut_x);
     memset(w, 0, sizeof *w);
@@ -111,14 +115,19 @@ static inline double blade_grain(Sim *s, int q, double v_wall, const int FRICTIO
     double nx, ny;
     const double overlap = blade_overlap(w, g->x[q], g->y[q], g->r[q], &nx, &ny);
     if (overlap <= 0.0) {
-        w->ft[q] = 0.0;
+        w->diss += 0.5 * w->ft[q] * w->ft[q] / s->law.ks; /* released as the contact opens */
+        w->ft[q] = w->fdp[q] = 0.0;
         return 0.0;
     }
     const double tx = -ny, ty = nx, ai = g->r[q] - 0.5 * overlap;
     const double dvx = v_wall - g->vx[q], dvy = -g->vy[q];
     const double vn = dvx * nx + dvy * ny, vt = dvx * tx + dvy * ty - g->om[q] * ai;
-    const double fn = contact_force(&s->law, overlap, vn, vt, g->m[q], s->dt, &w->ft[q], FRICTION, DAMPING);
+    /* the blade is serial and small: its energy terms are always kept */
+    const double fn = contact_force(&s->law, overlap, vn, vt, g->m[q], s->dt, &w->ft[q], &w->diss, &w->fdp[q], FRICTION,
+                                    DAMPING, 1);
     const double fx = -fn * nx + w->ft[q] * tx;
+    w->elastic += 0.5 * s->law.kn * overlap * overlap + 0.5 * w->ft[q] * w->ft[q] / s->law.ks;
+    w->work += fx * v_wall * s->dt; /* power of the moving blade: force on the grain times its speed */
     g->fx[q] += fx;
     g->fy[q] += -fn * ny + w->ft[q] * ty;
     g->tq[q] += ai * w->ft[q];
@@ -139,6 +148,7 @@ static inline void blade_stage(Sim *s, const int FRICTION)
     const int c1 = cells_index(c, w->x_tip + reach, w->y_hi + reach);
     const int x0 = c0 % c->nx, y0 = c0 / c->nx, x1 = c1 % c->nx, y1 = c1 / c->nx;
     double fx = 0.0;
+    w->elastic = 0.0;
     for (int cy = y0; cy <= y1; cy++)
         for (int cx = x0; cx <= x1; cx++) {
             const int cell = cy * c->nx + cx;

@@ -1,0 +1,67 @@
+# accuracy_cost.gp -- what accuracy costs in time (SPEC section 8, tools/accuracy.sh).
+#
+# Input : infile (plots/accuracy_cost.csv), header
+#         scene,choice,value,a_c_m,c_mps,l_star_m,sigma_xx_max_pa,wall_s,
+#         dev_a_c,dev_c,dev_l_star,dev_sigma
+#         one row per run; dev_* are relative deviations from the most accurate
+#         setting of the same choice (NaN where not measured); the rows of one
+#         scene and choice are contiguous.
+# Output: outfile (plots/accuracy_cost.png, 1400 x 680, terminal pngcairo).
+# Usage : gnuplot -e "infile='plots/accuracy_cost.csv'; outfile='plots/accuracy_cost.png'" plots/accuracy_cost.gp
+#
+# One panel per scene (default, stiff).  y: the largest |dev| of the four answers
+# (a_c, c, l*, sigma_xx^m) in %, log scale; x: wall time in s, log scale.  One
+# curve per choice, each point labelled with its setting.  A reference setting
+# (deviation 0) is drawn at the floor `floor_pct` (0.01 %).  The rows of choice
+# "noise" (the default run with the saw's start shifted by 1-3 micrometres) are
+# drawn as unconnected grey points: the noise floor of a chaotic run.
+
+if (!exists("infile"))  infile  = "plots/accuracy_cost.csv"
+if (!exists("outfile")) outfile = "plots/accuracy_cost.png"
+floor_pct = 0.01
+
+set encoding utf8
+set datafile separator comma
+set datafile missing NaN
+set terminal pngcairo size 1400,680 font "sans,10"
+set output outfile
+
+isnan(x) = (x != x)
+absv(x)  = (x < 0 ? -x : x)
+mx(a, b) = isnan(a) ? absv(b) : (isnan(b) ? absv(a) : (absv(a) > absv(b) ? absv(a) : absv(b)))
+maxdev(a, b, c, d) = mx(mx(mx(a, b), c), d)
+pct(a, b, c, d) = (m = 100.0 * maxdev(a, b, c, d), isnan(m) ? NaN : (m < floor_pct ? floor_pct : m))
+sel(sc, ch) = (strcol(1) eq sc && strcol(2) eq ch)
+Y(sc, ch) = sel(sc, ch) ? pct(column(9), column(10), column(11), column(12)) : NaN
+X(sc, ch) = sel(sc, ch) ? column(8) : NaN
+
+set logscale xy
+set xlabel "wall time per run (s, 1 thread)"
+set ylabel "largest deviation of a_c, c, l*, σ_{xx}^m (%)"
+set grid xtics ytics mxtics mytics lc rgb "#dddddd"
+set yrange [floor_pct / 2 : 3000]
+set key below horizontal width 2 font ",9"
+set ytics ("0 (ref.)" floor_pct, "0.1" 0.1, "1" 1, "2" 2, "10" 10, "100" 100, "1000" 1000)
+set style line 1 lc rgb "#1f77b4" lw 2 pt 7 ps 1.2
+set style line 2 lc rgb "#d62728" lw 2 pt 5 ps 1.2
+set style line 3 lc rgb "#2ca02c" lw 2 pt 9 ps 1.4
+set style line 4 lc rgb "#9467bd" lw 2 pt 13 ps 1.4
+set style line 5 lc rgb "#ff7f0e" lw 2 pt 11 ps 1.4
+set style line 6 lc rgb "#777777" lw 1 pt 6 ps 1.6
+
+choices = "dt_factor grain_radius interval saw a_c"
+titles  = "'run.dt\\_factor' 'slab.grain\\_radius (m)' 'analysis.interval (steps)' 'saw.mode' 'a_c: in-run vs bisection'"
+
+set multiplot layout 1,2 title "snowdem: accuracy against cost (deviation from the most accurate setting of each choice)" font ",12"
+do for [sc in "default stiff"] {
+    set title (sc eq "default" ? "default scene (ρ = 250 kg/m^3, E = 7.8 MPa)" : "stiff scene (ρ = 300 kg/m^3, E = 50 MPa)")
+    set arrow 1 from graph 0, first 2 to graph 1, first 2 nohead dt 2 lc rgb "#555555"
+    set label 1 "2 %" at graph 0.01, first 2.4 tc rgb "#555555" font ",8"
+    plot for [k = 1:5] infile using (X(sc, word(choices, k))):(Y(sc, word(choices, k))) \
+             with linespoints ls k title word(titles, k), \
+         for [k = 1:5] infile using (X(sc, word(choices, k))):(Y(sc, word(choices, k))):3 \
+             with labels offset 0,0.9 font ",8" tc ls k notitle, \
+         infile using (X(sc, "noise")):(Y(sc, "noise")) with points ls 6 \
+             title "noise floor: saw start shifted by 1-3 µm"
+}
+unset multiplot
