@@ -200,7 +200,7 @@ static void test_shear_force(void **state)
     const double vt_w = -s.g.om[1] * aj_w - s.g.om[0] * ai_w;
     const double fsh_w = (w->ks + w->kcs) * vt_w * dt;
     const double mom_w = w->km * (s.g.om[1] - s.g.om[0]) * dt;
-    bond_forces_stable_undamped(&s);
+    bond_stage(0, 0, 0)(&s);
     tu_assert_close(s.b.ti[0], ai_w * fsh_w + mom_w, 1e-12, 0.0);
     tu_assert_close(s.b.tj[0], aj_w * fsh_w - mom_w, 1e-12, 0.0);
     tu_assert_close(s.b.mom[0], mom_w, 1e-12, 0.0);
@@ -539,7 +539,7 @@ static void check_balance_random(double rj, int kind, double x_off, uint64_t see
         s.b.fs[0] = 2.0 * (tu_uniform(&rng) - 0.5);
         s.b.cfs[0] = 0.2 * (tu_uniform(&rng) - 0.5);
         s.b.mom[0] = 0.02 * (tu_uniform(&rng) - 0.5);
-        bond_forces_stable(&s);
+        bond_stage(0, 1, 0)(&s);
         gather_forces_bonds_only(&s);
         /* third law: F_j = -F_i exactly (one pair result, gathered with both signs) */
         assert_true(s.g.fx[j] == -s.g.fx[i] && s.g.fy[j] == -s.g.fy[i]);

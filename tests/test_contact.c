@@ -189,7 +189,7 @@ static void test_tangential_spring_stage(void **state)
     const double vt = tangential_velocity(&q);
     const double ft = s.law.ks * vt * dt; /* k_s = k_n / 2 = 5000 N/m */
     assert_true(fabs(ft) < 0.1 * s.law.mu * s.law.kn * q.delta); /* far below the cap */
-    contact_forces_undamped(&s);
+    contact_stage(1, 0, 0)(&s);
     tu_assert_close(s.c.ft[0], ft, 1e-12, 0.0);
     const double fn = s.law.kn * q.delta;
     tu_assert_close(s.c.px[0], -fn * q.nx + ft * q.tx, 1e-12, 0.0);
@@ -197,7 +197,7 @@ static void test_tangential_spring_stage(void **state)
     tu_assert_close(s.c.ti[0], q.ai * ft, 1e-12, 0.0);
     tu_assert_close(s.c.tj[0], q.aj * ft, 1e-12, 0.0);
     /* a second call adds the same increment (incremental spring) */
-    contact_forces_undamped(&s);
+    contact_stage(1, 0, 0)(&s);
     tu_assert_close(s.c.ft[0], 2.0 * ft, 1e-12, 0.0);
     tu_assert_close(contact_elastic_energy(&s),
                     0.5 * s.law.kn * q.delta * q.delta + 0.5 * 4.0 * ft * ft / s.law.ks, 1e-12, 0.0);
@@ -258,7 +258,7 @@ static void test_friction_cap(void **state)
     const double inc = s.law.ks * tangential_velocity(&q) * dt;
     tu_assert_close(inc, s.law.ks * q.L * dt, 1e-12, 0.0);
     for (int k = 1; k <= 600; k++) { /* 600 increments of 1e-3 N: the cap 0.5 N is reached at 500 */
-        contact_forces_undamped(&s);
+        contact_stage(1, 0, 0)(&s);
         const double expect = fmin(k * inc, cap);
         tu_assert_close(s.c.ft[0], expect, 1e-10, 0.0); /* sum of k increments: k eps relative */
     }
@@ -267,11 +267,11 @@ static void test_friction_cap(void **state)
     tu_assert_close(s.c.tj[0], q.aj * cap, 1e-12, 0.0);
     /* reversing: elastic unloading from the cap by one increment */
     s.g.om[0] = s.g.om[1] = 1.0;
-    contact_forces_undamped(&s);
+    contact_stage(1, 0, 0)(&s);
     tu_assert_close(s.c.ft[0], cap - inc, 1e-12, 0.0);
     /* a huge increment the other way stops at -mu F_n */
     s.g.om[0] = s.g.om[1] = 1e4;
-    contact_forces_undamped(&s);
+    contact_stage(1, 0, 0)(&s);
     tu_assert_close(s.c.ft[0], -cap, 1e-15, 0.0);
     tu_assert_close(s.c.px[0], -fn * q.nx - cap * q.tx, 1e-12, 0.0);
     tu_assert_close(s.c.py[0], -fn * q.ny - cap * q.ty, 1e-12, 0.0);
@@ -279,7 +279,7 @@ static void test_friction_cap(void **state)
     const double v = 0.01;
     s.g.vx[0] = v * q.nx;
     s.g.vy[0] = v * q.ny; /* v_n = -v: approaching */
-    contact_forces(&s);
+    contact_stage(1, 1, 0)(&s);
     const double fn_d = fn + 2.0 * s.law.damp_ratio * sqrt(q.m_eff * s.law.kn) * v;
     tu_assert_close(s.c.ft[0], -s.law.mu * fn_d, 1e-12, 0.0);
     sim_free(&s);
@@ -295,7 +295,7 @@ static void test_separated_pair(void **state)
     s.dt = 1e-5;
     s.c.ft[0] = 0.123; /* stale history */
     s.g.om[0] = 3.0;
-    contact_forces(&s);
+    contact_stage(1, 1, 0)(&s);
     assert_true(s.c.px[0] == 0.0 && s.c.py[0] == 0.0 && s.c.ti[0] == 0.0 && s.c.tj[0] == 0.0);
     assert_true(s.c.ft[0] == 0.0);
     assert_true(contact_elastic_energy(&s) == 0.0);
