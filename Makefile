@@ -21,7 +21,7 @@ LIB_OBJ  = $(LIB_SRC:%.c=build/%.o)
 TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=build/tests/%)
 
-.PHONY: all deps run test test-fast test-asan bench clean
+.PHONY: all deps run test test-asan test-hard bench accuracy clean
 all: bin/pst
 
 deps:
@@ -58,6 +58,14 @@ test-asan:
 
 bench: deps bin/pst
 	@tools/bench.sh
+
+# The hard cases of params/hard/ in full, with their energy-balance errors.
+test-hard: deps bin/pst
+	@tools/hard.sh
+
+# Accuracy against cost (docs/ACCURACY.md): writes plots/accuracy_cost.{csv,png}.
+accuracy: deps bin/pst
+	@tools/accuracy.sh
 
 clean:
 	rm -rf build bin

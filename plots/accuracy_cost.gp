@@ -6,11 +6,13 @@
 #         one row per run; dev_* are relative deviations from the most accurate
 #         setting of the same choice (NaN where not measured); the rows of one
 #         scene and choice are contiguous.
-# Output: outfile (plots/accuracy_cost.png, 1400 x 680, terminal pngcairo).
+# Output: outfile (plots/accuracy_cost.png, 1400 x 1150, terminal pngcairo).
 # Usage : gnuplot -e "infile='plots/accuracy_cost.csv'; outfile='plots/accuracy_cost.png'" plots/accuracy_cost.gp
 #
-# One panel per scene (default, stiff).  y: the largest |dev| of the four answers
-# (a_c, c, l*, sigma_xx^m) in %, log scale; x: wall time in s, log scale.  One
+# One panel per scene (default, stiff), top row.  y: the largest |dev| of the four
+# answers (a_c, c, l*, sigma_xx^m) in %, log scale; x: wall time in s, log scale.
+# Bottom row, same axes: the largest |dev| of a_c and sigma_xx^m only, the two
+# answers that are not chaotic (the noise rows show c and l* are).  One
 # curve per choice, each point labelled with its setting.  A reference setting
 # (deviation 0) is drawn at the floor `floor_pct` (0.01 %).  The rows of choice
 # "noise" (the default run with the saw's start shifted by 1-3 micrometres) are
@@ -23,24 +25,25 @@ floor_pct = 0.01
 set encoding utf8
 set datafile separator comma
 set datafile missing NaN
-set terminal pngcairo size 1400,680 font "sans,10"
+set terminal pngcairo size 1400,1150 font "sans,10"
 set output outfile
 
 isnan(x) = (x != x)
 absv(x)  = (x < 0 ? -x : x)
 mx(a, b) = isnan(a) ? absv(b) : (isnan(b) ? absv(a) : (absv(a) > absv(b) ? absv(a) : absv(b)))
-maxdev(a, b, c, d) = mx(mx(mx(a, b), c), d)
-pct(a, b, c, d) = (m = 100.0 * maxdev(a, b, c, d), isnan(m) ? NaN : (m < floor_pct ? floor_pct : m))
+clip(m) = isnan(m) ? NaN : (m < floor_pct ? floor_pct : m)
+# which = 4: a_c, c, l*, sigma;  which = 2: a_c and sigma
+pct(which) = clip(100.0 * (which == 4 ? mx(mx(mx(column(9), column(10)), column(11)), column(12)) \
+                                      : mx(column(9), column(12))))
 sel(sc, ch) = (strcol(1) eq sc && strcol(2) eq ch)
-Y(sc, ch) = sel(sc, ch) ? pct(column(9), column(10), column(11), column(12)) : NaN
+lab(s) = (s eq "0.0076923" ? "0.0077" : s)
+Y(sc, ch, which) = sel(sc, ch) ? pct(which) : NaN
 X(sc, ch) = sel(sc, ch) ? column(8) : NaN
 
 set logscale xy
 set xlabel "wall time per run (s, 1 thread)"
-set ylabel "largest deviation of a_c, c, l*, σ_{xx}^m (%)"
 set grid xtics ytics mxtics mytics lc rgb "#dddddd"
 set yrange [floor_pct / 2 : 3000]
-set key below horizontal width 2 font ",9"
 set ytics ("0 (ref.)" floor_pct, "0.1" 0.1, "1" 1, "2" 2, "10" 10, "100" 100, "1000" 1000)
 set style line 1 lc rgb "#1f77b4" lw 2 pt 7 ps 1.2
 set style line 2 lc rgb "#d62728" lw 2 pt 5 ps 1.2
@@ -48,20 +51,26 @@ set style line 3 lc rgb "#2ca02c" lw 2 pt 9 ps 1.4
 set style line 4 lc rgb "#9467bd" lw 2 pt 13 ps 1.4
 set style line 5 lc rgb "#ff7f0e" lw 2 pt 11 ps 1.4
 set style line 6 lc rgb "#777777" lw 1 pt 6 ps 1.6
+set arrow 1 from graph 0, first 2 to graph 1, first 2 nohead dt 2 lc rgb "#555555"
+set label 1 "2 %" at graph 0.01, first 2.4 tc rgb "#555555" font ",8"
 
 choices = "dt_factor grain_radius interval saw a_c"
-titles  = "'run.dt\\_factor' 'slab.grain\\_radius (m)' 'analysis.interval (steps)' 'saw.mode' 'a_c: in-run vs bisection'"
+titles  = "'run.dt\\_factor' 'slab.grain\\_radius (m)' 'analysis.interval (steps)' 'saw.mode (blade = ref.)' 'a_c: in-run vs bisection (ref.)'"
 
-set multiplot layout 1,2 title "snowdem: accuracy against cost (deviation from the most accurate setting of each choice)" font ",12"
-do for [sc in "default stiff"] {
-    set title (sc eq "default" ? "default scene (ρ = 250 kg/m^3, E = 7.8 MPa)" : "stiff scene (ρ = 300 kg/m^3, E = 50 MPa)")
-    set arrow 1 from graph 0, first 2 to graph 1, first 2 nohead dt 2 lc rgb "#555555"
-    set label 1 "2 %" at graph 0.01, first 2.4 tc rgb "#555555" font ",8"
-    plot for [k = 1:5] infile using (X(sc, word(choices, k))):(Y(sc, word(choices, k))) \
-             with linespoints ls k title word(titles, k), \
-         for [k = 1:5] infile using (X(sc, word(choices, k))):(Y(sc, word(choices, k))):3 \
-             with labels offset 0,0.9 font ",8" tc ls k notitle, \
-         infile using (X(sc, "noise")):(Y(sc, "noise")) with points ls 6 \
-             title "noise floor: saw start shifted by 1-3 µm"
+set multiplot layout 2,2 title "snowdem: accuracy against cost (deviation from the most accurate setting of each choice)" font ",12"
+do for [which in "4 2"] {
+    w = int(which)
+    if (w == 4) { set ylabel "largest deviation of a_c, c, l*, σ_{xx}^m (%)"; unset key }
+    if (w == 2) { set ylabel "largest deviation of a_c and σ_{xx}^m (%)"; set key below horizontal maxcols 3 font ",9" }
+    do for [sc in "default stiff"] {
+        set title (sc eq "default" ? "default scene (ρ = 250 kg/m^3, E = 7.8 MPa)" : "stiff scene (ρ = 300 kg/m^3, E = 50 MPa)") . \
+                  (w == 4 ? ": all four answers" : ": a_c and σ_{xx}^m")
+        plot for [k = 1:5] infile using (X(sc, word(choices, k))):(Y(sc, word(choices, k), w)) \
+                 with linespoints ls k title word(titles, k), \
+             for [k = 1:5] infile using (X(sc, word(choices, k))):(Y(sc, word(choices, k), w)):(lab(strcol(3))) \
+                 with labels offset 0,0.9 font ",8" tc ls k notitle, \
+             infile using (X(sc, "noise")):(Y(sc, "noise", w)) with points ls 6 \
+                 title "noise floor: saw start shifted by 1-3 µm"
+    }
 }
 unset multiplot

@@ -150,9 +150,10 @@ for scene in $SCENES; do
         echo "calibrate weak-layer: converged = $(calib "$chk/calib" converged)," \
              "compressive strength $(calib "$chk/calib" compressive_strength_pa) Pa (target 750)," \
              "tensile $(calib "$chk/calib" tensile_strength_pa) Pa (target 600)"
-        echo "settling, saw off, $(sed -n 's/^  "steps": \([0-9]*\),*$/\1/p' "$chk/settle/summary.json") steps:" \
+        echo "30 us of settling and 10 us of run, saw off:" \
              "$(sed -n 's/^  "bonds_broken_weak_layer": \([0-9]*\),*$/\1/p' "$chk/settle/summary.json") weak-layer bonds broken" \
-             "of $(sed -n 's/^  "bonds_initial": \([0-9]*\),*$/\1/p' "$chk/settle/summary.json") bonds"
+             "of $(sed -n 's/^  "bonds_initial": \([0-9]*\),*$/\1/p' "$chk/settle/summary.json") bonds, $(grep -c '^-0.000030,' "$chk/settle/breaks.csv" ||
+             true) of them at the first step (t = -30 us)"
         echo "first breaks (t_s,bond,i,j,kind,mode,x_m,y_m):"
         sed -n 2,4p "$chk/settle/breaks.csv"
     } >"$OUT/$scene/r${R_BAD}_check.txt"

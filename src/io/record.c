@@ -60,6 +60,23 @@ static void write_timers(FILE *f, const Sim *s)
     fprintf(f, "},\n");
 }
 
+/* Grains whose state is not finite, and grains outside the cell grid's box
+ * (the domain: the column, the substratum margins, half the scene's height
+ * above and below). */
+void record_health(const Sim *s, int *nonfinite, int *outside)
+{
+    const Grains *g = &s->g;
+    const Cells *c = &s->cells;
+    const double x1 = c->x0 + c->nx * c->size, y1 = c->y0 + c->ny * c->size;
+    *nonfinite = *outside = 0;
+    for (int q = 0; q < g->n; q++) {
+        if (!isfinite(g->x[q]) || !isfinite(g->y[q]) || !isfinite(g->vx[q]) || !isfinite(g->vy[q]) || !isfinite(g->om[q]))
+            (*nonfinite)++;
+        else if (g->x[q] < c->x0 || g->x[q] > x1 || g->y[q] < c->y0 || g->y[q] > y1)
+            (*outside)++;
+    }
+}
+
 int record_write_summary(const Sim *s, const TimestepReport *tr, const RunRecord *rec, const char *dir)
 {
     AtomicFile af;
@@ -89,6 +106,9 @@ int record_write_summary(const Sim *s, const TimestepReport *tr, const RunRecord
     step_describe(s, buf, sizeof buf);
     fprintf(f, "  \"stages\": \"%s\",\n", buf);
     fprintf(f, "  \"neighbour_rebuilds\": %ld,\n", s->n_rebuilds);
+    int nonfinite, outside;
+    record_health(s, &nonfinite, &outside);
+    fprintf(f, "  \"grains_nonfinite\": %d,\n  \"grains_outside_domain\": %d,\n", nonfinite, outside);
     fprintf(f, "  \"porosity\": {\"slab\": %.6f, \"weak_layer\": ", s->porosity_slab);
     fprintf(f, isfinite(s->porosity_wl) ? "%.6f},\n" : "null},\n", s->porosity_wl);
     fprintf(f, "  \"geometry\": {\"column_length_m\": %.6g, \"slab_thickness_m\": %.6g, \"weak_layer_thickness_m\": %.6g, "

@@ -17,6 +17,8 @@ typedef struct {
 
 int record_write_summary(const Sim *s, const TimestepReport *tr, const RunRecord *rec, const char *dir);
 int record_write_breaks(const Sim *s, const char *dir);
+/* Counts of grains with a non-finite state and of grains outside the domain. */
+void record_health(const Sim *s, int *nonfinite, int *outside);
 /* Names of the effects switched on, as a JSON array body ("gravity", ...). */
 void record_effects(const Params *p, char *buf, size_t len);
 

@@ -148,8 +148,12 @@ void scene_build_pst(Sim *s)
     const Params *p = &s->p;
     scene_set_materials(s);
     PstLayout lay = {0};
-    lay.sub_margin = SUB_MARGIN;
     lay.r = p->slab_grain_radius;
+    /* a released slab may slide downslope: give it ground to slide on, half a
+     * column plus the frictionless sliding distance g sin(psi) t_end^2 / 2
+     * beyond each end (on 45 degrees the slab slid 1.5 m in 0.6 s) */
+    const double slide = 0.5 * G_ACCEL * sin(p->geometry_slope_deg * M_PI / 180.0) * p->run_t_end * p->run_t_end;
+    lay.sub_margin = SUB_MARGIN + (int)ceil((0.5 * p->geometry_column_length + slide) / lay.r);
     lay.rw = 0.5 * lay.r;
     const int wl = p->weak_layer_present;
     lay.dwl = wl ? p->weak_layer_thickness : 0.0;
