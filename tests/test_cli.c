@@ -30,6 +30,7 @@
 #include <unistd.h>
 
 #define PATH_LEN 4096
+#include "fsutil.h"
 
 static char g_pst[PATH_LEN];  /* the binary under test */
 static char g_root[PATH_LEN - 64]; /* repository root */
@@ -50,68 +51,6 @@ static const char *const ALL_KEYS[] = {
         "--set", "output.snapshot_times="
 
 /* ---- small helpers -------------------------------------------------------- */
-
-static void sleep_ms(long ms)
-{
-    struct timespec ts = { ms / 1000, (ms % 1000) * 1000000L };
-    while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {}
-}
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
-
-/* Whole file as a malloc'd string (NULL if it cannot be read). */
-static char *slurp_file(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    size_t cap = 4096, n = 0;
-    char *text = malloc(cap);
-    assert_non_null(text);
-    for (;;) {
-        n += fread(text + n, 1, cap - n - 1, f);
-        if (n < cap - 1) break;
-        cap *= 2;
-        text = realloc(text, cap);
-        assert_non_null(text);
-    }
-    text[n] = '\0';
-    fclose(f);
-    return text;
-}
-
-/* rm -rf of what the tests create (plain files and directories). */
-static void remove_tree(const char *path)
-{
-    struct stat st;
-    if (lstat(path, &st) != 0) return;
-    if (S_ISDIR(st.st_mode)) {
-        DIR *d = opendir(path);
-        if (d) {
-            struct dirent *e;
-            char sub[PATH_LEN];
-            while ((e = readdir(d)) != NULL) {
-                if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-                snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
-                remove_tree(sub);
-            }
-            closedir(d);
-        }
-        rmdir(path);
-    } else {
-        unlink(path);
-    }
-}
 
 /* A fresh directory per test case: scene files go in, `out` must (not) appear. */
 typedef struct {

@@ -41,6 +41,7 @@
 #include <unistd.h>
 
 #define PATH_LEN 4096
+#include "fsutil.h"
 #define CHILD_TIMEOUT_S 300.0 /* generous: the machine may be shared */
 
 static char g_pst[PATH_LEN];       /* the binary under test */
@@ -55,68 +56,6 @@ static char *g_dir;                /* mkdtemp directory of this test binary */
         "--set", "output.vtk_times=", "--set", "output.snapshot_times=0.2"
 
 /* ---- small helpers (after tests/test_cli.c) -------------------------------- */
-
-static void sleep_ms(long ms)
-{
-    struct timespec ts = { ms / 1000, (ms % 1000) * 1000000L };
-    while (nanosleep(&ts, &ts) != 0 && errno == EINTR) {}
-}
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
-}
-
-/* Whole file as a malloc'd string (NULL if it cannot be read). */
-static char *slurp_file(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    size_t cap = 4096, n = 0;
-    char *text = malloc(cap);
-    assert_non_null(text);
-    for (;;) {
-        n += fread(text + n, 1, cap - n - 1, f);
-        if (n < cap - 1) break;
-        cap *= 2;
-        text = realloc(text, cap);
-        assert_non_null(text);
-    }
-    text[n] = '\0';
-    fclose(f);
-    return text;
-}
-
-/* rm -rf of what the tests create (plain files and directories). */
-static void remove_tree(const char *path)
-{
-    struct stat st;
-    if (lstat(path, &st) != 0) return;
-    if (S_ISDIR(st.st_mode)) {
-        DIR *d = opendir(path);
-        if (d) {
-            struct dirent *e;
-            char sub[PATH_LEN];
-            while ((e = readdir(d)) != NULL) {
-                if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-                snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
-                remove_tree(sub);
-            }
-            closedir(d);
-        }
-        rmdir(path);
-    } else {
-        unlink(path);
-    }
-}
 
 /* ---- running bin/pst --------------------------------------------------------- */
 

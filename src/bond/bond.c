@@ -7,6 +7,7 @@
 
 #include "error.h"
 #include "grains.h"
+#include "variants.h"
 
 void bonds_alloc(Bonds *b, int cap)
 {
@@ -150,18 +151,7 @@ static inline void bond_range(Sim *s, const int CHECK, const int DAMPING, const 
     for (int k = lo; k < hi; k++) bond_pair(s, k, CHECK, DAMPING, ENERGY);
 }
 
-#define BOND_VARIANT(C, D, E) \
-    static void bond_range_##C##D##E(Sim *s) { bond_range(s, C, D, E); }
-BOND_VARIANT(0, 0, 0) BOND_VARIANT(0, 0, 1) BOND_VARIANT(0, 1, 0) BOND_VARIANT(0, 1, 1)
-BOND_VARIANT(1, 0, 0) BOND_VARIANT(1, 0, 1) BOND_VARIANT(1, 1, 0) BOND_VARIANT(1, 1, 1)
-
-StageFn bond_stage(int breakable, int damping, int energy)
-{
-    static const StageFn table[2][2][2] = {
-        {{bond_range_000, bond_range_001}, {bond_range_010, bond_range_011}},
-        {{bond_range_100, bond_range_101}, {bond_range_110, bond_range_111}}};
-    return table[breakable != 0][damping != 0][energy != 0];
-}
+STAGE_VARIANTS3(bond_stage, bond_range)
 
 static void bond_log(Bonds *b, const Grains *g, int k, double t)
 {

@@ -7,6 +7,8 @@
  */
 #include "contact.h"
 
+#include "variants.h"
+
 static inline void contact_pairs(Sim *s, const int FRICTION, const int DAMPING, const int ENERGY)
 {
     const Grains *g = &s->g;
@@ -46,18 +48,7 @@ static inline void contact_pairs(Sim *s, const int FRICTION, const int DAMPING, 
     }
 }
 
-#define CONTACT_VARIANT(F, D, E) \
-    static void contact_pairs_##F##D##E(Sim *s) { contact_pairs(s, F, D, E); }
-CONTACT_VARIANT(0, 0, 0) CONTACT_VARIANT(0, 0, 1) CONTACT_VARIANT(0, 1, 0) CONTACT_VARIANT(0, 1, 1)
-CONTACT_VARIANT(1, 0, 0) CONTACT_VARIANT(1, 0, 1) CONTACT_VARIANT(1, 1, 0) CONTACT_VARIANT(1, 1, 1)
-
-StageFn contact_stage(int friction, int damping, int energy)
-{
-    static const StageFn table[2][2][2] = {
-        {{contact_pairs_000, contact_pairs_001}, {contact_pairs_010, contact_pairs_011}},
-        {{contact_pairs_100, contact_pairs_101}, {contact_pairs_110, contact_pairs_111}}};
-    return table[friction != 0][damping != 0][energy != 0];
-}
+STAGE_VARIANTS3(contact_stage, contact_pairs)
 
 typedef struct { const Sim *s; } EnergyCtx;
 

@@ -7,9 +7,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "atomic.h"
+#include "clock.h"
 #include "lab.h"
 #include "micro.h"
 #include "plot.h"
@@ -17,12 +17,6 @@
 #define ROOT_REL_TOL 5e-4
 #define ROOT_MAX_ITER 40
 
-static double wall_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void calibrate_defaults(CalibrateOptions *o)
 {
@@ -52,7 +46,7 @@ static void write_curve(FILE *f, const char *name, const Curve *c)
 
 int calibrate_slab(const Params *p, const CalibrateOptions *o, const char *dir)
 {
-    const double t0 = wall_now();
+    const double t0 = wall_clock();
     SlabTest main_test;
     int bad = lab_slab_test(p, o->slab_nx, o->slab_ny, &main_test);
     AtomicFile cf;
@@ -69,7 +63,7 @@ int calibrate_slab(const Params *p, const CalibrateOptions *o, const char *dir)
         q.slab_youngs_modulus = micro_youngs_modulus(p->contact_normal_stiffness, range_kbar[k], p->slab_grain_radius);
         bad |= lab_slab_test(&q, o->slab_nx, o->slab_ny, &rt[k]);
     }
-    const double wall = wall_now() - t0;
+    const double wall = wall_clock() - t0;
     AtomicFile jf;
     f = atomic_open(&jf, dir, "calibration.json");
     fprintf(f, "{\n  \"test\": \"slab uniaxial tension and compression along x\",\n  \"scene\": \"%s\",\n", o->scene_path);
@@ -197,7 +191,7 @@ static void write_envelope_json(FILE *f, const EnvelopePoint *e, int n)
 
 int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char *dir)
 {
-    const double t0 = wall_now();
+    const double t0 = wall_clock();
     const double sc_target = p->weak_layer_compressive_strength;
     const double st_target = p->weak_layer_tension_compression_ratio * sc_target;
     StrengthProblem sp = {*p, o->wl_triangles, 0.0, 0.0, 0, 0};
@@ -228,7 +222,7 @@ int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char 
         const int j = (int)(k * 45.0 / step + 0.5);
         lin_max = fmax(lin_max, fabs(env2[k].peak_pa / (2.0 * env[j].peak_pa) - 1.0));
     }
-    const double sig_c = env[0].peak_pa, sig_t = env[n - 1].peak_pa, wall = wall_now() - t0;
+    const double sig_c = env[0].peak_pa, sig_t = env[n - 1].peak_pa, wall = wall_clock() - t0;
     AtomicFile ef;
     FILE *f = atomic_open(&ef, dir, "envelope.csv");
     fprintf(f, "angle_deg,normal_pa,shear_pa,peak_pa,displacement_at_peak_m\n");

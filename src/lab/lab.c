@@ -5,8 +5,8 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "clock.h"
 #include "error.h"
 #include "integrate.h"
 #include "micro.h"
@@ -18,12 +18,6 @@
 
 #define SAMPLES_PER_TEST 400
 
-static double wall_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void curve_free(Curve *c)
 {
@@ -120,7 +114,7 @@ static double slab_load(Sim *s, int sign, double eps_max, double eps_rate, Curve
 int lab_slab_test(const Params *p, int nx, int ny, SlabTest *out)
 {
     memset(out, 0, sizeof *out);
-    const double t0 = wall_now();
+    const double t0 = wall_clock();
     const double E = p->slab_youngs_modulus, st = p->slab_tensile_strength;
     out->youngs_target = E;
     out->tensile_target = st;
@@ -144,7 +138,7 @@ int lab_slab_test(const Params *p, int nx, int ny, SlabTest *out)
         }
         sim_free(&s);
     }
-    out->wall_s = wall_now() - t0;
+    out->wall_s = wall_clock() - t0;
     return isfinite(out->youngs_tension) && isfinite(out->youngs_compression) ? 0 : 1;
 }
 

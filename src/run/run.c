@@ -12,6 +12,7 @@
 #endif
 
 #include "atomic.h"
+#include "clock.h"
 #include "bond.h"
 #include "contact.h"
 #include "energy.h"
@@ -36,16 +37,6 @@ volatile int run_interrupted = 0;
  * against 2.8 s, so small scenes run on one thread. */
 #define RUN_PARALLEL_MIN_GRAINS 4000
 
-static double now(void)
-{
-#ifdef _OPENMP
-    return omp_get_wtime();
-#else
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-#endif
-}
 
 int run_team_size(const Sim *s)
 {
@@ -225,7 +216,7 @@ static char *analysis_results(Streams *st, const Sim *s, const char *dir)
 
 static void progress_bar(const Sim *s, double t_end, double wall0, int final)
 {
-    double frac = fmin(1.0, s->t / t_end), el = now() - wall0;
+    double frac = fmin(1.0, s->t / t_end), el = wall_clock() - wall0;
     double eta = frac > 0.0 ? el * (1.0 - frac) / frac : 0.0;
     char bar[41];
     int fill = (int)(40 * frac);
@@ -312,12 +303,12 @@ static int pst_sample_now(const Sim *s, void *ctx) { return snapshot_due(s, ((Ps
 static int pst_after_step(Sim *s, void *ctx)
 {
     PstHook *h = ctx;
-    double t0 = now();
+    double t0 = wall_clock();
     write_outputs_due(s, h->st, h->dir);
-    s->timer[T_OUTPUT] += now() - t0;
-    if (h->opt->progress && now() - h->last_bar > 0.25) {
+    s->timer[T_OUTPUT] += wall_clock() - t0;
+    if (h->opt->progress && wall_clock() - h->last_bar > 0.25) {
         progress_bar(s, h->t_end, h->wall0, 0);
-        h->last_bar = now();
+        h->last_bar = wall_clock();
     }
     return 0;
 }
@@ -327,9 +318,9 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
     const char *dir = opt->out_dir;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
-    double wall0 = now();
+    double wall0 = wall_clock();
     run_settle(s);
-    double wall_settle = now() - wall0;
+    double wall_settle = wall_clock() - wall0;
     long step0 = s->step;
     static Streams st;
     memset(&st, 0, sizeof st);
@@ -347,7 +338,7 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
     int ok = atomic_commit(&st.ts) == 0;
     ok &= atomic_commit(&st.mk) == 0;
     char *analysis = analysis_results(&st, s, dir);
-    RunRecord rec = {opt->scene_path, now() - wall0, wall_settle, s->step - step0, run_interrupted, analysis};
+    RunRecord rec = {opt->scene_path, wall_clock() - wall0, wall_settle, s->step - step0, run_interrupted, analysis};
     ok &= record_write_breaks(s, dir) == 0;
     ok &= record_write_summary(s, tr, &rec, dir) == 0;
     free(analysis);

@@ -4,18 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#ifdef _OPENMP
-#include <omp.h>
-#define wall_clock() omp_get_wtime()
-#else
-#include <time.h>
-static double wall_clock(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-#endif
+#include "clock.h"
 
 #include "bond.h"
 #include "contact.h"

@@ -1,0 +1,1270 @@
+/* sweep.c -- see sweep.h.
+ *
+ * Sections: messages; the sweep-file reader (inih, with a line-counting
+ * reader as in src/core/params.c); expansion into runs; keys; the runner
+ * (fork/execv of bin/pst, at most `jobs` children); the summary.json reader
+ * and results.csv; the `pst sweep` command line.
+ */
+#include "sweep.h"
+
+#include "atomic.h"
+#include "error.h"
+#include "params.h"
+
+#include <ini.h>
+
+#include <ctype.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <math.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#define PATHLEN 4096
+
+/* ---- messages ------------------------------------------------------------- */
+
+typedef struct {
+    char *buf;
+    size_t cap, len;
+} Msg;
+
+static Msg msg_begin(char *buf, size_t cap)
+{
+    if (buf && cap) buf[0] = '\0';
+    return (Msg){ buf, buf ? cap : 0, 0 };
+}
+
+__attribute__((format(printf, 2, 3)))
+static void msg_add(Msg *m, const char *fmt, ...)
+{
+    if (m->len + 1 >= m->cap) return;
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(m->buf + m->len, m->cap - m->len, fmt, ap);
+    va_end(ap);
+    if (n < 0) return;
+    m->len += (size_t)n;
+    if (m->len > m->cap - 1) m->len = m->cap - 1;
+}
+
+static void msg_clear(Msg *m)
+{
+    m->len = 0;
+    if (m->cap) m->buf[0] = '\0';
+}
+
+/* Shortest %g text that reads back to the same double. */
+static void format_exact(char *buf, size_t n, double x)
+{
+    for (int prec = 15; prec < 17; prec++) {
+        snprintf(buf, n, "%.*g", prec, x);
+        if (strtod(buf, NULL) == x) return;
+    }
+    snprintf(buf, n, "%.17g", x);
+}
+
+/* dir/name into out; an empty string (and 1) if it does not fit. */
+static int path_join(char *out, size_t n, const char *dir, const char *name)
+{
+    size_t a = strlen(dir), b = strlen(name);
+    if (a + b + 2 > n) {
+        if (n) out[0] = '\0';
+        return 1;
+    }
+    memcpy(out, dir, a);
+    out[a] = '/';
+    memcpy(out + a + 1, name, b + 1);
+    return 0;
+}
+
+/* Copies src into dst[n] (truncating). */
+static void copy_text(char *dst, size_t n, const char *src)
+{
+    size_t k = strlen(src);
+    if (k >= n) k = n - 1;
+    memcpy(dst, src, k);
+    dst[k] = '\0';
+}
+
+static char *trim(char *s)
+{
+    s += strspn(s, " \t");
+    size_t n = strlen(s);
+    while (n > 0 && isspace((unsigned char)s[n - 1])) s[--n] = '\0';
+    return s;
+}
+
+/* ---- empirical relations (SPEC 5) ----------------------------------------- */
+
+double sweep_youngs_from_density(double rho) { return 1.873e5 * exp(0.0149 * rho); }
+
+double sweep_tensile_from_density(double rho) { return 2.4e5 * pow(rho / 917.0, 2.44); }
+
+/* ---- the reader ----------------------------------------------------------- */
+
+static const char *const SECTIONS[] = { "sweep", "set", "vary", "derive" };
+#define N_SECTIONS (sizeof SECTIONS / sizeof SECTIONS[0])
+static const char KNOWN_SECTIONS[] = "sweep, set, vary, derive";
+static const char KNOWN_SWEEP_KEYS[] =
+    "name, base, title, figure, measure, quick_stride, quick_t_end, calibrate_critical_length";
+static const char KNOWN_DERIVE_KEYS[] = "from_density, thickness_table";
+
+/* Quantities read from summary.json's "analysis" object (a dot descends). */
+static const char *const QUANTITIES[] = {
+    "critical_length_m", "crack_speed_mps", "crack_speed_wl_front_mps", "outcome",
+    "propagation_distance_m", "sigma_xx_max_pa", "beam_theory.sigma_xx_max_pa",
+    "beam_theory.propagation_distance_m", "collapse_height_m", "elastic_wave_speed_mps",
+};
+#define N_QUANTITIES (sizeof QUANTITIES / sizeof QUANTITIES[0])
+
+typedef struct {
+    FILE *f;
+    const char *path;
+    Sweep *s;
+    Msg *m;
+    int line, failed, fail_line, read_errno;
+    /* lines where things were given, for later messages (0: not given) */
+    int line_name, line_base, line_measure, line_from_density, line_table;
+    int line_set[SWEEP_MAX_SETS], line_axis[SWEEP_MAX_AXES];
+    int line_sweep_key[8];
+    Params scratch; /* for checking [set] and [vary] values */
+} Reader;
+
+static void reader_fail(Reader *r)
+{
+    if (r->failed) return;
+    r->failed = 1;
+    r->fail_line = r->line;
+}
+
+__attribute__((format(printf, 2, 3)))
+static int fail_here(Reader *r, const char *fmt, ...)
+{
+    msg_add(r->m, "%s:%d: ", r->path, r->line);
+    if (r->m->len + 1 < r->m->cap) {
+        va_list ap;
+        va_start(ap, fmt);
+        int n = vsnprintf(r->m->buf + r->m->len, r->m->cap - r->m->len, fmt, ap);
+        va_end(ap);
+        if (n > 0) r->m->len += (size_t)n;
+        if (r->m->len > r->m->cap - 1) r->m->len = r->m->cap - 1;
+    }
+    reader_fail(r);
+    return 0; /* inih: stop this handler with an error */
+}
+
+static int line_complete(const char *s, FILE *f)
+{
+    size_t n = strlen(s);
+    if (n > 0 && s[n - 1] == '\n') return 1;
+    int c = getc(f);
+    if (c == EOF) return 1;
+    ungetc(c, f);
+    return 0;
+}
+
+static int section_index(const char *name, size_t n)
+{
+    for (size_t k = 0; k < N_SECTIONS; k++)
+        if (strlen(SECTIONS[k]) == n && strncmp(SECTIONS[k], name, n) == 0) return (int)k;
+    return -1;
+}
+
+/* Lines are fed to inih one by one; indentation is dropped (no continuation
+ * lines) and section headers are checked here, since inih reports only keys. */
+static char *read_line(char *str, int num, void *stream)
+{
+    Reader *r = stream;
+    if (r->failed) return NULL;
+    if (!fgets(str, num, r->f)) {
+        if (ferror(r->f)) r->read_errno = errno;
+        return NULL;
+    }
+    r->line++;
+    if (!line_complete(str, r->f)) {
+        msg_add(r->m, "%s:%d: line is longer than %d characters (split the list over two sweep files, "
+                "or shorten the numbers)", r->path, r->line, num - 3);
+        reader_fail(r);
+        return NULL;
+    }
+    if (r->line == 1 && memcmp(str, "\xEF\xBB\xBF", 3) == 0) memmove(str, str + 3, strlen(str + 3) + 1);
+    size_t k = strspn(str, " \t");
+    if (k) memmove(str, str + k, strlen(str + k) + 1);
+    if (str[0] == '[') {
+        const char *close = strchr(str, ']');
+        if (close && section_index(str + 1, (size_t)(close - str - 1)) < 0) {
+            msg_add(r->m, "%s:%d: unknown section [%.*s]; known sections: %s", r->path, r->line,
+                    (int)(close - str - 1), str + 1, KNOWN_SECTIONS);
+            reader_fail(r);
+            return NULL;
+        }
+    }
+    return str;
+}
+
+/* Checks "section.key=value" against the parameter table.  params_set's
+ * message starts with "--set ASSIGNMENT: "; that part is replaced by
+ * our own location. */
+static int check_assignment(Reader *r, const char *assignment, const char *context)
+{
+    char err[1024];
+    if (params_set(&r->scratch, assignment, err, sizeof err) == 0) return 1;
+    const char *why = err;
+    char prefix[SWEEP_TEXT + 16];
+    snprintf(prefix, sizeof prefix, "--set %s: ", assignment);
+    if (strncmp(err, prefix, strlen(prefix)) == 0) why += strlen(prefix);
+    return fail_here(r, "%s%s", context, why);
+}
+
+static int valid_param_name(const char *name)
+{
+    const char *dot = strchr(name, '.');
+    return dot && dot != name && dot[1] != '\0' && !strchr(dot + 1, '.');
+}
+
+static int store_text(Reader *r, char *dst, size_t cap, const char *key, const char *value)
+{
+    if (strlen(value) >= cap)
+        return fail_here(r, "sweep.%s is longer than %zu characters", key, cap - 1);
+    snprintf(dst, cap, "%s", value);
+    return 1;
+}
+
+static int parse_positive(Reader *r, const char *key, const char *value, double lo, double hi,
+                          double *x)
+{
+    char *end;
+    *x = strtod(value, &end);
+    if (end == value || *end != '\0' || !(*x >= lo && *x <= hi))
+        return fail_here(r, "sweep.%s = %s is not a number in %g .. %g", key, value[0] ? value : "(empty)",
+                         lo, hi);
+    return 1;
+}
+
+static int on_sweep_key(Reader *r, const char *name, const char *value)
+{
+    static const char *const KEYS[] = { "name", "base", "title", "figure", "measure",
+                                        "quick_stride", "quick_t_end", "calibrate_critical_length" };
+    Sweep *s = r->s;
+    int k = -1;
+    for (int i = 0; i < 8; i++)
+        if (!strcmp(name, KEYS[i])) k = i;
+    if (k < 0) return fail_here(r, "unknown key '%s' in section [sweep]; known keys: %s", name, KNOWN_SWEEP_KEYS);
+    if (r->line_sweep_key[k])
+        return fail_here(r, "sweep.%s is given twice (first at line %d)", name, r->line_sweep_key[k]);
+    r->line_sweep_key[k] = r->line;
+    switch (k) {
+    case 0:
+        r->line_name = r->line;
+        if (!value[0] || value[0] == '.' || strspn(value, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                                           "0123456789_.-") != strlen(value))
+            return fail_here(r, "sweep.name = %s is not a name (allowed letters, digits, '_', '-', '.'; "
+                             "not starting with '.')", value[0] ? value : "(empty)");
+        return store_text(r, s->name, 40, name, value);
+    case 1:
+        r->line_base = r->line;
+        if (!value[0]) return fail_here(r, "sweep.base = (empty) is not a scene file");
+        return store_text(r, s->base, sizeof s->base, name, value);
+    case 2: return store_text(r, s->title, sizeof s->title, name, value);
+    case 3: return store_text(r, s->figure, sizeof s->figure, name, value);
+    case 4: {
+        r->line_measure = r->line;
+        for (size_t q = 0; q < N_QUANTITIES; q++)
+            if (!strcmp(value, QUANTITIES[q])) return store_text(r, s->measure, sizeof s->measure, name, value);
+        char known[512];
+        Msg m = msg_begin(known, sizeof known);
+        for (size_t q = 0; q < N_QUANTITIES; q++) msg_add(&m, "%s%s", q ? ", " : "", QUANTITIES[q]);
+        return fail_here(r, "sweep.measure = %s is not a quantity of results.csv (allowed %s)",
+                         value[0] ? value : "(empty)", known);
+    }
+    case 5: {
+        char *end;
+        long v = strtol(value, &end, 10);
+        if (end == value || *end != '\0' || v < 1 || v > SWEEP_MAX_VALUES)
+            return fail_here(r, "sweep.quick_stride = %s is not an integer in 1 .. %d", value[0] ? value : "(empty)",
+                             SWEEP_MAX_VALUES);
+        s->quick_stride = (int)v;
+        return 1;
+    }
+    case 6: return parse_positive(r, name, value, 1e-5, 100, &s->quick_t_end);
+    case 7: return parse_positive(r, name, value, 1e-4, 50, &s->calibrate_critical_length);
+    }
+    return 1;
+}
+
+static int on_set_key(Reader *r, const char *name, const char *value)
+{
+    Sweep *s = r->s;
+    if (!valid_param_name(name))
+        return fail_here(r, "[set] key '%s' is not of the form section.key (e.g. slab.density)", name);
+    size_t n = strlen(name);
+    for (int k = 0; k < s->n_set; k++)
+        if (!strncmp(s->set[k], name, n) && s->set[k][n] == '=')
+            return fail_here(r, "[set] %s is given twice (first at line %d)", name, r->line_set[k]);
+    if (s->n_set == SWEEP_MAX_SETS) return fail_here(r, "[set] has more than %d keys", SWEEP_MAX_SETS);
+    if (n + strlen(value) + 2 > SWEEP_TEXT)
+        return fail_here(r, "[set] %s = %s is longer than %d characters", name, value, SWEEP_TEXT - 2);
+    char a[SWEEP_TEXT];
+    memcpy(a, name, n);
+    a[n] = '=';
+    copy_text(a + n + 1, sizeof a - n - 1, value);
+    if (!check_assignment(r, a, "")) return 0;
+    r->line_set[s->n_set] = r->line;
+    copy_text(s->set[s->n_set++], SWEEP_TEXT, a);
+    return 1;
+}
+
+static int on_vary_key(Reader *r, const char *name, const char *value)
+{
+    Sweep *s = r->s;
+    if (!valid_param_name(name))
+        return fail_here(r, "[vary] key '%s' is not of the form section.key (e.g. slab.density)", name);
+    for (int a = 0; a < s->n_axes; a++)
+        if (!strcmp(s->axis[a].key, name))
+            return fail_here(r, "[vary] %s is given twice (first at line %d)", name, r->line_axis[a]);
+    if (s->n_axes == SWEEP_MAX_AXES)
+        return fail_here(r, "[vary] %s: at most %d keys may vary (first at line %d, second at line %d)", name,
+                         SWEEP_MAX_AXES, r->line_axis[0], r->line_axis[1]);
+    if (strlen(name) >= sizeof s->axis[0].key) return fail_here(r, "[vary] key '%s' is too long", name);
+    SweepAxis *ax = &s->axis[s->n_axes];
+    memset(ax, 0, sizeof *ax);
+    snprintf(ax->key, sizeof ax->key, "%s", name);
+    char copy[1024];
+    snprintf(copy, sizeof copy, "%s", value);
+    char *p = copy;
+    if (!trim(p)[0]) return fail_here(r, "[vary] %s has no values (allowed a comma list, e.g. 100, 200, 300)", name);
+    for (int index = 1;; index++) {
+        char *comma = strchr(p, ',');
+        if (comma) *comma = '\0';
+        char *v = trim(p);
+        if (!v[0]) return fail_here(r, "[vary] %s: entry %d is empty", name, index);
+        if (ax->n == SWEEP_MAX_VALUES) return fail_here(r, "[vary] %s has more than %d values", name, SWEEP_MAX_VALUES);
+        if (strlen(v) >= sizeof ax->value[0]) return fail_here(r, "[vary] %s: entry %d is too long", name, index);
+        for (int k = 0; k < ax->n; k++)
+            if (!strcmp(ax->value[k], v))
+                return fail_here(r, "[vary] %s: entry %d = %s repeats entry %d", name, index, v, k + 1);
+        char a[SWEEP_TEXT], ctx[64];
+        snprintf(a, sizeof a, "%s=%s", name, v);
+        snprintf(ctx, sizeof ctx, "[vary] entry %d: ", index);
+        if (!check_assignment(r, a, ctx)) return 0;
+        snprintf(ax->value[ax->n++], sizeof ax->value[0], "%s", v);
+        if (!comma) break;
+        p = comma + 1;
+    }
+    r->line_axis[s->n_axes++] = r->line;
+    return 1;
+}
+
+/* "rho:D, rho:D, ..." with rho strictly ascending; D checked as slab.thickness. */
+static int parse_table(Reader *r, const char *value)
+{
+    Sweep *s = r->s;
+    char copy[1024];
+    snprintf(copy, sizeof copy, "%s", value);
+    char *p = copy;
+    s->n_table = 0;
+    for (int index = 1;; index++) {
+        char *comma = strchr(p, ',');
+        if (comma) *comma = '\0';
+        char *e = trim(p), *end;
+        double rho = strtod(e, &end);
+        char *colon = end + strspn(end, " \t");
+        if (end == e || *colon != ':' || !isfinite(rho))
+            return fail_here(r, "derive.thickness_table: entry %d '%s' is not density:thickness "
+                             "(e.g. 100:0.30, 150:0.40)", index, e);
+        char *dtext = trim(colon + 1);
+        double d = strtod(dtext, &end);
+        if (end == dtext || *end != '\0' || !isfinite(d))
+            return fail_here(r, "derive.thickness_table: entry %d '%s' is not density:thickness "
+                             "(e.g. 100:0.30, 150:0.40)", index, e);
+        if (s->n_table == SWEEP_MAX_TABLE)
+            return fail_here(r, "derive.thickness_table has more than %d entries", SWEEP_MAX_TABLE);
+        if (s->n_table > 0 && !(rho > s->table_rho[s->n_table - 1]))
+            return fail_here(r, "derive.thickness_table: entry %d: density %g does not follow %g "
+                             "(allowed ascending densities)", index, rho, s->table_rho[s->n_table - 1]);
+        char a[SWEEP_TEXT], ctx[64];
+        snprintf(a, sizeof a, "slab.density=%s", e);
+        *strchr(a, ':') = '\0';
+        trim(a);
+        snprintf(ctx, sizeof ctx, "derive.thickness_table entry %d: ", index);
+        if (!check_assignment(r, a, ctx)) return 0;
+        snprintf(a, sizeof a, "slab.thickness=%s", dtext);
+        if (!check_assignment(r, a, ctx)) return 0;
+        s->table_rho[s->n_table] = rho;
+        s->table_d[s->n_table++] = d;
+        if (!comma) break;
+        p = comma + 1;
+    }
+    return 1;
+}
+
+static int on_derive_key(Reader *r, const char *name, const char *value)
+{
+    Sweep *s = r->s;
+    if (!strcmp(name, "from_density")) {
+        if (r->line_from_density)
+            return fail_here(r, "derive.from_density is given twice (first at line %d)", r->line_from_density);
+        r->line_from_density = r->line;
+        if (!strcasecmp(value, "scapozza_sigrist")) s->from_density = SWEEP_DERIVE_E_SIGMA_T;
+        else if (!strcasecmp(value, "scapozza")) s->from_density = SWEEP_DERIVE_E;
+        else if (!strcasecmp(value, "none")) s->from_density = SWEEP_DERIVE_NONE;
+        else
+            return fail_here(r, "derive.from_density = %s is not a rule (allowed scapozza_sigrist: E and "
+                             "sigma_t from slab.density; scapozza: E only; none)", value[0] ? value : "(empty)");
+        return 1;
+    }
+    if (!strcmp(name, "thickness_table")) {
+        if (r->line_table)
+            return fail_here(r, "derive.thickness_table is given twice (first at line %d)", r->line_table);
+        r->line_table = r->line;
+        if (!value[0]) return fail_here(r, "derive.thickness_table = (empty): allowed density:thickness list");
+        return parse_table(r, value);
+    }
+    return fail_here(r, "unknown key '%s' in section [derive]; known keys: %s", name, KNOWN_DERIVE_KEYS);
+}
+
+static int on_entry(void *user, const char *section, const char *name, const char *value)
+{
+    Reader *r = user;
+    if (r->failed) return 0;
+    if (!section[0])
+        return fail_here(r, "key outside any section: '%s' comes before the first [section] header", name);
+    if (!strcmp(section, "sweep")) return on_sweep_key(r, name, value);
+    if (!strcmp(section, "set")) return on_set_key(r, name, value);
+    if (!strcmp(section, "vary")) return on_vary_key(r, name, value);
+    if (!strcmp(section, "derive")) return on_derive_key(r, name, value);
+    return fail_here(r, "unknown section [%s]; known sections: %s", section, KNOWN_SECTIONS);
+}
+
+static void msg_syntax_error(Reader *r, int line)
+{
+    char *text = NULL;
+    size_t cap = 0;
+    ssize_t got = -1;
+    rewind(r->f);
+    for (int i = 0; i < line; i++)
+        if ((got = getline(&text, &cap, r->f)) < 0) break;
+    const char *shown = "";
+    if (got >= 0) shown = trim(text);
+    msg_clear(r->m);
+    msg_add(r->m, "%s:%d: syntax error: ", r->path, line);
+    if (shown[0] == '[') msg_add(r->m, "'%s' has no closing ']'", shown);
+    else msg_add(r->m, "'%s' is neither a [section] header nor key = value", shown);
+    free(text);
+}
+
+/* Index of the [set] entry for key (section.key), or -1. */
+static int set_index(const Sweep *s, const char *key)
+{
+    size_t n = strlen(key);
+    for (int k = 0; k < s->n_set; k++)
+        if (!strncmp(s->set[k], key, n) && s->set[k][n] == '=') return k;
+    return -1;
+}
+
+static int axis_index(const Sweep *s, const char *key)
+{
+    for (int a = 0; a < s->n_axes; a++)
+        if (!strcmp(s->axis[a].key, key)) return a;
+    return -1;
+}
+
+static void resolve_base(const Sweep *s, const char *root, char *out, size_t n)
+{
+    if (s->base[0] == '/' || !root || !root[0]) copy_text(out, n, s->base);
+    else path_join(out, n, root, s->base);
+}
+
+/* Checks that need the whole file. */
+static int finish_checks(Reader *r, const char *root)
+{
+    Sweep *s = r->s;
+    Msg *m = r->m;
+    if (!r->line_name) { msg_add(m, "%s: [sweep] has no 'name' (the prefix of run ids and output directory)", r->path); return 1; }
+    if (!r->line_base) { msg_add(m, "%s: [sweep] has no 'base' (the scene file of every run, e.g. params/pst_default.ini)", r->path); return 1; }
+    if (s->n_axes == 0) { msg_add(m, "%s: no [vary] key: a sweep varies one or two keys (e.g. slab.density = 100, 200, 300)", r->path); return 1; }
+    for (int a = 0; a < s->n_axes; a++) {
+        int k = set_index(s, s->axis[a].key);
+        if (k >= 0) {
+            msg_add(m, "%s:%d: %s is both varied (line %d) and fixed in [set]", r->path, r->line_set[k],
+                    s->axis[a].key, r->line_axis[a]);
+            return 1;
+        }
+    }
+    const char *derived[SWEEP_MAX_DERIVED];
+    int lines[SWEEP_MAX_DERIVED], nd = 0;
+    if (s->from_density != SWEEP_DERIVE_NONE) { derived[nd] = "slab.youngs_modulus"; lines[nd++] = r->line_from_density; }
+    if (s->from_density == SWEEP_DERIVE_E_SIGMA_T) { derived[nd] = "slab.tensile_strength"; lines[nd++] = r->line_from_density; }
+    if (s->n_table > 0) { derived[nd] = "slab.thickness"; lines[nd++] = r->line_table; }
+    if (nd > 0 && axis_index(s, "slab.density") < 0 && set_index(s, "slab.density") < 0) {
+        msg_add(m, "%s:%d: [derive] needs slab.density in [vary] or [set]", r->path, lines[0]);
+        return 1;
+    }
+    for (int d = 0; d < nd; d++) {
+        int k = set_index(s, derived[d]), a = axis_index(s, derived[d]);
+        if (k >= 0 || a >= 0) {
+            msg_add(m, "%s:%d: %s is derived from slab.density (line %d) and also %s (line %d)", r->path,
+                    lines[d], derived[d], lines[d], k >= 0 ? "fixed in [set]" : "varied in [vary]",
+                    k >= 0 ? r->line_set[k] : r->line_axis[a]);
+            return 1;
+        }
+    }
+    char base[PATHLEN];
+    resolve_base(s, root, base, sizeof base);
+    FILE *f = fopen(base, "r");
+    if (!f) {
+        msg_add(m, "%s:%d: sweep.base = %s: cannot open scene file '%s': %s", r->path, r->line_base, s->base,
+                base, strerror(errno));
+        return 1;
+    }
+    fclose(f);
+    return 0;
+}
+
+int sweep_parse(Sweep *s, const char *path, const char *root, char *err, size_t errlen)
+{
+    Msg m = msg_begin(err, errlen);
+    memset(s, 0, sizeof *s);
+    s->quick_stride = 1;
+    s->quick_t_end = 0.4;
+    s->calibrate_critical_length = NAN;
+    snprintf(s->path, sizeof s->path, "%s", path);
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        msg_add(&m, "cannot open sweep file '%s': %s", path, strerror(errno));
+        return 1;
+    }
+    Reader *r = dem_calloc(1, sizeof *r);
+    r->f = f;
+    r->path = path;
+    r->s = s;
+    r->m = &m;
+    params_defaults(&r->scratch);
+    int ret = ini_parse_stream(read_line, r, on_entry, r);
+    int status = 0;
+    if (ret > 0 && (!r->failed || ret < r->fail_line)) {
+        msg_syntax_error(r, ret);
+        status = 1;
+    } else if (r->failed) {
+        status = 1;
+    } else if (r->read_errno) {
+        msg_add(&m, "cannot read sweep file '%s': %s", path, strerror(r->read_errno));
+        status = 1;
+    } else if (ret != 0) {
+        msg_add(&m, "%s: out of memory while parsing", path);
+        status = 1;
+    } else {
+        status = finish_checks(r, root);
+    }
+    fclose(f);
+    free(r);
+    return status;
+}
+
+/* ---- expansion ------------------------------------------------------------ */
+
+static int selected(const SweepAxis *ax, int i, int quick, int stride)
+{
+    return !quick || i % stride == 0 || i == ax->n - 1;
+}
+
+/* Value of slab.density for this run (later entries win). */
+static double run_density(const SweepRun *run)
+{
+    double rho = NAN;
+    for (int k = 0; k < run->n_args; k++)
+        if (!strncmp(run->arg[k], "slab.density=", 13)) rho = strtod(run->arg[k] + 13, NULL);
+    return rho;
+}
+
+static int add_arg(SweepRun *run, const char *key, const char *value)
+{
+    if (run->n_args == SWEEP_MAX_ARGS) return 1;
+    snprintf(run->arg[run->n_args++], SWEEP_TEXT, "%s=%s", key, value);
+    return 0;
+}
+
+static int add_derived(SweepRun *run, const char *key, double x)
+{
+    char v[32];
+    format_exact(v, sizeof v, x);
+    snprintf(run->derived_key[run->n_derived], sizeof run->derived_key[0], "%s", key);
+    snprintf(run->derived[run->n_derived++], sizeof run->derived[0], "%s", v);
+    return add_arg(run, key, v);
+}
+
+static int table_thickness(const Sweep *s, double rho, double *d)
+{
+    int n = s->n_table;
+    if (!(rho >= s->table_rho[0] - 1e-9 && rho <= s->table_rho[n - 1] + 1e-9)) return 1;
+    for (int k = 0; k < n; k++)
+        if (fabs(rho - s->table_rho[k]) <= 1e-9 * fabs(s->table_rho[k])) { *d = s->table_d[k]; return 0; }
+    for (int k = 0; k + 1 < n; k++) {
+        if (rho > s->table_rho[k] && rho < s->table_rho[k + 1]) {
+            double w = (rho - s->table_rho[k]) / (s->table_rho[k + 1] - s->table_rho[k]);
+            *d = s->table_d[k] + w * (s->table_d[k + 1] - s->table_d[k]);
+            return 0;
+        }
+    }
+    return 1;
+}
+
+int sweep_expand(const Sweep *s, int quick, SweepPlan *plan, char *err, size_t errlen)
+{
+    Msg m = msg_begin(err, errlen);
+    plan->n = 0;
+    plan->run = NULL;
+    int n0 = s->n_axes > 0 ? s->axis[0].n : 1;
+    int n1 = s->n_axes > 1 ? s->axis[1].n : 1;
+    plan->run = dem_calloc((size_t)(n0 * n1), sizeof *plan->run);
+    int stride = s->quick_stride > 0 ? s->quick_stride : 1;
+    for (int i0 = 0; i0 < n0; i0++) {
+        if (s->n_axes > 0 && !selected(&s->axis[0], i0, quick, stride)) continue;
+        for (int i1 = 0; i1 < n1; i1++) {
+            if (s->n_axes > 1 && !selected(&s->axis[1], i1, quick, stride)) continue;
+            SweepRun *run = &plan->run[plan->n++];
+            run->index = i0 * n1 + i1;
+            snprintf(run->id, sizeof run->id, "%s-%03d", s->name, run->index);
+            for (int k = 0; k < s->n_set; k++) snprintf(run->arg[run->n_args++], SWEEP_TEXT, "%s", s->set[k]);
+            const int idx[2] = { i0, i1 };
+            for (int a = 0; a < s->n_axes; a++) {
+                snprintf(run->varied[a], sizeof run->varied[0], "%s", s->axis[a].value[idx[a]]);
+                add_arg(run, s->axis[a].key, s->axis[a].value[idx[a]]);
+            }
+            double rho = run_density(run);
+            if (s->from_density != SWEEP_DERIVE_NONE) add_derived(run, "slab.youngs_modulus", sweep_youngs_from_density(rho));
+            if (s->from_density == SWEEP_DERIVE_E_SIGMA_T)
+                add_derived(run, "slab.tensile_strength", sweep_tensile_from_density(rho));
+            if (s->n_table > 0) {
+                double d;
+                if (table_thickness(s, rho, &d)) {
+                    msg_add(&m, "%s: run %s: slab.density = %g is outside derive.thickness_table (%g .. %g kg/m^3)",
+                            s->path, run->id, rho, s->table_rho[0], s->table_rho[s->n_table - 1]);
+                    sweep_plan_free(plan);
+                    return 1;
+                }
+                add_derived(run, "slab.thickness", d);
+            }
+            if (quick) {
+                char v[32];
+                format_exact(v, sizeof v, s->quick_t_end);
+                add_arg(run, "run.t_end", v);
+            }
+        }
+    }
+    return 0;
+}
+
+void sweep_plan_free(SweepPlan *plan)
+{
+    free(plan->run);
+    plan->run = NULL;
+    plan->n = 0;
+}
+
+/* ---- keys ----------------------------------------------------------------- */
+
+uint64_t sweep_fnv1a(uint64_t h, const void *data, size_t n)
+{
+    const unsigned char *p = data;
+    for (size_t k = 0; k < n; k++) {
+        h ^= p[k];
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+static uint64_t fnv_str(uint64_t h, const char *s) { return sweep_fnv1a(h, s, strlen(s) + 1); }
+
+/* Hash of a whole file, or nonzero status. */
+static int hash_file(const char *path, uint64_t *h)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return 1;
+    unsigned char buf[8192];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, f)) > 0) *h = sweep_fnv1a(*h, buf, n);
+    int bad = ferror(f);
+    fclose(f);
+    return bad;
+}
+
+int sweep_keys(const Sweep *s, SweepPlan *plan, const char *base_path, const char *pst_path,
+               char *err, size_t errlen)
+{
+    Msg m = msg_begin(err, errlen);
+    uint64_t h = fnv_str(SWEEP_FNV_OFFSET, "snowdem sweep key 1: pst run BASE --threads 1 --quiet");
+    h = fnv_str(h, s->base);
+    if (hash_file(base_path, &h)) {
+        msg_add(&m, "cannot read scene file '%s': %s", base_path, strerror(errno));
+        return 1;
+    }
+    struct stat st;
+    if (stat(pst_path, &st) != 0) {
+        msg_add(&m, "cannot stat '%s': %s", pst_path, strerror(errno));
+        return 1;
+    }
+    char stamp[96];
+    snprintf(stamp, sizeof stamp, "%lld %lld.%09ld", (long long)st.st_size, (long long)st.st_mtim.tv_sec,
+             (long)st.st_mtim.tv_nsec);
+    h = fnv_str(h, stamp);
+    for (int r = 0; r < plan->n; r++) {
+        uint64_t k = h;
+        for (int a = 0; a < plan->run[r].n_args; a++) k = fnv_str(k, plan->run[r].arg[a]);
+        plan->run[r].key = k;
+    }
+    return 0;
+}
+
+/* ---- summary.json --------------------------------------------------------- */
+
+static const char *skip_ws(const char *p)
+{
+    while (*p && isspace((unsigned char)*p)) p++;
+    return p;
+}
+
+/* p at '"': past the closing quote, or NULL. */
+static const char *skip_string(const char *p)
+{
+    for (p++; *p; p++) {
+        if (*p == '\\' && p[1]) p++;
+        else if (*p == '"') return p + 1;
+    }
+    return NULL;
+}
+
+/* Past one JSON value at p, or NULL if malformed. */
+static const char *skip_value(const char *p)
+{
+    p = skip_ws(p);
+    if (*p == '"') return skip_string(p);
+    if (*p == '{' || *p == '[') {
+        int depth = 0;
+        while (*p) {
+            if (*p == '"') {
+                p = skip_string(p);
+                if (!p) return NULL;
+                continue;
+            }
+            if (*p == '{' || *p == '[') depth++;
+            else if (*p == '}' || *p == ']') {
+                if (--depth == 0) return p + 1;
+            }
+            p++;
+        }
+        return NULL;
+    }
+    const char *q = p;
+    while (*q && *q != ',' && *q != '}' && *q != ']' && !isspace((unsigned char)*q)) q++;
+    return q == p ? NULL : q;
+}
+
+/* obj at '{': the value of member key (this level only), or NULL. */
+static const char *json_member(const char *obj, const char *key, size_t keylen)
+{
+    const char *p = skip_ws(obj);
+    if (*p != '{') return NULL;
+    p = skip_ws(p + 1);
+    while (*p == '"') {
+        const char *name = p + 1, *end = skip_string(p);
+        if (!end) return NULL;
+        size_t n = (size_t)(end - 1 - name);
+        p = skip_ws(end);
+        if (*p != ':') return NULL;
+        p = skip_ws(p + 1);
+        if (n == keylen && !strncmp(name, key, n)) return p;
+        p = skip_value(p);
+        if (!p) return NULL;
+        p = skip_ws(p);
+        if (*p != ',') return NULL;
+        p = skip_ws(p + 1);
+    }
+    return NULL;
+}
+
+/* Value of a dotted path below obj, as CSV text: numbers with %.8g, strings
+ * as written, "nan" for null or missing. */
+static void json_lookup(const char *obj, const char *path, char *out, size_t n)
+{
+    snprintf(out, n, "nan");
+    const char *v = obj;
+    for (const char *seg = path; v;) {
+        const char *dot = strchr(seg, '.');
+        size_t len = dot ? (size_t)(dot - seg) : strlen(seg);
+        v = json_member(v, seg, len);
+        if (!dot) break;
+        seg = dot + 1;
+    }
+    if (!v) return;
+    if (*v == '"') {
+        const char *end = skip_string(v);
+        if (!end) return;
+        size_t len = (size_t)(end - 1 - (v + 1));
+        if (len == 0) return;
+        snprintf(out, n, "%.*s", (int)(len < n - 1 ? len : n - 1), v + 1);
+        for (char *c = out; *c; c++)
+            if (*c == ',' || *c == '\n' || *c == '"') *c = ' ';
+        return;
+    }
+    char *end;
+    double x = strtod(v, &end);
+    if (end == v) return;
+    if (isfinite(x)) snprintf(out, n, "%.8g", x);
+    else snprintf(out, n, isinf(x) ? (x > 0 ? "inf" : "-inf") : "nan");
+}
+
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    size_t cap = 1 << 16, n = 0;
+    char *text = dem_malloc(cap);
+    for (;;) {
+        n += fread(text + n, 1, cap - n - 1, f);
+        if (n < cap - 1) break;
+        cap *= 2;
+        text = dem_realloc(text, cap);
+    }
+    text[n] = '\0';
+    fclose(f);
+    return text;
+}
+
+/* ---- the runner ----------------------------------------------------------- */
+
+enum { RS_PENDING, RS_SKIPPED, RS_RUNNING, RS_OK, RS_FAILED, RS_NOTRUN };
+static const char *const STATUS_NAME[] = { "missing", "skipped", "missing", "ok", "failed", "missing" };
+
+static volatile sig_atomic_t g_interrupted;
+
+static void on_sigint(int sig)
+{
+    (void)sig;
+    g_interrupted = 1;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int file_exists(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0;
+}
+
+static void key_text(uint64_t key, char *buf, size_t n) { snprintf(buf, n, "%016llx", (unsigned long long)key); }
+
+static int up_to_date(const char *run_dir, uint64_t key)
+{
+    char path[PATHLEN + 32], want[32], got[64] = "";
+    path_join(path, sizeof path, run_dir, "summary.json");
+    if (!file_exists(path)) return 0;
+    path_join(path, sizeof path, run_dir, "key.txt");
+    FILE *f = fopen(path, "r");
+    if (!f) return 0;
+    if (!fgets(got, sizeof got, f)) got[0] = '\0';
+    fclose(f);
+    key_text(key, want, sizeof want);
+    return !strcmp(trim(got), want);
+}
+
+/* Last non-empty line of a log file, for a failure report. */
+static void last_line(const char *path, char *out, size_t n)
+{
+    out[0] = '\0';
+    char *text = slurp(path);
+    if (!text) return;
+    char *t = trim(text);
+    char *nl = strrchr(t, '\n');
+    snprintf(out, n, "%s", nl ? trim(nl + 1) : t);
+    free(text);
+}
+
+typedef struct {
+    pid_t pid;
+    int run;
+    double t0;
+} Child;
+
+static pid_t launch(const char *pst, const char *base, const char *run_dir, const SweepRun *run)
+{
+    char log[PATHLEN + 16];
+    path_join(log, sizeof log, run_dir, "pst.log");
+    const char *argv[2 * SWEEP_MAX_ARGS + 16];
+    int n = 0;
+    argv[n++] = pst;
+    argv[n++] = "run";
+    argv[n++] = base;
+    argv[n++] = "--out";
+    argv[n++] = run_dir;
+    argv[n++] = "--threads";
+    argv[n++] = "1";
+    argv[n++] = "--quiet";
+    for (int k = 0; k < run->n_args; k++) {
+        argv[n++] = "--set";
+        argv[n++] = run->arg[k];
+    }
+    argv[n] = NULL;
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid != 0) return pid;
+    int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    if (fd >= 0) {
+        dup2(fd, 1);
+        dup2(fd, 2);
+        if (fd > 2) close(fd);
+    }
+    signal(SIGINT, SIG_DFL);
+    execv(pst, (char *const *)argv);
+    fprintf(stderr, "pst sweep: cannot execute '%s': %s\n", pst, strerror(errno));
+    _exit(127);
+}
+
+static int decode_status(int w)
+{
+    if (WIFEXITED(w)) return WEXITSTATUS(w);
+    if (WIFSIGNALED(w)) return 128 + WTERMSIG(w);
+    return -1;
+}
+
+static int write_key(const char *run_dir, uint64_t key)
+{
+    char text[32];
+    key_text(key, text, sizeof text);
+    AtomicFile af;
+    FILE *f = atomic_open(&af, run_dir, "key.txt");
+    fprintf(f, "%s\n", text);
+    return atomic_commit(&af);
+}
+
+static void csv_write(const char *dir, const Sweep *s, const SweepPlan *plan, const int *state)
+{
+    AtomicFile af;
+    FILE *f = atomic_open(&af, dir, "results.csv");
+    fprintf(f, "id");
+    for (int a = 0; a < s->n_axes; a++) fprintf(f, ",%s", s->axis[a].key);
+    if (plan->n > 0)
+        for (int d = 0; d < plan->run[0].n_derived; d++) fprintf(f, ",%s", plan->run[0].derived_key[d]);
+    for (size_t q = 0; q < N_QUANTITIES; q++) fprintf(f, ",%s", QUANTITIES[q]);
+    fprintf(f, ",status\n");
+    for (int r = 0; r < plan->n; r++) {
+        const SweepRun *run = &plan->run[r];
+        fprintf(f, "%s", run->id);
+        for (int a = 0; a < s->n_axes; a++) fprintf(f, ",%s", run->varied[a]);
+        for (int d = 0; d < run->n_derived; d++) fprintf(f, ",%s", run->derived[d]);
+        char run_dir[PATHLEN + 128], path[PATHLEN + 160];
+        path_join(run_dir, sizeof run_dir, dir, run->id);
+        path_join(path, sizeof path, run_dir, "summary.json");
+        char *text = state[r] == RS_OK || state[r] == RS_SKIPPED || state[r] == RS_FAILED ? slurp(path) : NULL;
+        const char *analysis = text ? json_member(text, "analysis", 8) : NULL;
+        for (size_t q = 0; q < N_QUANTITIES; q++) {
+            char v[64] = "nan";
+            if (analysis) json_lookup(analysis, QUANTITIES[q], v, sizeof v);
+            fprintf(f, ",%s", v);
+        }
+        fprintf(f, ",%s\n", STATUS_NAME[state[r]]);
+        free(text);
+    }
+    atomic_commit(&af);
+}
+
+static void plan_write(const char *dir, const Sweep *s, const SweepPlan *plan, const char *pst,
+                       const char *base, int quick)
+{
+    AtomicFile af;
+    FILE *f = atomic_open(&af, dir, "plan.txt");
+    fprintf(f, "# sweep %s (%s)\n# file: %s\n# title: %s\n# figure: %s\n# measure: %s\n# base: %s\n",
+            s->name, quick ? "quick" : "full", s->path, s->title, s->figure, s->measure, s->base);
+    if (isfinite(s->calibrate_critical_length))
+        fprintf(f, "# calibrate_critical_length = %g m: recorded, NOT executed (weak layer as in the scene)\n",
+                s->calibrate_critical_length);
+    fprintf(f, "# id key command\n");
+    for (int r = 0; r < plan->n; r++) {
+        char key[32];
+        key_text(plan->run[r].key, key, sizeof key);
+        fprintf(f, "%s %s %s run %s --out %s/%s --threads 1 --quiet", plan->run[r].id, key, pst, base, dir,
+                plan->run[r].id);
+        for (int k = 0; k < plan->run[r].n_args; k++) fprintf(f, " --set '%s'", plan->run[r].arg[k]);
+        fprintf(f, "\n");
+    }
+    atomic_commit(&af);
+}
+
+/* The pst binary (o->pst, or next to the running executable), as an
+ * absolute path. */
+static int find_pst(const SweepOptions *o, char *pst, size_t n)
+{
+    char exe[PATHLEN];
+    if (o->pst) {
+        if (o->pst[0] == '/') {
+            copy_text(pst, n, o->pst);
+            return 0;
+        }
+        char cwd[PATHLEN];
+        if (!getcwd(cwd, sizeof cwd)) return 1;
+        return path_join(pst, n, cwd, o->pst);
+    }
+    ssize_t len = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (len <= 0) return 1;
+    exe[len] = '\0';
+    char *slash = strrchr(exe, '/');
+    if (!slash) return 1;
+    *slash = '\0';
+    return path_join(pst, n, exe, "pst");
+}
+
+static void parent_dir(char *path)
+{
+    char *slash = strrchr(path, '/');
+    if (slash && slash != path) *slash = '\0';
+    else if (slash) slash[1] = '\0';
+}
+
+int sweep_run(const char *file, const SweepOptions *o)
+{
+    char err[2048], pst[PATHLEN], root[PATHLEN], base[PATHLEN], out[PATHLEN];
+    if (find_pst(o, pst, sizeof pst) || access(pst, X_OK) != 0) {
+        fprintf(stderr, "pst: error: cannot find the pst program (looked for '%s')\n", o->pst ? o->pst : pst);
+        return DEM_EXIT_RUNTIME;
+    }
+    if (o->root) snprintf(root, sizeof root, "%s", o->root);
+    else {
+        snprintf(root, sizeof root, "%s", pst);
+        parent_dir(root);
+        parent_dir(root);
+    }
+    Sweep *s = dem_malloc(sizeof *s);
+    SweepPlan plan = { 0, NULL };
+    if (sweep_parse(s, file, root, err, sizeof err) || sweep_expand(s, o->quick, &plan, err, sizeof err)) {
+        fprintf(stderr, "pst: error: %s\n", err);
+        free(s);
+        return DEM_EXIT_BADINPUT;
+    }
+    resolve_base(s, root, base, sizeof base);
+    if (sweep_keys(s, &plan, base, pst, err, sizeof err)) {
+        fprintf(stderr, "pst: error: %s\n", err);
+        sweep_plan_free(&plan);
+        free(s);
+        return DEM_EXIT_RUNTIME;
+    }
+    if (o->out_dir) snprintf(out, sizeof out, "%s", o->out_dir);
+    else snprintf(out, sizeof out, "runs/sweeps/%s%s", s->name, o->quick ? "-quick" : "");
+    if (make_dirs(out) != 0) {
+        fprintf(stderr, "pst: error: cannot create output directory '%s': %s\n", out, strerror(errno));
+        sweep_plan_free(&plan);
+        free(s);
+        return DEM_EXIT_RUNTIME;
+    }
+    plan_write(out, s, &plan, pst, base, o->quick);
+    if (isfinite(s->calibrate_critical_length))
+        fprintf(stderr, "pst sweep: %s: note: calibrate_critical_length = %g m is recorded in plan.txt but not "
+                "executed: the weak layer keeps its scene strength\n", s->name, s->calibrate_critical_length);
+
+    const int jobs = o->jobs > 0 ? o->jobs : 2;
+    const int progress = o->progress > 0 || (o->progress == 0 && isatty(2));
+    int *state = dem_calloc((size_t)plan.n, sizeof *state);
+    Child *child = dem_calloc((size_t)jobs, sizeof *child);
+    int n_running = 0, n_skipped = 0, n_failed = 0, n_done = 0, next = 0, runtime_error = 0;
+    const double t_start = now_s();
+
+    g_interrupted = 0;
+    struct sigaction sa, old_sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_sigint;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_sa);
+
+    for (;;) {
+        /* start as many as allowed */
+        while (!g_interrupted && n_running < jobs && next < plan.n) {
+            int r = next++;
+            char run_dir[PATHLEN + 128], path[PATHLEN + 160];
+            path_join(run_dir, sizeof run_dir, out, plan.run[r].id);
+            if (up_to_date(run_dir, plan.run[r].key)) {
+                state[r] = RS_SKIPPED;
+                n_skipped++;
+                n_done++;
+                continue;
+            }
+            if (make_dirs(run_dir) != 0) {
+                fprintf(stderr, "pst sweep: run %s: cannot create '%s': %s\n", plan.run[r].id, run_dir, strerror(errno));
+                state[r] = RS_FAILED;
+                n_failed++;
+                n_done++;
+                continue;
+            }
+            path_join(path, sizeof path, run_dir, "key.txt");
+            unlink(path);
+            path_join(path, sizeof path, run_dir, "summary.json");
+            unlink(path);
+            pid_t pid = launch(pst, base, run_dir, &plan.run[r]);
+            if (pid < 0) {
+                fprintf(stderr, "pst sweep: run %s: cannot fork: %s\n", plan.run[r].id, strerror(errno));
+                state[r] = RS_FAILED;
+                n_failed++;
+                n_done++;
+                runtime_error = 1;
+                continue;
+            }
+            for (int j = 0; j < jobs; j++) {
+                if (child[j].pid == 0) {
+                    child[j] = (Child){ pid, r, now_s() };
+                    break;
+                }
+            }
+            state[r] = RS_RUNNING;
+            n_running++;
+        }
+        if (n_running == 0) break;
+        int w;
+        pid_t pid = waitpid(-1, &w, 0);
+        if (pid < 0) {
+            if (errno == EINTR) continue;
+            fprintf(stderr, "pst sweep: waitpid: %s\n", strerror(errno));
+            runtime_error = 1;
+            break;
+        }
+        int slot = -1;
+        for (int j = 0; j < jobs; j++)
+            if (child[j].pid == pid) slot = j;
+        if (slot < 0) continue; /* not one of ours */
+        const int r = child[slot].run;
+        const double dt = now_s() - child[slot].t0;
+        child[slot].pid = 0;
+        n_running--;
+        n_done++;
+        const int code = decode_status(w);
+        char run_dir[PATHLEN + 128];
+        path_join(run_dir, sizeof run_dir, out, plan.run[r].id);
+        if (code == 0 && write_key(run_dir, plan.run[r].key) == 0) {
+            state[r] = RS_OK;
+            if (progress)
+                fprintf(stderr, "pst sweep: [%d/%d] %s done in %.1f s\n", n_done, plan.n, plan.run[r].id, dt);
+        } else {
+            char log[PATHLEN + 160], last[512];
+            path_join(log, sizeof log, run_dir, "pst.log");
+            last_line(log, last, sizeof last);
+            state[r] = RS_FAILED;
+            n_failed++;
+            fprintf(stderr, "pst sweep: [%d/%d] run %s failed (exit status %d)%s%s (log: %s)\n", n_done, plan.n,
+                    plan.run[r].id, code, last[0] ? ": " : "", last, log);
+        }
+    }
+    sigaction(SIGINT, &old_sa, NULL);
+    for (int r = 0; r < plan.n; r++)
+        if (state[r] == RS_PENDING) state[r] = RS_NOTRUN;
+
+    csv_write(out, s, &plan, state);
+    const int interrupted = g_interrupted != 0;
+    fprintf(stderr, "sweep %s: %d runs, %d skipped (up to date), %d failed, wall %.1f s%s -> %s/results.csv\n",
+            s->name, plan.n, n_skipped, n_failed, now_s() - t_start,
+            interrupted ? " (interrupted)" : "", out);
+    free(child);
+    free(state);
+    sweep_plan_free(&plan);
+    free(s);
+    if (interrupted) return 130;
+    if (runtime_error) return DEM_EXIT_RUNTIME;
+    return n_failed ? 1 : 0;
+}
+
+/* ---- the command line ----------------------------------------------------- */
+
+static void sweep_usage(FILE *f)
+{
+    fprintf(f,
+            "usage: pst sweep FILE.ini... [--jobs N] [--out DIR] [--quick]\n\n"
+            "Runs a parametric sweep described by a sweep file (params/sweeps/README.md): one\n"
+            "`pst run` per value (or grid point), N at once (default 2), each on one thread.\n"
+            "Results go to DIR (default runs/sweeps/NAME, with --quick runs/sweeps/NAME-quick;\n"
+            "with several files DIR/NAME): DIR/<id>/ per run, DIR/results.csv, DIR/plan.txt.\n"
+            "Runs whose results are up to date (same key) are skipped.  --quick takes every\n"
+            "quick_stride-th value and shorter runs (run.t_end = quick_t_end, default 0.4 s).\n"
+            "Exit status: 0 all runs done, 1 some failed, 2 bad input, 3 run-time failure,\n"
+            "130 interrupted.\n");
+}
+
+int sweep_main(int argc, char **argv)
+{
+    SweepOptions o;
+    memset(&o, 0, sizeof o);
+    const char *files[256];
+    int n_files = 0;
+    for (int k = 2; k < argc; k++) {
+        const char *a = argv[k];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            sweep_usage(stdout);
+            return 0;
+        } else if (!strcmp(a, "--jobs") && k + 1 < argc) {
+            char *end;
+            long v = strtol(argv[++k], &end, 10);
+            if (*end || end == argv[k] || v < 1 || v > 256) {
+                fprintf(stderr, "pst: error: --jobs %s: allowed 1 .. 256\n", argv[k]);
+                return DEM_EXIT_BADINPUT;
+            }
+            o.jobs = (int)v;
+        } else if (!strcmp(a, "--out") && k + 1 < argc) {
+            o.out_dir = argv[++k];
+        } else if (!strcmp(a, "--quick")) {
+            o.quick = 1;
+        } else if (a[0] == '-') {
+            fprintf(stderr, "pst: error: unknown or incomplete option '%s' (see pst sweep --help)\n", a);
+            return DEM_EXIT_BADINPUT;
+        } else if (n_files == 256) {
+            fprintf(stderr, "pst: error: too many sweep files (256 at most)\n");
+            return DEM_EXIT_BADINPUT;
+        } else {
+            files[n_files++] = a;
+        }
+    }
+    if (n_files == 0) {
+        fprintf(stderr, "pst: error: pst sweep needs a sweep file (see pst sweep --help)\n");
+        return DEM_EXIT_BADINPUT;
+    }
+    int worst = 0;
+    const char *parent = n_files > 1 ? o.out_dir : NULL;
+    for (int f = 0; f < n_files && worst != 130; f++) {
+        SweepOptions one = o;
+        char dir[PATHLEN];
+        if (parent) {
+            /* The name is needed for DIR/NAME: read the file once more. */
+            char pst[PATHLEN], root[PATHLEN], err[2048];
+            Sweep *s = dem_malloc(sizeof *s);
+            if (find_pst(&o, pst, sizeof pst) == 0) {
+                snprintf(root, sizeof root, "%s", pst);
+                parent_dir(root);
+                parent_dir(root);
+            } else {
+                root[0] = '\0';
+            }
+            if (sweep_parse(s, files[f], root, err, sizeof err)) {
+                fprintf(stderr, "pst: error: %s\n", err);
+                free(s);
+                if (worst < DEM_EXIT_BADINPUT) worst = DEM_EXIT_BADINPUT;
+                continue;
+            }
+            snprintf(dir, sizeof dir, "%.3000s/%s%s", parent, s->name, o.quick ? "-quick" : "");
+            one.out_dir = dir;
+            free(s);
+        }
+        int st = sweep_run(files[f], &one);
+        if (st == 130 || st > worst) worst = st;
+    }
+    return worst;
+}

@@ -1,0 +1,790 @@
+/* test_sweep.c -- unit tests of src/sweep/sweep.c (parametric sweeps as data).
+ *
+ * Covers:
+ *   - parsing and expansion: run count, ids, --set lists in order (fixed,
+ *     varied, derived, quick's run.t_end), the two-key grid (first key outer),
+ *     --quick's stride (indices 0, k, 2k, ... and the last; ids of the full
+ *     expansion kept), the values derived from density (SPEC 5: E and
+ *     sigma_t at rho = 250, thickness_table with interpolation, a density
+ *     outside the table);
+ *   - parse errors: each names the file, the line and the key;
+ *   - FNV-1a 64 test vectors and run keys (same arguments: same key);
+ *   - every shipped file params/sweeps/NAME.ini parses and expands;
+ *   - the runner on tiny real runs of bin/pst (under $SNOWDEM_ROOT, default
+ *     "."): results.csv with one row per run, up-to-date runs skipped, stale
+ *     ones (deleted key.txt, changed value) rerun; a run that makes bin/pst
+ *     exit 2 reported with its id and status while the others complete;
+ *   - `pst sweep` command-line errors (sweep_main).
+ */
+#include "testutil.h"
+
+#include "sweep.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#define PATH_LEN 4096
+#define ERRLEN 2048
+
+static char g_root[PATH_LEN - 128]; /* repository root (absolute) */
+static char g_pst[PATH_LEN];        /* bin/pst */
+static char *g_dir;                 /* mkdtemp directory */
+
+/* A tiny but complete run (about 0.1 s), as in test_cli.c. */
+#define TINY_SET                               \
+    "[set]\n"                                  \
+    "geometry.column_length = 0.3\n"           \
+    "slab.thickness = 0.04\n"                  \
+    "run.t_end = 0.002\n"                      \
+    "run.settle_time = 0.001\n"                \
+    "output.plots = off\n"                     \
+    "output.vtk_times =\n"                     \
+    "output.snapshot_times =\n"
+
+/* ---- helpers -------------------------------------------------------------- */
+
+static char *write_sweep(const char *name, const char *text) { return tu_write_temp(g_dir, name, text); }
+
+static char *slurp_file(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    size_t cap = 4096, n = 0;
+    char *text = malloc(cap);
+    assert_non_null(text);
+    for (;;) {
+        n += fread(text + n, 1, cap - n - 1, f);
+        if (n < cap - 1) break;
+        cap *= 2;
+        text = realloc(text, cap);
+        assert_non_null(text);
+    }
+    text[n] = '\0';
+    fclose(f);
+    return text;
+}
+
+static void remove_tree(const char *path)
+{
+    struct stat st;
+    if (lstat(path, &st) != 0) return;
+    if (S_ISDIR(st.st_mode)) {
+        DIR *d = opendir(path);
+        if (d) {
+            struct dirent *e;
+            char sub[PATH_LEN];
+            while ((e = readdir(d)) != NULL) {
+                if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+                snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
+                remove_tree(sub);
+            }
+            closedir(d);
+        }
+        rmdir(path);
+    } else {
+        unlink(path);
+    }
+}
+
+static int count_lines(const char *text)
+{
+    int n = 0;
+    for (const char *p = text; *p; p++) n += *p == '\n';
+    return n;
+}
+
+/* Line k (0-based) of text, copied into buf. */
+static const char *line_of(const char *text, int k, char *buf, size_t n)
+{
+    const char *p = text;
+    for (int i = 0; i < k && p; i++) {
+        p = strchr(p, '\n');
+        if (p) p++;
+    }
+    assert_non_null(p);
+    size_t len = strcspn(p, "\n");
+    if (len >= n) len = n - 1;
+    memcpy(buf, p, len);
+    buf[len] = '\0';
+    return buf;
+}
+
+/* Parses text (written as file name) and expands it; asserts success. */
+static void parse_expand(const char *name, const char *text, int quick, Sweep *s, SweepPlan *plan)
+{
+    char err[ERRLEN];
+    char *path = write_sweep(name, text);
+    int st = sweep_parse(s, path, g_root, err, sizeof err);
+    if (st) print_error("%s\n", err);
+    assert_int_equal(st, 0);
+    st = sweep_expand(s, quick, plan, err, sizeof err);
+    if (st) print_error("%s\n", err);
+    assert_int_equal(st, 0);
+    unlink(path);
+    free(path);
+}
+
+/* The sweep must fail to parse at name:line (line 0: no line number) with
+ * every fragment in its one-line message. */
+static void expect_error(const char *name, const char *text, int line, const char *frag1, const char *frag2)
+{
+    Sweep *s = malloc(sizeof *s);
+    assert_non_null(s);
+    char err[ERRLEN], where[PATH_LEN + 32];
+    char *path = write_sweep(name, text);
+    int st = sweep_parse(s, path, g_root, err, sizeof err);
+    if (st == 0) print_error("%s parsed without error\n", name);
+    assert_int_not_equal(st, 0);
+    if (line > 0) snprintf(where, sizeof where, "%s:%d: ", path, line);
+    else snprintf(where, sizeof where, "%s: ", path);
+    tu_assert_contains(err, where);
+    if (frag1) tu_assert_contains(err, frag1);
+    if (frag2) tu_assert_contains(err, frag2);
+    assert_null(strchr(err, '\n'));
+    unlink(path);
+    free(path);
+    free(s);
+}
+
+/* ---- parsing and expansion ------------------------------------------------ */
+
+static void test_expand_one_key(void **state)
+{
+    (void)state;
+    static Sweep s;
+    SweepPlan plan;
+    parse_expand("one.ini",
+                 "; a comment\n"
+                 "[sweep]\n"
+                 "name = t1\n"
+                 "base = params/pst_default.ini\n"
+                 "title = crack speed vs E\n"
+                 "figure = 10a\n"
+                 "measure = crack_speed_mps\n"
+                 "[set]\n"
+                 "slab.density = 300\n"
+                 "  slab.tensile_strength = inf   ; indented, inline comment\n"
+                 "[vary]\n"
+                 "slab.youngs_modulus = 0.5e6, 1e6 ,2e6\n",
+                 0, &s, &plan);
+    assert_string_equal(s.name, "t1");
+    assert_string_equal(s.base, "params/pst_default.ini");
+    assert_string_equal(s.title, "crack speed vs E");
+    assert_string_equal(s.figure, "10a");
+    assert_string_equal(s.measure, "crack_speed_mps");
+    assert_int_equal(s.quick_stride, 1);
+    assert_true(isnan(s.calibrate_critical_length));
+    assert_int_equal(plan.n, 3);
+    const char *ids[] = { "t1-000", "t1-001", "t1-002" };
+    const char *e[] = { "0.5e6", "1e6", "2e6" };
+    for (int r = 0; r < 3; r++) {
+        char want[64];
+        assert_string_equal(plan.run[r].id, ids[r]);
+        assert_int_equal(plan.run[r].index, r);
+        assert_int_equal(plan.run[r].n_args, 3);
+        assert_string_equal(plan.run[r].arg[0], "slab.density=300");
+        assert_string_equal(plan.run[r].arg[1], "slab.tensile_strength=inf");
+        snprintf(want, sizeof want, "slab.youngs_modulus=%s", e[r]);
+        assert_string_equal(plan.run[r].arg[2], want);
+        assert_string_equal(plan.run[r].varied[0], e[r]);
+        assert_int_equal(plan.run[r].n_derived, 0);
+    }
+    sweep_plan_free(&plan);
+}
+
+static const char GRID[] =
+    "[sweep]\n"
+    "name = g\n"
+    "base = params/pst_default.ini\n"
+    "quick_stride = 2\n"
+    "quick_t_end = 0.3\n"
+    "[vary]\n"
+    "slab.tensile_strength = 500, 2000, 5000\n"
+    "slab.youngs_modulus = 1e6, 2e6\n"
+    "[set]\n"
+    "slab.density = 300\n";
+
+static void test_expand_grid(void **state)
+{
+    (void)state;
+    static Sweep s;
+    SweepPlan plan;
+    parse_expand("grid.ini", GRID, 0, &s, &plan);
+    assert_int_equal(plan.n, 6);
+    const char *st[] = { "500", "2000", "5000" }, *e[] = { "1e6", "2e6" };
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 2; j++) {
+            const SweepRun *run = &plan.run[2 * i + j];
+            char want[64];
+            snprintf(want, sizeof want, "g-%03d", 2 * i + j);
+            assert_string_equal(run->id, want);
+            assert_int_equal(run->n_args, 3);
+            assert_string_equal(run->arg[0], "slab.density=300");
+            snprintf(want, sizeof want, "slab.tensile_strength=%s", st[i]);
+            assert_string_equal(run->arg[1], want);
+            snprintf(want, sizeof want, "slab.youngs_modulus=%s", e[j]);
+            assert_string_equal(run->arg[2], want);
+        }
+    }
+    sweep_plan_free(&plan);
+
+    /* quick: axis 0 keeps 0 and 2 (the last), axis 1 keeps 0 and 1 (the last) */
+    parse_expand("grid.ini", GRID, 1, &s, &plan);
+    assert_int_equal(plan.n, 4);
+    const char *ids[] = { "g-000", "g-001", "g-004", "g-005" };
+    for (int r = 0; r < 4; r++) {
+        assert_string_equal(plan.run[r].id, ids[r]);
+        assert_int_equal(plan.run[r].n_args, 4);
+        assert_string_equal(plan.run[r].arg[3], "run.t_end=0.3");
+    }
+    assert_string_equal(plan.run[2].arg[1], "slab.tensile_strength=5000");
+    sweep_plan_free(&plan);
+}
+
+static void test_quick_stride(void **state)
+{
+    (void)state;
+    static Sweep s;
+    SweepPlan plan;
+    parse_expand("stride.ini",
+                 "[sweep]\nname = q\nbase = params/pst_default.ini\nquick_stride = 3\n"
+                 "[vary]\nslab.density = 100, 125, 150, 175, 200, 225, 250, 275\n",
+                 1, &s, &plan);
+    /* 0, 3, 6 and the last (7) */
+    assert_int_equal(plan.n, 4);
+    assert_string_equal(plan.run[0].id, "q-000");
+    assert_string_equal(plan.run[1].id, "q-003");
+    assert_string_equal(plan.run[2].id, "q-006");
+    assert_string_equal(plan.run[3].id, "q-007");
+    assert_string_equal(plan.run[3].arg[1], "run.t_end=0.4"); /* default quick_t_end */
+    sweep_plan_free(&plan);
+}
+
+static void test_derive_from_density(void **state)
+{
+    (void)state;
+    static Sweep s;
+    SweepPlan plan;
+    parse_expand("derive.ini",
+                 "[sweep]\nname = c1\nbase = params/pst_default.ini\n"
+                 "[set]\nslab.thickness = 0.2\n"
+                 "[vary]\nslab.density = 100, 250\n"
+                 "[derive]\nfrom_density = scapozza_sigrist\n",
+                 0, &s, &plan);
+    assert_int_equal(plan.n, 2);
+    const SweepRun *run = &plan.run[1];
+    assert_int_equal(run->n_args, 4);
+    assert_string_equal(run->arg[0], "slab.thickness=0.2");
+    assert_string_equal(run->arg[1], "slab.density=250");
+    assert_int_equal(strncmp(run->arg[2], "slab.youngs_modulus=", 20), 0);
+    assert_int_equal(strncmp(run->arg[3], "slab.tensile_strength=", 22), 0);
+    const double e = strtod(run->arg[2] + 20, NULL), st = strtod(run->arg[3] + 22, NULL);
+    tu_assert_close(e, 1.873e5 * exp(0.0149 * 250.0), 1e-9, 0.0);
+    tu_assert_close(e, 7.76e6, 2e-3, 0.0); /* SPEC 5: E(250) = 7.8 MPa */
+    tu_assert_close(st, 2.4e5 * pow(250.0 / 917.0, 2.44), 1e-9, 0.0);
+    tu_assert_close(st, 10.6e3, 5e-3, 0.0); /* SPEC 5: sigma_t(250) = 10 kPa */
+    assert_int_equal(run->n_derived, 2);
+    assert_string_equal(run->derived_key[0], "slab.youngs_modulus");
+    assert_string_equal(run->derived_key[1], "slab.tensile_strength");
+    tu_assert_close(strtod(plan.run[0].derived[0], NULL), 0.83e6, 5e-3, 0.0); /* E(100) = 0.83 MPa */
+    tu_assert_close(sweep_youngs_from_density(300.0), 16.3e6, 5e-3, 0.0);
+    sweep_plan_free(&plan);
+
+    /* E only (a purely elastic slab keeps its sigma_t = inf from [set]) */
+    parse_expand("derive_e.ini",
+                 "[sweep]\nname = f15\nbase = params/pst_default.ini\n"
+                 "[set]\nslab.tensile_strength = inf\n"
+                 "[vary]\nslab.density = 200\n"
+                 "[derive]\nfrom_density = scapozza\n",
+                 0, &s, &plan);
+    assert_int_equal(plan.n, 1);
+    assert_int_equal(plan.run[0].n_args, 3);
+    assert_string_equal(plan.run[0].arg[0], "slab.tensile_strength=inf");
+    tu_assert_close(strtod(plan.run[0].arg[2] + 20, NULL), 1.873e5 * exp(0.0149 * 200.0), 1e-9, 0.0);
+    sweep_plan_free(&plan);
+}
+
+static const char CASE2[] =
+    "[sweep]\nname = c2\nbase = params/pst_default.ini\ncalibrate_critical_length = 0.15\n"
+    "[set]\ngeometry.slope_deg = 23\n"
+    "[vary]\nslab.density = 100, 175, 300\n"
+    "[derive]\nfrom_density = scapozza_sigrist\n"
+    "thickness_table = 100:0.30, 150:0.40, 200:0.50, 250:0.65, 300:0.80\n";
+
+static void test_derive_thickness_table(void **state)
+{
+    (void)state;
+    static Sweep s;
+    SweepPlan plan;
+    parse_expand("case2.ini", CASE2, 0, &s, &plan);
+    tu_assert_close(s.calibrate_critical_length, 0.15, 0.0, 0.0);
+    assert_int_equal(s.n_table, 5);
+    assert_int_equal(plan.n, 3);
+    const double want[] = { 0.30, 0.45, 0.80 };
+    for (int r = 0; r < 3; r++) {
+        const SweepRun *run = &plan.run[r];
+        assert_int_equal(run->n_args, 5);
+        assert_int_equal(run->n_derived, 3);
+        assert_string_equal(run->derived_key[2], "slab.thickness");
+        assert_int_equal(strncmp(run->arg[4], "slab.thickness=", 15), 0);
+        tu_assert_close(strtod(run->arg[4] + 15, NULL), want[r], 1e-12, 0.0);
+    }
+    sweep_plan_free(&plan);
+
+    /* a density outside the table: expansion fails and names it */
+    char err[ERRLEN];
+    char *path = write_sweep("case2_out.ini",
+                             "[sweep]\nname = c2\nbase = params/pst_default.ini\n"
+                             "[vary]\nslab.density = 100, 350\n"
+                             "[derive]\nthickness_table = 100:0.30, 300:0.80\n");
+    assert_int_equal(sweep_parse(&s, path, g_root, err, sizeof err), 0);
+    assert_int_not_equal(sweep_expand(&s, 0, &plan, err, sizeof err), 0);
+    tu_assert_contains(err, path);
+    tu_assert_contains(err, "c2-001");
+    tu_assert_contains(err, "slab.density = 350 is outside derive.thickness_table (100 .. 300");
+    assert_null(plan.run);
+    unlink(path);
+    free(path);
+}
+
+/* ---- parse errors --------------------------------------------------------- */
+
+#define HEAD "[sweep]\nname = e\nbase = params/pst_default.ini\n"
+
+static void test_parse_errors(void **state)
+{
+    (void)state;
+    expect_error("e1.ini", HEAD "[vary]\nslab.density = 100\n[sweeps]\nx = 1\n", 6,
+                 "unknown section [sweeps]", "known sections: sweep, set, vary, derive");
+    expect_error("e2.ini", "[sweep]\nname = e\nnmae = x\n", 3, "unknown key 'nmae' in section [sweep]",
+                 "known keys: name, base");
+    expect_error("e3.ini", HEAD "[set]\nslab.density = 2000\n[vary]\nslab.thickness = 0.2\n", 5,
+                 "slab.density = 2000 is out of range: allowed 20 .. 900 kg/m^3", NULL);
+    expect_error("e4.ini", HEAD "[set]\nslab.densty = 200\n", 5, "unknown key 'densty' in section [slab]", NULL);
+    expect_error("e5.ini", HEAD "[set]\ndensity = 200\n", 5, "[set] key 'density' is not of the form section.key",
+                 NULL);
+    expect_error("e6.ini", HEAD "\n[vary]\nslab.density = 100, 5000, 300\n", 6, "[vary] entry 2",
+                 "slab.density = 5000 is out of range");
+    expect_error("e7.ini", HEAD "[vary]\nslab.density = 100, abc\n", 5, "slab.density = abc is not a number", NULL);
+    expect_error("e8.ini", HEAD "[vary]\nslab.density = 100\nslab.thickness = 0.2\ngeometry.slope_deg = 0, 10\n",
+                 7, "geometry.slope_deg: at most 2 keys may vary", NULL);
+    expect_error("e9.ini", HEAD "[vary]\nslab.density = 100,,200\n", 5, "slab.density: entry 2 is empty", NULL);
+    expect_error("e10.ini", HEAD "[vary]\nslab.density = 100\n[derive]\nfrom_density = magic\n", 7,
+                 "derive.from_density = magic is not a rule", NULL);
+    expect_error("e11.ini", HEAD "[vary]\nslab.density = 100\n[derive]\nthickness_table = 100:0.3, 90:0.2\n", 7,
+                 "derive.thickness_table: entry 2", "ascending");
+    expect_error("e12.ini", HEAD "[vary]\nslab.density = 100\n[derive]\nsomething = 1\n", 7,
+                 "unknown key 'something' in section [derive]", NULL);
+    expect_error("e13.ini", "[sweep]\nbase = params/pst_default.ini\n[vary]\nslab.density = 100\n", 0,
+                 "[sweep] has no 'name'", NULL);
+    expect_error("e14.ini", "[sweep]\nname = e\n[vary]\nslab.density = 100\n", 0, "[sweep] has no 'base'", NULL);
+    expect_error("e15.ini", HEAD "[set]\nslab.density = 100\n", 0, "no [vary] key", NULL);
+    expect_error("e16.ini", HEAD "[vary]\nslab.density = 100\n[set]\nslab.density = 200\n", 7,
+                 "slab.density is both varied (line 5) and fixed in [set]", NULL);
+    expect_error("e17.ini", HEAD "[vary]\nslab.density = 100\n[derive]\nfrom_density = scapozza_sigrist\n[set]\n"
+                 "slab.youngs_modulus = 4e6\n", 7, "slab.youngs_modulus is derived from slab.density",
+                 "fixed in [set] (line 9)");
+    expect_error("e18.ini", HEAD "[vary]\nslab.thickness = 0.2\n[derive]\nfrom_density = scapozza\n", 7,
+                 "[derive] needs slab.density in [vary] or [set]", NULL);
+    expect_error("e19.ini", "[sweep]\nname = e\nbase = params/no_such_scene.ini\n[vary]\nslab.density = 100\n", 3,
+                 "sweep.base = params/no_such_scene.ini: cannot open scene file", NULL);
+    expect_error("e20.ini", HEAD "measure = speed\n[vary]\nslab.density = 100\n", 4,
+                 "sweep.measure = speed is not a quantity", "crack_speed_mps");
+    expect_error("e21.ini", HEAD "quick_stride = 0\n[vary]\nslab.density = 100\n", 4,
+                 "sweep.quick_stride = 0 is not an integer in 1 .. 64", NULL);
+    expect_error("e22.ini", HEAD "[vary]\nslab.density = 100\nthis line is wrong\n", 6, "syntax error",
+                 "'this line is wrong' is neither");
+    expect_error("e23.ini", "[sweep]\nname = a/b\n", 2, "sweep.name = a/b is not a name", NULL);
+    expect_error("e24.ini", HEAD "name = f\n[vary]\nslab.density = 100\n", 4,
+                 "sweep.name is given twice (first at line 2)", NULL);
+    expect_error("e25.ini", HEAD "[set]\nslab.density = 100\nslab.density = 200\n", 6,
+                 "[set] slab.density is given twice (first at line 5)", NULL);
+    expect_error("e26.ini", "slab.density = 100\n" HEAD, 1, "key outside any section", NULL);
+    expect_error("e27.ini", HEAD "[vary]\nslab.density = 100, 200, 100\n", 5, "entry 3 = 100 repeats entry 1", NULL);
+    expect_error("e28.ini", HEAD "[vary]\nslab.tensile_strength = 1e4\nslab.density = inf\n", 6,
+                 "slab.density = inf is not a finite number", NULL);
+    /* a missing file */
+    static Sweep s;
+    char err[ERRLEN];
+    assert_int_not_equal(sweep_parse(&s, "/nonexistent/sweep.ini", g_root, err, sizeof err), 0);
+    tu_assert_contains(err, "cannot open sweep file '/nonexistent/sweep.ini'");
+}
+
+/* A long line is refused, not split by inih into bogus lines. */
+static void test_parse_long_line(void **state)
+{
+    (void)state;
+    char text[1024];
+    int n = snprintf(text, sizeof text, HEAD "[vary]\nslab.density = 100");
+    for (int k = 0; k < 60; k++) n += snprintf(text + n, sizeof text - (size_t)n, ", %d", 101 + k);
+    snprintf(text + n, sizeof text - (size_t)n, "\n");
+    expect_error("long.ini", text, 5, "line is longer than", NULL);
+}
+
+/* ---- keys ----------------------------------------------------------------- */
+
+static void test_fnv_and_keys(void **state)
+{
+    (void)state;
+    /* FNV-1a 64 reference vectors */
+    assert_true(sweep_fnv1a(SWEEP_FNV_OFFSET, "", 0) == 0xcbf29ce484222325ULL);
+    assert_true(sweep_fnv1a(SWEEP_FNV_OFFSET, "a", 1) == 0xaf63dc4c8601ec8cULL);
+    assert_true(sweep_fnv1a(SWEEP_FNV_OFFSET, "foobar", 6) == 0x85944171f73967e8ULL);
+
+    static Sweep s;
+    SweepPlan plan;
+    char err[ERRLEN], base[PATH_LEN];
+    parse_expand("keys.ini",
+                 "[sweep]\nname = k\nbase = params/pst_default.ini\n"
+                 "[vary]\nslab.density = 100, 200, 100.0\n",
+                 0, &s, &plan);
+    snprintf(base, sizeof base, "%s/params/pst_default.ini", g_root);
+    assert_int_equal(sweep_keys(&s, &plan, base, g_pst, err, sizeof err), 0);
+    assert_true(plan.run[0].key != 0 && plan.run[0].key != plan.run[1].key);
+    /* the key is of the text: 100 and 100.0 differ */
+    assert_true(plan.run[0].key != plan.run[2].key);
+    const uint64_t k0 = plan.run[0].key;
+    assert_int_equal(sweep_keys(&s, &plan, base, g_pst, err, sizeof err), 0);
+    assert_true(plan.run[0].key == k0);
+    /* another scene file gives another key */
+    char *other = tu_write_temp(g_dir, "other_scene.ini", "[slab]\ndensity = 250\n");
+    assert_int_equal(sweep_keys(&s, &plan, other, g_pst, err, sizeof err), 0);
+    assert_true(plan.run[0].key != k0);
+    assert_int_not_equal(sweep_keys(&s, &plan, "/nonexistent.ini", g_pst, err, sizeof err), 0);
+    tu_assert_contains(err, "/nonexistent.ini");
+    unlink(other);
+    free(other);
+    sweep_plan_free(&plan);
+}
+
+/* Every shipped sweep file parses and expands (full and quick). */
+static void test_shipped_files(void **state)
+{
+    (void)state;
+    char dir[PATH_LEN];
+    snprintf(dir, sizeof dir, "%s/params/sweeps", g_root);
+    DIR *d = opendir(dir);
+    assert_non_null(d);
+    struct dirent *e;
+    int files = 0;
+    static Sweep s;
+    while ((e = readdir(d)) != NULL) {
+        size_t n = strlen(e->d_name);
+        if (n < 5 || strcmp(e->d_name + n - 4, ".ini") != 0) continue;
+        char path[2 * PATH_LEN], err[ERRLEN];
+        snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+        int st = sweep_parse(&s, path, g_root, err, sizeof err);
+        if (st) print_error("%s\n", err);
+        assert_int_equal(st, 0);
+        assert_true(s.measure[0] != '\0');
+        for (int quick = 0; quick < 2; quick++) {
+            SweepPlan plan;
+            st = sweep_expand(&s, quick, &plan, err, sizeof err);
+            if (st) print_error("%s\n", err);
+            assert_int_equal(st, 0);
+            assert_true(plan.n >= (quick ? 2 : 5));
+            sweep_plan_free(&plan);
+        }
+        files++;
+    }
+    closedir(d);
+    assert_true(files >= 15);
+}
+
+/* ---- the runner ----------------------------------------------------------- */
+
+typedef struct {
+    int status;
+    char *err; /* what sweep_run wrote to stderr */
+} Outcome;
+
+static Outcome run_sweep(const char *file, const char *out, int jobs)
+{
+    char log[PATH_LEN];
+    snprintf(log, sizeof log, "%s/stderr.txt", g_dir);
+    fflush(stderr);
+    int saved = dup(2);
+    assert_true(saved >= 0);
+    int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    assert_true(fd >= 0);
+    dup2(fd, 2);
+    close(fd);
+    SweepOptions o;
+    memset(&o, 0, sizeof o);
+    o.out_dir = out;
+    o.pst = g_pst;
+    o.root = g_root;
+    o.jobs = jobs;
+    o.progress = 1;
+    Outcome r;
+    r.status = sweep_run(file, &o);
+    fflush(stderr);
+    dup2(saved, 2);
+    close(saved);
+    r.err = slurp_file(log);
+    assert_non_null(r.err);
+    unlink(log);
+    return r;
+}
+
+/* Column col (0-based) of results.csv row `row` (0: the header). */
+static void csv_cell(const char *csv, int row, int col, char *buf, size_t n)
+{
+    char line[2048];
+    line_of(csv, row, line, sizeof line);
+    const char *p = line;
+    for (int c = 0; c < col; c++) {
+        p = strchr(p, ',');
+        assert_non_null(p);
+        p++;
+    }
+    size_t len = strcspn(p, ",");
+    if (len >= n) len = n - 1;
+    memcpy(buf, p, len);
+    buf[len] = '\0';
+}
+
+/* Last column (status) of every data row, joined with spaces. */
+static void statuses(const char *out, char *buf, size_t n)
+{
+    char path[PATH_LEN + 16];
+    snprintf(path, sizeof path, "%s/results.csv", out);
+    char *csv = slurp_file(path);
+    assert_non_null(csv);
+    buf[0] = '\0';
+    int rows = count_lines(csv);
+    for (int r = 1; r < rows; r++) {
+        char line[2048];
+        line_of(csv, r, line, sizeof line);
+        const char *last = strrchr(line, ',');
+        assert_non_null(last);
+        size_t len = strlen(buf);
+        snprintf(buf + len, n - len, "%s%s", r > 1 ? " " : "", last + 1);
+    }
+    free(csv);
+}
+
+static long mtime_ns(const char *path)
+{
+    struct stat st;
+    if (stat(path, &st) != 0) return -1;
+    return (long)st.st_mtim.tv_sec * 1000000000L + st.st_mtim.tv_nsec;
+}
+
+static void test_runner_skips_and_reruns(void **state)
+{
+    (void)state;
+    char out[PATH_LEN], path[PATH_LEN + 64], st[256];
+    snprintf(out, sizeof out, "%s/run_out", g_dir);
+    remove_tree(out);
+    char *file = write_sweep("tiny.ini", "[sweep]\nname = tiny\nbase = params/pst_default.ini\n"
+                                         "measure = sigma_xx_max_pa\n" TINY_SET
+                                         "[vary]\nslab.density = 200, 250, 300\n");
+    Outcome r = run_sweep(file, out, 2);
+    if (r.status) print_error("%s", r.err);
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.err, "sweep tiny: 3 runs, 0 skipped (up to date), 0 failed, wall ");
+    tu_assert_contains(r.err, "tiny-002 done in");
+    free(r.err);
+
+    snprintf(path, sizeof path, "%s/results.csv", out);
+    char *csv = slurp_file(path);
+    assert_non_null(csv);
+    assert_int_equal(count_lines(csv), 4);
+    char header[2048], cell[128];
+    line_of(csv, 0, header, sizeof header);
+    assert_string_equal(header,
+                        "id,slab.density,critical_length_m,crack_speed_mps,crack_speed_wl_front_mps,outcome,"
+                        "propagation_distance_m,sigma_xx_max_pa,beam_theory.sigma_xx_max_pa,"
+                        "beam_theory.propagation_distance_m,collapse_height_m,elastic_wave_speed_mps,status");
+    csv_cell(csv, 2, 0, cell, sizeof cell);
+    assert_string_equal(cell, "tiny-001");
+    csv_cell(csv, 2, 1, cell, sizeof cell);
+    assert_string_equal(cell, "250");
+    csv_cell(csv, 2, 5, cell, sizeof cell);
+    assert_true(!strcmp(cell, "END") || !strcmp(cell, "SF") || !strcmp(cell, "nan"));
+    /* elastic wave speed sqrt(E / rho) with the scene's E = 7.8 MPa */
+    csv_cell(csv, 2, 11, cell, sizeof cell);
+    tu_assert_close(strtod(cell, NULL), sqrt(7.8e6 / 250.0), 1e-6, 0.0);
+    csv_cell(csv, 2, 8, cell, sizeof cell); /* beam theory, nested: not the top-level sigma_xx_max */
+    char top[128];
+    csv_cell(csv, 2, 7, top, sizeof top);
+    assert_true(strtod(cell, NULL) > 0.0 && strcmp(cell, top) != 0);
+    free(csv);
+    statuses(out, st, sizeof st);
+    assert_string_equal(st, "ok ok ok");
+    snprintf(path, sizeof path, "%s/tiny-000/key.txt", out);
+    char *key = slurp_file(path);
+    assert_non_null(key);
+    assert_int_equal(strlen(key), 17);
+    free(key);
+    snprintf(path, sizeof path, "%s/plan.txt", out);
+    char *plan = slurp_file(path);
+    assert_non_null(plan);
+    tu_assert_contains(plan, "tiny-001 ");
+    tu_assert_contains(plan, "--set 'slab.density=250'");
+    free(plan);
+
+    /* again: everything up to date */
+    snprintf(path, sizeof path, "%s/tiny-001/summary.json", out);
+    const long t1 = mtime_ns(path);
+    r = run_sweep(file, out, 2);
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.err, "sweep tiny: 3 runs, 3 skipped (up to date), 0 failed");
+    free(r.err);
+    assert_true(mtime_ns(path) == t1);
+    statuses(out, st, sizeof st);
+    assert_string_equal(st, "skipped skipped skipped");
+
+    /* a deleted key.txt: that run only */
+    snprintf(path, sizeof path, "%s/tiny-001/key.txt", out);
+    assert_int_equal(unlink(path), 0);
+    r = run_sweep(file, out, 2);
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.err, "sweep tiny: 3 runs, 2 skipped (up to date), 0 failed");
+    free(r.err);
+    statuses(out, st, sizeof st);
+    assert_string_equal(st, "skipped ok skipped");
+
+    /* a changed value: that run only (same id, another key) */
+    free(file);
+    file = write_sweep("tiny.ini", "[sweep]\nname = tiny\nbase = params/pst_default.ini\n" TINY_SET
+                                   "[vary]\nslab.density = 200, 250, 280\n");
+    r = run_sweep(file, out, 2);
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.err, "sweep tiny: 3 runs, 2 skipped (up to date), 0 failed");
+    free(r.err);
+    statuses(out, st, sizeof st);
+    assert_string_equal(st, "skipped skipped ok");
+    snprintf(path, sizeof path, "%s/results.csv", out);
+    csv = slurp_file(path);
+    csv_cell(csv, 3, 1, cell, sizeof cell);
+    assert_string_equal(cell, "280");
+    free(csv);
+    /* a changed fixed value ([set]) makes every run stale */
+    free(file);
+    file = write_sweep("tiny.ini", "[sweep]\nname = tiny\nbase = params/pst_default.ini\n" TINY_SET
+                                   "saw.speed = 3\n[vary]\nslab.density = 200, 250, 280\n");
+    r = run_sweep(file, out, 3);
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.err, "sweep tiny: 3 runs, 0 skipped (up to date), 0 failed");
+    free(r.err);
+    unlink(file);
+    free(file);
+    remove_tree(out);
+}
+
+static void test_runner_failed_run(void **state)
+{
+    (void)state;
+    char out[PATH_LEN], path[PATH_LEN + 64], st[256];
+    snprintf(out, sizeof out, "%s/fail_out", g_dir);
+    remove_tree(out);
+    /* E = 2e5 Pa is in the key's range but below k_n / (pi r): bin/pst exits 2 */
+    char *file = write_sweep("fail.ini", "[sweep]\nname = bad\nbase = params/pst_default.ini\n" TINY_SET
+                                         "[vary]\nslab.youngs_modulus = 2e5, 7.8e6, 8e6\n");
+    Outcome r = run_sweep(file, out, 1);
+    assert_int_equal(r.status, 1);
+    tu_assert_contains(r.err, "run bad-000 failed (exit status 2)");
+    tu_assert_contains(r.err, "slab.youngs_modulus");
+    tu_assert_contains(r.err, "sweep bad: 3 runs, 0 skipped (up to date), 1 failed");
+    free(r.err);
+    statuses(out, st, sizeof st);
+    assert_string_equal(st, "failed ok ok");
+    snprintf(path, sizeof path, "%s/bad-000/key.txt", out);
+    assert_int_equal(access(path, F_OK), -1);
+    /* the failed run is retried, the others skipped */
+    r = run_sweep(file, out, 2);
+    assert_int_equal(r.status, 1);
+    tu_assert_contains(r.err, "sweep bad: 3 runs, 2 skipped (up to date), 1 failed");
+    free(r.err);
+    statuses(out, st, sizeof st);
+    assert_string_equal(st, "failed skipped skipped");
+    unlink(file);
+    free(file);
+    remove_tree(out);
+}
+
+static void test_runner_bad_input(void **state)
+{
+    (void)state;
+    char out[PATH_LEN];
+    snprintf(out, sizeof out, "%s/bad_out", g_dir);
+    char *file = write_sweep("badin.ini", HEAD "[vary]\nslab.density = 5000\n");
+    Outcome r = run_sweep(file, out, 1);
+    assert_int_equal(r.status, 2);
+    tu_assert_contains(r.err, "pst: error: ");
+    tu_assert_contains(r.err, "slab.density = 5000 is out of range");
+    free(r.err);
+    assert_int_equal(access(out, F_OK), -1); /* nothing written */
+    unlink(file);
+    free(file);
+}
+
+static void test_cli_errors(void **state)
+{
+    (void)state;
+    char *argv1[] = { "pst", "sweep", NULL };
+    char *argv2[] = { "pst", "sweep", "x.ini", "--jobs", "0", NULL };
+    char *argv3[] = { "pst", "sweep", "x.ini", "--bogus", NULL };
+    char *argv4[] = { "pst", "sweep", "/nonexistent/x.ini", NULL };
+    fflush(stderr);
+    int saved = dup(2);
+    int fd = open("/dev/null", O_WRONLY);
+    assert_true(saved >= 0 && fd >= 0);
+    dup2(fd, 2);
+    close(fd);
+    const int s1 = sweep_main(2, argv1), s2 = sweep_main(5, argv2), s3 = sweep_main(4, argv3);
+    fflush(stderr);
+    dup2(saved, 2);
+    close(saved);
+    assert_int_equal(s1, 2);
+    assert_int_equal(s2, 2);
+    assert_int_equal(s3, 2);
+    (void)argv4; /* needs bin/pst next to the test binary: covered by sweep_run with o.pst */
+}
+
+/* ---- main ----------------------------------------------------------------- */
+
+int main(void)
+{
+    const char *root = getenv("SNOWDEM_ROOT");
+    char cwd[PATH_LEN / 2];
+    if (!getcwd(cwd, sizeof cwd)) return 1;
+    if (!root || !root[0]) root = ".";
+    if (root[0] == '/') snprintf(g_root, sizeof g_root, "%s", root);
+    else snprintf(g_root, sizeof g_root, "%s/%s", cwd, root);
+    snprintf(g_pst, sizeof g_pst, "%s/bin/pst", g_root);
+    if (access(g_pst, X_OK) != 0) {
+        fprintf(stderr, "test_sweep: %s not found (build it with make bin/pst, or set SNOWDEM_ROOT)\n", g_pst);
+        return 1;
+    }
+    char tmpl[] = "/tmp/snowdem-test-sweep-XXXXXX";
+    g_dir = mkdtemp(tmpl);
+    if (!g_dir) {
+        perror("mkdtemp");
+        return 1;
+    }
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_expand_one_key),
+        cmocka_unit_test(test_expand_grid),
+        cmocka_unit_test(test_quick_stride),
+        cmocka_unit_test(test_derive_from_density),
+        cmocka_unit_test(test_derive_thickness_table),
+        cmocka_unit_test(test_parse_errors),
+        cmocka_unit_test(test_parse_long_line),
+        cmocka_unit_test(test_fnv_and_keys),
+        cmocka_unit_test(test_shipped_files),
+        cmocka_unit_test(test_runner_skips_and_reruns),
+        cmocka_unit_test(test_runner_failed_run),
+        cmocka_unit_test(test_runner_bad_input),
+        cmocka_unit_test(test_cli_errors),
+    };
+    int failed = cmocka_run_group_tests_name("sweep", tests, NULL, NULL);
+    remove_tree(g_dir);
+    return failed;
+}
