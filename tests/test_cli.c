@@ -416,7 +416,7 @@ static void test_list_keys(void **state)
     tu_assert_contains(r.out, "## [output]\n");
     tu_assert_contains(r.out, "| key | default | allowed | unit | meaning |");
     tu_assert_contains(r.out, "| `density` | `250` | 20 .. 900 | kg/m^3 |");
-    tu_assert_contains(r.out, "| `dt_factor` | `0.5` |");
+    tu_assert_contains(r.out, "| `dt_factor` | `0.1` |");
     /* one row per key of params.def, each under its section */
     size_t rows = 0;
     for (const char *s = strstr(r.out, "\n| `"); s; s = strstr(s + 1, "\n| `")) rows++;

@@ -47,6 +47,9 @@ static void load_case(Params *p, const char *name)
     params_defaults(p);
     if (params_read_file(p, path, err, sizeof err)) fail_msg("%s", err);
     if (params_check(p, err, sizeof err)) fail_msg("%s", err);
+    /* 0.5, five times the accuracy default: a coarser step is the harder test
+     * of stability, and keeps `make test` short */
+    if (p->run_dt_factor <= 1.0) p->run_dt_factor = 0.5;
     p->run_settle_time = 0.02;
     p->run_t_end = 0.04;
     p->saw_start_x = -0.005;

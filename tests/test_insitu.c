@@ -53,6 +53,7 @@ static char *g_dir;                /* mkdtemp directory of this test binary */
 #define COLUMN_LENGTH 0.9
 #define SHORT_SETS                                                                            \
     "--set", "geometry.column_length=0.9", "--set", "run.t_end=0.35", "--set", "output.plots=off", \
+        "--set", "run.dt_factor=0.5", /* these are checks of the plumbing, not of accuracy */ \
         "--set", "output.vtk_times=", "--set", "output.snapshot_times=0.2"
 
 /* ---- small helpers (after tests/test_cli.c) -------------------------------- */

@@ -196,6 +196,22 @@ static void test_expand_one_key(void **state)
     sweep_plan_free(&plan);
 }
 
+/* A UTF-8 byte-order mark and CRLF line ends are accepted. */
+static void test_crlf_and_bom(void **state)
+{
+    (void)state;
+    static Sweep s;
+    SweepPlan plan;
+    parse_expand("crlf.ini",
+                 "\xEF\xBB\xBF[sweep]\r\nname = w\r\nbase = params/pst_default.ini\r\n"
+                 "[vary]\r\nslab.density = 100, 200\r\n",
+                 0, &s, &plan);
+    assert_string_equal(s.name, "w");
+    assert_int_equal(plan.n, 2);
+    assert_string_equal(plan.run[1].arg[0], "slab.density=200");
+    sweep_plan_free(&plan);
+}
+
 static const char GRID[] =
     "[sweep]\n"
     "name = g\n"
@@ -286,7 +302,8 @@ static void test_derive_from_density(void **state)
     tu_assert_close(e, 1.873e5 * exp(0.0149 * 250.0), 1e-9, 0.0);
     tu_assert_close(e, 7.76e6, 2e-3, 0.0); /* SPEC 5: E(250) = 7.8 MPa */
     tu_assert_close(st, 2.4e5 * pow(250.0 / 917.0, 2.44), 1e-9, 0.0);
-    tu_assert_close(st, 10.6e3, 5e-3, 0.0); /* SPEC 5: sigma_t(250) = 10 kPa */
+    /* SPEC 5: sigma_t(250) = 10 kPa (the formula gives 10.07 kPa) */
+    tu_assert_close(st, 10.07e3, 1e-3, 0.0);
     assert_int_equal(run->n_derived, 2);
     assert_string_equal(run->derived_key[0], "slab.youngs_modulus");
     assert_string_equal(run->derived_key[1], "slab.tensile_strength");
@@ -771,6 +788,7 @@ int main(void)
     }
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_expand_one_key),
+        cmocka_unit_test(test_crlf_and_bom),
         cmocka_unit_test(test_expand_grid),
         cmocka_unit_test(test_quick_stride),
         cmocka_unit_test(test_derive_from_density),

@@ -17,6 +17,7 @@
 #include "timestep.h"
 
 #define SAMPLES_PER_TEST 400
+#define LAB_DT_FACTOR 0.5
 
 
 void curve_free(Curve *c)
@@ -57,7 +58,10 @@ static void lab_start(Sim *s)
 {
     TimestepReport tr = timestep_bound(s);
     s->dt_crit = tr.dt_crit;
-    s->dt = fmin(1.0, s->p.run_dt_factor) * tr.dt_crit;
+    /* quasi-static: inertia is damped out and the step needs stability, not
+     * accuracy; a fixed factor keeps the calibration independent of the
+     * scene's run.dt_factor (the constants in params.def were found with it) */
+    s->dt = LAB_DT_FACTOR * tr.dt_crit;
     s->local_damping = s->p.run_settle_damping;
     saw_init(s);
     step_assemble(s, 1); /* quasi-static: local damping on, no saw */

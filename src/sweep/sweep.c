@@ -198,7 +198,10 @@ static char *read_line(char *str, int num, void *stream)
         reader_fail(r);
         return NULL;
     }
-    if (r->line == 1 && memcmp(str, "\xEF\xBB\xBF", 3) == 0) memmove(str, str + 3, strlen(str + 3) + 1);
+    if (r->line == 1) {
+        size_t n = strlen(str);
+        if (n >= 3 && memcmp(str, "\xEF\xBB\xBF", 3) == 0) memmove(str, str + 3, n - 2);
+    }
     size_t k = strspn(str, " \t");
     if (k) memmove(str, str + k, strlen(str + k) + 1);
     if (str[0] == '[') {
