@@ -1165,8 +1165,9 @@ int sweep_run(const char *file, const SweepOptions *o)
             last_line(log, last, sizeof last);
             state[r] = RS_FAILED;
             n_failed++;
-            fprintf(stderr, "pst sweep: [%d/%d] run %s failed (exit status %d)%s%s (log: %s)\n", n_done, plan.n,
-                    plan.run[r].id, code, last[0] ? ": " : "", last, log);
+            fprintf(stderr, "pst sweep: [%d/%d] run %s %s (exit status %d)%s%s (log: %s)\n", n_done, plan.n,
+                    plan.run[r].id, g_interrupted && code == 130 ? "interrupted" : "failed", code,
+                    last[0] ? ": " : "", last, log);
         }
     }
     sigaction(SIGINT, &old_sa, NULL);
