@@ -22,6 +22,7 @@
 #include "params.h"
 #include "run.h"
 #include "scene.h"
+#include "sweep.h"
 
 static void usage(FILE *f)
 {
@@ -32,6 +33,7 @@ static void usage(FILE *f)
             "       pst speed MARKERS.csv [--json] [--thresholds S1,S2,...]\n"
             "       pst critical-length SCENE.ini [--set ...]...      a_c by bisection on the saw's stop\n"
             "       pst calibrate critical-length SCENE.ini --target A_C [--set ...]...\n"
+            "       pst sweep FILE.ini... [--jobs N] [--out DIR] [--quick]   parametric sweeps (params/sweeps/README.md)\n"
             "       pst --list-keys      all scene keys with defaults, ranges and units (Markdown)\n"
             "       pst --help\n\n"
             "Runs a numerical propagation saw test (2D DEM after Gaume et al. 2015) described by\n"
@@ -311,6 +313,7 @@ int main(int argc, char **argv)
         return cmd_calibrate(argc, argv);
     }
     if (!strcmp(argv[1], "speed")) return cmd_speed(argc, argv);
+    if (!strcmp(argv[1], "sweep")) return sweep_main(argc, argv);
     if (!strcmp(argv[1], "critical-length")) return cmd_critical(argc, argv, 0);
     fprintf(stderr, "pst: error: unknown command '%s' (see pst --help)\n", argv[1]);
     return DEM_EXIT_BADINPUT;

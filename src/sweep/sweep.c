@@ -397,8 +397,7 @@ static int parse_table(Reader *r, const char *value)
             return fail_here(r, "derive.thickness_table: entry %d: density %g does not follow %g "
                              "(allowed ascending densities)", index, rho, s->table_rho[s->n_table - 1]);
         char a[SWEEP_TEXT], ctx[64];
-        snprintf(a, sizeof a, "slab.density=%s", e);
-        *strchr(a, ':') = '\0';
+        snprintf(a, sizeof a, "slab.density=%.*s", (int)(colon - e), e);
         trim(a);
         snprintf(ctx, sizeof ctx, "derive.thickness_table entry %d: ", index);
         if (!check_assignment(r, a, ctx)) return 0;
