@@ -22,6 +22,10 @@
 # Environment:
 #   BENCH_OUT      output directory (runs/bench)
 #   BENCH_T_END    simulated time of the default-scene runs after settling (0.3 s)
+#   BENCH_DT_FACTOR  run.dt_factor of the default-scene runs (0.5, the value the
+#                  table was first measured with, so the step count and the run
+#                  time stay put when the scene's own dt_factor changes; empty:
+#                  the scene's own)
 #   BENCH_SLAB_T   simulated time of the slab_500x20 runs at L = 10 m (0.2 s)
 #   BENCH_REPEAT   runs per row, the fastest kept (1; use 3 on a noisy machine)
 #   BENCH_TABLES   which tables to run, e.g. "1 2 3" (all: "1 2 3 4")
@@ -30,6 +34,7 @@ set -u
 cd "$(dirname "$0")/.." || exit 1
 OUT=${BENCH_OUT:-runs/bench}
 T_END=${BENCH_T_END:-0.3}
+DT_FACTOR=${BENCH_DT_FACTOR-0.5}
 SLAB_T=${BENCH_SLAB_T:-0.2}
 REPEAT=${BENCH_REPEAT:-1}
 TABLES=${BENCH_TABLES:-1 2 3 4}
@@ -218,13 +223,15 @@ fi
 run_case() { # name threads extra-args...
     name=$1; th=$2; shift 2
     dir="$OUT/$name-$th"
+    if [ -n "$DT_FACTOR" ]; then set -- --set run.dt_factor="$DT_FACTOR" "$@"; fi
     bench_run "$dir" "$DEFAULT" "$th" "$@" || return 1
     printf '%-34s %7s %4s %8s %9s %8.2f%s %12.3e\n' "$name" "$th" "$(field "$dir" threads)" "$(field "$dir" particles_mobile)" \
         "$(field "$dir" steps)" "$(field "$dir" wall_time_s)" "$(busy "$dir")" "$(pps "$dir")"
 }
 if want 4; then
     echo
-    echo "== 4. default PST (case #1) and a long column: t_end = $T_END s of simulated time after 0.05 s of settling"
+    echo "== 4. default PST (case #1) and a long column: t_end = $T_END s of simulated time after 0.05 s of settling;" \
+        "run.dt_factor = ${DT_FACTOR:-as in the scene}"
     printf '%-34s %7s %4s %8s %9s %9s %12s\n' scene threads used grains run_steps wall_s pps
     for th in 1 2; do run_case "default (case #1, L=2 m)" "$th" --set run.t_end="$T_END"; done
     for th in 1 2; do run_case "long column (L=10 m, D=0.5 m)" "$th" --set run.t_end="$T_END" \

@@ -1,0 +1,49 @@
+# generated for the reproduction of Gaume et al. (2015); run from the repository
+# root (tools/reproduce.sh does): gnuplot plots/THIS.gp
+set datafile separator ","
+set datafile columnheaders
+set datafile missing NaN
+set terminal pngcairo size 900,600 font "Sans,11" enhanced
+fin(x) = (x == x && abs(x) < 1e30) ? x : NaN
+col(n) = fin(column(n))
+set grid
+set key top left box opaque
+variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' plots/repro/provenance.csv 2>/dev/null")
+note = "(" . variant . " sweeps, see REPRODUCTION.md)"
+L = 2.0   # column length (m): END is drawn at l* = L
+set output "plots/repro/case1.png"
+set terminal pngcairo size 1300,600 font "Sans,11" enhanced
+set multiplot layout 1,2 title "Case #1 (Figs. 12b, 13b): D = 20 cm, {/Symbol y} = 0, {/Symbol s}_c^{WL} = 750 Pa, E and {/Symbol s}_t from density " . note
+$paper << EOD
+x,y
+100,15
+300,45
+EOD
+$field << EOD
+x,y
+140,0.4
+300,2.1
+EOD
+e = "plots/repro/fig15.csv"
+f = "plots/repro/case1.csv"
+set xlabel "slab density {/Symbol r} (kg/m^3)"
+set ylabel "crack speed (m/s)"
+set yrange [0:*]
+set xrange [90:310]
+set title "crack speed c vs density"
+plot e using (col("slab.density")):(col("crack_speed_mps")) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "c markers, elastic slab (fig15 sweep)", \
+     e using (col("slab.density")):(col("crack_speed_wl_front_mps")) w lp pt 5 ps 1.3 lw 2 lc rgb "#0050c0" t "c WL front, elastic slab (fig15 sweep)", \
+     f using (col("slab.density")):(col("crack_speed_mps")) w lp pt 6 ps 1.3 lw 1 lc rgb "#c00000" t "c markers, {/Symbol s}_t from {/Symbol r} (case1 sweep)", \
+     f using (col("slab.density")):(col("crack_speed_wl_front_mps")) w lp pt 4 ps 1.3 lw 1 lc rgb "#0050c0" t "c WL front, {/Symbol s}_t from {/Symbol r} (case1 sweep)", \
+     e using (col("slab.density")):(col("elastic_wave_speed_mps")/10) w lp pt 1 dt 2 lw 2 lc rgb "#606060" t "c^e/10", \
+     $paper using 1:2 w lp pt 6 ps 2 dt 3 lc rgb "black" t "paper case #1 (text: 15 and 45 m/s)"
+set title "propagation distance l* vs density"
+set ylabel "length (m)"
+set yrange [0:2.4]
+lstar = '(strcol("outcome") eq "END" ? L : col("propagation_distance_m"))'
+plot f using (col("slab.density")):(@lstar) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "l*, DEM (this work)", \
+     f using (col("slab.density")):(strcol("outcome") eq "END" ? L : NaN) w p pt 8 ps 2.5 lw 2 lc rgb "black" t "END (no arrest), drawn at L = 2 m", \
+     f using (col("slab.density")):(col("critical_length_m")) w lp pt 4 ps 1.2 lw 2 dt 2 lc rgb "#0050c0" t "a_c, DEM", \
+     f using (col("slab.density")):(col("beam_theory.propagation_distance_m")) w lp pt 1 dt 3 lw 1 lc rgb "#606060" t "l*, beam theory", \
+     $field using 1:2 w lp pt 6 ps 2 dt 3 lc rgb "black" t "field PSTs (paper text: 0.4 to 2.1 m)"
+unset multiplot
