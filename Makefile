@@ -21,7 +21,7 @@ LIB_OBJ  = $(LIB_SRC:%.c=build/%.o)
 TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=build/tests/%)
 
-.PHONY: all deps run test test-asan test-hard bench accuracy clean
+.PHONY: all deps run test test-asan test-hard bench accuracy reproduce reproduce-quick clean
 all: bin/pst
 
 deps:
@@ -66,6 +66,13 @@ test-hard: deps bin/pst
 # Accuracy against cost (docs/ACCURACY.md): writes plots/accuracy_cost.{csv,png}.
 accuracy: deps bin/pst
 	@tools/accuracy.sh
+
+# The paper's sweeps (params/sweeps/) and their figures in plots/repro/ (REPRODUCTION.md).
+reproduce: deps bin/pst
+	@tools/reproduce.sh
+
+reproduce-quick: deps bin/pst
+	@tools/reproduce.sh --quick
 
 clean:
 	rm -rf build bin
