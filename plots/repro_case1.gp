@@ -7,7 +7,8 @@ set terminal pngcairo size 900,600 font "Sans,11" enhanced
 fin(x) = (x == x && abs(x) < 1e30) ? x : NaN
 col(n) = fin(column(n))
 set grid
-set key top left box opaque
+set key below box
+set offsets 0, 0, graph 0.06, 0
 variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' plots/repro/provenance.csv 2>/dev/null")
 note = "(" . variant . " sweeps, see REPRODUCTION.md)"
 L = 2.0   # column length (m): END is drawn at l* = L
@@ -25,24 +26,30 @@ x,y
 300,2.1
 EOD
 e = "plots/repro/fig15.csv"
+eg = "< paste -d, plots/repro/fig15.csv plots/repro/fig15_front.csv"
 f = "plots/repro/case1.csv"
+fg = "< paste -d, plots/repro/case1.csv plots/repro/case1_front.csv"
 set xlabel "slab density {/Symbol r} (kg/m^3)"
 set ylabel "crack speed (m/s)"
 set yrange [0:*]
 set xrange [90:310]
 set title "crack speed c vs density"
-plot e using (col("slab.density")):(col("crack_speed_mps")) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "c markers, elastic slab (fig15 sweep)", \
-     e using (col("slab.density")):(col("crack_speed_wl_front_mps")) w lp pt 5 ps 1.3 lw 2 lc rgb "#0050c0" t "c WL front, elastic slab (fig15 sweep)", \
-     f using (col("slab.density")):(col("crack_speed_mps")) w lp pt 6 ps 1.3 lw 1 lc rgb "#c00000" t "c markers, {/Symbol s}_t from {/Symbol r} (case1 sweep)", \
-     f using (col("slab.density")):(col("crack_speed_wl_front_mps")) w lp pt 4 ps 1.3 lw 1 lc rgb "#0050c0" t "c WL front, {/Symbol s}_t from {/Symbol r} (case1 sweep)", \
+plot eg using (col("slab.density")):(col("crack_speed_valid") == 1 ? col("crack_speed_mps") : NaN) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "c markers, elastic slab (fig15 sweep)", \
+     eg using (col("slab.density")):(col("crack_speed_wl_front_mps")) w lp pt 5 ps 1.3 lw 2 lc rgb "#0050c0" t "c WL front, elastic slab (fig15 sweep)", \
+     fg using (col("slab.density")):(col("crack_speed_valid") == 1 ? col("crack_speed_mps") : NaN) w lp pt 6 ps 1.3 lw 1 lc rgb "#c00000" t "c markers, {/Symbol s}_t from {/Symbol r} (case1 sweep)", \
+     fg using (col("slab.density")):(col("crack_speed_wl_front_mps")) w lp pt 4 ps 1.3 lw 1 lc rgb "#0050c0" t "c WL front, {/Symbol s}_t from {/Symbol r} (case1 sweep)", \
      e using (col("slab.density")):(col("elastic_wave_speed_mps")/10) w lp pt 1 dt 2 lw 2 lc rgb "#606060" t "c^e/10", \
+     eg using (col("slab.density")):(col("critical_length_m") == 0 ? 0 : NaN) w p pt 3 ps 3 lw 2 lc rgb "black" t "WL collapsed in settling (a_c = 0): no speed", \
      $paper using 1:2 w lp pt 6 ps 2 dt 3 lc rgb "black" t "paper case #1 (text: 15 and 45 m/s)"
 set title "propagation distance l* vs density"
 set ylabel "length (m)"
 set yrange [0:2.4]
 lstar = '(strcol("outcome") eq "END" ? L : col("propagation_distance_m"))'
+g = "< paste -d, plots/repro/case1.csv plots/repro/case1_front.csv"
 plot f using (col("slab.density")):(@lstar) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "l*, DEM (this work)", \
      f using (col("slab.density")):(strcol("outcome") eq "END" ? L : NaN) w p pt 8 ps 2.5 lw 2 lc rgb "black" t "END (no arrest), drawn at L = 2 m", \
+     g using (col("slab.density")):(col("wl_front_max_m")) w lp pt 2 ps 1.2 lw 1 lc rgb "#008000" t "farthest weak-layer front (analysis.csv)", \
+     g using (col("slab.density")):(col("sf_after_front_end") == 1 ? @lstar : NaN) w p pt 12 ps 3 lw 2 lc rgb "#008000" t "SF only after the WL front reached the end", \
      f using (col("slab.density")):(col("critical_length_m")) w lp pt 4 ps 1.2 lw 2 dt 2 lc rgb "#0050c0" t "a_c, DEM", \
      f using (col("slab.density")):(col("beam_theory.propagation_distance_m")) w lp pt 1 dt 3 lw 1 lc rgb "#606060" t "l*, beam theory", \
      $field using 1:2 w lp pt 6 ps 2 dt 3 lc rgb "black" t "field PSTs (paper text: 0.4 to 2.1 m)"

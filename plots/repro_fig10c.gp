@@ -7,16 +7,19 @@ set terminal pngcairo size 900,600 font "Sans,11" enhanced
 fin(x) = (x == x && abs(x) < 1e30) ? x : NaN
 col(n) = fin(column(n))
 set grid
-set key top left box opaque
+set key below box
+set offsets 0, 0, graph 0.06, 0
 variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' plots/repro/provenance.csv 2>/dev/null")
 note = "(" . variant . " sweeps, see REPRODUCTION.md)"
 f = "plots/repro/fig10c.csv"
+fg = "< paste -d, plots/repro/fig10c.csv plots/repro/fig10c_front.csv"
 set output "plots/repro/fig10c.png"
-set title "Fig. 10c: crack speed vs slab density (E = 4 MPa, D = 20 cm, sigma_t = inf)\n" . note
+set title "Fig. 10c: crack speed vs slab density (E = 4 MPa, D = 20 cm, {/Symbol s}_t = inf)\n" . note
 set xlabel "slab density {/Symbol r} (kg/m^3)"
 set ylabel "crack speed (m/s)"
 
 set yrange [0:*]
-plot f using (col("slab.density")*1):(col("crack_speed_mps")) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "c, surface markers (crack\\_speed\\_mps)", \
-     f using (col("slab.density")*1):(col("crack_speed_wl_front_mps")) w lp pt 5 ps 1.3 lw 2 lc rgb "#0050c0" t "c, weak-layer front (crack\\_speed\\_wl\\_front\\_mps)", \
-     f using (col("slab.density")*1):(col("elastic_wave_speed_mps")/10) w lp pt 1 dt 2 lw 2 lc rgb "#606060" t "c^e/10"
+plot fg using (col("slab.density")*1):(col("crack_speed_valid") == 1 ? col("crack_speed_mps") : NaN) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "c, surface markers (crack\\_speed\\_mps; drawn only where crack\\_speed\\_valid)", \
+     fg using (col("slab.density")*1):(col("crack_speed_wl_front_mps")) w lp pt 5 ps 1.3 lw 2 lc rgb "#0050c0" t "c, weak-layer front (crack\\_speed\\_wl\\_front\\_mps)", \
+     f using (col("slab.density")*1):(col("elastic_wave_speed_mps")/10) w lp pt 1 dt 2 lw 2 lc rgb "#606060" t "c^e/10", \
+     fg using (col("slab.density")*1):(col("critical_length_m") == 0 ? 0 : NaN) w p pt 3 ps 3 lw 2 lc rgb "black" t "WL collapsed in settling (a_c = 0): no speed"

@@ -7,16 +7,19 @@ set terminal pngcairo size 900,600 font "Sans,11" enhanced
 fin(x) = (x == x && abs(x) < 1e30) ? x : NaN
 col(n) = fin(column(n))
 set grid
-set key top left box opaque
+set key below box
+set offsets 0, 0, graph 0.06, 0
 variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' plots/repro/provenance.csv 2>/dev/null")
 note = "(" . variant . " sweeps, see REPRODUCTION.md)"
 f = "plots/repro/fig10e.csv"
+fg = "< paste -d, plots/repro/fig10e.csv plots/repro/fig10e_front.csv"
 set output "plots/repro/fig10e.png"
-set title "Fig. 10e: crack speed vs WL strength (rho = 300 kg/m^3, E = 4 MPa, sigma_t = inf)\n" . note
+set title "Fig. 10e: crack speed vs WL strength ({/Symbol r} = 300 kg/m^3, E = 4 MPa, {/Symbol s}_t = inf)\n" . note
 set xlabel "weak-layer compressive strength {/Symbol s}_c^{WL} (kPa)"
 set ylabel "crack speed (m/s)"
 
 set yrange [0:*]
-plot f using (col("weak_layer.compressive_strength")*1e-3):(col("crack_speed_mps")) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "c, surface markers (crack\\_speed\\_mps)", \
-     f using (col("weak_layer.compressive_strength")*1e-3):(col("crack_speed_wl_front_mps")) w lp pt 5 ps 1.3 lw 2 lc rgb "#0050c0" t "c, weak-layer front (crack\\_speed\\_wl\\_front\\_mps)", \
-     f using (col("weak_layer.compressive_strength")*1e-3):(col("elastic_wave_speed_mps")/10) w lp pt 1 dt 2 lw 2 lc rgb "#606060" t "c^e/10"
+plot fg using (col("weak_layer.compressive_strength")*1e-3):(col("crack_speed_valid") == 1 ? col("crack_speed_mps") : NaN) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "c, surface markers (crack\\_speed\\_mps; drawn only where crack\\_speed\\_valid)", \
+     fg using (col("weak_layer.compressive_strength")*1e-3):(col("crack_speed_wl_front_mps")) w lp pt 5 ps 1.3 lw 2 lc rgb "#0050c0" t "c, weak-layer front (crack\\_speed\\_wl\\_front\\_mps)", \
+     f using (col("weak_layer.compressive_strength")*1e-3):(col("elastic_wave_speed_mps")/10) w lp pt 1 dt 2 lw 2 lc rgb "#606060" t "c^e/10", \
+     fg using (col("weak_layer.compressive_strength")*1e-3):(col("critical_length_m") == 0 ? 0 : NaN) w p pt 3 ps 3 lw 2 lc rgb "black" t "WL collapsed in settling (a_c = 0): no speed"

@@ -7,7 +7,8 @@ set terminal pngcairo size 900,600 font "Sans,11" enhanced
 fin(x) = (x == x && abs(x) < 1e30) ? x : NaN
 col(n) = fin(column(n))
 set grid
-set key top left box opaque
+set key below box
+set offsets 0, 0, graph 0.06, 0
 variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' plots/repro/provenance.csv 2>/dev/null")
 note = "(" . variant . " sweeps, see REPRODUCTION.md)"
 L = 2.0   # column length (m): END is drawn at l* = L
@@ -16,9 +17,12 @@ set output "plots/repro/fig11e.png"
 set title "Fig. 11e: l* and a_c vs slab thickness ({/Symbol r} = 100 kg/m^3, E = 4 MPa, {/Symbol s}_t = 1.5 kPa)\n(filled: SF, measured l*; open triangle at L = 2 m: END, no arrest) " . note
 set xlabel "slab thickness D (m)"
 set ylabel "length (m)"
-set yrange [0:2.2]
+set yrange [0:2.4]
 lstar = '(strcol("outcome") eq "END" ? L : col("propagation_distance_m"))'
+g = "< paste -d, plots/repro/fig11e.csv plots/repro/fig11e_front.csv"
 plot f using (col("slab.thickness")*1):(@lstar) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "l*, DEM (this work)", \
      f using (col("slab.thickness")*1):(strcol("outcome") eq "END" ? L : NaN) w p pt 8 ps 2.5 lw 2 lc rgb "black" t "END (no arrest)", \
+     g using (col("slab.thickness")*1):(col("wl_front_max_m")) w lp pt 2 ps 1.2 lw 1 lc rgb "#008000" t "farthest weak-layer front (analysis.csv)", \
+     g using (col("slab.thickness")*1):(col("sf_after_front_end") == 1 ? @lstar : NaN) w p pt 12 ps 3 lw 2 lc rgb "#008000" t "SF only after the WL front reached the end", \
      f using (col("slab.thickness")*1):(col("critical_length_m")) w lp pt 4 ps 1.2 lw 2 dt 2 lc rgb "#0050c0" t "a_c, DEM (this work)", \
      f using (col("slab.thickness")*1):(col("beam_theory.propagation_distance_m")) w lp pt 1 lw 1 dt 3 lc rgb "#606060" t "l*, beam theory (Eqs. 7-8)"

@@ -7,7 +7,8 @@ set terminal pngcairo size 900,600 font "Sans,11" enhanced
 fin(x) = (x == x && abs(x) < 1e30) ? x : NaN
 col(n) = fin(column(n))
 set grid
-set key top left box opaque
+set key below box
+set offsets 0, 0, graph 0.06, 0
 variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' plots/repro/provenance.csv 2>/dev/null")
 note = "(" . variant . " sweeps, see REPRODUCTION.md)"
 L = 2.0
@@ -25,21 +26,24 @@ set title "15b: maximum tensile stress at the slab surface (elastic slab)"
 set ylabel "{/Symbol s}_{xx}^m (kPa)"
 set logscale y
 set yrange [*:*]
-set key top left box opaque font ",10"
+set key below box font ",10"
 plot e using (col("slab.density")):(col("sigma_xx_max_pa")*1e-3) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "{/Symbol s}_{xx}^m, DEM (this work)", \
      e using (col("slab.density")):(col("beam_theory.sigma_xx_max_pa")*1e-3) w lp pt 4 ps 1.2 lw 2 dt 2 lc rgb "#0050c0" t "{/Symbol s}_{xx}^{m,th}, beam theory (Eq. 8, measured h_c)", \
      [100:300] sigt(x)*1e-3 w l lw 2 dt 4 lc rgb "#008000" t "{/Symbol s}_t({/Symbol r}) (Eq. 4)"
 unset logscale y
 set title "15c: propagation distance (case1 sweep, {/Symbol s}_t from density)"
 set ylabel "length (m)"
-set yrange [0:2.5]
+set yrange [0:2.4]
 lstar = '(strcol("outcome") eq "END" ? L : col("propagation_distance_m"))'
 $paper << EOD
 x,y
 280,2.3
 EOD
+g = "< paste -d, plots/repro/case1.csv plots/repro/case1_front.csv"
 plot f using (col("slab.density")):(@lstar) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "l*, DEM", \
      f using (col("slab.density")):(strcol("outcome") eq "END" ? L : NaN) w p pt 8 ps 2.5 lw 2 lc rgb "black" t "END (no arrest), drawn at L = 2 m", \
+     g using (col("slab.density")):(col("wl_front_max_m")) w lp pt 2 ps 1.2 lw 1 lc rgb "#008000" t "farthest weak-layer front (analysis.csv)", \
+     g using (col("slab.density")):(col("sf_after_front_end") == 1 ? @lstar : NaN) w p pt 12 ps 3 lw 2 lc rgb "#008000" t "SF only after the WL front reached the end", \
      f using (col("slab.density")):(col("beam_theory.propagation_distance_m")) w lp pt 4 dt 2 lw 2 lc rgb "#0050c0" t "l*_{bt}, beam theory", \
      $paper using 1:2 w p pt 6 ps 2.5 lw 2 lc rgb "black" t "paper: max. l* = 2.3 m at {/Symbol r}^{END}"
 unset multiplot

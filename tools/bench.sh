@@ -124,7 +124,7 @@ friction=off|--set effects.friction=off
 damping=off|--set effects.damping=off
 gravity=off|--set effects.gravity=off
 bonds only, undamped|--set effects.contacts=off --set effects.damping=off --set effects.gravity=off"
-if want 1 || want 2 || want 3; then
+if want 1 || want 2; then
     for th in 1 2; do bench_run "$OUT/slab-full-$th" "$SLAB" "$th" --set run.t_end="$SLAB_T"; done
 fi
 if want 1; then
@@ -168,7 +168,7 @@ fi
 
 # ---- 2. cost against grain count ------------------------------------------------
 LS="2 5 10 20"
-if want 2 || want 3; then
+if want 2; then
     for L in $LS; do
         [ "$L" = 10 ] && continue # the table-1 runs
         t=$(awk -v L="$L" -v T="$SLAB_T" 'BEGIN { printf "%.6g", T * 10 / L }')
@@ -197,16 +197,20 @@ if want 2; then
 fi
 
 # ---- 3. memory per grain --------------------------------------------------------
+# Short runs (t_end = 0.01 s), so that the peak is the simulation state: the
+# peak RSS also grows with the output rows written (markers, time series).
+MEM_T=0.01
 if want 3; then
     echo
     if [ "$RSS" = off ]; then
         echo "== 3. memory per grain: skipped (neither /usr/bin/time nor /proc/PID/status VmHWM available)"
     else
-        echo "== 3. slab_500x20: peak resident set size per grain (all grains incl. fixed; RSS by $RSS; 1 thread)"
+        for L in $LS; do bench_run "$OUT/mem-L$L" "$SLAB" 1 --set geometry.column_length="$L" --set run.t_end="$MEM_T"; done
+        echo "== 3. slab_500x20: peak resident set size per grain (all grains incl. fixed; RSS by $RSS; 1 thread, t_end = $MEM_T s)"
         printf '%6s %8s %8s %10s %14s %18s\n' L_m grains bonds peak_kB bytes/grain marginal_B/grain
         pk=; pn=
         for L in $LS; do
-            d=$(Ldir "$L" 1); ok "$d" || continue
+            d="$OUT/mem-L$L"; ok "$d" || continue
             n=$(field "$d" particles); kb=$(cat "$d/rss_kb" 2>/dev/null)
             [ -n "$kb" ] || continue
             marg=$(awk -v k="$kb" -v n="$n" -v pk="$pk" -v pn="$pn" \
@@ -216,6 +220,11 @@ if want 3; then
             pk=$kb; pn=$n
         done
         echo "   target: < 1 KiB (1024 B) per grain; marginal = growth of the peak RSS from the previous row per added grain"
+        d="$OUT/slab-full-1"; d0="$OUT/mem-L10"
+        if ok "$d" && ok "$d0" && [ -s "$d/rss_kb" ] && [ -s "$d0/rss_kb" ]; then
+            echo "   the L = 10 m run of table 1 (t_end = $SLAB_T s) peaks at $(cat "$d/rss_kb") kB:" \
+                "$(( $(cat "$d/rss_kb") - $(cat "$d0/rss_kb") )) kB more, which grow with the output rows written"
+        fi
     fi
 fi
 

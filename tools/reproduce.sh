@@ -12,7 +12,8 @@
 # only redraws.  Each sweep's results.csv is copied to plots/repro/NAME.csv,
 # then every plots/repro_*.gp is run with gnuplot from the repository root.
 # plots/repro/provenance.csv records the variant, exit status and wall time of
-# each sweep of the last call.
+# each sweep of the last call; plots/repro/NAME_front.csv how far and when the
+# weak-layer front went in each run (from the runs' analysis.csv, see front_table).
 #
 # Environment: JOBS (default 2), SWEEPS (space-separated basenames, default all),
 # PST (default bin/pst), GNUPLOT (default gnuplot).
@@ -45,6 +46,46 @@ if [ -z "${SWEEPS:-}" ]; then
   done
 fi
 
+# front_table DIR OUT: per run of a sweep, when and how far the weak-layer front
+# went, from the run's own analysis.csv and summary.json (no new simulation):
+# one row per row of results.csv: id, column_length_m, onset_time_s, wl_front_max_m, t_front_max_s,
+# slab_fracture_time_s, front_reached_end (1 when the front got within 0.1 m of
+# the column's far end, i.e. no arrest in the paper's sense), sf_after_front_end
+# (1 when the first slab fracture came after the front had reached the end),
+# crack_speed_valid (summary.json: 0 when the layer collapsed at once, a_c = 0).
+front_table() {
+  local dir=$1 out=$2 d id
+  printf 'id,column_length_m,onset_time_s,wl_front_max_m,t_front_max_s,slab_fracture_time_s,front_reached_end,sf_after_front_end,crack_speed_valid\n' > "$out.tmp"
+  # one row per row of results.csv, in its order (so that `paste -d,` joins them)
+  for id in $(awk -F, 'NR > 1 { print $1 }' "$dir/results.csv"); do
+    d=$dir/$id
+    if [ ! -f "$d/summary.json" ] || [ ! -f "$d/analysis.csv" ]; then
+      printf '%s,nan,nan,nan,nan,nan,nan,nan,nan\n' "$id" >> "$out.tmp"; continue
+    fi
+    awk -F, -v id="$id" -v sj="$d/summary.json" '
+      BEGIN {
+        L = "nan"; on = "nan"; sf = "nan"; cv = "nan"
+        while ((getline line < sj) > 0) {
+          if (L == "nan" && match(line, /"column_length_m": *[-0-9.eE+]+/)) { s = substr(line, RSTART, RLENGTH); sub(/.*: */, "", s); L = s }
+          if (match(line, /"onset_time_s": *[-0-9.eE+a-z]+/)) { s = substr(line, RSTART, RLENGTH); sub(/.*: */, "", s); on = (s == "null" ? "nan" : s) }
+          if (match(line, /"crack_speed_valid": *[a-z]+/)) { s = substr(line, RSTART, RLENGTH); sub(/.*: */, "", s); cv = (s == "true" ? 1 : 0) }
+          if (match(line, /"slab_fracture_time_s": *[-0-9.eE+a-z]+/)) { s = substr(line, RSTART, RLENGTH); sub(/.*: */, "", s); sf = (s == "null" ? "nan" : s) }
+        }
+        close(sj); fmax = -1; tmax = "nan"; tend = "nan"
+      }
+      NR == 1 { for (i = 1; i <= NF; i++) { if ($i == "t_s") ct = i; if ($i == "wl_front_x_m") cf = i }; next }
+      cf && $cf + 0 > fmax { fmax = $cf + 0; tmax = $ct }
+      cf && L != "nan" && tend == "nan" && $cf + 0 >= L - 0.1 { tend = $ct }
+      END {
+        if (!cf) exit
+        reached = (tend != "nan") ? 1 : 0
+        after = (reached && sf != "nan" && sf + 0 > tend + 0) ? 1 : 0
+        printf "%s,%s,%s,%g,%s,%s,%d,%d,%s\n", id, L, on, fmax, tmax, sf, reached, after, cv
+      }' "$d/analysis.csv" >> "$out.tmp"
+  done
+  mv "$out.tmp" "$out"
+}
+
 if [ ! -x "$PST" ]; then
   echo "reproduce.sh: $PST missing: run 'make bin/pst' first" >&2; exit 2
 fi
@@ -70,6 +111,7 @@ for n in $SWEEPS; do
   [ "$rc" -ne 0 ] && { echo "[$i/$nsw] $n: pst sweep exit status $rc" >&2; nfail=$((nfail+1)); }
   if [ -f "$outroot/$n/results.csv" ]; then
     cp "$outroot/$n/results.csv" "plots/repro/$n.csv"
+    front_table "$outroot/$n" "plots/repro/${n}_front.csv"
   fi
 done
 mv "$prov.tmp" "$prov"
