@@ -10,14 +10,16 @@
 #      1 and 2 threads, the 2-thread speed-up, and the same scene naming fewer
 #      effects;  1b. where its time goes (timers_s per stage);
 #   2. cost per particle-step against the column length L (grain count), with
-#      the same particle-step count in every run (t_end = 2 m s / L);
+#      the same particle-step count in every run (t_end = BENCH_SLAB_T x 10 m / L);
 #   3. memory: peak resident set size per grain (all grains, fixed included);
 #   4. the default PST (1 and 2 threads, slab fracture named or not, no saw,
 #      analyses every 1/10/100 steps or none) and a long column.
 # Scenes under 4000 mobile grains run on one thread whatever --threads says
 # (README "Threads"): the "used" column is the team size the run reports.
 # Timings are distorted by anything else running: the load average is printed
-# before and after, and rows whose run warned of a busy machine carry a '*'.
+# before and after (the benchmark's own runs count in it), and a time whose run
+# shared the machine with other processes (> 1/4 core on average, from
+# /proc/stat less the run's own CPU time) carries a '*'.
 #
 # Environment:
 #   BENCH_OUT      output directory (runs/bench)
@@ -59,10 +61,31 @@ field() { sed -n "s/^  \"$2\": \([^,]*\),*$/\1/p" "$1/summary.json"; }
 timer() { sed -n 's/^  "timers_s": {\(.*\)},*$/\1/p' "$1/summary.json" | tr ',' '\n' |
           sed -n "s/^ *\"$2\": *\([0-9.eE+-]*\).*/\1/p"; }
 loadavg() { cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || uptime | sed 's/.*load average: //'; }
-busy() { grep -q 'warning: load' "$1/stderr.txt" 2>/dev/null && echo '*' || echo ' '; }
+# '*' after a time: other processes used more than a quarter of a core on
+# average during that run (measured, see measure), so the time is suspect.
+busy() { awk -v o="$(cat "$1/others" 2>/dev/null)" 'BEGIN { print (o != "" && o > 0.25 ? "*" : " ") }'; }
+HZ=$(getconf CLK_TCK 2>/dev/null || echo 100)
+# busy CPU seconds of the whole machine (all cores) and the uptime, for measure
+cpu_snap() {
+    awk -v hz="$HZ" 'NR == 1 { printf "%.2f ", ($2 + $3 + $4 + $7 + $8 + $9) / hz }' /proc/stat 2>/dev/null
+    cut -d' ' -f1 /proc/uptime 2>/dev/null
+}
+# children's user + system seconds from the output of the `times` builtin
+child_cpu() { sed -n 2p "$1" | awk '{ t = 0; for (k = 1; k <= 2; k++) { split($k, a, "m"); t += 60 * a[1] + a[2] } print t }'; }
 
-# Run "$@" with the peak RSS (kB) written to $RSS_FILE (empty if not measured).
+# Run "$@" with the peak RSS (kB) written to $RSS_FILE (empty if not measured)
+# and, in $OTHERS_FILE, the cores other processes kept busy meanwhile on
+# average: (busy CPU time of the machine - CPU time of the run) / wall time.
 measure() {
+    c0=$(cpu_snap); times >"$OTHERS_FILE.t0"
+    measure_rss "$@"; rc=$?
+    times >"$OTHERS_FILE.t1"; c1=$(cpu_snap)
+    echo "$c0 $c1 $(child_cpu "$OTHERS_FILE.t0") $(child_cpu "$OTHERS_FILE.t1")" |
+        awk '$4 > $2 { o = ($3 - $1 - ($6 - $5)) / ($4 - $2); printf "%.2f\n", (o > 0 ? o : 0) }' >"$OTHERS_FILE"
+    rm -f "$OTHERS_FILE.t0" "$OTHERS_FILE.t1"
+    return $rc
+}
+measure_rss() {
     case $RSS in
     time)
         /usr/bin/time -f %M -o "$RSS_FILE" "$@"; rc=$?
@@ -94,11 +117,12 @@ bench_run() {
         r=$((r + 1))
         try="$dir.try"
         rm -rf "$try"; mkdir -p "$try"
-        RSS_FILE="$try.rss"
+        RSS_FILE="$try.rss"; OTHERS_FILE="$try.others"
         # shellcheck disable=SC2086
         measure "$PST" run "$scene" --out "$try" --threads "$th" --quiet $NOOUT "$@" </dev/null 2>"$try.err" || {
-            echo "bench: run $dir failed:" >&2; cat "$try.err" >&2; status=1; rm -rf "$try"; return 1; }
-        mv "$try.err" "$try/stderr.txt"; mv "$RSS_FILE" "$try/rss_kb"
+            echo "bench: run $dir failed:" >&2; cat "$try.err" >&2; status=1
+            rm -rf "$try" "$try.err" "$RSS_FILE" "$OTHERS_FILE"; return 1; }
+        mv "$try.err" "$try/stderr.txt"; mv "$RSS_FILE" "$try/rss_kb"; mv "$OTHERS_FILE" "$try/others"
         if [ ! -f "$dir/summary.json" ] ||
            awk -v a="$(field "$try" particle_steps_per_second)" -v b="$(field "$dir" particle_steps_per_second)" \
                'BEGIN { exit !(a > b) }'; then
@@ -114,7 +138,7 @@ ok() { [ -f "$1/summary.json" ]; }
 
 echo "snowdem benchmark: $(nproc) cores ($(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo 2>/dev/null | head -n 1))"
 echo "load average at start: $(loadavg); best of $REPEAT run(s) per row; peak RSS: $RSS"
-echo "(* = the run warned that the machine was busy: its 2-thread timing is not trustworthy)"
+echo "(* after a time: other processes kept more than 1/4 core busy during that run; its timing is suspect)"
 
 # ---- 1. peer-comparison scene -------------------------------------------------
 # case|extra args (effects.damping also selects the undamped bond kernel)
@@ -129,8 +153,9 @@ if want 1 || want 2; then
 fi
 if want 1; then
     echo
-    echo "== 1. slab_500x20 (10000 mobile grains, 19480 unbreakable bonds), t_end = $SLAB_T s: effects named, 1 and 2 threads"
-    printf '%-22s %-44s %6s %7s %9s %10s %10s %8s\n' case stages steps wall1_s pps_1thr wall2_s pps_2thr speedup
+    echo "== 1. slab_500x20 ($(field "$OUT/slab-full-1" particles_mobile) mobile grains, $(field "$OUT/slab-full-1" bonds_initial)" \
+        "bonds), t_end = $SLAB_T s: effects named, 1 and 2 threads"
+    printf '%-22s %-38s %6s %8s %10s %8s %10s %8s\n' case stages steps wall1_s pps_1thr wall2_s pps_2thr speedup
     while IFS='|' read -r name args; do
         tag=$(echo "$name" | tr -c 'a-z0-9\n' '_')
         if [ "$name" != full ]; then
@@ -139,8 +164,8 @@ if want 1; then
         fi
         d1="$OUT/slab-$tag-1"; d2="$OUT/slab-$tag-2"
         if ! ok "$d1" || ! ok "$d2"; then continue; fi
-        printf '%-22s %-44s %6s %7.2f %9.3e %9.2f%s %10.3e %8.2f\n' "$name" "$(stages "$d1")" \
-            "$(field "$d1" steps)" "$(field "$d1" wall_time_s)" "$(pps "$d1")" "$(field "$d2" wall_time_s)" "$(busy "$d2")" \
+        printf '%-22s %-38s %6s %7.2f%s %10.3e %7.2f%s %10.3e %8.2f\n' "$name" "$(stages "$d1")" "$(field "$d1" steps)" \
+            "$(field "$d1" wall_time_s)" "$(busy "$d1")" "$(pps "$d1")" "$(field "$d2" wall_time_s)" "$(busy "$d2")" \
             "$(pps "$d2")" "$(awk -v a="$(pps "$d1")" -v b="$(pps "$d2")" 'BEGIN { print (a > 0 ? b / a : 0) }')"
     done <<ROWS
 $SLAB_ROWS
@@ -189,9 +214,9 @@ if want 2; then
         d1=$(Ldir "$L" 1); d2=$(Ldir "$L" 2)
         if ! ok "$d1" || ! ok "$d2"; then continue; fi
         a=$(nsps "$d1"); b=$(nsps "$d2")
-        printf '%6s %8s %7s | %11s %7.3f | %3s%s %11s %7.3f\n' "$L" "$(field "$d1" particles_mobile)" "$(field "$d1" steps)" \
-            "$a" "$(awk -v a="$a" -v r="$r1" 'BEGIN { print (r > 0 ? a / r : 0) }')" \
-            "$(field "$d2" threads)" "$(busy "$d2")" "$b" "$(awk -v a="$b" -v r="$r2" 'BEGIN { print (r > 0 ? a / r : 0) }')"
+        printf '%6s %8s %7s | %10s%s %7.3f | %4s %10s%s %7.3f\n' "$L" "$(field "$d1" particles_mobile)" "$(field "$d1" steps)" \
+            "$a" "$(busy "$d1")" "$(awk -v a="$a" -v r="$r1" 'BEGIN { print (r > 0 ? a / r : 0) }')" \
+            "$(field "$d2" threads)" "$b" "$(busy "$d2")" "$(awk -v a="$b" -v r="$r2" 'BEGIN { print (r > 0 ? a / r : 0) }')"
     done
     echo "   target: flat within 15 % (0.85 .. 1.15 of L = 10 m) from L = 2 to 20 m"
 fi
@@ -203,7 +228,7 @@ MEM_T=0.01
 if want 3; then
     echo
     if [ "$RSS" = off ]; then
-        echo "== 3. memory per grain: skipped (neither /usr/bin/time nor /proc/PID/status VmHWM available)"
+        echo "== 3. memory per grain: skipped (BENCH_RSS=off, or neither /usr/bin/time nor /proc/PID/status VmHWM available)"
     else
         for L in $LS; do bench_run "$OUT/mem-L$L" "$SLAB" 1 --set geometry.column_length="$L" --set run.t_end="$MEM_T"; done
         echo "== 3. slab_500x20: peak resident set size per grain (all grains incl. fixed; RSS by $RSS; 1 thread, t_end = $MEM_T s)"
@@ -221,7 +246,8 @@ if want 3; then
         done
         echo "   target: < 1 KiB (1024 B) per grain; marginal = growth of the peak RSS from the previous row per added grain"
         d="$OUT/slab-full-1"; d0="$OUT/mem-L10"
-        if ok "$d" && ok "$d0" && [ -s "$d/rss_kb" ] && [ -s "$d0/rss_kb" ]; then
+        if ok "$d" && ok "$d0" && [ -s "$d/rss_kb" ] && [ -s "$d0/rss_kb" ] &&
+           awk -v a="$SLAB_T" -v b="$MEM_T" 'BEGIN { exit !(a > b) }'; then
             echo "   the L = 10 m run of table 1 (t_end = $SLAB_T s) peaks at $(cat "$d/rss_kb") kB:" \
                 "$(( $(cat "$d/rss_kb") - $(cat "$d0/rss_kb") )) kB more, which grow with the output rows written"
         fi
