@@ -100,9 +100,11 @@ static void test_kind_constants(void **state)
     /* Eq. 4 round trip */
     tu_assert_close(micro_youngs_modulus(1e4, kbar, R), 7.8e6, 1e-12, 0.0);
     const BondKindParams *w = &s.b.kp[BOND_WL];
-    tu_assert_close(w->kn, 8e5, 1e-15, 0.0);
+    /* default 8e3 N/m: Table 2's 8e5 Pa/m times PFC2D's bond area 2 r_wl x 1 m = 0.01 m^2 */
+    tu_assert_close(s.p.weak_layer_bond_stiffness, 8e5 * (2.0 * 0.5 * R * 1.0), 1e-12, 0.0);
+    tu_assert_close(w->kn, 8e3, 1e-15, 0.0);
     tu_assert_close(w->rb, 0.5 * R, 1e-15, 0.0);
-    tu_assert_close(w->km, 8e5 * 0.25 * R * R / 3.0, 1e-12, 0.0);
+    tu_assert_close(w->km, 8e3 * 0.25 * R * R / 3.0, 1e-12, 0.0);
     /* WL strengths from the macroscopic ones and the calibrated constants:
      * sigma_t^b = c_t * (sigma_t^WL / sigma_c^WL) * sigma_c^WL, sigma_s^b = c_s * sigma_c^WL */
     const double sc = s.p.weak_layer_compressive_strength;

@@ -270,7 +270,8 @@ static void test_falling_cluster(void **state)
     sim_free(&s);
 }
 
-/* (c) dt = 0.9 dt_crit with the weak-layer chain: its bonds (kbar_n = 8e5 N/m
+/* (c) dt = 0.9 dt_crit with a stiff weak-layer chain: its bonds (kbar_n = 8e5 N/m,
+ * the N/m reading of Table 2, 100x the default; set here because it makes the bound bind)
  * on grains of a quarter the mass) set the bound.  Stable: the energy stays
  * bounded and does not drift (1e-3). */
 static void test_bound_is_stable(void **state)
@@ -281,6 +282,7 @@ static void test_bound_is_stable(void **state)
     const TimestepReport slab_only = timestep_bound(&s);
     sim_free(&s);
     tu_sim_defaults(&s);
+    s.p.weak_layer_bond_stiffness = 8e5;
     make_cluster(1, 0, 0.01, 10);
     const TimestepReport tr = timestep_bound(&s);
     assert_true(tr.dt_crit < 0.5 * slab_only.dt_crit); /* the WL bonds do bind */

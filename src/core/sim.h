@@ -137,6 +137,7 @@ typedef struct {
     double length;          /* blade length behind the tip (m) */
     double *ft;             /* per-grain tangential history against the blade (N) */
     double fx_total;        /* force the grains exert on the blade (N), last step */
+    double fx_grains;       /* force the blade exerts on the grains along x (N), last step */
     double work;            /* energy accounting: work of the blade on the grains (J) */
     double diss;            /* energy dissipated in the blade contacts (J) */
     double elastic;         /* energy in the blade contact springs now (J) */

@@ -127,7 +127,6 @@ static inline double blade_grain(Sim *s, int q, double v_wall, const int FRICTIO
                                     DAMPING, 1);
     const double fx = -fn * nx + w->ft[q] * tx;
     w->elastic += 0.5 * s->law.kn * overlap * overlap + 0.5 * w->ft[q] * w->ft[q] / s->law.ks;
-    w->work += fx * v_wall * s->dt; /* power of the moving blade: force on the grain times its speed */
     g->fx[q] += fx;
     g->fy[q] += -fn * ny + w->ft[q] * ty;
     g->tq[q] += ai * w->ft[q];
@@ -140,7 +139,7 @@ static inline void blade_stage(Sim *s, const int FRICTION)
     Saw *w = &s->saw;
     const Cells *c = &s->cells;
     const Grains *g = &s->g;
-    const double tip = saw_tip(s, s->t + s->dt);
+    const double tip = saw_tip(s, s->t + s->dt), tip_old = w->x_tip;
     const double v_wall = tip < w->x_stop ? w->speed : 0.0;
     w->x_tip = tip;
     const double reach = c->size;
@@ -157,6 +156,10 @@ static inline void blade_stage(Sim *s, const int FRICTION)
                 if (q < g->n_mobile && g->layer[q] == LAYER_WL) fx += blade_grain(s, q, v_wall, FRICTION, s->p.effects_damping);
             }
         }
+    /* work on the grains over the blade's step: trapezoid in the total force,
+     * second order like the Verlet step (a rectangle rule is 1 % off at dt 0.5) */
+    w->work += 0.5 * (w->fx_grains + fx) * (tip - tip_old);
+    w->fx_grains = fx;
     w->fx_total = -fx;
 }
 
