@@ -247,6 +247,34 @@ static Arrest finish_arrest(const Sim *s)
     return r;
 }
 
+/* First sample time at which the WL front came within analysis.onset_gap of
+ * the column's far end (s); NAN if it never did. */
+static double front_end_time(const Insitu *a, double L)
+{
+    const Series *r = &a->ser;
+    for (int k = 0; k < r->n; k++)
+        if (r->front_x[k] >= L - a->onset_gap_m) return r->t[k];
+    return NAN;
+}
+
+/* Outcome in the paper's sense: SF (arrest) only when the slab's tensile crack
+ * opened before the WL front reached the far end; a slab that breaks after the
+ * whole layer collapsed (blocks of a fallen slab) did not stop the crack: END. */
+static void finish_outcome(const Insitu *a, const Sim *s, FILE *json)
+{
+    const Arrest r = finish_arrest(s);
+    const double t_end = front_end_time(a, s->column_length);
+    const int arrested = r.outcome == ARREST_SF && !(r.t_fracture >= t_end);
+    fprintf(json, "    \"outcome\": \"%s\",\n", arrested ? "SF" : "END");
+    jnum(json, "propagation_distance_m", arrested ? r.l_star : NAN, 0);
+    jnum(json, "wl_front_end_time_s", t_end, 0);
+    jnum(json, "slab_fracture_x_m", r.l_star, 0);
+    jnum(json, "slab_fracture_time_s", r.t_fracture, 0);
+    fprintf(json, "    \"slab_fracture_after_collapse\": %s,\n", r.outcome == ARREST_SF && !arrested ? "true" : "false");
+    fprintf(json, "    \"slab_broke_in_settling\": %s,\n", r.outcome == ARREST_SF && r.t_fracture < 0.0 ? "true" : "false");
+    fprintf(json, "    \"slab_cracks\": %d,\n", r.n_cracks);
+}
+
 static void finish_stress(const Insitu *a, FILE *json)
 {
     const Series *r = &a->ser;
@@ -282,13 +310,7 @@ void insitu_finish(Insitu *a, const Sim *s, const char *dir, FILE *json)
     const double hc = tracks_collapse_height(a->tracks);
     fprintf(json, "{\n");
     if (a->crack) finish_crack(a, s, dir, json);
-    if (a->arrest) {
-        const Arrest r = finish_arrest(s);
-        fprintf(json, "    \"outcome\": \"%s\",\n", r.outcome == ARREST_SF ? "SF" : "END");
-        jnum(json, "propagation_distance_m", r.l_star, 0);
-        jnum(json, "slab_fracture_time_s", r.t_fracture, 0);
-        fprintf(json, "    \"slab_cracks\": %d,\n", r.n_cracks);
-    }
+    if (a->arrest) finish_outcome(a, s, json);
     if (a->stress) finish_stress(a, json);
     if (a->beam) finish_beam(s, hc, json);
     jnum(json, "collapse_height_m", hc, 0);

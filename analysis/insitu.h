@@ -11,7 +11,8 @@
  *    slab's top row ahead of the WL front, and sigma_xx maps at the snapshot
  *    times (analysis/love.c);
  *  - arrest: at the end, the slab tensile crack from the break times of the
- *    slab's horizontal bonds (analysis/arrest.c): SF or END, l*;
+ *    slab's horizontal bonds (analysis/arrest.c); outcome SF (arrest, l*) only
+ *    when that crack opened before the WL front reached the far end, else END;
  *  - beam: Eqs. 7, 8 with the measured collapse height (analysis/beam.c).
  * Critical length: self-propagation starts when the WL front first leads the
  * saw tip by more than analysis.onset_gap; a_c is the saw travel (tip x) at
