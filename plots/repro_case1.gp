@@ -1,5 +1,7 @@
 # generated for the reproduction of Gaume et al. (2015); run from the repository
-# root (tools/reproduce.sh does): gnuplot plots/THIS.gp
+# root (tools/reproduce.sh does): gnuplot [-e "dir='DIR'"] plots/THIS.gp
+# reads DIR/NAME.csv, DIR/NAME_front.csv, DIR/provenance.csv, writes DIR/THIS.png
+if (!exists("dir")) dir = "plots/repro"
 set datafile separator ","
 set datafile columnheaders
 set datafile missing NaN
@@ -9,10 +11,10 @@ col(n) = fin(column(n))
 set grid
 set key below box
 set offsets 0, 0, graph 0.06, 0
-variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' plots/repro/provenance.csv 2>/dev/null")
+variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' '" . dir . "/provenance.csv' 2>/dev/null")
 note = "(" . variant . " sweeps, see REPRODUCTION.md)"
 L = 2.0   # column length (m): END is drawn at l* = L
-set output "plots/repro/case1.png"
+set output dir . "/case1.png"
 set terminal pngcairo size 1300,600 font "Sans,11" enhanced
 set multiplot layout 1,2 title "Case #1 (Figs. 12b, 13b): D = 20 cm, {/Symbol y} = 0, {/Symbol s}_c^{WL} = 750 Pa, E and {/Symbol s}_t from density " . note
 $paper << EOD
@@ -25,10 +27,10 @@ x,y
 140,0.4
 300,2.1
 EOD
-e = "plots/repro/fig15.csv"
-eg = "< paste -d, plots/repro/fig15.csv plots/repro/fig15_front.csv"
-f = "plots/repro/case1.csv"
-fg = "< paste -d, plots/repro/case1.csv plots/repro/case1_front.csv"
+e = dir . "/fig15.csv"
+eg = "< paste -d, '" . dir . "/fig15.csv' '" . dir . "/fig15_front.csv'"
+f = dir . "/case1.csv"
+fg = "< paste -d, '" . dir . "/case1.csv' '" . dir . "/case1_front.csv'"
 set xlabel "slab density {/Symbol r} (kg/m^3)"
 set ylabel "crack speed (m/s)"
 set yrange [0:*]
@@ -45,7 +47,7 @@ set title "propagation distance l* vs density"
 set ylabel "length (m)"
 set yrange [0:2.4]
 lstar = '(strcol("outcome") eq "END" ? L : col("propagation_distance_m"))'
-g = "< paste -d, plots/repro/case1.csv plots/repro/case1_front.csv"
+g = "< paste -d, '" . dir . "/case1.csv' '" . dir . "/case1_front.csv'"
 plot f using (col("slab.density")):(@lstar) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "l*, DEM (this work)", \
      f using (col("slab.density")):(strcol("outcome") eq "END" ? L : NaN) w p pt 8 ps 2.5 lw 2 lc rgb "black" t "END (no arrest), drawn at L = 2 m", \
      g using (col("slab.density")):(col("wl_front_max_m")) w lp pt 2 ps 1.2 lw 1 lc rgb "#008000" t "farthest weak-layer front (analysis.csv)", \

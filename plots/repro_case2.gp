@@ -1,5 +1,7 @@
 # generated for the reproduction of Gaume et al. (2015); run from the repository
-# root (tools/reproduce.sh does): gnuplot plots/THIS.gp
+# root (tools/reproduce.sh does): gnuplot [-e "dir='DIR'"] plots/THIS.gp
+# reads DIR/NAME.csv, DIR/NAME_front.csv, DIR/provenance.csv, writes DIR/THIS.png
+if (!exists("dir")) dir = "plots/repro"
 set datafile separator ","
 set datafile columnheaders
 set datafile missing NaN
@@ -9,14 +11,14 @@ col(n) = fin(column(n))
 set grid
 set key below box
 set offsets 0, 0, graph 0.06, 0
-variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' plots/repro/provenance.csv 2>/dev/null")
+variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' '" . dir . "/provenance.csv' 2>/dev/null")
 note = "(" . variant . " sweeps, see REPRODUCTION.md)"
 L = 2.0   # column length (m): END is drawn at l* = L
-set output "plots/repro/case2.png"
+set output dir . "/case2.png"
 set terminal pngcairo size 1300,600 font "Sans,11" enhanced
 set multiplot layout 1,2 title "Case #2 (Figs. 12b, 13b): {/Symbol y} = 23 deg, D from Table 4, E and {/Symbol s}_t from density; WL NOT calibrated to a_c = 15 cm ({/Symbol s}_c^{WL} = 750 Pa) " . note
-f = "plots/repro/case2.csv"
-fg = "< paste -d, plots/repro/case2.csv plots/repro/case2_front.csv"
+f = dir . "/case2.csv"
+fg = "< paste -d, '" . dir . "/case2.csv' '" . dir . "/case2_front.csv'"
 set xlabel "slab density {/Symbol r} (kg/m^3)"
 set xrange [90:310]
 set title "crack speed c vs density"
@@ -37,7 +39,7 @@ set ylabel "length (m)"
 set yrange [0:2.4]
 lstar = '(strcol("outcome") eq "END" ? L : col("propagation_distance_m"))'
 set arrow 1 from 200, graph 0 to 200, graph 1 nohead dt 3 lc rgb "black"
-g = "< paste -d, plots/repro/case2.csv plots/repro/case2_front.csv"
+g = "< paste -d, '" . dir . "/case2.csv' '" . dir . "/case2_front.csv'"
 plot f using (col("slab.density")):(@lstar) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "l*, DEM (this work)", \
      f using (col("slab.density")):(strcol("outcome") eq "END" ? L : NaN) w p pt 8 ps 2.5 lw 2 lc rgb "black" t "END (no arrest), drawn at L = 2 m", \
      g using (col("slab.density")):(col("wl_front_max_m")) w lp pt 2 ps 1.2 lw 1 lc rgb "#008000" t "farthest weak-layer front (analysis.csv)", \

@@ -1,5 +1,7 @@
 # generated for the reproduction of Gaume et al. (2015); run from the repository
-# root (tools/reproduce.sh does): gnuplot plots/THIS.gp
+# root (tools/reproduce.sh does): gnuplot [-e "dir='DIR'"] plots/THIS.gp
+# reads DIR/NAME.csv, DIR/NAME_front.csv, DIR/provenance.csv, writes DIR/THIS.png
+if (!exists("dir")) dir = "plots/repro"
 set datafile separator ","
 set datafile columnheaders
 set datafile missing NaN
@@ -9,11 +11,11 @@ col(n) = fin(column(n))
 set grid
 set key below box
 set offsets 0, 0, graph 0.06, 0
-variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' plots/repro/provenance.csv 2>/dev/null")
+variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' '" . dir . "/provenance.csv' 2>/dev/null")
 note = "(" . variant . " sweeps, see REPRODUCTION.md)"
-f = "plots/repro/fig10a.csv"
-fg = "< paste -d, plots/repro/fig10a.csv plots/repro/fig10a_front.csv"
-set output "plots/repro/fig10a.png"
+f = dir . "/fig10a.csv"
+fg = "< paste -d, '" . dir . "/fig10a.csv' '" . dir . "/fig10a_front.csv'"
+set output dir . "/fig10a.png"
 set title "Fig. 10a: crack speed vs E ({/Symbol r} = 300 kg/m^3, D = 20 cm, {/Symbol s}_t = inf)\n" . note
 set xlabel "slab Young's modulus E (MPa)"
 set ylabel "crack speed (m/s)"

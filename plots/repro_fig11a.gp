@@ -1,5 +1,7 @@
 # generated for the reproduction of Gaume et al. (2015); run from the repository
-# root (tools/reproduce.sh does): gnuplot plots/THIS.gp
+# root (tools/reproduce.sh does): gnuplot [-e "dir='DIR'"] plots/THIS.gp
+# reads DIR/NAME.csv, DIR/NAME_front.csv, DIR/provenance.csv, writes DIR/THIS.png
+if (!exists("dir")) dir = "plots/repro"
 set datafile separator ","
 set datafile columnheaders
 set datafile missing NaN
@@ -9,13 +11,13 @@ col(n) = fin(column(n))
 set grid
 set key below box
 set offsets 0, 0, graph 0.06, 0
-variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' plots/repro/provenance.csv 2>/dev/null")
+variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' '" . dir . "/provenance.csv' 2>/dev/null")
 note = "(" . variant . " sweeps, see REPRODUCTION.md)"
 uvals(file, key) = system("awk -F, 'NR==1{for(i=1;i<=NF;i++)if($i==\"" . key . "\")k=i;next}k{printf \"%.10f\\n\", $k}' " . file . " | sort -gu | tr \"\\n\" \" \"")
 L = 2.0   # column length (m): END is drawn at l* = L
-f = "plots/repro/fig11a.csv"
-g = "< paste -d, plots/repro/fig11a.csv plots/repro/fig11a_front.csv"
-set output "plots/repro/fig11a.png"
+f = dir . "/fig11a.csv"
+g = "< paste -d, '" . dir . "/fig11a.csv' '" . dir . "/fig11a_front.csv'"
+set output dir . "/fig11a.png"
 set terminal pngcairo size 1300,600 font "Sans,11" enhanced
 set multiplot layout 1,2 title "Fig. 11a_1-a_2: l* vs slab tensile strength and Young's modulus ({/Symbol r} = 300 kg/m^3, D = 20 cm, D_{wl} = 4 cm, {/Symbol y} = 0)\n(filled: slab fracture SF, l* measured; open triangle at l* = L = 2 m: END, no arrest) " . note
 lstar = '(strcol("outcome") eq "END" ? L : col("propagation_distance_m"))'

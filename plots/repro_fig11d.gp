@@ -1,5 +1,7 @@
 # generated for the reproduction of Gaume et al. (2015); run from the repository
-# root (tools/reproduce.sh does): gnuplot plots/THIS.gp
+# root (tools/reproduce.sh does): gnuplot [-e "dir='DIR'"] plots/THIS.gp
+# reads DIR/NAME.csv, DIR/NAME_front.csv, DIR/provenance.csv, writes DIR/THIS.png
+if (!exists("dir")) dir = "plots/repro"
 set datafile separator ","
 set datafile columnheaders
 set datafile missing NaN
@@ -9,7 +11,7 @@ col(n) = fin(column(n))
 set grid
 set key below box
 set offsets 0, 0, graph 0.06, 0
-variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' plots/repro/provenance.csv 2>/dev/null")
+variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' '" . dir . "/provenance.csv' 2>/dev/null")
 note = "(" . variant . " sweeps, see REPRODUCTION.md)"
 $paper << EOD
 x,y
@@ -17,14 +19,14 @@ x,y
 300,0.4
 EOD
 L = 2.0   # column length (m): END is drawn at l* = L
-f = "plots/repro/fig11d.csv"
-set output "plots/repro/fig11d.png"
+f = dir . "/fig11d.csv"
+set output dir . "/fig11d.png"
 set title "Fig. 11d: l* and a_c vs slab density (E = 4 MPa, {/Symbol s}_t = 2 kPa, D = 20 cm)\n(filled: SF, measured l*; open triangle at L = 2 m: END, no arrest) " . note
 set xlabel "slab density {/Symbol r} (kg/m^3)"
 set ylabel "length (m)"
 set yrange [0:2.4]
 lstar = '(strcol("outcome") eq "END" ? L : col("propagation_distance_m"))'
-g = "< paste -d, plots/repro/fig11d.csv plots/repro/fig11d_front.csv"
+g = "< paste -d, '" . dir . "/fig11d.csv' '" . dir . "/fig11d_front.csv'"
 plot f using (col("slab.density")*1):(@lstar) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "l*, DEM (this work)", \
      f using (col("slab.density")*1):(strcol("outcome") eq "END" ? L : NaN) w p pt 8 ps 2.5 lw 2 lc rgb "black" t "END (no arrest)", \
      g using (col("slab.density")*1):(col("wl_front_max_m")) w lp pt 2 ps 1.2 lw 1 lc rgb "#008000" t "farthest weak-layer front (analysis.csv)", \

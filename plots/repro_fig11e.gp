@@ -1,5 +1,7 @@
 # generated for the reproduction of Gaume et al. (2015); run from the repository
-# root (tools/reproduce.sh does): gnuplot plots/THIS.gp
+# root (tools/reproduce.sh does): gnuplot [-e "dir='DIR'"] plots/THIS.gp
+# reads DIR/NAME.csv, DIR/NAME_front.csv, DIR/provenance.csv, writes DIR/THIS.png
+if (!exists("dir")) dir = "plots/repro"
 set datafile separator ","
 set datafile columnheaders
 set datafile missing NaN
@@ -9,17 +11,17 @@ col(n) = fin(column(n))
 set grid
 set key below box
 set offsets 0, 0, graph 0.06, 0
-variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' plots/repro/provenance.csv 2>/dev/null")
+variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' '" . dir . "/provenance.csv' 2>/dev/null")
 note = "(" . variant . " sweeps, see REPRODUCTION.md)"
 L = 2.0   # column length (m): END is drawn at l* = L
-f = "plots/repro/fig11e.csv"
-set output "plots/repro/fig11e.png"
+f = dir . "/fig11e.csv"
+set output dir . "/fig11e.png"
 set title "Fig. 11e: l* and a_c vs slab thickness ({/Symbol r} = 100 kg/m^3, E = 4 MPa, {/Symbol s}_t = 1.5 kPa)\n(filled: SF, measured l*; open triangle at L = 2 m: END, no arrest) " . note
 set xlabel "slab thickness D (m)"
 set ylabel "length (m)"
 set yrange [0:2.4]
 lstar = '(strcol("outcome") eq "END" ? L : col("propagation_distance_m"))'
-g = "< paste -d, plots/repro/fig11e.csv plots/repro/fig11e_front.csv"
+g = "< paste -d, '" . dir . "/fig11e.csv' '" . dir . "/fig11e_front.csv'"
 plot f using (col("slab.thickness")*1):(@lstar) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "l*, DEM (this work)", \
      f using (col("slab.thickness")*1):(strcol("outcome") eq "END" ? L : NaN) w p pt 8 ps 2.5 lw 2 lc rgb "black" t "END (no arrest)", \
      g using (col("slab.thickness")*1):(col("wl_front_max_m")) w lp pt 2 ps 1.2 lw 1 lc rgb "#008000" t "farthest weak-layer front (analysis.csv)", \

@@ -1,5 +1,7 @@
 # generated for the reproduction of Gaume et al. (2015); run from the repository
-# root (tools/reproduce.sh does): gnuplot plots/THIS.gp
+# root (tools/reproduce.sh does): gnuplot [-e "dir='DIR'"] plots/THIS.gp
+# reads DIR/NAME.csv, DIR/NAME_front.csv, DIR/provenance.csv, writes DIR/THIS.png
+if (!exists("dir")) dir = "plots/repro"
 set datafile separator ","
 set datafile columnheaders
 set datafile missing NaN
@@ -9,15 +11,15 @@ col(n) = fin(column(n))
 set grid
 set key below box
 set offsets 0, 0, graph 0.06, 0
-variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' plots/repro/provenance.csv 2>/dev/null")
+variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' '" . dir . "/provenance.csv' 2>/dev/null")
 note = "(" . variant . " sweeps, see REPRODUCTION.md)"
 L = 2.0
-set output "plots/repro/fig15.png"
+set output dir . "/fig15.png"
 set terminal pngcairo size 1300,600 font "Sans,11" enhanced
 set multiplot layout 1,2 title "Fig. 15b-c: case #1 (D = 20 cm, {/Symbol y} = 0, E from density); dotted verticals: paper's {/Symbol r}' = 180 and {/Symbol r}^{END} = 280 kg/m^3 " . note
 sigt(r) = 2.4e5*(r/917.)**2.44      # SPEC 5 (Sigrist), Pa
-e = "plots/repro/fig15.csv"
-f = "plots/repro/case1.csv"
+e = dir . "/fig15.csv"
+f = dir . "/case1.csv"
 set xlabel "slab density {/Symbol r} (kg/m^3)"
 set xrange [90:310]
 set arrow 1 from 180, graph 0 to 180, graph 1 nohead dt 3 lc rgb "black"
@@ -39,7 +41,7 @@ $paper << EOD
 x,y
 280,2.3
 EOD
-g = "< paste -d, plots/repro/case1.csv plots/repro/case1_front.csv"
+g = "< paste -d, '" . dir . "/case1.csv' '" . dir . "/case1_front.csv'"
 plot f using (col("slab.density")):(@lstar) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "l*, DEM", \
      f using (col("slab.density")):(strcol("outcome") eq "END" ? L : NaN) w p pt 8 ps 2.5 lw 2 lc rgb "black" t "END (no arrest), drawn at L = 2 m", \
      g using (col("slab.density")):(col("wl_front_max_m")) w lp pt 2 ps 1.2 lw 1 lc rgb "#008000" t "farthest weak-layer front (analysis.csv)", \
