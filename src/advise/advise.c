@@ -907,7 +907,7 @@ static int simulate_once(const char *pst, const Convention *cv, const Cli *c, co
     char err[2048];
     fprintf(stderr, "pst advise: simulating density %g kg/m^3, thickness %g m, slope %g deg", c->rho, c->D, c->psi);
     if (!isnan(L)) fprintf(stderr, ", column %g m", L);
-    fprintf(stderr, " (%s -> %s; tens of seconds per metre of column on one thread)\n", cv->base, dir);
+    fprintf(stderr, " (%s -> %s; about half a minute for a 3 m column on one thread)\n", cv->base, dir);
     int status = run_child(pst, cv, dir, c, L);
     if (status == DEM_EXIT_BADINPUT) {
         fprintf(stderr, "pst: error: the point is outside what a scene allows (message of pst run above)\n");
