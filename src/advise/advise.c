@@ -686,8 +686,14 @@ static int parse_option(Cli *c, int argc, char **argv, int *k, char *err, size_t
     else if (!v) return fail(err, len, "unknown or incomplete option '%s' (see pst advise --help)", a);
     else {
         ++*k;
-        if (!strcmp(a, "--density")) return c->have_rho = 1, parse_real(a, v, "kg/m^3", &c->rho, err, len);
-        if (!strcmp(a, "--thickness")) return c->have_D = 1, parse_real(a, v, "m", &c->D, err, len);
+        if (!strcmp(a, "--density")) {
+            c->have_rho = 1;
+            return parse_real(a, v, "kg/m^3", &c->rho, err, len);
+        }
+        if (!strcmp(a, "--thickness")) {
+            c->have_D = 1;
+            return parse_real(a, v, "m", &c->D, err, len);
+        }
         if (!strcmp(a, "--slope")) return parse_real(a, v, "deg", &c->psi, err, len);
         if (!strcmp(a, "--column-length")) {
             if (parse_real(a, v, "m", &c->column_length_m, err, len)) return 1;
@@ -947,7 +953,7 @@ static int answer_by_simulation(const Cli *c, FILE *out, const char *pst)
     double L_run;
     int status = simulate_once(pst, &cv, c, dir, c->column_length_m, &a, &L_run);
     AdviseSource src = { NULL, dir, L_run, 0 };
-    if (!status && a.regime == ADVISE_END && isnan(c->column_length_m)) {
+    if (!status && a.regime == ADVISE_END && isnan(c->column_length_m) && L_run > 0.0) {
         /* END says only "longer than L": one rerun at 2 L may show the arrest */
         snprintf(longer, sizeof longer, "%s-long", dir);
         status = simulate_once(pst, &cv, c, longer, 2.0 * L_run, &a, &L_run);
