@@ -21,7 +21,7 @@ LIB_OBJ  = $(LIB_SRC:%.c=build/%.o)
 TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=build/tests/%)
 
-.PHONY: all deps run test test-asan test-hard bench accuracy reproduce reproduce-quick clean
+.PHONY: all deps run test test-asan test-hard bench accuracy reproduce reproduce-quick advise-table clean
 all: bin/pst
 
 deps:
@@ -73,6 +73,11 @@ reproduce: deps bin/pst
 
 reproduce-quick: deps bin/pst
 	@tools/reproduce.sh --quick
+
+# The fracture-arrest regime map behind `pst advise` (params/advise/arrest_table.csv,
+# plots/advise/regime_map.png): 50 PSTs over density x thickness at psi = 0 and 23 deg.
+advise-table: deps bin/pst
+	@tools/advise_table.sh
 
 clean:
 	rm -rf build bin

@@ -14,6 +14,7 @@
 #include <omp.h>
 #endif
 
+#include "advise.h"
 #include "atomic.h"
 #include "calibrate.h"
 #include "crack_speed.h"
@@ -34,6 +35,8 @@ static void usage(FILE *f)
             "       pst critical-length SCENE.ini [--set ...]...      a_c by bisection on the saw's stop\n"
             "       pst calibrate critical-length SCENE.ini --target A_C [--set ...]...\n"
             "       pst sweep FILE.ini... [--jobs N] [--out DIR] [--quick]   parametric sweeps (params/sweeps/README.md)\n"
+            "       pst advise --density RHO --thickness D [--slope PSI] [--table FILE] [--json] [--simulate ...]\n"
+            "                            arrest (SF, l*) or END and the column length a PST needs (params/advise/README.md)\n"
             "       pst --list-keys      all scene keys with defaults, ranges and units (Markdown)\n"
             "       pst --help\n\n"
             "Runs a numerical propagation saw test (2D DEM after Gaume et al. 2015) described by\n"
@@ -314,6 +317,7 @@ int main(int argc, char **argv)
     }
     if (!strcmp(argv[1], "speed")) return cmd_speed(argc, argv);
     if (!strcmp(argv[1], "sweep")) return sweep_main(argc, argv);
+    if (!strcmp(argv[1], "advise")) return advise_main(argc, argv);
     if (!strcmp(argv[1], "critical-length")) return cmd_critical(argc, argv, 0);
     fprintf(stderr, "pst: error: unknown command '%s' (see pst --help)\n", argv[1]);
     return DEM_EXIT_BADINPUT;
