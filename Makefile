@@ -70,6 +70,7 @@ accuracy: deps bin/pst
 # The paper's sweeps (params/sweeps/) and their figures in plots/repro/ (REPRODUCTION.md).
 reproduce: deps bin/pst
 	@tools/reproduce.sh
+	@tools/advise_table.sh
 
 reproduce-quick: deps bin/pst
 	@tools/reproduce.sh --quick

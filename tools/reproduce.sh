@@ -87,9 +87,11 @@ if [ "$given" -eq 0 ]; then
          fig11e fig11f fig11a fig11b fig11c"
   if [ -z "${SWEEPS:-}" ]; then
     SWEEPS=$order
-    # any sweep file not in the list above is run at the end
+    # any sweep file not in the list above is run at the end, except the
+    # regime maps, which tools/advise_table.sh runs (make advise-table)
     for f in params/sweeps/*.ini; do
       n=$(basename "$f" .ini)
+      case $n in regime_*) continue ;; esac
       case " $(echo $SWEEPS) " in *" $n "*) ;; *) SWEEPS="$SWEEPS $n" ;; esac
     done
   fi
