@@ -7,6 +7,8 @@
  *     expansion kept), the values derived from density (SPEC 5: E and
  *     sigma_t at rho = 250, thickness_table with interpolation, a density
  *     outside the table);
+ *   - pst sweep --set: last in every run's list, seen by the derivations,
+ *     refused for unknown keys, values out of range, varied or derived keys;
  *   - parse errors: each names the file, the line and the key;
  *   - FNV-1a 64 test vectors and run keys (same arguments: same key);
  *   - every shipped file params/sweeps/NAME.ini parses and expands;
@@ -14,6 +16,7 @@
  *     "."): results.csv with one row per run, up-to-date runs skipped, stale
  *     ones (deleted key.txt, changed value) rerun; a run that makes bin/pst
  *     exit 2 reported with its id and status while the others complete;
+ *     pst sweep --set in the run keys, a bad one running nothing;
  *   - `pst sweep` command-line errors (sweep_main).
  */
 #include "testutil.h"
@@ -368,6 +371,53 @@ static void test_derive_thickness_table(void **state)
     free(path);
 }
 
+/* pst sweep --set: after everything else (quick's run.t_end too), and seen
+ * by the derivations (E from the density given by --set). */
+static void test_extra_sets(void **state)
+{
+    (void)state;
+    static Sweep s;
+    SweepPlan plan;
+    char err[ERRLEN];
+    char *path = write_sweep("extra.ini", "[sweep]\nname = x\nbase = params/pst_default.ini\n"
+                                          "[set]\nslab.density = 100\n"
+                                          "[vary]\nslab.thickness = 0.2, 0.3\n"
+                                          "[derive]\nfrom_density = scapozza\n");
+    assert_int_equal(sweep_parse(&s, path, g_root, err, sizeof err), 0);
+    assert_int_equal(sweep_add_set(&s, "run.t_end=0.2", err, sizeof err), 0);
+    assert_int_equal(sweep_add_set(&s, "slab.density=250", err, sizeof err), 0);
+    assert_int_equal(sweep_expand(&s, 1, &plan, err, sizeof err), 0);
+    assert_int_equal(plan.n, 2);
+    const SweepRun *run = &plan.run[1];
+    assert_int_equal(run->n_args, 6);
+    assert_string_equal(run->arg[0], "slab.density=100");
+    assert_string_equal(run->arg[1], "slab.thickness=0.3");
+    assert_int_equal(strncmp(run->arg[2], "slab.youngs_modulus=", 20), 0);
+    tu_assert_close(strtod(run->arg[2] + 20, NULL), sweep_youngs_from_density(250.0), 1e-12, 0.0);
+    assert_string_equal(run->arg[3], "run.t_end=0.4");
+    assert_string_equal(run->arg[4], "run.t_end=0.2");
+    assert_string_equal(run->arg[5], "slab.density=250");
+    sweep_plan_free(&plan);
+
+    /* refused: unknown key, out of range, not key=value, a varied or derived key */
+    const char *bad[][3] = {
+        { "slab.densty=3", "--set slab.densty=3: ", "unknown key 'densty' in section [slab]" },
+        { "slab.density=5000", "--set slab.density=5000: ", "slab.density = 5000 is out of range" },
+        { "slab.density", "--set slab.density: ", "expected section.key=value" },
+        { "slab.thickness=0.4", "--set slab.thickness=0.4: ", "slab.thickness is varied in [vary]" },
+        { "slab.youngs_modulus=4e6", "--set slab.youngs_modulus=4e6: ", "is derived in [derive]" },
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        assert_int_equal(sweep_parse(&s, path, g_root, err, sizeof err), 0);
+        assert_int_not_equal(sweep_add_set(&s, bad[k][0], err, sizeof err), 0);
+        tu_assert_contains(err, bad[k][1]);
+        tu_assert_contains(err, bad[k][2]);
+        assert_int_equal(s.n_extra, 0);
+    }
+    unlink(path);
+    free(path);
+}
+
 /* ---- parse errors --------------------------------------------------------- */
 
 #define HEAD "[sweep]\nname = e\nbase = params/pst_default.ini\n"
@@ -519,7 +569,7 @@ typedef struct {
     char *err; /* what sweep_run wrote to stderr */
 } Outcome;
 
-static Outcome run_sweep(const char *file, const char *out, int jobs)
+static Outcome run_sweep_with(const char *file, const char *out, int jobs, const char *const *sets, int n_sets)
 {
     char log[PATH_LEN];
     snprintf(log, sizeof log, "%s/stderr.txt", g_dir);
@@ -537,6 +587,8 @@ static Outcome run_sweep(const char *file, const char *out, int jobs)
     o.root = g_root;
     o.jobs = jobs;
     o.progress = 1;
+    o.sets = sets;
+    o.n_sets = n_sets;
     Outcome r;
     r.status = sweep_run(file, &o);
     fflush(stderr);
@@ -547,6 +599,8 @@ static Outcome run_sweep(const char *file, const char *out, int jobs)
     unlink(log);
     return r;
 }
+
+static Outcome run_sweep(const char *file, const char *out, int jobs) { return run_sweep_with(file, out, jobs, NULL, 0); }
 
 /* Column col (0-based) of results.csv row `row` (0: the header). */
 static void csv_cell(const char *csv, int row, int col, char *buf, size_t n)
@@ -726,6 +780,46 @@ static void test_runner_failed_run(void **state)
     remove_tree(out);
 }
 
+/* pst sweep --set is part of each run's key; a bad one runs nothing. */
+static void test_runner_extra_sets(void **state)
+{
+    (void)state;
+    char out[PATH_LEN], path[PATH_LEN + 64], st[256];
+    snprintf(out, sizeof out, "%s/extra_out", g_dir);
+    remove_tree(out);
+    char *file = write_sweep("extra_run.ini", "[sweep]\nname = xs\nbase = params/pst_default.ini\n" TINY_SET
+                                              "[vary]\nslab.density = 200, 250\n");
+    const char *speed2[] = { "saw.speed=2" }, *speed3[] = { "saw.speed=3" }, *typo[] = { "saw.sped=3" };
+    Outcome r = run_sweep_with(file, out, 2, speed2, 1);
+    if (r.status) print_error("%s", r.err);
+    assert_int_equal(r.status, 0);
+    free(r.err);
+    snprintf(path, sizeof path, "%s/plan.txt", out);
+    char *plan = slurp_file(path);
+    assert_non_null(plan);
+    tu_assert_contains(plan, "--set 'slab.density=250' --set 'saw.speed=2'\n");
+    free(plan);
+    r = run_sweep_with(file, out, 2, speed2, 1);
+    tu_assert_contains(r.err, "sweep xs: 2 runs, 2 skipped (up to date), 0 failed");
+    free(r.err);
+    /* another --set value: every run stale */
+    r = run_sweep_with(file, out, 2, speed3, 1);
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.err, "sweep xs: 2 runs, 0 skipped (up to date), 0 failed");
+    free(r.err);
+    statuses(out, st, sizeof st);
+    assert_string_equal(st, "ok ok");
+    /* an unknown key: exit 2 naming the option, nothing run */
+    remove_tree(out);
+    r = run_sweep_with(file, out, 2, typo, 1);
+    assert_int_equal(r.status, 2);
+    tu_assert_contains(r.err, "pst: error: --set saw.sped=3: unknown key 'sped' in section [saw]");
+    free(r.err);
+    assert_int_equal(access(out, F_OK), -1);
+    unlink(file);
+    free(file);
+}
+
 static void test_runner_bad_input(void **state)
 {
     (void)state;
@@ -749,6 +843,7 @@ static void test_cli_errors(void **state)
     char *argv2[] = { "pst", "sweep", "x.ini", "--jobs", "0", NULL };
     char *argv3[] = { "pst", "sweep", "x.ini", "--bogus", NULL };
     char *argv4[] = { "pst", "sweep", "/nonexistent/x.ini", NULL };
+    char *argv5[] = { "pst", "sweep", "x.ini", "--set", NULL };
     fflush(stderr);
     int saved = dup(2);
     int fd = open("/dev/null", O_WRONLY);
@@ -756,12 +851,14 @@ static void test_cli_errors(void **state)
     dup2(fd, 2);
     close(fd);
     const int s1 = sweep_main(2, argv1), s2 = sweep_main(5, argv2), s3 = sweep_main(4, argv3);
+    const int s5 = sweep_main(4, argv5);
     fflush(stderr);
     dup2(saved, 2);
     close(saved);
     assert_int_equal(s1, 2);
     assert_int_equal(s2, 2);
     assert_int_equal(s3, 2);
+    assert_int_equal(s5, 2);
     (void)argv4; /* needs bin/pst next to the test binary: covered by sweep_run with o.pst */
 }
 
@@ -793,12 +890,14 @@ int main(void)
         cmocka_unit_test(test_quick_stride),
         cmocka_unit_test(test_derive_from_density),
         cmocka_unit_test(test_derive_thickness_table),
+        cmocka_unit_test(test_extra_sets),
         cmocka_unit_test(test_parse_errors),
         cmocka_unit_test(test_parse_long_line),
         cmocka_unit_test(test_fnv_and_keys),
         cmocka_unit_test(test_shipped_files),
         cmocka_unit_test(test_runner_skips_and_reruns),
         cmocka_unit_test(test_runner_failed_run),
+        cmocka_unit_test(test_runner_extra_sets),
         cmocka_unit_test(test_runner_bad_input),
         cmocka_unit_test(test_cli_errors),
     };

@@ -482,6 +482,19 @@ static int axis_index(const Sweep *s, const char *key)
     return -1;
 }
 
+enum { DERIVE_BY_RULE, DERIVE_BY_TABLE }; /* from_density, thickness_table */
+
+/* The keys [derive] adds to every run, in the order they are added, and the
+ * [derive] entry adding each; returns their number. */
+static int derived_keys(const Sweep *s, const char *key[SWEEP_MAX_DERIVED], int rule[SWEEP_MAX_DERIVED])
+{
+    int n = 0;
+    if (s->from_density != SWEEP_DERIVE_NONE) { key[n] = "slab.youngs_modulus"; rule[n++] = DERIVE_BY_RULE; }
+    if (s->from_density == SWEEP_DERIVE_E_SIGMA_T) { key[n] = "slab.tensile_strength"; rule[n++] = DERIVE_BY_RULE; }
+    if (s->n_table > 0) { key[n] = "slab.thickness"; rule[n++] = DERIVE_BY_TABLE; }
+    return n;
+}
+
 static void resolve_base(const Sweep *s, const char *root, char *out, size_t n)
 {
     if (s->base[0] == '/' || !root || !root[0]) copy_text(out, n, s->base);
@@ -505,10 +518,9 @@ static int finish_checks(Reader *r, const char *root)
         }
     }
     const char *derived[SWEEP_MAX_DERIVED];
-    int lines[SWEEP_MAX_DERIVED], nd = 0;
-    if (s->from_density != SWEEP_DERIVE_NONE) { derived[nd] = "slab.youngs_modulus"; lines[nd++] = r->line_from_density; }
-    if (s->from_density == SWEEP_DERIVE_E_SIGMA_T) { derived[nd] = "slab.tensile_strength"; lines[nd++] = r->line_from_density; }
-    if (s->n_table > 0) { derived[nd] = "slab.thickness"; lines[nd++] = r->line_table; }
+    int rule[SWEEP_MAX_DERIVED], lines[SWEEP_MAX_DERIVED];
+    const int nd = derived_keys(s, derived, rule);
+    for (int d = 0; d < nd; d++) lines[d] = rule[d] == DERIVE_BY_TABLE ? r->line_table : r->line_from_density;
     if (nd > 0 && axis_index(s, "slab.density") < 0 && set_index(s, "slab.density") < 0) {
         msg_add(m, "%s:%d: [derive] needs slab.density in [vary] or [set]", r->path, lines[0]);
         return 1;
@@ -574,6 +586,50 @@ int sweep_parse(Sweep *s, const char *path, const char *root, char *err, size_t 
     return status;
 }
 
+/* Why the sweep itself owns key (varied or derived), or NULL. */
+static const char *owned_by_sweep(const Sweep *s, const char *key)
+{
+    if (axis_index(s, key) >= 0) return "varied in [vary]";
+    const char *derived[SWEEP_MAX_DERIVED];
+    int rule[SWEEP_MAX_DERIVED];
+    const int nd = derived_keys(s, derived, rule);
+    for (int d = 0; d < nd; d++)
+        if (!strcmp(derived[d], key)) return "derived in [derive]";
+    return NULL;
+}
+
+int sweep_add_set(Sweep *s, const char *assignment, char *err, size_t errlen)
+{
+    Msg m = msg_begin(err, errlen);
+    const char *eq = strchr(assignment, '=');
+    char text[SWEEP_TEXT];
+    snprintf(text, sizeof text, "%.*s", eq ? (int)(eq - assignment) : 0, assignment);
+    const char *key = trim(text);
+    if (!eq || !valid_param_name(key)) {
+        msg_add(&m, "--set %s: expected section.key=value (e.g. --set run.t_end=0.2)", assignment);
+        return 1;
+    }
+    if (strlen(assignment) >= SWEEP_TEXT) {
+        msg_add(&m, "--set %s: longer than %d characters", assignment, SWEEP_TEXT - 1);
+        return 1;
+    }
+    if (s->n_extra == SWEEP_MAX_EXTRA) {
+        msg_add(&m, "--set %s: more than %d --set options", assignment, SWEEP_MAX_EXTRA);
+        return 1;
+    }
+    static Params scratch; /* static: Params is large */
+    params_defaults(&scratch);
+    if (params_set(&scratch, assignment, err, errlen)) return 1; /* "--set A: why" */
+    const char *why = owned_by_sweep(s, key);
+    if (why) {
+        msg_add(&m, "--set %s: %s is %s of %s (pst sweep --set may change only keys the sweep does not vary "
+                "or derive)", assignment, key, why, s->path);
+        return 1;
+    }
+    copy_text(s->extra[s->n_extra++], SWEEP_TEXT, assignment);
+    return 0;
+}
+
 /* ---- expansion ------------------------------------------------------------ */
 
 static int selected(const SweepAxis *ax, int i, int quick, int stride)
@@ -581,13 +637,34 @@ static int selected(const SweepAxis *ax, int i, int quick, int stride)
     return !quick || i % stride == 0 || i == ax->n - 1;
 }
 
-/* Value of slab.density for this run (later entries win). */
-static double run_density(const SweepRun *run)
+/* The value text of key in assignment "key=value", or NULL. */
+static const char *assigned_value(const char *assignment, const char *key)
 {
-    double rho = NAN;
-    for (int k = 0; k < run->n_args; k++)
-        if (!strncmp(run->arg[k], "slab.density=", 13)) rho = strtod(run->arg[k] + 13, NULL);
-    return rho;
+    size_t n = strlen(key);
+    return !strncmp(assignment, key, n) && assignment[n] == '=' ? assignment + n + 1 : NULL;
+}
+
+/* This run's value of key as bin/pst will see it: the last of the run's
+ * list so far and the sweep's --set options (which come last); NULL when
+ * neither gives it. */
+static const char *run_value(const Sweep *s, const SweepRun *run, const char *key)
+{
+    for (int k = s->n_extra - 1; k >= 0; k--) {
+        const char *v = assigned_value(s->extra[k], key);
+        if (v) return v;
+    }
+    for (int k = run->n_args - 1; k >= 0; k--) {
+        const char *v = assigned_value(run->arg[k], key);
+        if (v) return v;
+    }
+    return NULL;
+}
+
+/* slab.density of this run (kg/m^3), NaN when not given. */
+static double run_density(const Sweep *s, const SweepRun *run)
+{
+    const char *v = run_value(s, run, "slab.density");
+    return v ? strtod(v, NULL) : NAN;
 }
 
 static int add_arg(SweepRun *run, const char *key, const char *value)
@@ -644,7 +721,7 @@ int sweep_expand(const Sweep *s, int quick, SweepPlan *plan, char *err, size_t e
                 snprintf(run->varied[a], sizeof run->varied[0], "%s", s->axis[a].value[idx[a]]);
                 add_arg(run, s->axis[a].key, s->axis[a].value[idx[a]]);
             }
-            double rho = run_density(run);
+            double rho = run_density(s, run);
             if (s->from_density != SWEEP_DERIVE_NONE) add_derived(run, "slab.youngs_modulus", sweep_youngs_from_density(rho));
             if (s->from_density == SWEEP_DERIVE_E_SIGMA_T)
                 add_derived(run, "slab.tensile_strength", sweep_tensile_from_density(rho));
@@ -663,6 +740,7 @@ int sweep_expand(const Sweep *s, int quick, SweepPlan *plan, char *err, size_t e
                 format_exact(v, sizeof v, s->quick_t_end);
                 add_arg(run, "run.t_end", v);
             }
+            for (int k = 0; k < s->n_extra; k++) snprintf(run->arg[run->n_args++], SWEEP_TEXT, "%s", s->extra[k]);
         }
     }
     return 0;
@@ -1038,6 +1116,13 @@ static void parent_dir(char *path)
     else if (slash) slash[1] = '\0';
 }
 
+static int add_sets(Sweep *s, const SweepOptions *o, char *err, size_t errlen)
+{
+    for (int k = 0; k < o->n_sets; k++)
+        if (sweep_add_set(s, o->sets[k], err, errlen)) return 1;
+    return 0;
+}
+
 int sweep_run(const char *file, const SweepOptions *o)
 {
     char err[2048], pst[PATHLEN], root[PATHLEN], base[PATHLEN], out[PATHLEN];
@@ -1053,7 +1138,8 @@ int sweep_run(const char *file, const SweepOptions *o)
     }
     Sweep *s = dem_malloc(sizeof *s);
     SweepPlan plan = { 0, NULL };
-    if (sweep_parse(s, file, root, err, sizeof err) || sweep_expand(s, o->quick, &plan, err, sizeof err)) {
+    if (sweep_parse(s, file, root, err, sizeof err) || add_sets(s, o, err, sizeof err) ||
+        sweep_expand(s, o->quick, &plan, err, sizeof err)) {
         fprintf(stderr, "pst: error: %s\n", err);
         free(s);
         return DEM_EXIT_BADINPUT;
@@ -1192,13 +1278,15 @@ int sweep_run(const char *file, const SweepOptions *o)
 static void sweep_usage(FILE *f)
 {
     fprintf(f,
-            "usage: pst sweep FILE.ini... [--jobs N] [--out DIR] [--quick]\n\n"
+            "usage: pst sweep FILE.ini... [--jobs N] [--out DIR] [--quick] [--set section.key=value]...\n\n"
             "Runs a parametric sweep described by a sweep file (params/sweeps/README.md): one\n"
             "`pst run` per value (or grid point), N at once (default 2), each on one thread.\n"
             "Results go to DIR (default runs/sweeps/NAME, with --quick runs/sweeps/NAME-quick;\n"
             "with several files DIR/NAME): DIR/<id>/ per run, DIR/results.csv, DIR/plan.txt.\n"
             "Runs whose results are up to date (same key) are skipped.  --quick takes every\n"
             "quick_stride-th value and shorter runs (run.t_end = quick_t_end, default 0.4 s).\n"
+            "--set adds a key to every run's list, last (after --quick's run.t_end); it is part\n"
+            "of each run's key, and may not name a key the sweep varies or derives.\n"
             "Exit status: 0 all runs done, 1 some failed, 2 bad input, 3 run-time failure,\n"
             "130 interrupted.\n");
 }
@@ -1207,8 +1295,9 @@ int sweep_main(int argc, char **argv)
 {
     SweepOptions o;
     memset(&o, 0, sizeof o);
-    const char *files[256];
-    int n_files = 0;
+    const char *files[256], *sets[SWEEP_MAX_EXTRA];
+    int n_files = 0, n_sets = 0;
+    o.sets = sets;
     for (int k = 2; k < argc; k++) {
         const char *a = argv[k];
         if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -1226,6 +1315,12 @@ int sweep_main(int argc, char **argv)
             o.out_dir = argv[++k];
         } else if (!strcmp(a, "--quick")) {
             o.quick = 1;
+        } else if (!strcmp(a, "--set") && k + 1 < argc) {
+            if (n_sets == SWEEP_MAX_EXTRA) {
+                fprintf(stderr, "pst: error: --set %s: more than %d --set options\n", argv[k + 1], SWEEP_MAX_EXTRA);
+                return DEM_EXIT_BADINPUT;
+            }
+            sets[n_sets++] = argv[++k];
         } else if (a[0] == '-') {
             fprintf(stderr, "pst: error: unknown or incomplete option '%s' (see pst sweep --help)\n", a);
             return DEM_EXIT_BADINPUT;
@@ -1240,6 +1335,7 @@ int sweep_main(int argc, char **argv)
         fprintf(stderr, "pst: error: pst sweep needs a sweep file (see pst sweep --help)\n");
         return DEM_EXIT_BADINPUT;
     }
+    o.n_sets = n_sets;
     int worst = 0;
     const char *parent = n_files > 1 ? o.out_dir : NULL;
     for (int f = 0; f < n_files && worst != 130; f++) {

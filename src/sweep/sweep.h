@@ -29,7 +29,9 @@
  * Expansion: run k (0-based, in the order of the full grid) has the id
  * "<name>-<kkk>" (three digits at least) and the --set list
  *     [set] entries, the varied values, the derived values, quick's run.t_end,
- * in that order (later wins in bin/pst).  Quick mode keeps, on every axis,
+ *     pst sweep's own --set options,
+ * in that order (later wins in bin/pst; the derived values are computed from
+ * the list with the --set options applied).  Quick mode keeps, on every axis,
  * the indices 0, k, 2k, ... and the last one (k = quick_stride); ids stay
  * those of the full expansion.  The run's key is FNV-1a 64 of the base
  * scene's path and contents, the --set list, and the size and modification
@@ -61,8 +63,9 @@
 #define SWEEP_MAX_SETS 48
 #define SWEEP_MAX_TABLE 32
 #define SWEEP_MAX_DERIVED 3
-/* [set] + varied + derived + quick */
-#define SWEEP_MAX_ARGS (SWEEP_MAX_SETS + SWEEP_MAX_AXES + SWEEP_MAX_DERIVED + 1)
+#define SWEEP_MAX_EXTRA 16                  /* --set options of pst sweep */
+/* [set] + varied + derived + quick + --set */
+#define SWEEP_MAX_ARGS (SWEEP_MAX_SETS + SWEEP_MAX_AXES + SWEEP_MAX_DERIVED + 1 + SWEEP_MAX_EXTRA)
 #define SWEEP_TEXT 160
 
 enum { SWEEP_DERIVE_NONE = 0, SWEEP_DERIVE_E = 1, SWEEP_DERIVE_E_SIGMA_T = 2 };
@@ -86,6 +89,8 @@ typedef struct {
     int from_density;                       /* SWEEP_DERIVE_* */
     int n_table;                            /* thickness_table, ascending in rho */
     double table_rho[SWEEP_MAX_TABLE], table_d[SWEEP_MAX_TABLE];
+    int n_extra;                            /* pst sweep --set, see sweep_add_set() */
+    char extra[SWEEP_MAX_EXTRA][SWEEP_TEXT];
 } Sweep;
 
 typedef struct {
@@ -113,12 +118,19 @@ typedef struct {
     int quick;
     int progress;         /* 0: a line per finished run when stderr is a terminal;
                            * > 0: always; < 0: never */
+    int n_sets;           /* --set section.key=value, appended to every run's list */
+    const char *const *sets;
 } SweepOptions;
 
 /* Reads a sweep file.  Relative base paths are checked against root (NULL:
  * the cwd).  On error writes one message (file:line: key ...) to err and
  * returns nonzero. */
 int sweep_parse(Sweep *s, const char *path, const char *root, char *err, size_t errlen);
+
+/* Adds one `pst sweep --set section.key=value` to a parsed sweep: checked
+ * against the parameter table like a [set] entry, and refused for a key the
+ * sweep varies or derives.  Nonzero with a message naming the option. */
+int sweep_add_set(Sweep *s, const char *assignment, char *err, size_t errlen);
 
 /* Expands a parsed sweep into its runs (keys left 0); quick as above.
  * Returns nonzero with a message (e.g. a density outside thickness_table). */
@@ -145,7 +157,7 @@ int sweep_keys(const Sweep *s, SweepPlan *plan, const char *base_path, const cha
  * failure of the runner itself, 130 when interrupted. */
 int sweep_run(const char *file, const SweepOptions *o);
 
-/* `pst sweep FILE... [--jobs N] [--out DIR] [--quick]` (argv[1] == "sweep"):
+/* `pst sweep FILE... [--jobs N] [--out DIR] [--quick] [--set K=V]...` (argv[1] == "sweep"):
  * with several files and --out, sweep NAME goes to DIR/NAME.  Returns the
  * exit status (the worst over the files). */
 int sweep_main(int argc, char **argv);
