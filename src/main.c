@@ -32,7 +32,9 @@ static void usage(FILE *f)
             "       pst calibrate weak-layer SCENE.ini [--out DIR] [--triangles N] [--set ...]...\n"
             "       pst speed MARKERS.csv [--json] [--thresholds S1,S2,...]\n"
             "       pst critical-length SCENE.ini [--set ...]...      a_c by bisection on the saw's stop\n"
-            "       pst calibrate critical-length SCENE.ini --target A_C [--set ...]...\n"
+            "       pst calibrate critical-length SCENE.ini --target A_C [--tolerance REL] [--set ...]...\n"
+            "                            sigma_c^WL for a target a_c (m); bisection to a relative\n"
+            "                            bracket width REL on sigma_c (default 0.01, allowed (0, 0.5])\n"
             "       pst sweep FILE.ini... [--jobs N] [--out DIR] [--quick] [--set section.key=value]...\n"
             "                            parametric sweeps (params/sweeps/README.md)\n"
             "       pst --list-keys      all scene keys with defaults, ranges and units (Markdown)\n"
@@ -53,6 +55,7 @@ typedef struct {
     const char *scene, *out;
     int threads, quiet, triangles;
     double target;
+    double tolerance; /* relative, calibrate critical-length; 0: not given */
     const char *sets[256];
     int n_sets;
 } Cli;
@@ -91,6 +94,13 @@ static int parse_cli(int argc, char **argv, int first, Cli *cli, char *err, size
             cli->target = strtod(argv[++k], &end);
             if (*end || !(cli->target > 0.0 && cli->target < 50.0)) {
                 snprintf(err, len, "--target %s: allowed 0 .. 50 m", argv[k]);
+                return 1;
+            }
+        } else if (!strcmp(a, "--tolerance") && has_value) {
+            char *end;
+            cli->tolerance = strtod(argv[++k], &end);
+            if (*end || end == argv[k] || !(cli->tolerance > 0.0 && cli->tolerance <= 0.5)) {
+                snprintf(err, len, "--tolerance %s: allowed a relative width in (0, 0.5], e.g. 0.01", argv[k]);
                 return 1;
             }
         } else if (!strcmp(a, "--quiet")) cli->quiet = 1;
@@ -248,7 +258,11 @@ static int cmd_critical(int argc, char **argv, int calibrate)
         omp_set_num_threads(cli.threads);
 #endif
     }
-    return calibrate ? critical_calibrate(&p, cli.scene, cli.target) : critical_bisect_cmd(&p, cli.scene);
+    if (!calibrate && cli.tolerance > 0.0)
+        return bad_input("--tolerance is an option of pst calibrate critical-length (pst critical-length bisects to 1 cm)");
+    if (!calibrate) return critical_bisect_cmd(&p, cli.scene);
+    const double tol = cli.tolerance > 0.0 ? cli.tolerance : CRITICAL_DEFAULT_REL_TOL;
+    return critical_calibrate(&p, cli.scene, cli.target, tol);
 }
 
 static int cmd_run(int argc, char **argv)

@@ -375,6 +375,13 @@ static void test_unknown_option(void **state)
                      FRAGS("--threads two: allowed 1 .. 256"));
     expect_bad_input(ARGS("run", c.scene, c.scene, "--out", c.out), c.out,
                      FRAGS("unexpected argument"));
+    /* pst calibrate critical-length --tolerance REL: REL in (0, 0.5] */
+    const char *const bad_tol[] = { "0", "0.6", "abc", "-0.1" };
+    for (size_t k = 0; k < sizeof bad_tol / sizeof bad_tol[0]; k++)
+        expect_bad_input(ARGS("calibrate", "critical-length", c.scene, "--target", "0.15", "--tolerance", bad_tol[k]),
+                         NULL, FRAGS("--tolerance ", bad_tol[k], ": allowed a relative width in (0, 0.5]"));
+    expect_bad_input(ARGS("critical-length", c.scene, "--tolerance", "0.1"), NULL,
+                     FRAGS("--tolerance is an option of pst calibrate critical-length"));
 }
 
 static void test_no_scene(void **state)

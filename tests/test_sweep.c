@@ -17,6 +17,11 @@
  *     ones (deleted key.txt, changed value) rerun; a run that makes bin/pst
  *     exit 2 reported with its id and status while the others complete;
  *     pst sweep --set in the run keys, a bad one running nothing;
+ *   - calibrate_critical_length: a real calibration on a tiny scene appended
+ *     to the runs' lists, shared by runs differing in an ignored key, skipped
+ *     when up to date; a fake calibrator (SweepOptions.calibrator, a shell
+ *     script) for a failing calibration: its runs fail with its message, the
+ *     others complete, and only it is retried;
  *   - `pst sweep` command-line errors (sweep_main).
  */
 #include "testutil.h"
@@ -418,6 +423,29 @@ static void test_extra_sets(void **state)
     free(path);
 }
 
+/* calibrate_critical_length: the tolerance (default 0.02), the ignored keys,
+ * and the calibrated key refused to --set. */
+static void test_calibration_keys(void **state)
+{
+    (void)state;
+    static Sweep s;
+    char err[ERRLEN];
+    char *path = write_sweep("calkeys.ini", "[sweep]\nname = ck\nbase = params/pst_default.ini\n"
+                                            "calibrate_critical_length = 0.15\n"
+                                            "calibrate_ignore = slab.tensile_strength , saw.speed\n"
+                                            "[vary]\nslab.tensile_strength = 500, 2000\n");
+    assert_int_equal(sweep_parse(&s, path, g_root, err, sizeof err), 0);
+    tu_assert_close(s.calibrate_tolerance, 0.02, 0.0, 0.0);
+    assert_int_equal(s.n_cal_ignore, 2);
+    assert_string_equal(s.cal_ignore[0], "slab.tensile_strength");
+    assert_string_equal(s.cal_ignore[1], "saw.speed");
+    assert_int_not_equal(sweep_add_set(&s, "weak_layer.compressive_strength=700", err, sizeof err), 0);
+    tu_assert_contains(err, "--set weak_layer.compressive_strength=700: weak_layer.compressive_strength is "
+                            "calibrated (sweep.calibrate_critical_length)");
+    unlink(path);
+    free(path);
+}
+
 /* ---- parse errors --------------------------------------------------------- */
 
 #define HEAD "[sweep]\nname = e\nbase = params/pst_default.ini\n"
@@ -471,6 +499,13 @@ static void test_parse_errors(void **state)
     expect_error("e25.ini", HEAD "[set]\nslab.density = 100\nslab.density = 200\n", 6,
                  "[set] slab.density is given twice (first at line 5)", NULL);
     expect_error("e26.ini", "slab.density = 100\n" HEAD, 1, "key outside any section", NULL);
+    expect_error("e29.ini", HEAD "calibrate_critical_length = 0.15\n[set]\nweak_layer.compressive_strength = 750\n"
+                 "[vary]\nslab.density = 100\n", 6, "weak_layer.compressive_strength is calibrated "
+                 "(sweep.calibrate_critical_length, line 4) and also fixed in [set]", NULL);
+    expect_error("e30.ini", HEAD "calibrate_ignore = slab.tensile_strength, slab.tensile_strenght\n", 4,
+                 "sweep.calibrate_ignore: 'slab.tensile_strenght' is not a scene key", NULL);
+    expect_error("e31.ini", HEAD "calibrate_tolerance = 0.7\n", 4, "sweep.calibrate_tolerance = 0.7 is not a number in",
+                 "0.5");
     expect_error("e27.ini", HEAD "[vary]\nslab.density = 100, 200, 100\n", 5, "entry 3 = 100 repeats entry 1", NULL);
     expect_error("e28.ini", HEAD "[vary]\nslab.tensile_strength = 1e4\nslab.density = inf\n", 6,
                  "slab.density = inf is not a finite number", NULL);
@@ -619,25 +654,40 @@ static void csv_cell(const char *csv, int row, int col, char *buf, size_t n)
     buf[len] = '\0';
 }
 
-/* Last column (status) of every data row, joined with spaces. */
-static void statuses(const char *out, char *buf, size_t n)
+/* Index of the column named name in results.csv's header. */
+static int csv_column(const char *csv, const char *name)
+{
+    char header[2048], cell[128];
+    line_of(csv, 0, header, sizeof header);
+    int cols = 1;
+    for (const char *p = header; *p; p++) cols += *p == ',';
+    for (int c = 0; c < cols; c++) {
+        csv_cell(csv, 0, c, cell, sizeof cell);
+        if (!strcmp(cell, name)) return c;
+    }
+    fail_msg("results.csv has no column %s", name);
+    return -1;
+}
+
+/* Column `name` of every data row of DIR/results.csv, joined with spaces. */
+static void csv_values(const char *out, const char *name, char *buf, size_t n)
 {
     char path[PATH_LEN + 16];
     snprintf(path, sizeof path, "%s/results.csv", out);
     char *csv = slurp_file(path);
     assert_non_null(csv);
     buf[0] = '\0';
-    int rows = count_lines(csv);
+    const int rows = count_lines(csv), col = csv_column(csv, name);
     for (int r = 1; r < rows; r++) {
-        char line[2048];
-        line_of(csv, r, line, sizeof line);
-        const char *last = strrchr(line, ',');
-        assert_non_null(last);
+        char cell[512];
+        csv_cell(csv, r, col, cell, sizeof cell);
         size_t len = strlen(buf);
-        snprintf(buf + len, n - len, "%s%s", r > 1 ? " " : "", last + 1);
+        snprintf(buf + len, n - len, "%s%s", r > 1 ? " " : "", cell);
     }
     free(csv);
 }
+
+static void statuses(const char *out, char *buf, size_t n) { csv_values(out, "status", buf, n); }
 
 static long mtime_ns(const char *path)
 {
@@ -671,7 +721,8 @@ static void test_runner_skips_and_reruns(void **state)
     assert_string_equal(header,
                         "id,slab.density,critical_length_m,crack_speed_mps,crack_speed_wl_front_mps,outcome,"
                         "propagation_distance_m,sigma_xx_max_pa,beam_theory.sigma_xx_max_pa,"
-                        "beam_theory.propagation_distance_m,collapse_height_m,elastic_wave_speed_mps,status");
+                        "beam_theory.propagation_distance_m,collapse_height_m,elastic_wave_speed_mps,status,"
+                        "wl_compressive_strength_pa,message");
     csv_cell(csv, 2, 0, cell, sizeof cell);
     assert_string_equal(cell, "tiny-001");
     csv_cell(csv, 2, 1, cell, sizeof cell);
@@ -820,6 +871,141 @@ static void test_runner_extra_sets(void **state)
     free(file);
 }
 
+/* A real calibration on a tiny scene (saw at 5 m/s, tolerance 0.5: about 6
+ * trial cuts, 2 s): its sigma_c^WL is appended to both runs' lists, which
+ * differ only in an ignored key and so share it; run again, it is skipped. */
+static void test_runner_calibration(void **state)
+{
+    (void)state;
+    char out[PATH_LEN], path[PATH_LEN + 64], wl[256], want[256];
+    snprintf(out, sizeof out, "%s/cal_out", g_dir);
+    remove_tree(out);
+    char *file = write_sweep("cal.ini", "[sweep]\nname = cal\nbase = params/pst_default.ini\n"
+                                        "calibrate_critical_length = 0.05\ncalibrate_tolerance = 0.5\n"
+                                        "calibrate_ignore = slab.tensile_strength\n" TINY_SET "saw.speed = 5\n"
+                                        "[vary]\nslab.tensile_strength = inf, 1e4\n");
+    Outcome r = run_sweep(file, out, 2);
+    if (r.status) print_error("%s", r.err);
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.err, "sweep cal: 1 calibrations, 0 skipped (up to date), 0 failed");
+    tu_assert_contains(r.err, "sweep cal: 2 runs, 0 skipped (up to date), 0 failed");
+    free(r.err);
+    csv_values(out, "wl_compressive_strength_pa", wl, sizeof wl);
+    const double sigma = strtod(wl, NULL);
+    assert_true(sigma > 0.2 * 750.0 && sigma < 5.0 * 750.0); /* inside the start bracket */
+    char value[64];
+    snprintf(value, sizeof value, "%.63s", wl);
+    *strchr(value, ' ') = '\0';
+    snprintf(want, sizeof want, "%s %s", value, value);
+    assert_string_equal(wl, want);
+    /* both runs got it, last in their list; the calibration saw neither sigma_t */
+    snprintf(path, sizeof path, "%s/plan.txt", out);
+    char *plan = slurp_file(path);
+    assert_non_null(plan);
+    snprintf(want, sizeof want, "--set 'saw.speed=5' --set 'slab.tensile_strength=inf' "
+                                "--set 'weak_layer.compressive_strength=%s'\n", value);
+    tu_assert_contains(plan, want);
+    snprintf(want, sizeof want, "--set 'slab.tensile_strength=1e4' --set 'weak_layer.compressive_strength=%s'\n", value);
+    tu_assert_contains(plan, want);
+    tu_assert_contains(plan, "calibrate critical-length ");
+    tu_assert_contains(plan, "--target 0.05 --tolerance 0.5 --threads 1 ");
+    tu_assert_contains(plan, "--set 'saw.speed=5'\n# id key command\n");
+    free(plan);
+    /* again: the calibration and the runs are up to date */
+    r = run_sweep(file, out, 2);
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.err, "sweep cal: 1 calibrations, 1 skipped (up to date), 0 failed");
+    tu_assert_contains(r.err, "sweep cal: 2 runs, 2 skipped (up to date), 0 failed");
+    free(r.err);
+    csv_values(out, "wl_compressive_strength_pa", wl, sizeof wl);
+    snprintf(want, sizeof want, "%s %s", value, value);
+    assert_string_equal(wl, want);
+    unlink(file);
+    free(file);
+    remove_tree(out);
+}
+
+/* A fake `pst calibrate critical-length` (SweepOptions.calibrator): logs its
+ * arguments to calls.txt beside it, fails as bin/pst does when the target is
+ * not bracketed for slab.density = 300, else prints 812.5 Pa. */
+static const char FAKE_CALIBRATOR[] =
+    "#!/bin/sh\n"
+    "echo \"$*\" >> \"$(dirname \"$0\")/calls.txt\"\n"
+    "for a in \"$@\"; do\n"
+    "  case \"$a\" in slab.density=300)\n"
+    "    echo 'pst: error: fake: a_c = 0.400 m at sigma_c^WL = 150 Pa and 0.900 m at 3750 Pa do not bracket the target 0.150 m' >&2\n"
+    "    exit 3;;\n"
+    "  esac\n"
+    "done\n"
+    "printf '{\\n  \"compressive_strength_pa\": 812.5,\\n  \"runs\": 1\\n}\\n'\n";
+
+static int file_lines(const char *path)
+{
+    char *text = slurp_file(path);
+    int n = text ? count_lines(text) : 0;
+    free(text);
+    return n;
+}
+
+/* 6 runs, 3 calibrations (sigma_t ignored); the one for rho = 300 fails:
+ * its 2 runs fail with its message, the 4 others complete. */
+static void test_runner_failed_calibration(void **state)
+{
+    (void)state;
+    char out[PATH_LEN], fake[PATH_LEN], calls[PATH_LEN], buf[2048];
+    snprintf(out, sizeof out, "%s/fakecal_out", g_dir);
+    remove_tree(out);
+    snprintf(fake, sizeof fake, "%s/fakecal/pst", g_dir);
+    snprintf(calls, sizeof calls, "%s/fakecal/calls.txt", g_dir);
+    snprintf(buf, sizeof buf, "%s/fakecal", g_dir);
+    mkdir(buf, 0777);
+    unlink(calls);
+    free(write_sweep("fakecal/pst", FAKE_CALIBRATOR));
+    assert_int_equal(chmod(fake, 0755), 0);
+    char *file = write_sweep("fakecal.ini", "[sweep]\nname = fc\nbase = params/pst_default.ini\n"
+                                            "calibrate_critical_length = 0.15\n"
+                                            "calibrate_ignore = slab.tensile_strength\n" TINY_SET
+                                            "[vary]\nslab.density = 200, 300, 250\nslab.tensile_strength = inf, 1e4\n");
+    for (int pass = 0; pass < 2; pass++) {
+        fflush(stderr);
+        SweepOptions o;
+        memset(&o, 0, sizeof o);
+        o.out_dir = out;
+        o.pst = g_pst;
+        o.root = g_root;
+        o.calibrator = fake;
+        o.jobs = 2;
+        o.progress = -1;
+        int saved = dup(2), fd = open("/dev/null", O_WRONLY);
+        dup2(fd, 2);
+        close(fd);
+        const int st = sweep_run(file, &o);
+        fflush(stderr);
+        dup2(saved, 2);
+        close(saved);
+        assert_int_equal(st, 1);
+        /* first pass: 3 calibrations; second: only the failed one again */
+        assert_int_equal(file_lines(calls), pass ? 4 : 3);
+        statuses(out, buf, sizeof buf);
+        assert_string_equal(buf, pass ? "skipped skipped failed failed skipped skipped" : "ok ok failed failed ok ok");
+        csv_values(out, "wl_compressive_strength_pa", buf, sizeof buf);
+        assert_string_equal(buf, "812.5 812.5 nan nan 812.5 812.5");
+        csv_values(out, "message", buf, sizeof buf);
+        tu_assert_contains(buf, "calibration ");
+        tu_assert_contains(buf, " failed: exit status 3: pst: error: fake: a_c = 0.400 m at sigma_c^WL = 150 Pa "
+                                "and 0.900 m at 3750 Pa do not bracket the target 0.150 m");
+        assert_int_equal(buf[0], ' '); /* the first run (ok) has no message */
+    }
+    char *text = slurp_file(calls);
+    tu_assert_contains(text, "calibrate critical-length ");
+    tu_assert_contains(text, " --target 0.15 --tolerance 0.02 --threads 1 ");
+    assert_null(strstr(text, "tensile_strength"));
+    free(text);
+    unlink(file);
+    free(file);
+    remove_tree(out);
+}
+
 static void test_runner_bad_input(void **state)
 {
     (void)state;
@@ -891,6 +1077,7 @@ int main(void)
         cmocka_unit_test(test_derive_from_density),
         cmocka_unit_test(test_derive_thickness_table),
         cmocka_unit_test(test_extra_sets),
+        cmocka_unit_test(test_calibration_keys),
         cmocka_unit_test(test_parse_errors),
         cmocka_unit_test(test_parse_long_line),
         cmocka_unit_test(test_fnv_and_keys),
@@ -898,6 +1085,8 @@ int main(void)
         cmocka_unit_test(test_runner_skips_and_reruns),
         cmocka_unit_test(test_runner_failed_run),
         cmocka_unit_test(test_runner_extra_sets),
+        cmocka_unit_test(test_runner_calibration),
+        cmocka_unit_test(test_runner_failed_calibration),
         cmocka_unit_test(test_runner_bad_input),
         cmocka_unit_test(test_cli_errors),
     };

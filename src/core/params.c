@@ -164,6 +164,17 @@ static const ParamInfo *find_param(const char *section, const char *key)
     return NULL;
 }
 
+int params_has_key(const char *name)
+{
+    const char *dot = strchr(name, '.');
+    if (!dot) return 0;
+    for (size_t i = 0; i < N_PARAMS; i++)
+        if (strlen(TABLE[i].section) == (size_t)(dot - name) && !strncmp(TABLE[i].section, name, (size_t)(dot - name)) &&
+            !strcmp(TABLE[i].key, dot + 1))
+            return 1;
+    return 0;
+}
+
 /* Sections are listed in the order they first appear in the table; this does
  * not rely on params.def keeping each section's rows together. */
 static int first_of_section(size_t i)

@@ -41,6 +41,9 @@ int params_read_file(Params *p, const char *path, char *err, size_t errlen);
 /* Apply one "section.key=value" override; on error fills err, returns nonzero. */
 int params_set(Params *p, const char *assignment, char *err, size_t errlen);
 
+/* Whether "section.key" names a scene key of the table. */
+int params_has_key(const char *name);
+
 /* Cross-key consistency checks that need no scene (e.g. D_wl >= 2 r). */
 int params_check(const Params *p, char *err, size_t errlen);
 

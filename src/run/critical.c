@@ -99,7 +99,7 @@ static double inrun_ac(const Params *p, double sc)
     return ac;
 }
 
-int critical_calibrate(const Params *p, const char *scene, double target)
+int critical_calibrate(const Params *p, const char *scene, double target, double rel_tol)
 {
     double lo = 0.2 * p->weak_layer_compressive_strength, hi = 5.0 * p->weak_layer_compressive_strength;
     double a_lo = inrun_ac(p, lo), a_hi = inrun_ac(p, hi);
@@ -109,14 +109,15 @@ int critical_calibrate(const Params *p, const char *scene, double target)
                         "target %.3f m\n", scene, a_lo, lo, a_hi, hi, target);
         return 3;
     }
-    for (; runs < 40 && hi / lo > 1.005; runs++) {
+    for (; runs < 40 && hi / lo - 1.0 > rel_tol; runs++) {
         const double mid = sqrt(lo * hi), a = inrun_ac(p, mid);
         if (isnan(a) || a >= target) hi = mid;
         else lo = mid;
     }
     const double sc = sqrt(lo * hi), a_found = inrun_ac(p, sc);
     printf("{\n  \"scene\": \"%s\",\n  \"target_critical_length_m\": %.4f,\n", scene, target);
-    printf("  \"compressive_strength_pa\": %.6g,\n  \"critical_length_m\": %.4f,\n  \"runs\": %d\n}\n", sc, a_found, runs + 1);
+    printf("  \"compressive_strength_pa\": %.6g,\n  \"critical_length_m\": %.4f,\n", sc, a_found);
+    printf("  \"relative_tolerance\": %g,\n  \"runs\": %d\n}\n", rel_tol, runs + 1);
     fprintf(stderr, "pst: set weak_layer.compressive_strength = %.6g (a_c = %.3f m, target %.3f m)\n", sc, a_found, target);
     return 0;
 }

@@ -21,6 +21,10 @@ int critical_trial(const Params *p, double cut, double *front, double *ac_inrun)
 /* Bisection; returns a_c (m), NAN if even L/2 does not propagate; *runs counts trials. */
 double critical_bisect(const Params *p, double tol, int *runs);
 int critical_bisect_cmd(const Params *p, const char *scene);
-int critical_calibrate(const Params *p, const char *scene, double target);
+/* Prints JSON with "compressive_strength_pa" on stdout; the bisection stops
+ * when the bracket's relative width hi/lo - 1 is at most rel_tol (in (0, 0.5]).
+ * Returns 0, or 3 when the start bracket does not contain the target. */
+#define CRITICAL_DEFAULT_REL_TOL 0.01
+int critical_calibrate(const Params *p, const char *scene, double target, double rel_tol);
 
 #endif

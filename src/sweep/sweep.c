@@ -117,7 +117,14 @@ static const char *const SECTIONS[] = { "sweep", "set", "vary", "derive" };
 #define N_SECTIONS (sizeof SECTIONS / sizeof SECTIONS[0])
 static const char KNOWN_SECTIONS[] = "sweep, set, vary, derive";
 static const char KNOWN_SWEEP_KEYS[] =
-    "name, base, title, figure, measure, quick_stride, quick_t_end, calibrate_critical_length";
+    "name, base, title, figure, measure, quick_stride, quick_t_end, calibrate_critical_length, "
+    "calibrate_tolerance, calibrate_ignore";
+static const char *const SWEEP_KEYS[] = { "name", "base", "title", "figure", "measure", "quick_stride",
+                                          "quick_t_end", "calibrate_critical_length", "calibrate_tolerance",
+                                          "calibrate_ignore" };
+#define N_SWEEP_KEYS (sizeof SWEEP_KEYS / sizeof SWEEP_KEYS[0])
+enum { SK_CALIBRATE = 7 }; /* index of calibrate_critical_length in SWEEP_KEYS */
+static const char WL_STRENGTH[] = "weak_layer.compressive_strength"; /* what a calibration gives */
 static const char KNOWN_DERIVE_KEYS[] = "from_density, thickness_table";
 
 /* Quantities read from summary.json's "analysis" object (a dot descends). */
@@ -137,7 +144,7 @@ typedef struct {
     /* lines where things were given, for later messages (0: not given) */
     int line_name, line_base, line_measure, line_from_density, line_table;
     int line_set[SWEEP_MAX_SETS], line_axis[SWEEP_MAX_AXES];
-    int line_sweep_key[8];
+    int line_sweep_key[N_SWEEP_KEYS];
     Params scratch; /* for checking [set] and [vary] values */
 } Reader;
 
@@ -255,14 +262,31 @@ static int parse_positive(Reader *r, const char *key, const char *value, double 
     return 1;
 }
 
+/* "key1, key2" of scene keys left out of the calibrations. */
+static int parse_ignore(Reader *r, const char *value)
+{
+    Sweep *s = r->s;
+    char copy[1024];
+    snprintf(copy, sizeof copy, "%s", value);
+    char *save = NULL;
+    for (char *t = strtok_r(copy, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+        const char *key = trim(t);
+        if (!params_has_key(key))
+            return fail_here(r, "sweep.calibrate_ignore: '%s' is not a scene key (allowed section.key, "
+                             "e.g. slab.tensile_strength; see pst --list-keys)", key);
+        if (s->n_cal_ignore == SWEEP_MAX_IGNORE)
+            return fail_here(r, "sweep.calibrate_ignore has more than %d keys", SWEEP_MAX_IGNORE);
+        copy_text(s->cal_ignore[s->n_cal_ignore++], sizeof s->cal_ignore[0], key);
+    }
+    return 1;
+}
+
 static int on_sweep_key(Reader *r, const char *name, const char *value)
 {
-    static const char *const KEYS[] = { "name", "base", "title", "figure", "measure",
-                                        "quick_stride", "quick_t_end", "calibrate_critical_length" };
     Sweep *s = r->s;
     int k = -1;
-    for (int i = 0; i < 8; i++)
-        if (!strcmp(name, KEYS[i])) k = i;
+    for (int i = 0; i < (int)N_SWEEP_KEYS; i++)
+        if (!strcmp(name, SWEEP_KEYS[i])) k = i;
     if (k < 0) return fail_here(r, "unknown key '%s' in section [sweep]; known keys: %s", name, KNOWN_SWEEP_KEYS);
     if (r->line_sweep_key[k])
         return fail_here(r, "sweep.%s is given twice (first at line %d)", name, r->line_sweep_key[k]);
@@ -301,7 +325,9 @@ static int on_sweep_key(Reader *r, const char *name, const char *value)
         return 1;
     }
     case 6: return parse_positive(r, name, value, 1e-5, 100, &s->quick_t_end);
-    case 7: return parse_positive(r, name, value, 1e-4, 50, &s->calibrate_critical_length);
+    case SK_CALIBRATE: return parse_positive(r, name, value, 1e-4, 50, &s->calibrate_critical_length);
+    case 8: return parse_positive(r, name, value, 1e-6, 0.5, &s->calibrate_tolerance);
+    case 9: return parse_ignore(r, value);
     }
     return 1;
 }
@@ -534,6 +560,15 @@ static int finish_checks(Reader *r, const char *root)
             return 1;
         }
     }
+    if (isfinite(s->calibrate_critical_length)) {
+        int k = set_index(s, WL_STRENGTH), a = axis_index(s, WL_STRENGTH);
+        if (k >= 0 || a >= 0) {
+            msg_add(m, "%s:%d: %s is calibrated (sweep.calibrate_critical_length, line %d) and also %s", r->path,
+                    k >= 0 ? r->line_set[k] : r->line_axis[a], WL_STRENGTH, r->line_sweep_key[SK_CALIBRATE],
+                    k >= 0 ? "fixed in [set]" : "varied in [vary]");
+            return 1;
+        }
+    }
     char base[PATHLEN];
     resolve_base(s, root, base, sizeof base);
     FILE *f = fopen(base, "r");
@@ -553,6 +588,7 @@ int sweep_parse(Sweep *s, const char *path, const char *root, char *err, size_t 
     s->quick_stride = 1;
     s->quick_t_end = 0.4;
     s->calibrate_critical_length = NAN;
+    s->calibrate_tolerance = 0.02; /* looser than pst calibrate's 0.01: a sweep calibrates many times */
     snprintf(s->path, sizeof s->path, "%s", path);
     FILE *f = fopen(path, "r");
     if (!f) {
@@ -595,6 +631,8 @@ static const char *owned_by_sweep(const Sweep *s, const char *key)
     const int nd = derived_keys(s, derived, rule);
     for (int d = 0; d < nd; d++)
         if (!strcmp(derived[d], key)) return "derived in [derive]";
+    if (isfinite(s->calibrate_critical_length) && !strcmp(key, WL_STRENGTH))
+        return "calibrated (sweep.calibrate_critical_length)";
     return NULL;
 }
 
@@ -780,30 +818,46 @@ static int hash_file(const char *path, uint64_t *h)
     return bad;
 }
 
-int sweep_keys(const Sweep *s, SweepPlan *plan, const char *base_path, const char *pst_path,
-               char *err, size_t errlen)
+static const char RUN_KEY_TAG[] = "snowdem sweep key 1: pst run BASE --threads 1 --quiet";
+static const char CALIBRATION_KEY_TAG[] =
+    "snowdem calibration key 1: pst calibrate critical-length BASE --threads 1";
+
+/* What every key of one kind shares: a tag naming the command, the base
+ * scene's path and contents, and the size and mtime of the program run (a
+ * rebuilt program makes every result stale). */
+static int key_prefix(const char *tag, const Sweep *s, const char *base_path, const char *prog, uint64_t *h,
+                      Msg *m)
 {
-    Msg m = msg_begin(err, errlen);
-    uint64_t h = fnv_str(SWEEP_FNV_OFFSET, "snowdem sweep key 1: pst run BASE --threads 1 --quiet");
-    h = fnv_str(h, s->base);
-    if (hash_file(base_path, &h)) {
-        msg_add(&m, "cannot read scene file '%s': %s", base_path, strerror(errno));
+    *h = fnv_str(fnv_str(SWEEP_FNV_OFFSET, tag), s->base);
+    if (hash_file(base_path, h)) {
+        msg_add(m, "cannot read scene file '%s': %s", base_path, strerror(errno));
         return 1;
     }
     struct stat st;
-    if (stat(pst_path, &st) != 0) {
-        msg_add(&m, "cannot stat '%s': %s", pst_path, strerror(errno));
+    if (stat(prog, &st) != 0) {
+        msg_add(m, "cannot stat '%s': %s", prog, strerror(errno));
         return 1;
     }
     char stamp[96];
     snprintf(stamp, sizeof stamp, "%lld %lld.%09ld", (long long)st.st_size, (long long)st.st_mtim.tv_sec,
              (long)st.st_mtim.tv_nsec);
-    h = fnv_str(h, stamp);
-    for (int r = 0; r < plan->n; r++) {
-        uint64_t k = h;
-        for (int a = 0; a < plan->run[r].n_args; a++) k = fnv_str(k, plan->run[r].arg[a]);
-        plan->run[r].key = k;
-    }
+    *h = fnv_str(*h, stamp);
+    return 0;
+}
+
+static uint64_t run_key(uint64_t prefix, const SweepRun *run)
+{
+    for (int a = 0; a < run->n_args; a++) prefix = fnv_str(prefix, run->arg[a]);
+    return prefix;
+}
+
+int sweep_keys(const Sweep *s, SweepPlan *plan, const char *base_path, const char *pst_path,
+               char *err, size_t errlen)
+{
+    Msg m = msg_begin(err, errlen);
+    uint64_t h;
+    if (key_prefix(RUN_KEY_TAG, s, base_path, pst_path, &h, &m)) return 1;
+    for (int r = 0; r < plan->n; r++) plan->run[r].key = run_key(h, &plan->run[r]);
     return 0;
 }
 
@@ -976,43 +1030,89 @@ static void last_line(const char *path, char *out, size_t n)
     free(text);
 }
 
-typedef struct {
-    pid_t pid;
-    int run;
-    double t0;
-} Child;
+/* ---- commands of the children --------------------------------------------- */
 
-static pid_t launch(const char *pst, const char *base, const char *run_dir, const SweepRun *run)
+/* An argv for execv; the texts it points to outlive it. */
+typedef struct {
+    int n;
+    const char *v[2 * SWEEP_MAX_ARGS + 24];
+    char target[32], tolerance[32];
+} Command;
+
+static void command_add(Command *c, const char *arg)
 {
-    char log[PATHLEN + 16];
-    path_join(log, sizeof log, run_dir, "pst.log");
-    const char *argv[2 * SWEEP_MAX_ARGS + 16];
-    int n = 0;
-    argv[n++] = pst;
-    argv[n++] = "run";
-    argv[n++] = base;
-    argv[n++] = "--out";
-    argv[n++] = run_dir;
-    argv[n++] = "--threads";
-    argv[n++] = "1";
-    argv[n++] = "--quiet";
-    for (int k = 0; k < run->n_args; k++) {
-        argv[n++] = "--set";
-        argv[n++] = run->arg[k];
+    c->v[c->n++] = arg;
+    c->v[c->n] = NULL;
+}
+
+static void command_set(Command *c, const char *assignment)
+{
+    command_add(c, "--set");
+    command_add(c, assignment);
+}
+
+/* bin/pst run BASE --out RUN_DIR --threads 1 --quiet --set ... */
+static void run_command(Command *c, const char *pst, const char *base, const char *run_dir, const SweepRun *run)
+{
+    c->n = 0;
+    const char *head[] = { pst, "run", base, "--out", run_dir, "--threads", "1", "--quiet" };
+    for (size_t k = 0; k < sizeof head / sizeof head[0]; k++) command_add(c, head[k]);
+    for (int k = 0; k < run->n_args; k++) command_set(c, run->arg[k]);
+}
+
+/* calibrate_ignore keys, and the calibrated strength itself (appended to a
+ * run's list once known). */
+static int ignored_by_calibration(const Sweep *s, const char *assignment)
+{
+    if (assigned_value(assignment, WL_STRENGTH)) return 1;
+    for (int k = 0; k < s->n_cal_ignore; k++)
+        if (assigned_value(assignment, s->cal_ignore[k])) return 1;
+    return 0;
+}
+
+/* bin/pst calibrate critical-length BASE --target A --tolerance T --threads 1
+ * --set ...: the run's list without the calibrate_ignore keys. */
+static void calibration_command(Command *c, const char *pst, const char *base, const Sweep *s, const SweepRun *run)
+{
+    c->n = 0;
+    format_exact(c->target, sizeof c->target, s->calibrate_critical_length);
+    format_exact(c->tolerance, sizeof c->tolerance, s->calibrate_tolerance);
+    const char *head[] = { pst, "calibrate", "critical-length", base, "--target", c->target,
+                           "--tolerance", c->tolerance, "--threads", "1" };
+    for (size_t k = 0; k < sizeof head / sizeof head[0]; k++) command_add(c, head[k]);
+    for (int k = 0; k < run->n_args; k++)
+        if (!ignored_by_calibration(s, run->arg[k])) command_set(c, run->arg[k]);
+}
+
+/* The command as a shell line (--set values quoted). */
+static void command_print(FILE *f, const Command *c)
+{
+    for (int k = 0; k < c->n; k++) {
+        const int quoted = k > 0 && !strcmp(c->v[k - 1], "--set");
+        fprintf(f, quoted ? " '%s'" : k ? " %s" : "%s", c->v[k]);
     }
-    argv[n] = NULL;
+}
+
+static uint64_t command_key(uint64_t prefix, const Command *c, int first)
+{
+    for (int k = first; k < c->n; k++) prefix = fnv_str(prefix, c->v[k]);
+    return prefix;
+}
+
+/* Starts c with stdout to out_path and stderr to err_path (the same file if
+ * equal); the child's SIGINT is the default one.  Returns its pid or -1. */
+static pid_t spawn(const Command *c, const char *out_path, const char *err_path)
+{
     fflush(NULL);
     pid_t pid = fork();
     if (pid != 0) return pid;
-    int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-    if (fd >= 0) {
-        dup2(fd, 1);
-        dup2(fd, 2);
-        if (fd > 2) close(fd);
-    }
+    int out = open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    int err = strcmp(out_path, err_path) ? open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0666) : out;
+    if (out >= 0) dup2(out, 1);
+    if (err >= 0) dup2(err, 2);
     signal(SIGINT, SIG_DFL);
-    execv(pst, (char *const *)argv);
-    fprintf(stderr, "pst sweep: cannot execute '%s': %s\n", pst, strerror(errno));
+    execv(c->v[0], (char *const *)c->v);
+    fprintf(stderr, "pst sweep: cannot execute '%s': %s\n", c->v[0], strerror(errno));
     _exit(127);
 }
 
@@ -1033,58 +1133,391 @@ static int write_key(const char *run_dir, uint64_t key)
     return atomic_commit(&af);
 }
 
-static void csv_write(const char *dir, const Sweep *s, const SweepPlan *plan, const int *state)
+/* ---- the runner's state --------------------------------------------------- */
+
+/* One distinct calibration of a calibrating sweep: its input is the list of
+ * its first run minus the calibrate_ignore keys, shared by every run with
+ * the same list. */
+typedef struct {
+    uint64_t key;
+    int run;                /* the first run using it */
+    int n_runs;
+    int state;              /* RS_* */
+    char value[32];         /* compressive_strength_pa (Pa) as printed, once known */
+    char message[400];      /* why it failed */
+} Calibration;
+
+#define MESSAGE_LEN 512
+
+typedef struct {
+    const Sweep *s;
+    SweepPlan *plan;
+    const char *pst, *calibrator, *base, *out;
+    const Params *scene;    /* the base scene: values no run sets */
+    uint64_t run_prefix;
+    char cal_dir[PATHLEN + 16];
+    int n_cal;
+    Calibration *cal;
+    int *cal_of;            /* run -> its calibration, or -1 */
+    int *state;             /* run -> RS_* */
+    char (*message)[MESSAGE_LEN]; /* run -> why it failed */
+    int jobs, progress;
+    int n_done, n_skipped, n_failed, runtime_error;
+    int cal_skipped, cal_failed;
+} Runner;
+
+static Calibration *calibration_of(const Runner *R, int r) { return R->cal_of[r] >= 0 ? &R->cal[R->cal_of[r]] : NULL; }
+
+static void calibration_path(const Runner *R, const Calibration *c, const char *ext, char *out, size_t n)
 {
+    char name[64];
+    key_text(c->key, name, sizeof name);
+    snprintf(name + strlen(name), sizeof name - strlen(name), "%s", ext);
+    path_join(out, n, R->cal_dir, name);
+}
+
+/* One calibration per distinct list (minus calibrate_ignore); runs of a
+ * sweep without calibrate_critical_length have none. */
+static int plan_calibrations(Runner *R, char *err, size_t errlen)
+{
+    Msg m = msg_begin(err, errlen);
+    const Sweep *s = R->s;
+    R->cal = dem_calloc((size_t)R->plan->n + 1, sizeof *R->cal);
+    R->cal_of = dem_malloc(((size_t)R->plan->n + 1) * sizeof *R->cal_of);
+    uint64_t prefix = 0;
+    const int calibrating = isfinite(s->calibrate_critical_length);
+    if (calibrating && key_prefix(CALIBRATION_KEY_TAG, s, R->base, R->calibrator, &prefix, &m)) return 1;
+    for (int r = 0; r < R->plan->n; r++) {
+        R->cal_of[r] = -1;
+        if (!calibrating) continue;
+        Command c;
+        calibration_command(&c, R->calibrator, R->base, s, &R->plan->run[r]);
+        const uint64_t key = command_key(prefix, &c, 4); /* from --target on */
+        int k = 0;
+        while (k < R->n_cal && R->cal[k].key != key) k++;
+        if (k == R->n_cal) R->cal[R->n_cal++] = (Calibration){ .key = key, .run = r, .state = RS_PENDING };
+        R->cal[k].n_runs++;
+        R->cal_of[r] = k;
+    }
+    return 0;
+}
+
+/* compressive_strength_pa of a calibration's JSON output, as text; nonzero
+ * if the file has none (or not a positive number). */
+static int read_calibration(const char *path, char *value, size_t n)
+{
+    char *text = slurp(path);
+    if (!text) return 1;
+    json_lookup(text, "compressive_strength_pa", value, n);
+    free(text);
+    const double x = strtod(value, NULL);
+    return !(isfinite(x) && x > 0.0);
+}
+
+/* results.csv's text: no commas, quotes or line breaks. */
+static void csv_clean(char *text)
+{
+    for (char *c = text; *c; c++)
+        if (*c == ',' || *c == '\n' || *c == '\r' || *c == '"') *c = ' ';
+}
+
+__attribute__((format(printf, 3, 4)))
+static void run_failed(Runner *R, int r, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(R->message[r], MESSAGE_LEN, fmt, ap);
+    va_end(ap);
+    csv_clean(R->message[r]);
+    R->state[r] = RS_FAILED;
+    R->n_failed++;
+    R->n_done++;
+}
+
+/* ---- calibrations as jobs ------------------------------------------------- */
+
+/* 1 if a child was started; 0 if the calibration is up to date. */
+static int start_calibration(Runner *R, Calibration *c, pid_t *pid)
+{
+    char json[PATHLEN + 64], part[PATHLEN + 64], log[PATHLEN + 64];
+    calibration_path(R, c, ".json", json, sizeof json);
+    if (read_calibration(json, c->value, sizeof c->value) == 0) {
+        c->state = RS_SKIPPED;
+        R->cal_skipped++;
+        return 0;
+    }
+    calibration_path(R, c, ".json.part", part, sizeof part);
+    calibration_path(R, c, ".log", log, sizeof log);
+    Command cmd;
+    calibration_command(&cmd, R->calibrator, R->base, R->s, &R->plan->run[c->run]);
+    *pid = make_dirs(R->cal_dir) == 0 ? spawn(&cmd, part, log) : -1;
+    if (*pid < 0) {
+        snprintf(c->message, sizeof c->message, "cannot start in '%.200s': %s", R->cal_dir, strerror(errno));
+        c->state = RS_FAILED;
+        R->cal_failed++;
+        R->runtime_error = 1;
+        return 0;
+    }
+    c->state = RS_RUNNING;
+    return 1;
+}
+
+static void finish_calibration(Runner *R, Calibration *c, int code, double dt)
+{
+    char key[32], json[PATHLEN + 64], part[PATHLEN + 64], log[PATHLEN + 64];
+    key_text(c->key, key, sizeof key);
+    calibration_path(R, c, ".json", json, sizeof json);
+    calibration_path(R, c, ".json.part", part, sizeof part);
+    calibration_path(R, c, ".log", log, sizeof log);
+    if (code == 0 && read_calibration(part, c->value, sizeof c->value) == 0 && rename(part, json) == 0) {
+        c->state = RS_OK;
+        if (R->progress)
+            fprintf(stderr, "pst sweep: calibration %s (%d run%s) done in %.1f s: %s = %s Pa\n", key, c->n_runs,
+                    c->n_runs == 1 ? "" : "s", dt, WL_STRENGTH, c->value);
+        return;
+    }
+    char last[sizeof c->message - 64];
+    last_line(log, last, sizeof last);
+    if (code == 0 && !last[0]) snprintf(last, sizeof last, "no compressive_strength_pa in its output");
+    snprintf(c->message, sizeof c->message, "exit status %d%s%s", code, last[0] ? ": " : "", last);
+    unlink(part);
+    c->state = RS_FAILED;
+    R->cal_failed++;
+    fprintf(stderr, "pst sweep: calibration %s (for %s and %d more) failed (%s) (log: %s)\n", key,
+            R->plan->run[c->run].id, c->n_runs - 1, c->message, log);
+}
+
+/* ---- runs as jobs --------------------------------------------------------- */
+
+/* 1 if a child was started; 0 if the run is up to date or failed at once. */
+static int start_run(Runner *R, int r, pid_t *pid)
+{
+    SweepRun *run = &R->plan->run[r];
+    const Calibration *c = calibration_of(R, r);
+    if (c && c->state == RS_FAILED) {
+        char key[32];
+        key_text(c->key, key, sizeof key);
+        run_failed(R, r, "calibration %s failed: %s", key, c->message);
+        fprintf(stderr, "pst sweep: [%d/%d] run %s failed: %s\n", R->n_done, R->plan->n, run->id, R->message[r]);
+        return 0;
+    }
+    if (c) {
+        add_arg(run, WL_STRENGTH, c->value);
+        run->key = run_key(R->run_prefix, run);
+    }
+    char run_dir[PATHLEN + 128], path[PATHLEN + 160], log[PATHLEN + 160];
+    path_join(run_dir, sizeof run_dir, R->out, run->id);
+    if (up_to_date(run_dir, run->key)) {
+        R->state[r] = RS_SKIPPED;
+        R->n_skipped++;
+        R->n_done++;
+        return 0;
+    }
+    if (make_dirs(run_dir) != 0) {
+        run_failed(R, r, "cannot create '%s': %s", run_dir, strerror(errno));
+        fprintf(stderr, "pst sweep: run %s: %s\n", run->id, R->message[r]);
+        return 0;
+    }
+    path_join(path, sizeof path, run_dir, "key.txt");
+    unlink(path);
+    path_join(path, sizeof path, run_dir, "summary.json");
+    unlink(path);
+    path_join(log, sizeof log, run_dir, "pst.log");
+    Command cmd;
+    run_command(&cmd, R->pst, R->base, run_dir, run);
+    *pid = spawn(&cmd, log, log);
+    if (*pid < 0) {
+        run_failed(R, r, "cannot fork: %s", strerror(errno));
+        fprintf(stderr, "pst sweep: run %s: %s\n", run->id, R->message[r]);
+        R->runtime_error = 1;
+        return 0;
+    }
+    R->state[r] = RS_RUNNING;
+    return 1;
+}
+
+static void finish_run(Runner *R, int r, int code, double dt)
+{
+    const SweepRun *run = &R->plan->run[r];
+    char run_dir[PATHLEN + 128];
+    path_join(run_dir, sizeof run_dir, R->out, run->id);
+    if (code == 0 && write_key(run_dir, run->key) == 0) {
+        R->state[r] = RS_OK;
+        R->n_done++;
+        if (R->progress) fprintf(stderr, "pst sweep: [%d/%d] %s done in %.1f s\n", R->n_done, R->plan->n, run->id, dt);
+        return;
+    }
+    char log[PATHLEN + 160], last[MESSAGE_LEN - 32];
+    path_join(log, sizeof log, run_dir, "pst.log");
+    last_line(log, last, sizeof last);
+    const char *what = g_interrupted && code == 130 ? "interrupted" : "failed";
+    run_failed(R, r, "%s (exit status %d)%s%s", what, code, last[0] ? ": " : "", last);
+    fprintf(stderr, "pst sweep: [%d/%d] run %s %s (exit status %d)%s%s (log: %s)\n", R->n_done, R->plan->n, run->id,
+            what, code, last[0] ? ": " : "", last, log);
+}
+
+/* ---- the job pool --------------------------------------------------------- */
+
+/* Jobs 0 .. n_cal-1 are the calibrations, then the runs. */
+static int job_ready(const Runner *R, int j)
+{
+    if (j < R->n_cal) return R->cal[j].state == RS_PENDING;
+    const int r = j - R->n_cal;
+    const Calibration *c = calibration_of(R, r);
+    return R->state[r] == RS_PENDING && (!c || (c->state != RS_PENDING && c->state != RS_RUNNING));
+}
+
+/* The first job ready to start, or -1.  Calibrations come first, so that
+ * the runs waiting for them start as early as possible. */
+static int next_job(const Runner *R)
+{
+    for (int j = 0; j < R->n_cal + R->plan->n; j++)
+        if (job_ready(R, j)) return j;
+    return -1;
+}
+
+static int start_job(Runner *R, int j, pid_t *pid)
+{
+    return j < R->n_cal ? start_calibration(R, &R->cal[j], pid) : start_run(R, j - R->n_cal, pid);
+}
+
+static void finish_job(Runner *R, int j, int code, double dt)
+{
+    if (j < R->n_cal) finish_calibration(R, &R->cal[j], code, dt);
+    else finish_run(R, j - R->n_cal, code, dt);
+}
+
+typedef struct {
+    pid_t pid;
+    int job;
+    double t0;
+} Child;
+
+/* Runs every job, at most R->jobs children at once, until all are done or
+ * SIGINT (then the running children are waited for). */
+static void run_jobs(Runner *R)
+{
+    Child *child = dem_calloc((size_t)R->jobs, sizeof *child);
+    int n_running = 0;
+    for (;;) {
+        int j;
+        while (!g_interrupted && n_running < R->jobs && (j = next_job(R)) >= 0) {
+            pid_t pid;
+            if (!start_job(R, j, &pid)) continue;
+            int slot = 0;
+            while (child[slot].pid != 0) slot++;
+            child[slot] = (Child){ pid, j, now_s() };
+            n_running++;
+        }
+        if (n_running == 0) break;
+        int w;
+        pid_t pid = waitpid(-1, &w, 0);
+        if (pid < 0) {
+            if (errno == EINTR) continue;
+            fprintf(stderr, "pst sweep: waitpid: %s\n", strerror(errno));
+            R->runtime_error = 1;
+            break;
+        }
+        int slot = 0;
+        while (slot < R->jobs && child[slot].pid != pid) slot++;
+        if (slot == R->jobs) continue; /* not one of ours */
+        child[slot].pid = 0;
+        n_running--;
+        finish_job(R, child[slot].job, decode_status(w), now_s() - child[slot].t0);
+    }
+    free(child);
+}
+
+/* ---- results.csv and plan.txt --------------------------------------------- */
+
+/* The weak layer's strength the run used (Pa): its calibration's value, the
+ * last in its list, or the base scene's; nan when its calibration failed. */
+static void used_wl_strength(const Runner *R, int r, char *out, size_t n)
+{
+    const Calibration *c = calibration_of(R, r);
+    const char *v = run_value(R->s, &R->plan->run[r], WL_STRENGTH);
+    if (c) snprintf(out, n, "%s", c->state == RS_OK || c->state == RS_SKIPPED ? c->value : "nan");
+    else if (v) snprintf(out, n, "%s", v);
+    else format_exact(out, n, R->scene->weak_layer_compressive_strength);
+}
+
+static void csv_write(const Runner *R)
+{
+    const Sweep *s = R->s;
+    const SweepPlan *plan = R->plan;
     AtomicFile af;
-    FILE *f = atomic_open(&af, dir, "results.csv");
+    FILE *f = atomic_open(&af, R->out, "results.csv");
     fprintf(f, "id");
     for (int a = 0; a < s->n_axes; a++) fprintf(f, ",%s", s->axis[a].key);
     if (plan->n > 0)
         for (int d = 0; d < plan->run[0].n_derived; d++) fprintf(f, ",%s", plan->run[0].derived_key[d]);
     for (size_t q = 0; q < N_QUANTITIES; q++) fprintf(f, ",%s", QUANTITIES[q]);
-    fprintf(f, ",status\n");
+    fprintf(f, ",status,wl_compressive_strength_pa,message\n");
     for (int r = 0; r < plan->n; r++) {
         const SweepRun *run = &plan->run[r];
+        const int st = R->state[r];
         fprintf(f, "%s", run->id);
         for (int a = 0; a < s->n_axes; a++) fprintf(f, ",%s", run->varied[a]);
         for (int d = 0; d < run->n_derived; d++) fprintf(f, ",%s", run->derived[d]);
-        char run_dir[PATHLEN + 128], path[PATHLEN + 160];
-        path_join(run_dir, sizeof run_dir, dir, run->id);
+        char run_dir[PATHLEN + 128], path[PATHLEN + 160], wl[64];
+        path_join(run_dir, sizeof run_dir, R->out, run->id);
         path_join(path, sizeof path, run_dir, "summary.json");
-        char *text = state[r] == RS_OK || state[r] == RS_SKIPPED || state[r] == RS_FAILED ? slurp(path) : NULL;
+        char *text = st == RS_OK || st == RS_SKIPPED || st == RS_FAILED ? slurp(path) : NULL;
         const char *analysis = text ? json_member(text, "analysis", 8) : NULL;
         for (size_t q = 0; q < N_QUANTITIES; q++) {
             char v[64] = "nan";
             if (analysis) json_lookup(analysis, QUANTITIES[q], v, sizeof v);
             fprintf(f, ",%s", v);
         }
-        fprintf(f, ",%s\n", STATUS_NAME[state[r]]);
+        used_wl_strength(R, r, wl, sizeof wl);
+        fprintf(f, ",%s,%s,%s\n", STATUS_NAME[st], wl, R->message[r]);
         free(text);
     }
     atomic_commit(&af);
 }
 
-static void plan_write(const char *dir, const Sweep *s, const SweepPlan *plan, const char *pst,
-                       const char *base, int quick)
+static void plan_write(const Runner *R, int quick)
 {
+    const Sweep *s = R->s;
     AtomicFile af;
-    FILE *f = atomic_open(&af, dir, "plan.txt");
+    FILE *f = atomic_open(&af, R->out, "plan.txt");
     fprintf(f, "# sweep %s (%s)\n# file: %s\n# title: %s\n# figure: %s\n# measure: %s\n# base: %s\n",
             s->name, quick ? "quick" : "full", s->path, s->title, s->figure, s->measure, s->base);
-    if (isfinite(s->calibrate_critical_length))
-        fprintf(f, "# calibrate_critical_length = %g m: recorded, NOT executed (weak layer as in the scene)\n",
-                s->calibrate_critical_length);
+    if (R->n_cal > 0)
+        fprintf(f, "# calibrate_critical_length = %g m (tolerance %g, %d ignored keys): %d calibrations in %s\n"
+                "# calibration-key command\n", s->calibrate_critical_length, s->calibrate_tolerance,
+                s->n_cal_ignore, R->n_cal, R->cal_dir);
+    Command c;
+    char key[32], pending[96];
+    for (int k = 0; k < R->n_cal; k++) {
+        key_text(R->cal[k].key, key, sizeof key);
+        calibration_command(&c, R->calibrator, R->base, s, &R->plan->run[R->cal[k].run]);
+        fprintf(f, "# %s ", key);
+        command_print(f, &c);
+        fprintf(f, "\n");
+    }
     fprintf(f, "# id key command\n");
-    for (int r = 0; r < plan->n; r++) {
-        char key[32];
-        key_text(plan->run[r].key, key, sizeof key);
-        fprintf(f, "%s %s %s run %s --out %s/%s --threads 1 --quiet", plan->run[r].id, key, pst, base, dir,
-                plan->run[r].id);
-        for (int k = 0; k < plan->run[r].n_args; k++) fprintf(f, " --set '%s'", plan->run[r].arg[k]);
+    for (int r = 0; r < R->plan->n; r++) {
+        const SweepRun *run = &R->plan->run[r];
+        const Calibration *cal = calibration_of(R, r);
+        char run_dir[PATHLEN + 128];
+        path_join(run_dir, sizeof run_dir, R->out, run->id);
+        run_command(&c, R->pst, R->base, run_dir, run);
+        const int waiting = cal && !run_value(s, run, WL_STRENGTH); /* strength not appended yet */
+        if (waiting) {
+            key_text(cal->key, key, sizeof key);
+            snprintf(pending, sizeof pending, "%s=<calibration %s>", WL_STRENGTH, key);
+            command_set(&c, pending);
+        }
+        key_text(run->key, key, sizeof key);
+        fprintf(f, "%s %s ", run->id, waiting ? "pending" : key);
+        command_print(f, &c);
         fprintf(f, "\n");
     }
     atomic_commit(&af);
 }
+
+/* ---- sweep_run ------------------------------------------------------------ */
 
 /* The pst binary (o->pst, or next to the running executable), as an
  * absolute path. */
@@ -1123,154 +1556,98 @@ static int add_sets(Sweep *s, const SweepOptions *o, char *err, size_t errlen)
     return 0;
 }
 
+static void runner_free(Runner *R)
+{
+    free(R->cal);
+    free(R->cal_of);
+    free(R->state);
+    free(R->message);
+}
+
+/* Everything but the jobs themselves: bad input (2) or a run-time failure (3)
+ * with a message in err, or 0. */
+static int runner_prepare(Runner *R, const char *file, const SweepOptions *o, Sweep *s, Params *scene,
+                          char *paths, char *err, size_t errlen)
+{
+    char *pst = paths, *calibrator = paths + PATHLEN, *root = paths + 2 * PATHLEN, *base = paths + 3 * PATHLEN,
+         *out = paths + 4 * PATHLEN;
+    Msg m = msg_begin(err, errlen);
+    if (find_pst(o, pst, PATHLEN) || access(pst, X_OK) != 0) {
+        msg_add(&m, "cannot find the pst program (looked for '%s')", o->pst ? o->pst : pst);
+        return DEM_EXIT_RUNTIME;
+    }
+    copy_text(calibrator, PATHLEN, o->calibrator ? o->calibrator : pst);
+    if (o->root) copy_text(root, PATHLEN, o->root);
+    else {
+        copy_text(root, PATHLEN, pst);
+        parent_dir(root);
+        parent_dir(root);
+    }
+    if (sweep_parse(s, file, root, err, errlen) || add_sets(s, o, err, errlen) ||
+        sweep_expand(s, o->quick, R->plan, err, errlen))
+        return DEM_EXIT_BADINPUT;
+    resolve_base(s, root, base, PATHLEN);
+    params_defaults(scene);
+    if (params_read_file(scene, base, err, errlen)) return DEM_EXIT_BADINPUT;
+    if (o->out_dir) copy_text(out, PATHLEN, o->out_dir);
+    else snprintf(out, PATHLEN, "runs/sweeps/%.200s%s", s->name, o->quick ? "-quick" : "");
+    *R = (Runner){ .s = s, .plan = R->plan, .pst = pst, .calibrator = calibrator, .base = base, .out = out,
+                   .scene = scene, .jobs = o->jobs > 0 ? o->jobs : 2,
+                   .progress = o->progress > 0 || (o->progress == 0 && isatty(2)) };
+    path_join(R->cal_dir, sizeof R->cal_dir, out, "calibration");
+    R->state = dem_calloc((size_t)R->plan->n + 1, sizeof *R->state);
+    R->message = dem_calloc((size_t)R->plan->n + 1, sizeof *R->message);
+    if (sweep_keys(s, R->plan, base, pst, err, errlen) || key_prefix(RUN_KEY_TAG, s, base, pst, &R->run_prefix, &m) ||
+        plan_calibrations(R, err, errlen))
+        return DEM_EXIT_RUNTIME;
+    if (make_dirs(out) != 0) {
+        msg_add(&m, "cannot create output directory '%s': %s", out, strerror(errno));
+        return DEM_EXIT_RUNTIME;
+    }
+    return 0;
+}
+
 int sweep_run(const char *file, const SweepOptions *o)
 {
-    char err[2048], pst[PATHLEN], root[PATHLEN], base[PATHLEN], out[PATHLEN];
-    if (find_pst(o, pst, sizeof pst) || access(pst, X_OK) != 0) {
-        fprintf(stderr, "pst: error: cannot find the pst program (looked for '%s')\n", o->pst ? o->pst : pst);
-        return DEM_EXIT_RUNTIME;
-    }
-    if (o->root) snprintf(root, sizeof root, "%s", o->root);
-    else {
-        snprintf(root, sizeof root, "%s", pst);
-        parent_dir(root);
-        parent_dir(root);
-    }
+    char err[2048];
+    char *paths = dem_malloc(5 * PATHLEN);
     Sweep *s = dem_malloc(sizeof *s);
+    Params *scene = dem_malloc(sizeof *scene);
     SweepPlan plan = { 0, NULL };
-    if (sweep_parse(s, file, root, err, sizeof err) || add_sets(s, o, err, sizeof err) ||
-        sweep_expand(s, o->quick, &plan, err, sizeof err)) {
+    Runner R = { .plan = &plan };
+    int status = runner_prepare(&R, file, o, s, scene, paths, err, sizeof err);
+    if (status == 0) {
+        plan_write(&R, o->quick);
+        const double t_start = now_s();
+        g_interrupted = 0;
+        struct sigaction sa, old_sa;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_sigint;
+        sigemptyset(&sa.sa_mask);
+        sigaction(SIGINT, &sa, &old_sa);
+        run_jobs(&R);
+        sigaction(SIGINT, &old_sa, NULL);
+        for (int r = 0; r < plan.n; r++)
+            if (R.state[r] == RS_PENDING) R.state[r] = RS_NOTRUN;
+        csv_write(&R);
+        plan_write(&R, o->quick);
+        const int interrupted = g_interrupted != 0;
+        if (R.n_cal > 0)
+            fprintf(stderr, "sweep %s: %d calibrations, %d skipped (up to date), %d failed -> %s/\n", s->name, R.n_cal,
+                    R.cal_skipped, R.cal_failed, R.cal_dir);
+        fprintf(stderr, "sweep %s: %d runs, %d skipped (up to date), %d failed, wall %.1f s%s -> %s/results.csv\n",
+                s->name, plan.n, R.n_skipped, R.n_failed, now_s() - t_start, interrupted ? " (interrupted)" : "",
+                R.out);
+        status = interrupted ? 130 : R.runtime_error ? DEM_EXIT_RUNTIME : R.n_failed ? 1 : 0;
+    } else {
         fprintf(stderr, "pst: error: %s\n", err);
-        free(s);
-        return DEM_EXIT_BADINPUT;
     }
-    resolve_base(s, root, base, sizeof base);
-    if (sweep_keys(s, &plan, base, pst, err, sizeof err)) {
-        fprintf(stderr, "pst: error: %s\n", err);
-        sweep_plan_free(&plan);
-        free(s);
-        return DEM_EXIT_RUNTIME;
-    }
-    if (o->out_dir) snprintf(out, sizeof out, "%s", o->out_dir);
-    else snprintf(out, sizeof out, "runs/sweeps/%s%s", s->name, o->quick ? "-quick" : "");
-    if (make_dirs(out) != 0) {
-        fprintf(stderr, "pst: error: cannot create output directory '%s': %s\n", out, strerror(errno));
-        sweep_plan_free(&plan);
-        free(s);
-        return DEM_EXIT_RUNTIME;
-    }
-    plan_write(out, s, &plan, pst, base, o->quick);
-    if (isfinite(s->calibrate_critical_length))
-        fprintf(stderr, "pst sweep: %s: note: calibrate_critical_length = %g m is recorded in plan.txt but not "
-                "executed: the weak layer keeps its scene strength\n", s->name, s->calibrate_critical_length);
-
-    const int jobs = o->jobs > 0 ? o->jobs : 2;
-    const int progress = o->progress > 0 || (o->progress == 0 && isatty(2));
-    int *state = dem_calloc((size_t)plan.n, sizeof *state);
-    Child *child = dem_calloc((size_t)jobs, sizeof *child);
-    int n_running = 0, n_skipped = 0, n_failed = 0, n_done = 0, next = 0, runtime_error = 0;
-    const double t_start = now_s();
-
-    g_interrupted = 0;
-    struct sigaction sa, old_sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_sigint;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_sa);
-
-    for (;;) {
-        /* start as many as allowed */
-        while (!g_interrupted && n_running < jobs && next < plan.n) {
-            int r = next++;
-            char run_dir[PATHLEN + 128], path[PATHLEN + 160];
-            path_join(run_dir, sizeof run_dir, out, plan.run[r].id);
-            if (up_to_date(run_dir, plan.run[r].key)) {
-                state[r] = RS_SKIPPED;
-                n_skipped++;
-                n_done++;
-                continue;
-            }
-            if (make_dirs(run_dir) != 0) {
-                fprintf(stderr, "pst sweep: run %s: cannot create '%s': %s\n", plan.run[r].id, run_dir, strerror(errno));
-                state[r] = RS_FAILED;
-                n_failed++;
-                n_done++;
-                continue;
-            }
-            path_join(path, sizeof path, run_dir, "key.txt");
-            unlink(path);
-            path_join(path, sizeof path, run_dir, "summary.json");
-            unlink(path);
-            pid_t pid = launch(pst, base, run_dir, &plan.run[r]);
-            if (pid < 0) {
-                fprintf(stderr, "pst sweep: run %s: cannot fork: %s\n", plan.run[r].id, strerror(errno));
-                state[r] = RS_FAILED;
-                n_failed++;
-                n_done++;
-                runtime_error = 1;
-                continue;
-            }
-            for (int j = 0; j < jobs; j++) {
-                if (child[j].pid == 0) {
-                    child[j] = (Child){ pid, r, now_s() };
-                    break;
-                }
-            }
-            state[r] = RS_RUNNING;
-            n_running++;
-        }
-        if (n_running == 0) break;
-        int w;
-        pid_t pid = waitpid(-1, &w, 0);
-        if (pid < 0) {
-            if (errno == EINTR) continue;
-            fprintf(stderr, "pst sweep: waitpid: %s\n", strerror(errno));
-            runtime_error = 1;
-            break;
-        }
-        int slot = -1;
-        for (int j = 0; j < jobs; j++)
-            if (child[j].pid == pid) slot = j;
-        if (slot < 0) continue; /* not one of ours */
-        const int r = child[slot].run;
-        const double dt = now_s() - child[slot].t0;
-        child[slot].pid = 0;
-        n_running--;
-        n_done++;
-        const int code = decode_status(w);
-        char run_dir[PATHLEN + 128];
-        path_join(run_dir, sizeof run_dir, out, plan.run[r].id);
-        if (code == 0 && write_key(run_dir, plan.run[r].key) == 0) {
-            state[r] = RS_OK;
-            if (progress)
-                fprintf(stderr, "pst sweep: [%d/%d] %s done in %.1f s\n", n_done, plan.n, plan.run[r].id, dt);
-        } else {
-            char log[PATHLEN + 160], last[512];
-            path_join(log, sizeof log, run_dir, "pst.log");
-            last_line(log, last, sizeof last);
-            state[r] = RS_FAILED;
-            n_failed++;
-            fprintf(stderr, "pst sweep: [%d/%d] run %s %s (exit status %d)%s%s (log: %s)\n", n_done, plan.n,
-                    plan.run[r].id, g_interrupted && code == 130 ? "interrupted" : "failed", code,
-                    last[0] ? ": " : "", last, log);
-        }
-    }
-    sigaction(SIGINT, &old_sa, NULL);
-    for (int r = 0; r < plan.n; r++)
-        if (state[r] == RS_PENDING) state[r] = RS_NOTRUN;
-
-    csv_write(out, s, &plan, state);
-    const int interrupted = g_interrupted != 0;
-    fprintf(stderr, "sweep %s: %d runs, %d skipped (up to date), %d failed, wall %.1f s%s -> %s/results.csv\n",
-            s->name, plan.n, n_skipped, n_failed, now_s() - t_start,
-            interrupted ? " (interrupted)" : "", out);
-    free(child);
-    free(state);
+    runner_free(&R);
     sweep_plan_free(&plan);
+    free(scene);
     free(s);
-    if (interrupted) return 130;
-    if (runtime_error) return DEM_EXIT_RUNTIME;
-    return n_failed ? 1 : 0;
+    free(paths);
+    return status;
 }
 
 /* ---- the command line ----------------------------------------------------- */

@@ -13,7 +13,10 @@
  *                                            ; results.csv quantities, optional)
  *             quick_stride = 2               ; --quick: every k-th value (default 1)
  *             quick_t_end  = 0.4             ; --quick: run.t_end (s, default 0.4)
- *             calibrate_critical_length = 0.15  ; Table 3 '*': recorded only
+ *             calibrate_critical_length = 0.15  ; Table 3 '*': a_c target (m) of
+ *                                            ; a calibration of sigma_c^WL per run
+ *             calibrate_tolerance = 0.02     ; its relative bracket width (default 0.02)
+ *             calibrate_ignore = key, ...    ; keys left out of the calibrations
  *   [set]     section.key = value ...        ; fixed overrides of every run
  *   [vary]    section.key = v1, v2, ...      ; one or two keys; two make a grid
  *                                            ; (first key outer, second inner)
@@ -43,12 +46,22 @@
  * key are removed and
  *     bin/pst run BASE --out DIR/<id> --threads 1 --quiet --set ...
  * is started (stdout and stderr to DIR/<id>/pst.log), at most `jobs` at once.
+ * With calibrate_critical_length = A, each distinct list (minus the
+ * calibrate_ignore keys) is first calibrated by
+ *     bin/pst calibrate critical-length BASE --target A --tolerance T --threads 1 --set ...
+ * (stdout to DIR/calibration/<key>.json, stderr to <key>.log; skipped when the
+ * .json exists) and weak_layer.compressive_strength=<its value> is appended to
+ * the runs' lists before their keys are made.  Calibrations share the `jobs`
+ * slots with the runs and start first; a run waits only for its own.  A failed
+ * calibration fails its runs (with its message), not the others.
  * key.txt is written only after the child exited 0.  A failed run is reported
  * on stderr (id, exit status, the last line of its log) and does not stop the
  * others.  Then DIR/results.csv (atomically) has one row per run: id, the
  * varied values, the derived values, the quantities of summary.json's
- * "analysis" object ("nan" when null or missing) and a status (ok, skipped,
- * failed, missing); DIR/plan.txt lists every run's key and command.
+ * "analysis" object ("nan" when null or missing), a status (ok, skipped,
+ * failed, missing), the weak layer's strength used (wl_compressive_strength_pa)
+ * and a message (why it failed); DIR/plan.txt lists every calibration's and
+ * run's key and command.
  * SIGINT stops launching, waits for the running children and still writes
  * results.csv; sweep_run then returns 130.
  */
@@ -67,6 +80,7 @@
 /* [set] + varied + derived + quick + --set */
 #define SWEEP_MAX_ARGS (SWEEP_MAX_SETS + SWEEP_MAX_AXES + SWEEP_MAX_DERIVED + 1 + SWEEP_MAX_EXTRA)
 #define SWEEP_TEXT 160
+#define SWEEP_MAX_IGNORE 8
 
 enum { SWEEP_DERIVE_NONE = 0, SWEEP_DERIVE_E = 1, SWEEP_DERIVE_E_SIGMA_T = 2 };
 
@@ -82,6 +96,9 @@ typedef struct {
     int quick_stride;                       /* >= 1 */
     double quick_t_end;                     /* s */
     double calibrate_critical_length;       /* m; NaN when not given */
+    double calibrate_tolerance;             /* relative width on sigma_c^WL (default 0.02) */
+    int n_cal_ignore;                       /* calibrate_ignore: keys left out of */
+    char cal_ignore[SWEEP_MAX_IGNORE][64];  /* a calibration's list and key */
     int n_set;
     char set[SWEEP_MAX_SETS][SWEEP_TEXT];   /* "section.key=value" */
     int n_axes;
@@ -118,6 +135,8 @@ typedef struct {
     int quick;
     int progress;         /* 0: a line per finished run when stderr is a terminal;
                            * > 0: always; < 0: never */
+    const char *calibrator; /* NULL: pst; the program run as `CALIBRATOR calibrate critical-length ...`
+                             * for calibrate_critical_length (a hook for tests: a fake calibration) */
     int n_sets;           /* --set section.key=value, appended to every run's list */
     const char *const *sets;
 } SweepOptions;
