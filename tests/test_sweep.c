@@ -6,7 +6,7 @@
  *     --quick's stride (indices 0, k, 2k, ... and the last; ids of the full
  *     expansion kept), the values derived from density (SPEC 5: E and
  *     sigma_t at rho = 250, thickness_table with interpolation, a density
- *     outside the table);
+ *     outside the table), wl_strength_over_load from the list or the scene;
  *   - pst sweep --set: last in every run's list, seen by the derivations,
  *     refused for unknown keys, values out of range, varied or derived keys;
  *   - parse errors: each names the file, the line and the key;
@@ -376,6 +376,63 @@ static void test_derive_thickness_table(void **state)
     free(path);
 }
 
+/* [derive] wl_strength_over_load = K: sigma_c^WL = K rho g D cos(psi), each
+ * from the run's list (set, varied, derived by thickness_table) or else the
+ * base scene; values computed by hand with g = 9.81 m/s^2. */
+static void test_derive_wl_strength(void **state)
+{
+    (void)state;
+    static Sweep s;
+    SweepPlan plan;
+    /* rho, psi set, D varied: 2 * 200 * 9.81 * D * cos(30 deg) */
+    parse_expand("load1.ini",
+                 "[sweep]\nname = l1\nbase = params/pst_default.ini\n"
+                 "[set]\nslab.density = 200\ngeometry.slope_deg = 30\n"
+                 "[vary]\nslab.thickness = 0.2, 0.5\n"
+                 "[derive]\nwl_strength_over_load = 2\n",
+                 0, &s, &plan);
+    assert_int_equal(plan.n, 2);
+    assert_int_equal(plan.run[0].n_derived, 1);
+    assert_string_equal(plan.run[0].derived_key[0], "weak_layer.compressive_strength");
+    assert_int_equal(strncmp(plan.run[0].arg[3], "weak_layer.compressive_strength=", 32), 0);
+    tu_assert_close(strtod(plan.run[0].arg[3] + 32, NULL), 679.65673689, 1e-9, 0.0);
+    tu_assert_close(strtod(plan.run[1].derived[0], NULL), 1699.14184223, 1e-9, 0.0);
+    sweep_plan_free(&plan);
+
+    /* D from thickness_table (rho = 150 -> 0.40 m), psi 23: 150 * 9.81 * 0.4 * cos(23 deg) */
+    parse_expand("load2.ini",
+                 "[sweep]\nname = l2\nbase = params/pst_default.ini\n"
+                 "[set]\ngeometry.slope_deg = 23\n"
+                 "[vary]\nslab.density = 150\n"
+                 "[derive]\nthickness_table = 100:0.30, 200:0.50\nwl_strength_over_load = 1\n",
+                 0, &s, &plan);
+    assert_int_equal(plan.run[0].n_derived, 2);
+    assert_string_equal(plan.run[0].derived_key[1], "weak_layer.compressive_strength");
+    tu_assert_close(strtod(plan.run[0].derived[1], NULL), 541.80915674, 1e-9, 0.0);
+    sweep_plan_free(&plan);
+
+    /* rho from the run, D and psi from the base scene (D = 0.3 m, psi = 60 deg):
+     * 1.5 * 100 * 9.81 * 0.3 * 0.5 = 220.725; and all three from the scene
+     * (rho = 120): 264.87 */
+    char *scene = tu_write_temp(g_dir, "load_scene.ini",
+                                "[slab]\ndensity = 120\nthickness = 0.3\n[geometry]\nslope_deg = 60\n");
+    char text[2 * PATH_LEN];
+    snprintf(text, sizeof text, "[sweep]\nname = l3\nbase = %s\n[vary]\nslab.density = 100\n"
+                                "[derive]\nwl_strength_over_load = 1.5\n", scene);
+    parse_expand("load3.ini", text, 0, &s, &plan);
+    tu_assert_close(strtod(plan.run[0].derived[0], NULL), 220.725, 1e-12, 0.0);
+    sweep_plan_free(&plan);
+    snprintf(text, sizeof text, "[sweep]\nname = l4\nbase = %s\n[vary]\nsaw.speed = 1, 2\n"
+                                "[derive]\nwl_strength_over_load = 1.5\n", scene);
+    parse_expand("load4.ini", text, 0, &s, &plan);
+    assert_int_equal(plan.n, 2);
+    tu_assert_close(strtod(plan.run[1].derived[0], NULL), 264.87, 1e-12, 0.0);
+    tu_assert_close(sweep_wl_strength_over_load(1.5, 120.0, 0.3, 60.0), 264.87, 1e-12, 0.0);
+    sweep_plan_free(&plan);
+    unlink(scene);
+    free(scene);
+}
+
 /* pst sweep --set: after everything else (quick's run.t_end too), and seen
  * by the derivations (E from the density given by --set). */
 static void test_extra_sets(void **state)
@@ -504,6 +561,16 @@ static void test_parse_errors(void **state)
                  "(sweep.calibrate_critical_length, line 4) and also fixed in [set]", NULL);
     expect_error("e30.ini", HEAD "calibrate_ignore = slab.tensile_strength, slab.tensile_strenght\n", 4,
                  "sweep.calibrate_ignore: 'slab.tensile_strenght' is not a scene key", NULL);
+    expect_error("e32.ini", HEAD "[set]\nweak_layer.compressive_strength = 750\n[vary]\nslab.density = 100\n"
+                 "[derive]\nwl_strength_over_load = 2\n", 9,
+                 "weak_layer.compressive_strength is derived from the slab's load (line 9) and also fixed in [set] "
+                 "(line 5)", NULL);
+    expect_error("e33.ini", HEAD "calibrate_critical_length = 0.15\n[vary]\nslab.density = 100\n"
+                 "[derive]\nwl_strength_over_load = 2\n", 8,
+                 "derive.wl_strength_over_load and sweep.calibrate_critical_length (line 4) both give "
+                 "weak_layer.compressive_strength", NULL);
+    expect_error("e34.ini", HEAD "[vary]\nslab.density = 100\n[derive]\nwl_strength_over_load = -1\n", 7,
+                 "derive.wl_strength_over_load = -1 is not a number in 0.001 .. 1000", NULL);
     expect_error("e31.ini", HEAD "calibrate_tolerance = 0.7\n", 4, "sweep.calibrate_tolerance = 0.7 is not a number in",
                  "0.5");
     expect_error("e27.ini", HEAD "[vary]\nslab.density = 100, 200, 100\n", 5, "entry 3 = 100 repeats entry 1", NULL);
@@ -1076,6 +1143,7 @@ int main(void)
         cmocka_unit_test(test_quick_stride),
         cmocka_unit_test(test_derive_from_density),
         cmocka_unit_test(test_derive_thickness_table),
+        cmocka_unit_test(test_derive_wl_strength),
         cmocka_unit_test(test_extra_sets),
         cmocka_unit_test(test_calibration_keys),
         cmocka_unit_test(test_parse_errors),

@@ -111,6 +111,11 @@ double sweep_youngs_from_density(double rho) { return 1.873e5 * exp(0.0149 * rho
 
 double sweep_tensile_from_density(double rho) { return 2.4e5 * pow(rho / 917.0, 2.44); }
 
+double sweep_wl_strength_over_load(double k, double rho, double d, double psi_deg)
+{
+    return k * rho * SWEEP_G * d * cos(psi_deg * 3.14159265358979323846 / 180.0);
+}
+
 /* ---- the reader ----------------------------------------------------------- */
 
 static const char *const SECTIONS[] = { "sweep", "set", "vary", "derive" };
@@ -125,7 +130,7 @@ static const char *const SWEEP_KEYS[] = { "name", "base", "title", "figure", "me
 #define N_SWEEP_KEYS (sizeof SWEEP_KEYS / sizeof SWEEP_KEYS[0])
 enum { SK_CALIBRATE = 7 }; /* index of calibrate_critical_length in SWEEP_KEYS */
 static const char WL_STRENGTH[] = "weak_layer.compressive_strength"; /* what a calibration gives */
-static const char KNOWN_DERIVE_KEYS[] = "from_density, thickness_table";
+static const char KNOWN_DERIVE_KEYS[] = "from_density, thickness_table, wl_strength_over_load";
 
 /* Quantities read from summary.json's "analysis" object (a dot descends). */
 static const char *const QUANTITIES[] = {
@@ -142,7 +147,7 @@ typedef struct {
     Msg *m;
     int line, failed, fail_line, read_errno;
     /* lines where things were given, for later messages (0: not given) */
-    int line_name, line_base, line_measure, line_from_density, line_table;
+    int line_name, line_base, line_measure, line_from_density, line_table, line_over_load;
     int line_set[SWEEP_MAX_SETS], line_axis[SWEEP_MAX_AXES];
     int line_sweep_key[N_SWEEP_KEYS];
     Params scratch; /* for checking [set] and [vary] values */
@@ -459,6 +464,17 @@ static int on_derive_key(Reader *r, const char *name, const char *value)
         if (!value[0]) return fail_here(r, "derive.thickness_table = (empty): allowed density:thickness list");
         return parse_table(r, value);
     }
+    if (!strcmp(name, "wl_strength_over_load")) {
+        if (r->line_over_load)
+            return fail_here(r, "derive.wl_strength_over_load is given twice (first at line %d)", r->line_over_load);
+        r->line_over_load = r->line;
+        char *end;
+        s->wl_strength_over_load = strtod(value, &end);
+        if (end == value || *end != '\0' || !(s->wl_strength_over_load >= 1e-3 && s->wl_strength_over_load <= 1e3))
+            return fail_here(r, "derive.wl_strength_over_load = %s is not a number in 0.001 .. 1000 (the ratio "
+                             "sigma_c^WL / (rho g D cos psi))", value[0] ? value : "(empty)");
+        return 1;
+    }
     return fail_here(r, "unknown key '%s' in section [derive]; known keys: %s", name, KNOWN_DERIVE_KEYS);
 }
 
@@ -508,7 +524,7 @@ static int axis_index(const Sweep *s, const char *key)
     return -1;
 }
 
-enum { DERIVE_BY_RULE, DERIVE_BY_TABLE }; /* from_density, thickness_table */
+enum { DERIVE_BY_RULE, DERIVE_BY_TABLE, DERIVE_BY_LOAD }; /* from_density, thickness_table, wl_strength_over_load */
 
 /* The keys [derive] adds to every run, in the order they are added, and the
  * [derive] entry adding each; returns their number. */
@@ -518,6 +534,7 @@ static int derived_keys(const Sweep *s, const char *key[SWEEP_MAX_DERIVED], int 
     if (s->from_density != SWEEP_DERIVE_NONE) { key[n] = "slab.youngs_modulus"; rule[n++] = DERIVE_BY_RULE; }
     if (s->from_density == SWEEP_DERIVE_E_SIGMA_T) { key[n] = "slab.tensile_strength"; rule[n++] = DERIVE_BY_RULE; }
     if (s->n_table > 0) { key[n] = "slab.thickness"; rule[n++] = DERIVE_BY_TABLE; }
+    if (isfinite(s->wl_strength_over_load)) { key[n] = WL_STRENGTH; rule[n++] = DERIVE_BY_LOAD; }
     return n;
 }
 
@@ -546,16 +563,23 @@ static int finish_checks(Reader *r, const char *root)
     const char *derived[SWEEP_MAX_DERIVED];
     int rule[SWEEP_MAX_DERIVED], lines[SWEEP_MAX_DERIVED];
     const int nd = derived_keys(s, derived, rule);
-    for (int d = 0; d < nd; d++) lines[d] = rule[d] == DERIVE_BY_TABLE ? r->line_table : r->line_from_density;
-    if (nd > 0 && axis_index(s, "slab.density") < 0 && set_index(s, "slab.density") < 0) {
+    const int line_of_rule[] = { r->line_from_density, r->line_table, r->line_over_load };
+    for (int d = 0; d < nd; d++) lines[d] = line_of_rule[rule[d]];
+    /* the density rules need a density of the sweep's own; the load's may come from the scene */
+    if (nd > 0 && rule[0] != DERIVE_BY_LOAD && axis_index(s, "slab.density") < 0 && set_index(s, "slab.density") < 0) {
         msg_add(m, "%s:%d: [derive] needs slab.density in [vary] or [set]", r->path, lines[0]);
+        return 1;
+    }
+    if (r->line_over_load && isfinite(s->calibrate_critical_length)) {
+        msg_add(m, "%s:%d: derive.wl_strength_over_load and sweep.calibrate_critical_length (line %d) both give %s",
+                r->path, r->line_over_load, r->line_sweep_key[SK_CALIBRATE], WL_STRENGTH);
         return 1;
     }
     for (int d = 0; d < nd; d++) {
         int k = set_index(s, derived[d]), a = axis_index(s, derived[d]);
         if (k >= 0 || a >= 0) {
-            msg_add(m, "%s:%d: %s is derived from slab.density (line %d) and also %s (line %d)", r->path,
-                    lines[d], derived[d], lines[d], k >= 0 ? "fixed in [set]" : "varied in [vary]",
+            msg_add(m, "%s:%d: %s is derived from %s (line %d) and also %s (line %d)", r->path, lines[d],
+                    derived[d], rule[d] == DERIVE_BY_LOAD ? "the slab's load" : "slab.density", lines[d], k >= 0 ? "fixed in [set]" : "varied in [vary]",
                     k >= 0 ? r->line_set[k] : r->line_axis[a]);
             return 1;
         }
@@ -569,12 +593,11 @@ static int finish_checks(Reader *r, const char *root)
             return 1;
         }
     }
-    char base[PATHLEN];
-    resolve_base(s, root, base, sizeof base);
-    FILE *f = fopen(base, "r");
+    resolve_base(s, root, s->base_path, sizeof s->base_path);
+    FILE *f = fopen(s->base_path, "r");
     if (!f) {
         msg_add(m, "%s:%d: sweep.base = %s: cannot open scene file '%s': %s", r->path, r->line_base, s->base,
-                base, strerror(errno));
+                s->base_path, strerror(errno));
         return 1;
     }
     fclose(f);
@@ -588,6 +611,7 @@ int sweep_parse(Sweep *s, const char *path, const char *root, char *err, size_t 
     s->quick_stride = 1;
     s->quick_t_end = 0.4;
     s->calibrate_critical_length = NAN;
+    s->wl_strength_over_load = NAN;
     s->calibrate_tolerance = 0.02; /* looser than pst calibrate's 0.01: a sweep calibrates many times */
     snprintf(s->path, sizeof s->path, "%s", path);
     FILE *f = fopen(path, "r");
@@ -737,6 +761,36 @@ static int table_thickness(const Sweep *s, double rho, double *d)
     return 1;
 }
 
+/* This run's value of key (section.key) as a number: from its list, else
+ * the base scene's. */
+static double run_number(const Sweep *s, const SweepRun *run, const char *key, double scene_value)
+{
+    const char *v = run_value(s, run, key);
+    return v ? strtod(v, NULL) : scene_value;
+}
+
+/* [derive] wl_strength_over_load for this run: K rho g D cos(psi) (Pa). */
+static double run_wl_strength(const Sweep *s, const SweepRun *run, const Params *scene)
+{
+    const double rho = run_number(s, run, "slab.density", scene->slab_density);
+    const double d = run_number(s, run, "slab.thickness", scene->slab_thickness);
+    const double psi = run_number(s, run, "geometry.slope_deg", scene->geometry_slope_deg);
+    return sweep_wl_strength_over_load(s->wl_strength_over_load, rho, d, psi);
+}
+
+/* The base scene (defaults, then the file), for the values no run gives;
+ * NULL with a message if it cannot be read. */
+static Params *read_scene(const Sweep *s, Msg *m)
+{
+    Params *scene = dem_malloc(sizeof *scene);
+    char why[1024];
+    params_defaults(scene);
+    if (params_read_file(scene, s->base_path, why, sizeof why) == 0) return scene;
+    msg_add(m, "%s: sweep.base: %s", s->path, why);
+    free(scene);
+    return NULL;
+}
+
 int sweep_expand(const Sweep *s, int quick, SweepPlan *plan, char *err, size_t errlen)
 {
     Msg m = msg_begin(err, errlen);
@@ -744,6 +798,8 @@ int sweep_expand(const Sweep *s, int quick, SweepPlan *plan, char *err, size_t e
     plan->run = NULL;
     int n0 = s->n_axes > 0 ? s->axis[0].n : 1;
     int n1 = s->n_axes > 1 ? s->axis[1].n : 1;
+    Params *scene = NULL;
+    if (isfinite(s->wl_strength_over_load) && !(scene = read_scene(s, &m))) return 1;
     plan->run = dem_calloc((size_t)(n0 * n1), sizeof *plan->run);
     int stride = s->quick_stride > 0 ? s->quick_stride : 1;
     for (int i0 = 0; i0 < n0; i0++) {
@@ -769,10 +825,12 @@ int sweep_expand(const Sweep *s, int quick, SweepPlan *plan, char *err, size_t e
                     msg_add(&m, "%s: run %s: slab.density = %g is outside derive.thickness_table (%g .. %g kg/m^3)",
                             s->path, run->id, rho, s->table_rho[0], s->table_rho[s->n_table - 1]);
                     sweep_plan_free(plan);
+                    free(scene);
                     return 1;
                 }
                 add_derived(run, "slab.thickness", d);
             }
+            if (scene) add_derived(run, WL_STRENGTH, run_wl_strength(s, run, scene));
             if (quick) {
                 char v[32];
                 format_exact(v, sizeof v, s->quick_t_end);
@@ -781,6 +839,7 @@ int sweep_expand(const Sweep *s, int quick, SweepPlan *plan, char *err, size_t e
             for (int k = 0; k < s->n_extra; k++) snprintf(run->arg[run->n_args++], SWEEP_TEXT, "%s", s->extra[k]);
         }
     }
+    free(scene);
     return 0;
 }
 
@@ -1562,15 +1621,15 @@ static void runner_free(Runner *R)
     free(R->cal_of);
     free(R->state);
     free(R->message);
+    free((Params *)R->scene);
 }
 
 /* Everything but the jobs themselves: bad input (2) or a run-time failure (3)
  * with a message in err, or 0. */
-static int runner_prepare(Runner *R, const char *file, const SweepOptions *o, Sweep *s, Params *scene,
-                          char *paths, char *err, size_t errlen)
+static int runner_prepare(Runner *R, const char *file, const SweepOptions *o, Sweep *s, char *paths, char *err,
+                          size_t errlen)
 {
-    char *pst = paths, *calibrator = paths + PATHLEN, *root = paths + 2 * PATHLEN, *base = paths + 3 * PATHLEN,
-         *out = paths + 4 * PATHLEN;
+    char *pst = paths, *calibrator = paths + PATHLEN, *root = paths + 2 * PATHLEN, *out = paths + 3 * PATHLEN;
     Msg m = msg_begin(err, errlen);
     if (find_pst(o, pst, PATHLEN) || access(pst, X_OK) != 0) {
         msg_add(&m, "cannot find the pst program (looked for '%s')", o->pst ? o->pst : pst);
@@ -1586,9 +1645,9 @@ static int runner_prepare(Runner *R, const char *file, const SweepOptions *o, Sw
     if (sweep_parse(s, file, root, err, errlen) || add_sets(s, o, err, errlen) ||
         sweep_expand(s, o->quick, R->plan, err, errlen))
         return DEM_EXIT_BADINPUT;
-    resolve_base(s, root, base, PATHLEN);
-    params_defaults(scene);
-    if (params_read_file(scene, base, err, errlen)) return DEM_EXIT_BADINPUT;
+    const char *base = s->base_path;
+    Params *scene = read_scene(s, &m);
+    if (!scene) return DEM_EXIT_BADINPUT;
     if (o->out_dir) copy_text(out, PATHLEN, o->out_dir);
     else snprintf(out, PATHLEN, "runs/sweeps/%.200s%s", s->name, o->quick ? "-quick" : "");
     *R = (Runner){ .s = s, .plan = R->plan, .pst = pst, .calibrator = calibrator, .base = base, .out = out,
@@ -1610,12 +1669,11 @@ static int runner_prepare(Runner *R, const char *file, const SweepOptions *o, Sw
 int sweep_run(const char *file, const SweepOptions *o)
 {
     char err[2048];
-    char *paths = dem_malloc(5 * PATHLEN);
+    char *paths = dem_malloc(4 * PATHLEN);
     Sweep *s = dem_malloc(sizeof *s);
-    Params *scene = dem_malloc(sizeof *scene);
     SweepPlan plan = { 0, NULL };
     Runner R = { .plan = &plan };
-    int status = runner_prepare(&R, file, o, s, scene, paths, err, sizeof err);
+    int status = runner_prepare(&R, file, o, s, paths, err, sizeof err);
     if (status == 0) {
         plan_write(&R, o->quick);
         const double t_start = now_s();
@@ -1644,7 +1702,6 @@ int sweep_run(const char *file, const SweepOptions *o)
     }
     runner_free(&R);
     sweep_plan_free(&plan);
-    free(scene);
     free(s);
     free(paths);
     return status;

@@ -24,6 +24,8 @@
  *                                            ; (SPEC 5); "scapozza": E only
  *             thickness_table = 100:0.30, 150:0.40, ...  ; slab.thickness from
  *                                            ; slab.density (linear in between)
+ *             wl_strength_over_load = K      ; weak_layer.compressive_strength =
+ *                                            ; K rho g D cos(psi), g = 9.81 m/s^2
  *
  * Every [set] and [vary] value is checked against the parameter table when the
  * file is read (unknown key, value out of range: file, line and key named);
@@ -75,12 +77,13 @@
 #define SWEEP_MAX_VALUES 64
 #define SWEEP_MAX_SETS 48
 #define SWEEP_MAX_TABLE 32
-#define SWEEP_MAX_DERIVED 3
+#define SWEEP_MAX_DERIVED 4
 #define SWEEP_MAX_EXTRA 16                  /* --set options of pst sweep */
 /* [set] + varied + derived + quick + --set */
 #define SWEEP_MAX_ARGS (SWEEP_MAX_SETS + SWEEP_MAX_AXES + SWEEP_MAX_DERIVED + 1 + SWEEP_MAX_EXTRA)
 #define SWEEP_TEXT 160
 #define SWEEP_MAX_IGNORE 8
+#define PATH_MAX_SWEEP 4096
 
 enum { SWEEP_DERIVE_NONE = 0, SWEEP_DERIVE_E = 1, SWEEP_DERIVE_E_SIGMA_T = 2 };
 
@@ -92,6 +95,7 @@ typedef struct {
 
 typedef struct {
     char path[1024];                        /* the sweep file */
+    char base_path[PATH_MAX_SWEEP];         /* base resolved against the root */
     char name[64], base[1024], title[256], figure[32], measure[64];
     int quick_stride;                       /* >= 1 */
     double quick_t_end;                     /* s */
@@ -106,6 +110,7 @@ typedef struct {
     int from_density;                       /* SWEEP_DERIVE_* */
     int n_table;                            /* thickness_table, ascending in rho */
     double table_rho[SWEEP_MAX_TABLE], table_d[SWEEP_MAX_TABLE];
+    double wl_strength_over_load;           /* K of [derive] wl_strength_over_load; NaN: none */
     int n_extra;                            /* pst sweep --set, see sweep_add_set() */
     char extra[SWEEP_MAX_EXTRA][SWEEP_TEXT];
 } Sweep;
@@ -155,6 +160,11 @@ int sweep_add_set(Sweep *s, const char *assignment, char *err, size_t errlen);
  * Returns nonzero with a message (e.g. a density outside thickness_table). */
 int sweep_expand(const Sweep *s, int quick, SweepPlan *plan, char *err, size_t errlen);
 void sweep_plan_free(SweepPlan *plan);
+
+/* K rho g D cos(psi) (Pa): [derive] wl_strength_over_load, the weak layer's
+ * strength as K times the slab's normal load (rho kg/m^3, D m, psi deg). */
+#define SWEEP_G 9.81
+double sweep_wl_strength_over_load(double k, double rho, double d, double psi_deg);
 
 /* The derived values of SPEC 5: E = 1.873e5 exp(0.0149 rho) Pa and
  * sigma_t = 2.4e5 (rho / 917)^2.44 Pa. */
