@@ -8,6 +8,7 @@
  */
 #include "params.h"
 #include "error.h"
+#include "inifile.h"
 
 #include <ini.h>
 
@@ -430,52 +431,21 @@ void params_defaults(Params *p)
 
 /* ---- scene files ---------------------------------------------------------- */
 
-/* State shared by the line reader and the inih handler.  inih (as built by
- * Debian) does not pass line numbers to handlers, so the reader counts lines;
- * inih calls the reader once per line, so both counts agree. */
+/* State shared by the line reader and the inih handler (lines counted by
+ * inifile.h's layer). */
 typedef struct {
-    FILE *f;
+    IniLines in;
     const char *path;
     Params *p;
     Msg *m;
-    int line;      /* line inih is working on */
     int failed;    /* a message is in m; feed no more lines */
     int fail_line; /* line of that message */
-    int read_errno;
 } SceneReader;
 
 static void reader_fail(SceneReader *r)
 {
     r->failed = 1;
-    r->fail_line = r->line;
-}
-
-/* fgets stopped without a newline: either end of file or a line that does not
- * fit inih's buffer (which inih would split into bogus extra lines). */
-static int line_complete(const char *s, FILE *f)
-{
-    size_t n = strlen(s);
-    if (n > 0 && s[n - 1] == '\n') return 1;
-    int c = getc(f);
-    if (c == EOF) return 1;
-    ungetc(c, f);
-    return 0;
-}
-
-/* Leading blanks are dropped before inih sees the line: inih treats an
- * indented line after a key as a configparser continuation line, which would
- * turn an indented "key = value" into part of the previous key's value. */
-static void drop_indent(char *s)
-{
-    size_t k = strspn(s, " \t");
-    if (k) memmove(s, s + k, strlen(s + k) + 1);
-}
-
-static void drop_bom(char *s)
-{
-    static const char bom[] = "\xEF\xBB\xBF";
-    size_t n = strlen(s);
-    if (n >= 3 && memcmp(s, bom, 3) == 0) memmove(s, s + 3, n - 2);
+    r->fail_line = r->in.line;
 }
 
 /* inih calls the handler only for keys, so a misspelt section without keys
@@ -488,7 +458,7 @@ static void check_section_header(SceneReader *r, const char *s)
     if (!close) return;
     size_t n = (size_t)(close - (s + 1));
     if (section_known_n(s + 1, n)) return;
-    msg_add(r->m, "%s:%d: unknown section [%.*s]; known sections: ", r->path, r->line, (int)n,
+    msg_add(r->m, "%s:%d: unknown section [%.*s]; known sections: ", r->path, r->in.line, (int)n,
             s + 1);
     msg_known_sections(r->m);
     reader_fail(r);
@@ -498,18 +468,12 @@ static char *read_line(char *str, int num, void *stream)
 {
     SceneReader *r = stream;
     if (r->failed) return NULL;
-    if (!fgets(str, num, r->f)) {
-        if (ferror(r->f)) r->read_errno = errno;
-        return NULL;
-    }
-    r->line++;
-    if (!line_complete(str, r->f)) {
-        msg_add(r->m, "%s:%d: line is longer than %d characters", r->path, r->line, num - 2);
+    const int got = ini_next_line(&r->in, str, num);
+    if (got == INI_TOO_LONG) {
+        msg_add(r->m, "%s:%d: line is longer than %d characters", r->path, r->in.line, num - 2);
         reader_fail(r);
-        return NULL;
     }
-    if (r->line == 1) drop_bom(str);
-    drop_indent(str);
+    if (got != INI_LINE) return NULL;
     if (str[0] == '[') check_section_header(r, str);
     return r->failed ? NULL : str;
 }
@@ -519,10 +483,10 @@ static char *read_line(char *str, int num, void *stream)
 static int on_entry(void *user, const char *section, const char *name, const char *value)
 {
     SceneReader *r = user;
-    Where w = { r->path, r->line, NULL };
+    Where w = { r->path, r->in.line, NULL };
     if (section[0] == '\0') {
         msg_add(r->m, "%s:%d: key outside any section: '%s' comes before the first [section] header",
-                r->path, r->line, name);
+                r->path, r->in.line, name);
         reader_fail(r);
         return 0;
     }
@@ -543,22 +507,10 @@ static void strip_trailing_space(char *s)
  * so the user sees what was wrong with it. */
 static void msg_syntax_error(SceneReader *r, int line)
 {
-    char *text = NULL;
-    size_t cap = 0;
-    ssize_t got = -1;
-    rewind(r->f);
-    for (int i = 0; i < line; i++)
-        if ((got = getline(&text, &cap, r->f)) < 0) break;
-    const char *shown = "";
-    if (got >= 0) {
-        strip_trailing_space(text);
-        shown = text + strspn(text, " \t");
-    }
+    char text[1024];
+    ini_syntax_error(r->in.f, r->path, line, text, sizeof text);
     msg_clear(r->m);
-    msg_add(r->m, "%s:%d: syntax error: ", r->path, line);
-    if (shown[0] == '[') msg_add(r->m, "'%s' has no closing ']'", shown);
-    else msg_add(r->m, "'%s' is neither a [section] header nor key = value", shown);
-    free(text);
+    msg_add(r->m, "%s", text);
 }
 
 /* inih keeps going after a line it cannot parse and returns the first such
@@ -570,8 +522,8 @@ static int finish_read(SceneReader *r, int ret)
         return 1;
     }
     if (r->failed) return 1;
-    if (r->read_errno) {
-        msg_add(r->m, "cannot read scene file '%s': %s", r->path, strerror(r->read_errno));
+    if (r->in.read_errno) {
+        msg_add(r->m, "cannot read scene file '%s': %s", r->path, strerror(r->in.read_errno));
         return 1;
     }
     if (ret != 0) {
@@ -591,7 +543,7 @@ int params_read_file(Params *p, const char *path, char *err, size_t errlen)
     }
     /* Parse into a copy so a bad file leaves *p untouched. */
     Params work = *p;
-    SceneReader r = { .f = f, .path = path, .p = &work, .m = &m };
+    SceneReader r = { .in = { .f = f }, .path = path, .p = &work, .m = &m };
     int ret = ini_parse_stream(read_line, &r, on_entry, &r);
     int status = finish_read(&r, ret);
     fclose(f);

@@ -1,7 +1,7 @@
 /* sweep.c -- see sweep.h.
  *
- * Sections: messages; the sweep-file reader (inih, with a line-counting
- * reader as in src/core/params.c); expansion into runs; keys; the runner
+ * Sections: messages; the sweep-file reader (inih, over the line layer of
+ * src/core/inifile.h shared with the scene reader); expansion into runs; keys; the runner
  * (fork/execv of bin/pst, at most `jobs` children); the summary.json reader
  * and results.csv; the `pst sweep` command line.
  */
@@ -9,6 +9,7 @@
 
 #include "atomic.h"
 #include "error.h"
+#include "inifile.h"
 #include "params.h"
 
 #include <ini.h>
@@ -141,11 +142,11 @@ static const char *const QUANTITIES[] = {
 #define N_QUANTITIES (sizeof QUANTITIES / sizeof QUANTITIES[0])
 
 typedef struct {
-    FILE *f;
+    IniLines in;            /* the lines, counted (inifile.h) */
     const char *path;
     Sweep *s;
     Msg *m;
-    int line, failed, fail_line, read_errno;
+    int failed, fail_line;
     /* lines where things were given, for later messages (0: not given) */
     int line_name, line_base, line_measure, line_from_density, line_table, line_over_load;
     int line_set[SWEEP_MAX_SETS], line_axis[SWEEP_MAX_AXES];
@@ -157,13 +158,13 @@ static void reader_fail(Reader *r)
 {
     if (r->failed) return;
     r->failed = 1;
-    r->fail_line = r->line;
+    r->fail_line = r->in.line;
 }
 
 __attribute__((format(printf, 2, 3)))
 static int fail_here(Reader *r, const char *fmt, ...)
 {
-    msg_add(r->m, "%s:%d: ", r->path, r->line);
+    msg_add(r->m, "%s:%d: ", r->path, r->in.line);
     if (r->m->len + 1 < r->m->cap) {
         va_list ap;
         va_start(ap, fmt);
@@ -176,16 +177,6 @@ static int fail_here(Reader *r, const char *fmt, ...)
     return 0; /* inih: stop this handler with an error */
 }
 
-static int line_complete(const char *s, FILE *f)
-{
-    size_t n = strlen(s);
-    if (n > 0 && s[n - 1] == '\n') return 1;
-    int c = getc(f);
-    if (c == EOF) return 1;
-    ungetc(c, f);
-    return 0;
-}
-
 static int section_index(const char *name, size_t n)
 {
     for (size_t k = 0; k < N_SECTIONS; k++)
@@ -193,33 +184,23 @@ static int section_index(const char *name, size_t n)
     return -1;
 }
 
-/* Lines are fed to inih one by one; indentation is dropped (no continuation
- * lines) and section headers are checked here, since inih reports only keys. */
+/* Lines are fed to inih one by one (inifile.h); section headers are checked
+ * here, since inih reports only keys. */
 static char *read_line(char *str, int num, void *stream)
 {
     Reader *r = stream;
     if (r->failed) return NULL;
-    if (!fgets(str, num, r->f)) {
-        if (ferror(r->f)) r->read_errno = errno;
-        return NULL;
-    }
-    r->line++;
-    if (!line_complete(str, r->f)) {
+    const int got = ini_next_line(&r->in, str, num);
+    if (got == INI_TOO_LONG) {
         msg_add(r->m, "%s:%d: line is longer than %d characters (split the list over two sweep files, "
-                "or shorten the numbers)", r->path, r->line, num - 3);
+                "or shorten the numbers)", r->path, r->in.line, num - 3);
         reader_fail(r);
-        return NULL;
     }
-    if (r->line == 1) {
-        size_t n = strlen(str);
-        if (n >= 3 && memcmp(str, "\xEF\xBB\xBF", 3) == 0) memmove(str, str + 3, n - 2);
-    }
-    size_t k = strspn(str, " \t");
-    if (k) memmove(str, str + k, strlen(str + k) + 1);
+    if (got != INI_LINE) return NULL;
     if (str[0] == '[') {
         const char *close = strchr(str, ']');
         if (close && section_index(str + 1, (size_t)(close - str - 1)) < 0) {
-            msg_add(r->m, "%s:%d: unknown section [%.*s]; known sections: %s", r->path, r->line,
+            msg_add(r->m, "%s:%d: unknown section [%.*s]; known sections: %s", r->path, r->in.line,
                     (int)(close - str - 1), str + 1, KNOWN_SECTIONS);
             reader_fail(r);
             return NULL;
@@ -295,23 +276,23 @@ static int on_sweep_key(Reader *r, const char *name, const char *value)
     if (k < 0) return fail_here(r, "unknown key '%s' in section [sweep]; known keys: %s", name, KNOWN_SWEEP_KEYS);
     if (r->line_sweep_key[k])
         return fail_here(r, "sweep.%s is given twice (first at line %d)", name, r->line_sweep_key[k]);
-    r->line_sweep_key[k] = r->line;
+    r->line_sweep_key[k] = r->in.line;
     switch (k) {
     case 0:
-        r->line_name = r->line;
+        r->line_name = r->in.line;
         if (!value[0] || value[0] == '.' || strspn(value, "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
                                                            "0123456789_.-") != strlen(value))
             return fail_here(r, "sweep.name = %s is not a name (allowed letters, digits, '_', '-', '.'; "
                              "not starting with '.')", value[0] ? value : "(empty)");
         return store_text(r, s->name, 40, name, value);
     case 1:
-        r->line_base = r->line;
+        r->line_base = r->in.line;
         if (!value[0]) return fail_here(r, "sweep.base = (empty) is not a scene file");
         return store_text(r, s->base, sizeof s->base, name, value);
     case 2: return store_text(r, s->title, sizeof s->title, name, value);
     case 3: return store_text(r, s->figure, sizeof s->figure, name, value);
     case 4: {
-        r->line_measure = r->line;
+        r->line_measure = r->in.line;
         for (size_t q = 0; q < N_QUANTITIES; q++)
             if (!strcmp(value, QUANTITIES[q])) return store_text(r, s->measure, sizeof s->measure, name, value);
         char known[512];
@@ -354,7 +335,7 @@ static int on_set_key(Reader *r, const char *name, const char *value)
     a[n] = '=';
     copy_text(a + n + 1, sizeof a - n - 1, value);
     if (!check_assignment(r, a, "")) return 0;
-    r->line_set[s->n_set] = r->line;
+    r->line_set[s->n_set] = r->in.line;
     copy_text(s->set[s->n_set++], SWEEP_TEXT, a);
     return 1;
 }
@@ -396,7 +377,7 @@ static int on_vary_key(Reader *r, const char *name, const char *value)
         if (!comma) break;
         p = comma + 1;
     }
-    r->line_axis[s->n_axes++] = r->line;
+    r->line_axis[s->n_axes++] = r->in.line;
     return 1;
 }
 
@@ -448,7 +429,7 @@ static int on_derive_key(Reader *r, const char *name, const char *value)
     if (!strcmp(name, "from_density")) {
         if (r->line_from_density)
             return fail_here(r, "derive.from_density is given twice (first at line %d)", r->line_from_density);
-        r->line_from_density = r->line;
+        r->line_from_density = r->in.line;
         if (!strcasecmp(value, "scapozza_sigrist")) s->from_density = SWEEP_DERIVE_E_SIGMA_T;
         else if (!strcasecmp(value, "scapozza")) s->from_density = SWEEP_DERIVE_E;
         else if (!strcasecmp(value, "none")) s->from_density = SWEEP_DERIVE_NONE;
@@ -460,14 +441,14 @@ static int on_derive_key(Reader *r, const char *name, const char *value)
     if (!strcmp(name, "thickness_table")) {
         if (r->line_table)
             return fail_here(r, "derive.thickness_table is given twice (first at line %d)", r->line_table);
-        r->line_table = r->line;
+        r->line_table = r->in.line;
         if (!value[0]) return fail_here(r, "derive.thickness_table = (empty): allowed density:thickness list");
         return parse_table(r, value);
     }
     if (!strcmp(name, "wl_strength_over_load")) {
         if (r->line_over_load)
             return fail_here(r, "derive.wl_strength_over_load is given twice (first at line %d)", r->line_over_load);
-        r->line_over_load = r->line;
+        r->line_over_load = r->in.line;
         char *end;
         s->wl_strength_over_load = strtod(value, &end);
         if (end == value || *end != '\0' || !(s->wl_strength_over_load >= 1e-3 && s->wl_strength_over_load <= 1e3))
@@ -493,19 +474,10 @@ static int on_entry(void *user, const char *section, const char *name, const cha
 
 static void msg_syntax_error(Reader *r, int line)
 {
-    char *text = NULL;
-    size_t cap = 0;
-    ssize_t got = -1;
-    rewind(r->f);
-    for (int i = 0; i < line; i++)
-        if ((got = getline(&text, &cap, r->f)) < 0) break;
-    const char *shown = "";
-    if (got >= 0) shown = trim(text);
+    char text[1024];
+    ini_syntax_error(r->in.f, r->path, line, text, sizeof text);
     msg_clear(r->m);
-    msg_add(r->m, "%s:%d: syntax error: ", r->path, line);
-    if (shown[0] == '[') msg_add(r->m, "'%s' has no closing ']'", shown);
-    else msg_add(r->m, "'%s' is neither a [section] header nor key = value", shown);
-    free(text);
+    msg_add(r->m, "%s", text);
 }
 
 /* Index of the [set] entry for key (section.key), or -1. */
@@ -620,7 +592,7 @@ int sweep_parse(Sweep *s, const char *path, const char *root, char *err, size_t 
         return 1;
     }
     Reader *r = dem_calloc(1, sizeof *r);
-    r->f = f;
+    r->in.f = f;
     r->path = path;
     r->s = s;
     r->m = &m;
@@ -632,8 +604,8 @@ int sweep_parse(Sweep *s, const char *path, const char *root, char *err, size_t 
         status = 1;
     } else if (r->failed) {
         status = 1;
-    } else if (r->read_errno) {
-        msg_add(&m, "cannot read sweep file '%s': %s", path, strerror(r->read_errno));
+    } else if (r->in.read_errno) {
+        msg_add(&m, "cannot read sweep file '%s': %s", path, strerror(r->in.read_errno));
         status = 1;
     } else if (ret != 0) {
         msg_add(&m, "%s: out of memory while parsing", path);
