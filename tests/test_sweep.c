@@ -671,7 +671,9 @@ typedef struct {
     char *err; /* what sweep_run wrote to stderr */
 } Outcome;
 
-static Outcome run_sweep_with(const char *file, const char *out, int jobs, const char *const *sets, int n_sets)
+/* sweep_run with stderr captured; calibrator NULL: bin/pst. */
+static Outcome run_sweep_with(const char *file, const char *out, int jobs, const char *const *sets, int n_sets,
+                              const char *calibrator)
 {
     char log[PATH_LEN];
     snprintf(log, sizeof log, "%s/stderr.txt", g_dir);
@@ -691,6 +693,7 @@ static Outcome run_sweep_with(const char *file, const char *out, int jobs, const
     o.progress = 1;
     o.sets = sets;
     o.n_sets = n_sets;
+    o.calibrator = calibrator;
     Outcome r;
     r.status = sweep_run(file, &o);
     fflush(stderr);
@@ -702,7 +705,7 @@ static Outcome run_sweep_with(const char *file, const char *out, int jobs, const
     return r;
 }
 
-static Outcome run_sweep(const char *file, const char *out, int jobs) { return run_sweep_with(file, out, jobs, NULL, 0); }
+static Outcome run_sweep(const char *file, const char *out, int jobs) { return run_sweep_with(file, out, jobs, NULL, 0, NULL); }
 
 /* Column col (0-based) of results.csv row `row` (0: the header). */
 static void csv_cell(const char *csv, int row, int col, char *buf, size_t n)
@@ -908,7 +911,7 @@ static void test_runner_extra_sets(void **state)
     char *file = write_sweep("extra_run.ini", "[sweep]\nname = xs\nbase = params/pst_default.ini\n" TINY_SET
                                               "[vary]\nslab.density = 200, 250\n");
     const char *speed2[] = { "saw.speed=2" }, *speed3[] = { "saw.speed=3" }, *typo[] = { "saw.sped=3" };
-    Outcome r = run_sweep_with(file, out, 2, speed2, 1);
+    Outcome r = run_sweep_with(file, out, 2, speed2, 1, NULL);
     if (r.status) print_error("%s", r.err);
     assert_int_equal(r.status, 0);
     free(r.err);
@@ -917,11 +920,11 @@ static void test_runner_extra_sets(void **state)
     assert_non_null(plan);
     tu_assert_contains(plan, "--set 'slab.density=250' --set 'saw.speed=2'\n");
     free(plan);
-    r = run_sweep_with(file, out, 2, speed2, 1);
+    r = run_sweep_with(file, out, 2, speed2, 1, NULL);
     tu_assert_contains(r.err, "sweep xs: 2 runs, 2 skipped (up to date), 0 failed");
     free(r.err);
     /* another --set value: every run stale */
-    r = run_sweep_with(file, out, 2, speed3, 1);
+    r = run_sweep_with(file, out, 2, speed3, 1, NULL);
     assert_int_equal(r.status, 0);
     tu_assert_contains(r.err, "sweep xs: 2 runs, 0 skipped (up to date), 0 failed");
     free(r.err);
@@ -929,7 +932,7 @@ static void test_runner_extra_sets(void **state)
     assert_string_equal(st, "ok ok");
     /* an unknown key: exit 2 naming the option, nothing run */
     remove_tree(out);
-    r = run_sweep_with(file, out, 2, typo, 1);
+    r = run_sweep_with(file, out, 2, typo, 1, NULL);
     assert_int_equal(r.status, 2);
     tu_assert_contains(r.err, "pst: error: --set saw.sped=3: unknown key 'sped' in section [saw]");
     free(r.err);
@@ -1034,23 +1037,11 @@ static void test_runner_failed_calibration(void **state)
                                             "calibrate_ignore = slab.tensile_strength\n" TINY_SET
                                             "[vary]\nslab.density = 200, 300, 250\nslab.tensile_strength = inf, 1e4\n");
     for (int pass = 0; pass < 2; pass++) {
-        fflush(stderr);
-        SweepOptions o;
-        memset(&o, 0, sizeof o);
-        o.out_dir = out;
-        o.pst = g_pst;
-        o.root = g_root;
-        o.calibrator = fake;
-        o.jobs = 2;
-        o.progress = -1;
-        int saved = dup(2), fd = open("/dev/null", O_WRONLY);
-        dup2(fd, 2);
-        close(fd);
-        const int st = sweep_run(file, &o);
-        fflush(stderr);
-        dup2(saved, 2);
-        close(saved);
-        assert_int_equal(st, 1);
+        Outcome r = run_sweep_with(file, out, 2, NULL, 0, fake);
+        assert_int_equal(r.status, 1);
+        tu_assert_contains(r.err, "sweep fc: 3 calibrations, ");
+        tu_assert_contains(r.err, pass ? "2 skipped (up to date), 1 failed" : "0 skipped (up to date), 1 failed");
+        free(r.err);
         /* first pass: 3 calibrations; second: only the failed one again */
         assert_int_equal(file_lines(calls), pass ? 4 : 3);
         statuses(out, buf, sizeof buf);
