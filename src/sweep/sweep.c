@@ -1693,6 +1693,8 @@ static void sweep_usage(FILE *f)
             "quick_stride-th value and shorter runs (run.t_end = quick_t_end, default 0.4 s).\n"
             "--set adds a key to every run's list, last (after --quick's run.t_end); it is part\n"
             "of each run's key, and may not name a key the sweep varies or derives.\n"
+            "A sweep with calibrate_critical_length first runs `pst calibrate critical-length`\n"
+            "per distinct list (cached in DIR/calibration/) and passes its strength on.\n"
             "Exit status: 0 all runs done, 1 some failed, 2 bad input, 3 run-time failure,\n"
             "130 interrupted.\n");
 }
