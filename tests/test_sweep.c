@@ -6,7 +6,9 @@
  *     --quick's stride (indices 0, k, 2k, ... and the last; ids of the full
  *     expansion kept), the values derived from density (SPEC 5: E and
  *     sigma_t at rho = 250, thickness_table with interpolation, a density
- *     outside the table);
+ *     outside the table), wl_strength_over_load from the list or the scene;
+ *   - pst sweep --set: last in every run's list, seen by the derivations,
+ *     refused for unknown keys, values out of range, varied or derived keys;
  *   - parse errors: each names the file, the line and the key;
  *   - FNV-1a 64 test vectors and run keys (same arguments: same key);
  *   - every shipped file params/sweeps/NAME.ini parses and expands;
@@ -14,6 +16,12 @@
  *     "."): results.csv with one row per run, up-to-date runs skipped, stale
  *     ones (deleted key.txt, changed value) rerun; a run that makes bin/pst
  *     exit 2 reported with its id and status while the others complete;
+ *     pst sweep --set in the run keys, a bad one running nothing;
+ *   - calibrate_critical_length: a real calibration on a tiny scene appended
+ *     to the runs' lists, shared by runs differing in an ignored key, skipped
+ *     when up to date; a fake calibrator (SweepOptions.calibrator, a shell
+ *     script) for a failing calibration: its runs fail with its message, the
+ *     others complete, and only it is retried;
  *   - `pst sweep` command-line errors (sweep_main).
  */
 #include "testutil.h"
@@ -368,6 +376,133 @@ static void test_derive_thickness_table(void **state)
     free(path);
 }
 
+/* [derive] wl_strength_over_load = K: sigma_c^WL = K rho g D cos(psi), each
+ * from the run's list (set, varied, derived by thickness_table) or else the
+ * base scene; values computed by hand with g = 9.81 m/s^2. */
+static void test_derive_wl_strength(void **state)
+{
+    (void)state;
+    static Sweep s;
+    SweepPlan plan;
+    /* rho, psi set, D varied: 2 * 200 * 9.81 * D * cos(30 deg) */
+    parse_expand("load1.ini",
+                 "[sweep]\nname = l1\nbase = params/pst_default.ini\n"
+                 "[set]\nslab.density = 200\ngeometry.slope_deg = 30\n"
+                 "[vary]\nslab.thickness = 0.2, 0.5\n"
+                 "[derive]\nwl_strength_over_load = 2\n",
+                 0, &s, &plan);
+    assert_int_equal(plan.n, 2);
+    assert_int_equal(plan.run[0].n_derived, 1);
+    assert_string_equal(plan.run[0].derived_key[0], "weak_layer.compressive_strength");
+    assert_int_equal(strncmp(plan.run[0].arg[3], "weak_layer.compressive_strength=", 32), 0);
+    tu_assert_close(strtod(plan.run[0].arg[3] + 32, NULL), 679.65673689, 1e-9, 0.0);
+    tu_assert_close(strtod(plan.run[1].derived[0], NULL), 1699.14184223, 1e-9, 0.0);
+    sweep_plan_free(&plan);
+
+    /* D from thickness_table (rho = 150 -> 0.40 m), psi 23: 150 * 9.81 * 0.4 * cos(23 deg) */
+    parse_expand("load2.ini",
+                 "[sweep]\nname = l2\nbase = params/pst_default.ini\n"
+                 "[set]\ngeometry.slope_deg = 23\n"
+                 "[vary]\nslab.density = 150\n"
+                 "[derive]\nthickness_table = 100:0.30, 200:0.50\nwl_strength_over_load = 1\n",
+                 0, &s, &plan);
+    assert_int_equal(plan.run[0].n_derived, 2);
+    assert_string_equal(plan.run[0].derived_key[1], "weak_layer.compressive_strength");
+    tu_assert_close(strtod(plan.run[0].derived[1], NULL), 541.80915674, 1e-9, 0.0);
+    sweep_plan_free(&plan);
+
+    /* rho from the run, D and psi from the base scene (D = 0.3 m, psi = 60 deg):
+     * 1.5 * 100 * 9.81 * 0.3 * 0.5 = 220.725; and all three from the scene
+     * (rho = 120): 264.87 */
+    char *scene = tu_write_temp(g_dir, "load_scene.ini",
+                                "[slab]\ndensity = 120\nthickness = 0.3\n[geometry]\nslope_deg = 60\n");
+    char text[2 * PATH_LEN];
+    snprintf(text, sizeof text, "[sweep]\nname = l3\nbase = %s\n[vary]\nslab.density = 100\n"
+                                "[derive]\nwl_strength_over_load = 1.5\n", scene);
+    parse_expand("load3.ini", text, 0, &s, &plan);
+    tu_assert_close(strtod(plan.run[0].derived[0], NULL), 220.725, 1e-12, 0.0);
+    sweep_plan_free(&plan);
+    snprintf(text, sizeof text, "[sweep]\nname = l4\nbase = %s\n[vary]\nsaw.speed = 1, 2\n"
+                                "[derive]\nwl_strength_over_load = 1.5\n", scene);
+    parse_expand("load4.ini", text, 0, &s, &plan);
+    assert_int_equal(plan.n, 2);
+    tu_assert_close(strtod(plan.run[1].derived[0], NULL), 264.87, 1e-12, 0.0);
+    tu_assert_close(sweep_wl_strength_over_load(1.5, 120.0, 0.3, 60.0), 264.87, 1e-12, 0.0);
+    sweep_plan_free(&plan);
+    unlink(scene);
+    free(scene);
+}
+
+/* pst sweep --set: after everything else (quick's run.t_end too), and seen
+ * by the derivations (E from the density given by --set). */
+static void test_extra_sets(void **state)
+{
+    (void)state;
+    static Sweep s;
+    SweepPlan plan;
+    char err[ERRLEN];
+    char *path = write_sweep("extra.ini", "[sweep]\nname = x\nbase = params/pst_default.ini\n"
+                                          "[set]\nslab.density = 100\n"
+                                          "[vary]\nslab.thickness = 0.2, 0.3\n"
+                                          "[derive]\nfrom_density = scapozza\n");
+    assert_int_equal(sweep_parse(&s, path, g_root, err, sizeof err), 0);
+    assert_int_equal(sweep_add_set(&s, "run.t_end=0.2", err, sizeof err), 0);
+    assert_int_equal(sweep_add_set(&s, "slab.density=250", err, sizeof err), 0);
+    assert_int_equal(sweep_expand(&s, 1, &plan, err, sizeof err), 0);
+    assert_int_equal(plan.n, 2);
+    const SweepRun *run = &plan.run[1];
+    assert_int_equal(run->n_args, 6);
+    assert_string_equal(run->arg[0], "slab.density=100");
+    assert_string_equal(run->arg[1], "slab.thickness=0.3");
+    assert_int_equal(strncmp(run->arg[2], "slab.youngs_modulus=", 20), 0);
+    tu_assert_close(strtod(run->arg[2] + 20, NULL), sweep_youngs_from_density(250.0), 1e-12, 0.0);
+    assert_string_equal(run->arg[3], "run.t_end=0.4");
+    assert_string_equal(run->arg[4], "run.t_end=0.2");
+    assert_string_equal(run->arg[5], "slab.density=250");
+    sweep_plan_free(&plan);
+
+    /* refused: unknown key, out of range, not key=value, a varied or derived key */
+    const char *bad[][3] = {
+        { "slab.densty=3", "--set slab.densty=3: ", "unknown key 'densty' in section [slab]" },
+        { "slab.density=5000", "--set slab.density=5000: ", "slab.density = 5000 is out of range" },
+        { "slab.density", "--set slab.density: ", "expected section.key=value" },
+        { "slab.thickness=0.4", "--set slab.thickness=0.4: ", "slab.thickness is varied in [vary]" },
+        { "slab.youngs_modulus=4e6", "--set slab.youngs_modulus=4e6: ", "is derived in [derive]" },
+    };
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        assert_int_equal(sweep_parse(&s, path, g_root, err, sizeof err), 0);
+        assert_int_not_equal(sweep_add_set(&s, bad[k][0], err, sizeof err), 0);
+        tu_assert_contains(err, bad[k][1]);
+        tu_assert_contains(err, bad[k][2]);
+        assert_int_equal(s.n_extra, 0);
+    }
+    unlink(path);
+    free(path);
+}
+
+/* calibrate_critical_length: the tolerance (default 0.02), the ignored keys,
+ * and the calibrated key refused to --set. */
+static void test_calibration_keys(void **state)
+{
+    (void)state;
+    static Sweep s;
+    char err[ERRLEN];
+    char *path = write_sweep("calkeys.ini", "[sweep]\nname = ck\nbase = params/pst_default.ini\n"
+                                            "calibrate_critical_length = 0.15\n"
+                                            "calibrate_ignore = slab.tensile_strength , saw.speed\n"
+                                            "[vary]\nslab.tensile_strength = 500, 2000\n");
+    assert_int_equal(sweep_parse(&s, path, g_root, err, sizeof err), 0);
+    tu_assert_close(s.calibrate_tolerance, 0.02, 0.0, 0.0);
+    assert_int_equal(s.n_cal_ignore, 2);
+    assert_string_equal(s.cal_ignore[0], "slab.tensile_strength");
+    assert_string_equal(s.cal_ignore[1], "saw.speed");
+    assert_int_not_equal(sweep_add_set(&s, "weak_layer.compressive_strength=700", err, sizeof err), 0);
+    tu_assert_contains(err, "--set weak_layer.compressive_strength=700: weak_layer.compressive_strength is "
+                            "calibrated (sweep.calibrate_critical_length)");
+    unlink(path);
+    free(path);
+}
+
 /* ---- parse errors --------------------------------------------------------- */
 
 #define HEAD "[sweep]\nname = e\nbase = params/pst_default.ini\n"
@@ -421,6 +556,23 @@ static void test_parse_errors(void **state)
     expect_error("e25.ini", HEAD "[set]\nslab.density = 100\nslab.density = 200\n", 6,
                  "[set] slab.density is given twice (first at line 5)", NULL);
     expect_error("e26.ini", "slab.density = 100\n" HEAD, 1, "key outside any section", NULL);
+    expect_error("e29.ini", HEAD "calibrate_critical_length = 0.15\n[set]\nweak_layer.compressive_strength = 750\n"
+                 "[vary]\nslab.density = 100\n", 6, "weak_layer.compressive_strength is calibrated "
+                 "(sweep.calibrate_critical_length, line 4) and also fixed in [set]", NULL);
+    expect_error("e30.ini", HEAD "calibrate_ignore = slab.tensile_strength, slab.tensile_strenght\n", 4,
+                 "sweep.calibrate_ignore: 'slab.tensile_strenght' is not a scene key", NULL);
+    expect_error("e32.ini", HEAD "[set]\nweak_layer.compressive_strength = 750\n[vary]\nslab.density = 100\n"
+                 "[derive]\nwl_strength_over_load = 2\n", 9,
+                 "weak_layer.compressive_strength is derived from the slab's load (line 9) and also fixed in [set] "
+                 "(line 5)", NULL);
+    expect_error("e33.ini", HEAD "calibrate_critical_length = 0.15\n[vary]\nslab.density = 100\n"
+                 "[derive]\nwl_strength_over_load = 2\n", 8,
+                 "derive.wl_strength_over_load and sweep.calibrate_critical_length (line 4) both give "
+                 "weak_layer.compressive_strength", NULL);
+    expect_error("e34.ini", HEAD "[vary]\nslab.density = 100\n[derive]\nwl_strength_over_load = -1\n", 7,
+                 "derive.wl_strength_over_load = -1 is not a number in 0.001 .. 1000", NULL);
+    expect_error("e31.ini", HEAD "calibrate_tolerance = 0.7\n", 4, "sweep.calibrate_tolerance = 0.7 is not a number in",
+                 "0.5");
     expect_error("e27.ini", HEAD "[vary]\nslab.density = 100, 200, 100\n", 5, "entry 3 = 100 repeats entry 1", NULL);
     expect_error("e28.ini", HEAD "[vary]\nslab.tensile_strength = 1e4\nslab.density = inf\n", 6,
                  "slab.density = inf is not a finite number", NULL);
@@ -519,7 +671,9 @@ typedef struct {
     char *err; /* what sweep_run wrote to stderr */
 } Outcome;
 
-static Outcome run_sweep(const char *file, const char *out, int jobs)
+/* sweep_run with stderr captured; calibrator NULL: bin/pst. */
+static Outcome run_sweep_with(const char *file, const char *out, int jobs, const char *const *sets, int n_sets,
+                              const char *calibrator)
 {
     char log[PATH_LEN];
     snprintf(log, sizeof log, "%s/stderr.txt", g_dir);
@@ -537,6 +691,9 @@ static Outcome run_sweep(const char *file, const char *out, int jobs)
     o.root = g_root;
     o.jobs = jobs;
     o.progress = 1;
+    o.sets = sets;
+    o.n_sets = n_sets;
+    o.calibrator = calibrator;
     Outcome r;
     r.status = sweep_run(file, &o);
     fflush(stderr);
@@ -547,6 +704,8 @@ static Outcome run_sweep(const char *file, const char *out, int jobs)
     unlink(log);
     return r;
 }
+
+static Outcome run_sweep(const char *file, const char *out, int jobs) { return run_sweep_with(file, out, jobs, NULL, 0, NULL); }
 
 /* Column col (0-based) of results.csv row `row` (0: the header). */
 static void csv_cell(const char *csv, int row, int col, char *buf, size_t n)
@@ -565,25 +724,40 @@ static void csv_cell(const char *csv, int row, int col, char *buf, size_t n)
     buf[len] = '\0';
 }
 
-/* Last column (status) of every data row, joined with spaces. */
-static void statuses(const char *out, char *buf, size_t n)
+/* Index of the column named name in results.csv's header. */
+static int csv_column(const char *csv, const char *name)
+{
+    char header[2048], cell[128];
+    line_of(csv, 0, header, sizeof header);
+    int cols = 1;
+    for (const char *p = header; *p; p++) cols += *p == ',';
+    for (int c = 0; c < cols; c++) {
+        csv_cell(csv, 0, c, cell, sizeof cell);
+        if (!strcmp(cell, name)) return c;
+    }
+    fail_msg("results.csv has no column %s", name);
+    return -1;
+}
+
+/* Column `name` of every data row of DIR/results.csv, joined with spaces. */
+static void csv_values(const char *out, const char *name, char *buf, size_t n)
 {
     char path[PATH_LEN + 16];
     snprintf(path, sizeof path, "%s/results.csv", out);
     char *csv = slurp_file(path);
     assert_non_null(csv);
     buf[0] = '\0';
-    int rows = count_lines(csv);
+    const int rows = count_lines(csv), col = csv_column(csv, name);
     for (int r = 1; r < rows; r++) {
-        char line[2048];
-        line_of(csv, r, line, sizeof line);
-        const char *last = strrchr(line, ',');
-        assert_non_null(last);
+        char cell[512];
+        csv_cell(csv, r, col, cell, sizeof cell);
         size_t len = strlen(buf);
-        snprintf(buf + len, n - len, "%s%s", r > 1 ? " " : "", last + 1);
+        snprintf(buf + len, n - len, "%s%s", r > 1 ? " " : "", cell);
     }
     free(csv);
 }
+
+static void statuses(const char *out, char *buf, size_t n) { csv_values(out, "status", buf, n); }
 
 static long mtime_ns(const char *path)
 {
@@ -617,7 +791,9 @@ static void test_runner_skips_and_reruns(void **state)
     assert_string_equal(header,
                         "id,slab.density,critical_length_m,crack_speed_mps,crack_speed_wl_front_mps,outcome,"
                         "propagation_distance_m,sigma_xx_max_pa,beam_theory.sigma_xx_max_pa,"
-                        "beam_theory.propagation_distance_m,collapse_height_m,elastic_wave_speed_mps,status");
+                        "beam_theory.propagation_distance_m,collapse_height_m,elastic_wave_speed_mps,wl_front_end_time_s,"
+                        "slab_fracture_x_m,slab_fracture_time_s,status,"
+                        "wl_compressive_strength_pa,message");
     csv_cell(csv, 2, 0, cell, sizeof cell);
     assert_string_equal(cell, "tiny-001");
     csv_cell(csv, 2, 1, cell, sizeof cell);
@@ -726,6 +902,169 @@ static void test_runner_failed_run(void **state)
     remove_tree(out);
 }
 
+/* pst sweep --set is part of each run's key; a bad one runs nothing. */
+static void test_runner_extra_sets(void **state)
+{
+    (void)state;
+    char out[PATH_LEN], path[PATH_LEN + 64], st[256];
+    snprintf(out, sizeof out, "%s/extra_out", g_dir);
+    remove_tree(out);
+    char *file = write_sweep("extra_run.ini", "[sweep]\nname = xs\nbase = params/pst_default.ini\n" TINY_SET
+                                              "[vary]\nslab.density = 200, 250\n");
+    const char *speed2[] = { "saw.speed=2" }, *speed3[] = { "saw.speed=3" }, *typo[] = { "saw.sped=3" };
+    Outcome r = run_sweep_with(file, out, 2, speed2, 1, NULL);
+    if (r.status) print_error("%s", r.err);
+    assert_int_equal(r.status, 0);
+    free(r.err);
+    snprintf(path, sizeof path, "%s/plan.txt", out);
+    char *plan = slurp_file(path);
+    assert_non_null(plan);
+    tu_assert_contains(plan, "--set 'slab.density=250' --set 'saw.speed=2'\n");
+    free(plan);
+    r = run_sweep_with(file, out, 2, speed2, 1, NULL);
+    tu_assert_contains(r.err, "sweep xs: 2 runs, 2 skipped (up to date), 0 failed");
+    free(r.err);
+    /* another --set value: every run stale */
+    r = run_sweep_with(file, out, 2, speed3, 1, NULL);
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.err, "sweep xs: 2 runs, 0 skipped (up to date), 0 failed");
+    free(r.err);
+    statuses(out, st, sizeof st);
+    assert_string_equal(st, "ok ok");
+    /* an unknown key: exit 2 naming the option, nothing run */
+    remove_tree(out);
+    r = run_sweep_with(file, out, 2, typo, 1, NULL);
+    assert_int_equal(r.status, 2);
+    tu_assert_contains(r.err, "pst: error: --set saw.sped=3: unknown key 'sped' in section [saw]");
+    free(r.err);
+    assert_int_equal(access(out, F_OK), -1);
+    unlink(file);
+    free(file);
+}
+
+/* A real calibration on a tiny scene (saw at 5 m/s, tolerance 0.5: about 6
+ * trial cuts, 2 s): its sigma_c^WL is appended to both runs' lists, which
+ * differ only in an ignored key and so share it; run again, it is skipped. */
+static void test_runner_calibration(void **state)
+{
+    (void)state;
+    char out[PATH_LEN], path[PATH_LEN + 64], wl[256], want[256];
+    snprintf(out, sizeof out, "%s/cal_out", g_dir);
+    remove_tree(out);
+    char *file = write_sweep("cal.ini", "[sweep]\nname = cal\nbase = params/pst_default.ini\n"
+                                        "calibrate_critical_length = 0.05\ncalibrate_tolerance = 0.5\n"
+                                        "calibrate_ignore = slab.tensile_strength\n" TINY_SET "saw.speed = 5\n"
+                                        "[vary]\nslab.tensile_strength = inf, 1e4\n");
+    Outcome r = run_sweep(file, out, 2);
+    if (r.status) print_error("%s", r.err);
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.err, "sweep cal: 1 calibrations, 0 skipped (up to date), 0 failed");
+    tu_assert_contains(r.err, "sweep cal: 2 runs, 0 skipped (up to date), 0 failed");
+    free(r.err);
+    csv_values(out, "wl_compressive_strength_pa", wl, sizeof wl);
+    const double sigma = strtod(wl, NULL);
+    assert_true(sigma > 0.2 * 750.0 && sigma < 5.0 * 750.0); /* inside the start bracket */
+    char value[64];
+    snprintf(value, sizeof value, "%.63s", wl);
+    *strchr(value, ' ') = '\0';
+    snprintf(want, sizeof want, "%s %s", value, value);
+    assert_string_equal(wl, want);
+    /* both runs got it, last in their list; the calibration saw neither sigma_t */
+    snprintf(path, sizeof path, "%s/plan.txt", out);
+    char *plan = slurp_file(path);
+    assert_non_null(plan);
+    snprintf(want, sizeof want, "--set 'saw.speed=5' --set 'slab.tensile_strength=inf' "
+                                "--set 'weak_layer.compressive_strength=%s'\n", value);
+    tu_assert_contains(plan, want);
+    snprintf(want, sizeof want, "--set 'slab.tensile_strength=1e4' --set 'weak_layer.compressive_strength=%s'\n", value);
+    tu_assert_contains(plan, want);
+    tu_assert_contains(plan, "calibrate critical-length ");
+    tu_assert_contains(plan, "--target 0.05 --tolerance 0.5 --threads 1 ");
+    tu_assert_contains(plan, "--set 'saw.speed=5'\n# id key command\n");
+    free(plan);
+    /* again: the calibration and the runs are up to date */
+    r = run_sweep(file, out, 2);
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.err, "sweep cal: 1 calibrations, 1 skipped (up to date), 0 failed");
+    tu_assert_contains(r.err, "sweep cal: 2 runs, 2 skipped (up to date), 0 failed");
+    free(r.err);
+    csv_values(out, "wl_compressive_strength_pa", wl, sizeof wl);
+    snprintf(want, sizeof want, "%s %s", value, value);
+    assert_string_equal(wl, want);
+    unlink(file);
+    free(file);
+    remove_tree(out);
+}
+
+/* A fake `pst calibrate critical-length` (SweepOptions.calibrator): logs its
+ * arguments to calls.txt beside it, fails as bin/pst does when the target is
+ * not bracketed for slab.density = 300, else prints 812.5 Pa. */
+static const char FAKE_CALIBRATOR[] =
+    "#!/bin/sh\n"
+    "echo \"$*\" >> \"$(dirname \"$0\")/calls.txt\"\n"
+    "for a in \"$@\"; do\n"
+    "  case \"$a\" in slab.density=300)\n"
+    "    echo 'pst: error: fake: a_c = 0.400 m at sigma_c^WL = 150 Pa and 0.900 m at 3750 Pa do not bracket the target 0.150 m' >&2\n"
+    "    exit 3;;\n"
+    "  esac\n"
+    "done\n"
+    "printf '{\\n  \"compressive_strength_pa\": 812.5,\\n  \"runs\": 1\\n}\\n'\n";
+
+static int file_lines(const char *path)
+{
+    char *text = slurp_file(path);
+    int n = text ? count_lines(text) : 0;
+    free(text);
+    return n;
+}
+
+/* 6 runs, 3 calibrations (sigma_t ignored); the one for rho = 300 fails:
+ * its 2 runs fail with its message, the 4 others complete. */
+static void test_runner_failed_calibration(void **state)
+{
+    (void)state;
+    char out[PATH_LEN], fake[PATH_LEN], calls[PATH_LEN], buf[2048];
+    snprintf(out, sizeof out, "%s/fakecal_out", g_dir);
+    remove_tree(out);
+    snprintf(fake, sizeof fake, "%s/fakecal/pst", g_dir);
+    snprintf(calls, sizeof calls, "%s/fakecal/calls.txt", g_dir);
+    snprintf(buf, sizeof buf, "%s/fakecal", g_dir);
+    mkdir(buf, 0777);
+    unlink(calls);
+    free(write_sweep("fakecal/pst", FAKE_CALIBRATOR));
+    assert_int_equal(chmod(fake, 0755), 0);
+    char *file = write_sweep("fakecal.ini", "[sweep]\nname = fc\nbase = params/pst_default.ini\n"
+                                            "calibrate_critical_length = 0.15\n"
+                                            "calibrate_ignore = slab.tensile_strength\n" TINY_SET
+                                            "[vary]\nslab.density = 200, 300, 250\nslab.tensile_strength = inf, 1e4\n");
+    for (int pass = 0; pass < 2; pass++) {
+        Outcome r = run_sweep_with(file, out, 2, NULL, 0, fake);
+        assert_int_equal(r.status, 1);
+        tu_assert_contains(r.err, "sweep fc: 3 calibrations, ");
+        tu_assert_contains(r.err, pass ? "2 skipped (up to date), 1 failed" : "0 skipped (up to date), 1 failed");
+        free(r.err);
+        /* first pass: 3 calibrations; second: only the failed one again */
+        assert_int_equal(file_lines(calls), pass ? 4 : 3);
+        statuses(out, buf, sizeof buf);
+        assert_string_equal(buf, pass ? "skipped skipped failed failed skipped skipped" : "ok ok failed failed ok ok");
+        csv_values(out, "wl_compressive_strength_pa", buf, sizeof buf);
+        assert_string_equal(buf, "812.5 812.5 nan nan 812.5 812.5");
+        csv_values(out, "message", buf, sizeof buf);
+        tu_assert_contains(buf, "calibration ");
+        tu_assert_contains(buf, " failed: exit status 3: pst: error: fake: a_c = 0.400 m at sigma_c^WL = 150 Pa "
+                                "and 0.900 m at 3750 Pa do not bracket the target 0.150 m");
+        assert_int_equal(buf[0], ' '); /* the first run (ok) has no message */
+    }
+    char *text = slurp_file(calls);
+    tu_assert_contains(text, "calibrate critical-length ");
+    tu_assert_contains(text, " --target 0.15 --tolerance 0.02 --threads 1 ");
+    assert_null(strstr(text, "tensile_strength"));
+    free(text);
+    unlink(file);
+    free(file);
+    remove_tree(out);
+}
+
 static void test_runner_bad_input(void **state)
 {
     (void)state;
@@ -749,6 +1088,7 @@ static void test_cli_errors(void **state)
     char *argv2[] = { "pst", "sweep", "x.ini", "--jobs", "0", NULL };
     char *argv3[] = { "pst", "sweep", "x.ini", "--bogus", NULL };
     char *argv4[] = { "pst", "sweep", "/nonexistent/x.ini", NULL };
+    char *argv5[] = { "pst", "sweep", "x.ini", "--set", NULL };
     fflush(stderr);
     int saved = dup(2);
     int fd = open("/dev/null", O_WRONLY);
@@ -756,12 +1096,14 @@ static void test_cli_errors(void **state)
     dup2(fd, 2);
     close(fd);
     const int s1 = sweep_main(2, argv1), s2 = sweep_main(5, argv2), s3 = sweep_main(4, argv3);
+    const int s5 = sweep_main(4, argv5);
     fflush(stderr);
     dup2(saved, 2);
     close(saved);
     assert_int_equal(s1, 2);
     assert_int_equal(s2, 2);
     assert_int_equal(s3, 2);
+    assert_int_equal(s5, 2);
     (void)argv4; /* needs bin/pst next to the test binary: covered by sweep_run with o.pst */
 }
 
@@ -793,12 +1135,18 @@ int main(void)
         cmocka_unit_test(test_quick_stride),
         cmocka_unit_test(test_derive_from_density),
         cmocka_unit_test(test_derive_thickness_table),
+        cmocka_unit_test(test_derive_wl_strength),
+        cmocka_unit_test(test_extra_sets),
+        cmocka_unit_test(test_calibration_keys),
         cmocka_unit_test(test_parse_errors),
         cmocka_unit_test(test_parse_long_line),
         cmocka_unit_test(test_fnv_and_keys),
         cmocka_unit_test(test_shipped_files),
         cmocka_unit_test(test_runner_skips_and_reruns),
         cmocka_unit_test(test_runner_failed_run),
+        cmocka_unit_test(test_runner_extra_sets),
+        cmocka_unit_test(test_runner_calibration),
+        cmocka_unit_test(test_runner_failed_calibration),
         cmocka_unit_test(test_runner_bad_input),
         cmocka_unit_test(test_cli_errors),
     };

@@ -13,7 +13,10 @@
  *                                            ; results.csv quantities, optional)
  *             quick_stride = 2               ; --quick: every k-th value (default 1)
  *             quick_t_end  = 0.4             ; --quick: run.t_end (s, default 0.4)
- *             calibrate_critical_length = 0.15  ; Table 3 '*': recorded only
+ *             calibrate_critical_length = 0.15  ; Table 3 '*': a_c target (m) of
+ *                                            ; a calibration of sigma_c^WL per run
+ *             calibrate_tolerance = 0.02     ; its relative bracket width (default 0.02)
+ *             calibrate_ignore = key, ...    ; keys left out of the calibrations
  *   [set]     section.key = value ...        ; fixed overrides of every run
  *   [vary]    section.key = v1, v2, ...      ; one or two keys; two make a grid
  *                                            ; (first key outer, second inner)
@@ -21,6 +24,8 @@
  *                                            ; (SPEC 5); "scapozza": E only
  *             thickness_table = 100:0.30, 150:0.40, ...  ; slab.thickness from
  *                                            ; slab.density (linear in between)
+ *             wl_strength_over_load = K      ; weak_layer.compressive_strength =
+ *                                            ; K rho g D cos(psi), g = 9.81 m/s^2
  *
  * Every [set] and [vary] value is checked against the parameter table when the
  * file is read (unknown key, value out of range: file, line and key named);
@@ -29,7 +34,9 @@
  * Expansion: run k (0-based, in the order of the full grid) has the id
  * "<name>-<kkk>" (three digits at least) and the --set list
  *     [set] entries, the varied values, the derived values, quick's run.t_end,
- * in that order (later wins in bin/pst).  Quick mode keeps, on every axis,
+ *     pst sweep's own --set options,
+ * in that order (later wins in bin/pst; the derived values are computed from
+ * the list with the --set options applied).  Quick mode keeps, on every axis,
  * the indices 0, k, 2k, ... and the last one (k = quick_stride); ids stay
  * those of the full expansion.  The run's key is FNV-1a 64 of the base
  * scene's path and contents, the --set list, and the size and modification
@@ -41,12 +48,22 @@
  * key are removed and
  *     bin/pst run BASE --out DIR/<id> --threads 1 --quiet --set ...
  * is started (stdout and stderr to DIR/<id>/pst.log), at most `jobs` at once.
+ * With calibrate_critical_length = A, each distinct list (minus the
+ * calibrate_ignore keys) is first calibrated by
+ *     bin/pst calibrate critical-length BASE --target A --tolerance T --threads 1 --set ...
+ * (stdout to DIR/calibration/<key>.json, stderr to <key>.log; skipped when the
+ * .json exists) and weak_layer.compressive_strength=<its value> is appended to
+ * the runs' lists before their keys are made.  Calibrations share the `jobs`
+ * slots with the runs and start first; a run waits only for its own.  A failed
+ * calibration fails its runs (with its message), not the others.
  * key.txt is written only after the child exited 0.  A failed run is reported
  * on stderr (id, exit status, the last line of its log) and does not stop the
  * others.  Then DIR/results.csv (atomically) has one row per run: id, the
  * varied values, the derived values, the quantities of summary.json's
- * "analysis" object ("nan" when null or missing) and a status (ok, skipped,
- * failed, missing); DIR/plan.txt lists every run's key and command.
+ * "analysis" object ("nan" when null or missing), a status (ok, skipped,
+ * failed, missing), the weak layer's strength used (wl_compressive_strength_pa)
+ * and a message (why it failed); DIR/plan.txt lists every calibration's and
+ * run's key and command.
  * SIGINT stops launching, waits for the running children and still writes
  * results.csv; sweep_run then returns 130.
  */
@@ -60,10 +77,13 @@
 #define SWEEP_MAX_VALUES 64
 #define SWEEP_MAX_SETS 48
 #define SWEEP_MAX_TABLE 32
-#define SWEEP_MAX_DERIVED 3
-/* [set] + varied + derived + quick */
-#define SWEEP_MAX_ARGS (SWEEP_MAX_SETS + SWEEP_MAX_AXES + SWEEP_MAX_DERIVED + 1)
+#define SWEEP_MAX_DERIVED 4
+#define SWEEP_MAX_EXTRA 16                  /* --set options of pst sweep */
+/* [set] + varied + derived + quick + --set */
+#define SWEEP_MAX_ARGS (SWEEP_MAX_SETS + SWEEP_MAX_AXES + SWEEP_MAX_DERIVED + 1 + SWEEP_MAX_EXTRA)
 #define SWEEP_TEXT 160
+#define SWEEP_MAX_IGNORE 8
+#define PATH_MAX_SWEEP 4096
 
 enum { SWEEP_DERIVE_NONE = 0, SWEEP_DERIVE_E = 1, SWEEP_DERIVE_E_SIGMA_T = 2 };
 
@@ -75,10 +95,14 @@ typedef struct {
 
 typedef struct {
     char path[1024];                        /* the sweep file */
+    char base_path[PATH_MAX_SWEEP];         /* base resolved against the root */
     char name[64], base[1024], title[256], figure[32], measure[64];
     int quick_stride;                       /* >= 1 */
     double quick_t_end;                     /* s */
     double calibrate_critical_length;       /* m; NaN when not given */
+    double calibrate_tolerance;             /* relative width on sigma_c^WL (default 0.02) */
+    int n_cal_ignore;                       /* calibrate_ignore: keys left out of */
+    char cal_ignore[SWEEP_MAX_IGNORE][64];  /* a calibration's list and key */
     int n_set;
     char set[SWEEP_MAX_SETS][SWEEP_TEXT];   /* "section.key=value" */
     int n_axes;
@@ -86,6 +110,9 @@ typedef struct {
     int from_density;                       /* SWEEP_DERIVE_* */
     int n_table;                            /* thickness_table, ascending in rho */
     double table_rho[SWEEP_MAX_TABLE], table_d[SWEEP_MAX_TABLE];
+    double wl_strength_over_load;           /* K of [derive] wl_strength_over_load; NaN: none */
+    int n_extra;                            /* pst sweep --set, see sweep_add_set() */
+    char extra[SWEEP_MAX_EXTRA][SWEEP_TEXT];
 } Sweep;
 
 typedef struct {
@@ -113,6 +140,10 @@ typedef struct {
     int quick;
     int progress;         /* 0: a line per finished run when stderr is a terminal;
                            * > 0: always; < 0: never */
+    const char *calibrator; /* NULL: pst; the program run as `CALIBRATOR calibrate critical-length ...`
+                             * for calibrate_critical_length (a hook for tests: a fake calibration) */
+    int n_sets;           /* --set section.key=value, appended to every run's list */
+    const char *const *sets;
 } SweepOptions;
 
 /* Reads a sweep file.  Relative base paths are checked against root (NULL:
@@ -120,10 +151,20 @@ typedef struct {
  * returns nonzero. */
 int sweep_parse(Sweep *s, const char *path, const char *root, char *err, size_t errlen);
 
+/* Adds one `pst sweep --set section.key=value` to a parsed sweep: checked
+ * against the parameter table like a [set] entry, and refused for a key the
+ * sweep varies or derives.  Nonzero with a message naming the option. */
+int sweep_add_set(Sweep *s, const char *assignment, char *err, size_t errlen);
+
 /* Expands a parsed sweep into its runs (keys left 0); quick as above.
  * Returns nonzero with a message (e.g. a density outside thickness_table). */
 int sweep_expand(const Sweep *s, int quick, SweepPlan *plan, char *err, size_t errlen);
 void sweep_plan_free(SweepPlan *plan);
+
+/* K rho g D cos(psi) (Pa): [derive] wl_strength_over_load, the weak layer's
+ * strength as K times the slab's normal load (rho kg/m^3, D m, psi deg). */
+#define SWEEP_G 9.81
+double sweep_wl_strength_over_load(double k, double rho, double d, double psi_deg);
 
 /* The derived values of SPEC 5: E = 1.873e5 exp(0.0149 rho) Pa and
  * sigma_t = 2.4e5 (rho / 917)^2.44 Pa. */
@@ -145,7 +186,7 @@ int sweep_keys(const Sweep *s, SweepPlan *plan, const char *base_path, const cha
  * failure of the runner itself, 130 when interrupted. */
 int sweep_run(const char *file, const SweepOptions *o);
 
-/* `pst sweep FILE... [--jobs N] [--out DIR] [--quick]` (argv[1] == "sweep"):
+/* `pst sweep FILE... [--jobs N] [--out DIR] [--quick] [--set K=V]...` (argv[1] == "sweep"):
  * with several files and --out, sweep NAME goes to DIR/NAME.  Returns the
  * exit status (the worst over the files). */
 int sweep_main(int argc, char **argv);
