@@ -10,6 +10,7 @@
 #include "atomic.h"
 #include "error.h"
 #include "inifile.h"
+#include "json_get.h"
 #include "params.h"
 
 #include <ini.h>
@@ -895,117 +896,20 @@ int sweep_keys(const Sweep *s, SweepPlan *plan, const char *base_path, const cha
 
 /* ---- summary.json --------------------------------------------------------- */
 
-static const char *skip_ws(const char *p)
+/* The value at a dotted path of a JSON text (json_get.h) as results.csv text:
+ * a string as written (commas, quotes and line breaks blanked), a number with
+ * %.8g, "inf" / "-inf", and "nan" for null, an empty string or a missing
+ * member. */
+static void json_csv_value(const char *text, const char *path, char *out, size_t n)
 {
-    while (*p && isspace((unsigned char)*p)) p++;
-    return p;
-}
-
-/* p at '"': past the closing quote, or NULL. */
-static const char *skip_string(const char *p)
-{
-    for (p++; *p; p++) {
-        if (*p == '\\' && p[1]) p++;
-        else if (*p == '"') return p + 1;
-    }
-    return NULL;
-}
-
-/* Past one JSON value at p, or NULL if malformed. */
-static const char *skip_value(const char *p)
-{
-    p = skip_ws(p);
-    if (*p == '"') return skip_string(p);
-    if (*p == '{' || *p == '[') {
-        int depth = 0;
-        while (*p) {
-            if (*p == '"') {
-                p = skip_string(p);
-                if (!p) return NULL;
-                continue;
-            }
-            if (*p == '{' || *p == '[') depth++;
-            else if (*p == '}' || *p == ']') {
-                if (--depth == 0) return p + 1;
-            }
-            p++;
-        }
-        return NULL;
-    }
-    const char *q = p;
-    while (*q && *q != ',' && *q != '}' && *q != ']' && !isspace((unsigned char)*q)) q++;
-    return q == p ? NULL : q;
-}
-
-/* obj at '{': the value of member key (this level only), or NULL. */
-static const char *json_member(const char *obj, const char *key, size_t keylen)
-{
-    const char *p = skip_ws(obj);
-    if (*p != '{') return NULL;
-    p = skip_ws(p + 1);
-    while (*p == '"') {
-        const char *name = p + 1, *end = skip_string(p);
-        if (!end) return NULL;
-        size_t n = (size_t)(end - 1 - name);
-        p = skip_ws(end);
-        if (*p != ':') return NULL;
-        p = skip_ws(p + 1);
-        if (n == keylen && !strncmp(name, key, n)) return p;
-        p = skip_value(p);
-        if (!p) return NULL;
-        p = skip_ws(p);
-        if (*p != ',') return NULL;
-        p = skip_ws(p + 1);
-    }
-    return NULL;
-}
-
-/* Value of a dotted path below obj, as CSV text: numbers with %.8g, strings
- * as written, "nan" for null or missing. */
-static void json_lookup(const char *obj, const char *path, char *out, size_t n)
-{
-    snprintf(out, n, "nan");
-    const char *v = obj;
-    for (const char *seg = path; v;) {
-        const char *dot = strchr(seg, '.');
-        size_t len = dot ? (size_t)(dot - seg) : strlen(seg);
-        v = json_member(v, seg, len);
-        if (!dot) break;
-        seg = dot + 1;
-    }
-    if (!v) return;
-    if (*v == '"') {
-        const char *end = skip_string(v);
-        if (!end) return;
-        size_t len = (size_t)(end - 1 - (v + 1));
-        if (len == 0) return;
-        snprintf(out, n, "%.*s", (int)(len < n - 1 ? len : n - 1), v + 1);
+    if (!json_get_string(text, path, out, n) && out[0]) {
         for (char *c = out; *c; c++)
             if (*c == ',' || *c == '\n' || *c == '"') *c = ' ';
         return;
     }
-    char *end;
-    double x = strtod(v, &end);
-    if (end == v) return;
+    const double x = json_get_number(text, path);
     if (isfinite(x)) snprintf(out, n, "%.8g", x);
     else snprintf(out, n, isinf(x) ? (x > 0 ? "inf" : "-inf") : "nan");
-}
-
-static char *slurp(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    size_t cap = 1 << 16, n = 0;
-    char *text = dem_malloc(cap);
-    for (;;) {
-        n += fread(text + n, 1, cap - n - 1, f);
-        if (n < cap - 1) break;
-        cap *= 2;
-        text = dem_realloc(text, cap);
-    }
-    text[n] = '\0';
-    fclose(f);
-    return text;
 }
 
 /* ---- the runner ----------------------------------------------------------- */
@@ -1054,7 +958,7 @@ static int up_to_date(const char *run_dir, uint64_t key)
 static void last_line(const char *path, char *out, size_t n)
 {
     out[0] = '\0';
-    char *text = slurp(path);
+    char *text = json_read_file(path); /* any text file, read whole */
     if (!text) return;
     char *t = trim(text);
     char *nl = strrchr(t, '\n');
@@ -1238,9 +1142,9 @@ static int plan_calibrations(Runner *R, char *err, size_t errlen)
  * if the file has none (or not a positive number). */
 static int read_calibration(const char *path, char *value, size_t n)
 {
-    char *text = slurp(path);
+    char *text = json_read_file(path);
     if (!text) return 1;
-    json_lookup(text, "compressive_strength_pa", value, n);
+    json_csv_value(text, "compressive_strength_pa", value, n);
     free(text);
     const double x = strtod(value, NULL);
     return !(isfinite(x) && x > 0.0);
@@ -1494,11 +1398,11 @@ static void csv_write(const Runner *R)
         char run_dir[PATHLEN + 128], path[PATHLEN + 160], wl[64];
         path_join(run_dir, sizeof run_dir, R->out, run->id);
         path_join(path, sizeof path, run_dir, "summary.json");
-        char *text = st == RS_OK || st == RS_SKIPPED || st == RS_FAILED ? slurp(path) : NULL;
-        const char *analysis = text ? json_member(text, "analysis", 8) : NULL;
+        char *text = st == RS_OK || st == RS_SKIPPED || st == RS_FAILED ? json_read_file(path) : NULL;
         for (size_t q = 0; q < N_QUANTITIES; q++) {
-            char v[64] = "nan";
-            if (analysis) json_lookup(analysis, QUANTITIES[q], v, sizeof v);
+            char v[64] = "nan", key[64];
+            snprintf(key, sizeof key, "analysis.%s", QUANTITIES[q]);
+            if (text) json_csv_value(text, key, v, sizeof v);
             fprintf(f, ",%s", v);
         }
         used_wl_strength(R, r, wl, sizeof wl);
