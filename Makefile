@@ -39,7 +39,7 @@ bin/pst: build/src/main.o build/libsnowdem.a
 	@mkdir -p bin
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
-build/tests/%: tests/%.c tests/testutil.h tests/fsutil.h build/libsnowdem.a
+build/tests/%: tests/%.c tests/testutil.h tests/fsutil.h tests/child.h build/libsnowdem.a
 	@mkdir -p build/tests
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< build/libsnowdem.a $(LDLIBS) -lcmocka
 

@@ -1,5 +1,6 @@
-/* fsutil.h -- small file-system and process helpers shared by the tests that
- * run bin/pst as a child (test_cli.c, test_insitu.c). */
+/* fsutil.h -- small file-system and timing helpers shared by the tests that
+ * write files or run bin/pst as a child (test_cli.c, test_insitu.c,
+ * test_advise.c, test_sweep.c, test_repro.c); running the child is child.h. */
 #ifndef SNOWDEM_FSUTIL_H
 #define SNOWDEM_FSUTIL_H
 
@@ -53,6 +54,17 @@ static inline char *slurp_file(const char *path)
     text[n] = '\0';
     fclose(f);
     return text;
+}
+
+/* mkdtemp of /tmp/snowdem-test-NAME-XXXXXX, its path in a static buffer;
+ * NULL after perror("mkdtemp"). */
+static inline char *make_temp_dir(const char *name)
+{
+    static char dir[PATH_LEN];
+    snprintf(dir, sizeof dir, "/tmp/snowdem-test-%s-XXXXXX", name);
+    char *d = mkdtemp(dir);
+    if (!d) perror("mkdtemp");
+    return d;
 }
 
 /* rm -rf of what the tests create (plain files and directories). */

@@ -38,6 +38,7 @@
 
 #define PATH_LEN 4096
 #include "fsutil.h"
+#include "child.h"
 
 #define ERRLEN 2048
 
@@ -93,15 +94,9 @@ static int run_cli(int argc, char **argv, const char *pst, char *out, char *erro
     assert_non_null(f);
     char errpath[PATH_LEN + 16];
     snprintf(errpath, sizeof errpath, "%s/stderr.txt", g_dir);
-    fflush(stderr);
-    int saved = dup(2), fd = open(errpath, O_WRONLY | O_CREAT | O_TRUNC, 0666);
-    assert_true(saved >= 0 && fd >= 0);
-    dup2(fd, 2);
-    close(fd);
+    int saved = stderr_to(errpath);
     int status = advise_run(argc, argv, f, pst);
-    fflush(stderr);
-    dup2(saved, 2);
-    close(saved);
+    stderr_restore(saved);
     rewind(f);
     size_t n = fread(out, 1, 16383, f);
     out[n] = '\0';
@@ -489,24 +484,10 @@ static void test_simulate_rerun_and_refusal(void **state)
 
 int main(void)
 {
-    const char *root = getenv("SNOWDEM_ROOT");
-    char cwd[PATH_LEN / 2];
-    if (!getcwd(cwd, sizeof cwd)) return 1;
-    if (!root || !root[0]) root = ".";
-    if (root[0] == '/') snprintf(g_root, sizeof g_root, "%s", root);
-    else snprintf(g_root, sizeof g_root, "%s/%s", cwd, root);
-    snprintf(g_pst, sizeof g_pst, "%s/bin/pst", g_root);
+    if (find_pst("test_advise", 1, g_root, sizeof g_root, g_pst, sizeof g_pst)) return 1;
     snprintf(g_table, sizeof g_table, "%s/tests/data/advise_small.csv", g_root);
-    if (access(g_pst, X_OK) != 0) {
-        fprintf(stderr, "test_advise: %s not found (build it with make bin/pst, or set SNOWDEM_ROOT)\n", g_pst);
-        return 1;
-    }
-    char tmpl[] = "/tmp/snowdem-test-advise-XXXXXX";
-    g_dir = mkdtemp(tmpl);
-    if (!g_dir) {
-        perror("mkdtemp");
-        return 1;
-    }
+    g_dir = make_temp_dir("advise");
+    if (!g_dir) return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_read_small),
         cmocka_unit_test(test_grid_point),

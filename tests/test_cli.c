@@ -31,6 +31,7 @@
 
 #define PATH_LEN 4096
 #include "fsutil.h"
+#include "child.h"
 
 static char g_pst[PATH_LEN];  /* the binary under test */
 static char g_root[PATH_LEN - 64]; /* repository root */
@@ -75,86 +76,8 @@ static void case_scene(Case *c, const char *text)
 
 /* ---- running bin/pst ------------------------------------------------------- */
 
-typedef struct {
-    int status;   /* exit status; 128 + signal if killed; -1 if not run */
-    char *out, *err;
-} Result;
-
-static void result_free(Result *r)
-{
-    free(r->out);
-    free(r->err);
-    r->out = r->err = NULL;
-}
-
-/* Starts bin/pst args... (NULL-terminated, without argv[0]) with stdout and
- * stderr redirected to the given files. */
-static pid_t spawn(const char *const *args, const char *out_path, const char *err_path)
-{
-    const char *argv[64];
-    int n = 0;
-    argv[n++] = g_pst;
-    for (int k = 0; args[k]; k++) {
-        assert_true(n < 63);
-        argv[n++] = args[k];
-    }
-    argv[n] = NULL;
-    fflush(NULL);
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        if (!freopen(out_path, "w", stdout) || !freopen(err_path, "w", stderr)) _exit(126);
-        execv(g_pst, (char *const *)argv);
-        _exit(127);
-    }
-    return pid;
-}
-
-static int decode_status(int wstatus)
-{
-    if (WIFEXITED(wstatus)) return WEXITSTATUS(wstatus);
-    if (WIFSIGNALED(wstatus)) return 128 + WTERMSIG(wstatus);
-    return -1;
-}
-
-/* Waits at most timeout_s for pid, then kills it (and fails the test). */
-static int wait_for(pid_t pid, double timeout_s)
-{
-    double t0 = now_s();
-    int wstatus;
-    for (;;) {
-        pid_t got = waitpid(pid, &wstatus, WNOHANG);
-        if (got == pid) return decode_status(wstatus);
-        assert_true(got == 0);
-        if (now_s() - t0 > timeout_s) {
-            kill(pid, SIGKILL);
-            waitpid(pid, &wstatus, 0);
-            print_error("bin/pst did not finish within %.0f s\n", timeout_s);
-            fail();
-        }
-        sleep_ms(10);
-    }
-}
-
-static Result run_pst(const char *const *args)
-{
-    char out_path[PATH_LEN + 16], err_path[PATH_LEN + 16];
-    snprintf(out_path, sizeof out_path, "%s/stdout.txt", g_dir);
-    snprintf(err_path, sizeof err_path, "%s/stderr.txt", g_dir);
-    pid_t pid = spawn(args, out_path, err_path);
-    Result r = { wait_for(pid, 60.0), slurp_file(out_path), slurp_file(err_path) };
-    assert_non_null(r.out);
-    assert_non_null(r.err);
-    unlink(out_path);
-    unlink(err_path);
-    if (r.status == 126 || r.status == 127) {
-        print_error("could not run %s (status %d)\n", g_pst, r.status);
-        fail();
-    }
-    return r;
-}
-
-#define ARGS(...) ((const char *const[]){ __VA_ARGS__, NULL })
+/* bin/pst args... (child.h's run_child: killed and failed after 60 s). */
+static Result run_pst(const char *const *args) { return run_child(g_pst, args, g_dir, 60.0, "bin/pst"); }
 
 /* Bad input: status 2, nothing on stdout, one line "pst: error: ..." on
  * stderr holding every fragment, and no output directory.  Returns the
@@ -532,9 +455,10 @@ static void test_interrupted_run(void **state)
     snprintf(out_path, sizeof out_path, "%s/stdout.txt", c.dir);
     snprintf(err_path, sizeof err_path, "%s/stderr.txt", c.dir);
     double t0 = now_s();
-    pid_t pid = spawn(ARGS("run", scene, "--out", c.out, "--threads", "2", "--quiet", TINY_SETS,
-                           "--set", "run.t_end=5"),
-                      out_path, err_path);
+    pid_t pid = spawn_child(g_pst,
+                            ARGS("run", scene, "--out", c.out, "--threads", "2", "--quiet", TINY_SETS,
+                                 "--set", "run.t_end=5"),
+                            out_path, err_path);
     /* The streamed timeseries appears once run_pst has installed its signal
      * handlers and settled; interrupt ~1 s after the start, not before. */
     snprintf(tmp, sizeof tmp, "%s/.timeseries.csv.tmp", c.out);
@@ -551,7 +475,7 @@ static void test_interrupted_run(void **state)
     double waited = now_s() - t0;
     if (waited < 1.0) sleep_ms((long)(1000.0 * (1.0 - waited)));
     assert_int_equal(kill(pid, SIGINT), 0);
-    int status = wait_for(pid, 30.0);
+    int status = wait_child(pid, 30.0, "bin/pst");
     char *err = slurp_file(err_path);
     if (status != 130) print_error("stderr: %s\n", err ? err : "(none)");
     free(err);
@@ -581,25 +505,13 @@ static void test_interrupted_run(void **state)
 static int setup(void **state)
 {
     (void)state;
-    const char *root = getenv("SNOWDEM_ROOT");
-    if (!root || !root[0]) root = ".";
-    snprintf(g_root, sizeof g_root, "%s", root);
-    snprintf(g_pst, sizeof g_pst, "%s/bin/pst", g_root);
-    if (access(g_pst, X_OK) != 0) {
-        fprintf(stderr, "test_cli: %s not found (build it with make bin/pst, or set SNOWDEM_ROOT)\n", g_pst);
-        return -1;
-    }
-    return 0;
+    return find_pst("test_cli", 0, g_root, sizeof g_root, g_pst, sizeof g_pst);
 }
 
 int main(void)
 {
-    char tmpl[] = "/tmp/snowdem-test-cli-XXXXXX";
-    g_dir = mkdtemp(tmpl);
-    if (!g_dir) {
-        perror("mkdtemp");
-        return 1;
-    }
+    g_dir = make_temp_dir("cli");
+    if (!g_dir) return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_unknown_section),
         cmocka_unit_test(test_unknown_key),

@@ -42,6 +42,7 @@
 
 #define PATH_LEN 4096
 #include "fsutil.h"
+#include "child.h"
 #define CHILD_TIMEOUT_S 300.0 /* generous: the machine may be shared */
 
 static char g_pst[PATH_LEN];       /* the binary under test */
@@ -56,80 +57,16 @@ static char *g_dir;                /* mkdtemp directory of this test binary */
         "--set", "run.dt_factor=0.5", /* these are checks of the plumbing, not of accuracy */ \
         "--set", "output.vtk_times=", "--set", "output.snapshot_times=0.2"
 
-/* ---- small helpers (after tests/test_cli.c) -------------------------------- */
-
 /* ---- running bin/pst --------------------------------------------------------- */
 
-typedef struct {
-    int status; /* exit status; 128 + signal if killed */
-    char *out, *err;
-    double wall_s;
-} Result;
-
-static void result_free(Result *r)
-{
-    free(r->out);
-    free(r->err);
-    r->out = r->err = NULL;
-}
-
-static int decode_status(int wstatus)
-{
-    if (WIFEXITED(wstatus)) return WEXITSTATUS(wstatus);
-    if (WIFSIGNALED(wstatus)) return 128 + WTERMSIG(wstatus);
-    return -1;
-}
-
-/* bin/pst args... (NULL-terminated, without argv[0]); stdout and stderr
- * captured; killed (and the test failed) after CHILD_TIMEOUT_S. */
+/* bin/pst args... (child.h's run_child): killed (and the test failed) after
+ * CHILD_TIMEOUT_S. */
 static Result run_pst(const char *const *args)
 {
-    char out_path[PATH_LEN + 16], err_path[PATH_LEN + 16];
-    snprintf(out_path, sizeof out_path, "%s/stdout.txt", g_dir);
-    snprintf(err_path, sizeof err_path, "%s/stderr.txt", g_dir);
-    const char *argv[64];
-    int n = 0;
-    argv[n++] = g_pst;
-    for (int k = 0; args[k]; k++) {
-        assert_true(n < 63);
-        argv[n++] = args[k];
-    }
-    argv[n] = NULL;
-    fflush(NULL);
-    const double t0 = now_s();
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        if (!freopen(out_path, "w", stdout) || !freopen(err_path, "w", stderr)) _exit(126);
-        execv(g_pst, (char *const *)argv);
-        _exit(127);
-    }
-    int wstatus, status;
-    for (;;) {
-        pid_t got = waitpid(pid, &wstatus, WNOHANG);
-        if (got == pid) { status = decode_status(wstatus); break; }
-        assert_true(got == 0);
-        if (now_s() - t0 > CHILD_TIMEOUT_S) {
-            kill(pid, SIGKILL);
-            waitpid(pid, &wstatus, 0);
-            print_error("bin/pst %s did not finish within %.0f s\n", args[0], CHILD_TIMEOUT_S);
-            fail();
-        }
-        sleep_ms(10);
-    }
-    Result r = { status, slurp_file(out_path), slurp_file(err_path), now_s() - t0 };
-    assert_non_null(r.out);
-    assert_non_null(r.err);
-    unlink(out_path);
-    unlink(err_path);
-    if (r.status == 126 || r.status == 127) {
-        print_error("could not run %s (status %d)\n", g_pst, r.status);
-        fail();
-    }
-    return r;
+    char what[64];
+    snprintf(what, sizeof what, "bin/pst %s", args[0]);
+    return run_child(g_pst, args, g_dir, CHILD_TIMEOUT_S, what);
 }
-
-#define ARGS(...) ((const char *const[]){ __VA_ARGS__, NULL })
 
 /* ---- minimal JSON scanning --------------------------------------------------- */
 
@@ -433,15 +370,8 @@ static void test_no_propagation(void **state)
 static int setup(void **state)
 {
     (void)state;
-    const char *root = getenv("SNOWDEM_ROOT");
-    if (!root || !root[0]) root = ".";
-    snprintf(g_root, sizeof g_root, "%s", root);
-    snprintf(g_pst, sizeof g_pst, "%s/bin/pst", g_root);
+    if (find_pst("test_insitu", 0, g_root, sizeof g_root, g_pst, sizeof g_pst)) return -1;
     snprintf(g_scene, sizeof g_scene, "%s/params/pst_default.ini", g_root);
-    if (access(g_pst, X_OK) != 0) {
-        fprintf(stderr, "test_insitu: %s not found (build it with make bin/pst, or set SNOWDEM_ROOT)\n", g_pst);
-        return -1;
-    }
     if (!exists(g_scene)) {
         fprintf(stderr, "test_insitu: %s not found\n", g_scene);
         return -1;
@@ -451,12 +381,8 @@ static int setup(void **state)
 
 int main(void)
 {
-    char tmpl[] = "/tmp/snowdem-test-insitu-XXXXXX";
-    g_dir = mkdtemp(tmpl);
-    if (!g_dir) {
-        perror("mkdtemp");
-        return 1;
-    }
+    g_dir = make_temp_dir("insitu");
+    if (!g_dir) return 1;
     const double t0 = now_s();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_summary_analysis),

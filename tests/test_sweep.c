@@ -36,6 +36,9 @@
 #include <unistd.h>
 
 #define PATH_LEN 4096
+#include "fsutil.h"
+#include "child.h"
+
 #define ERRLEN 2048
 
 static char g_root[PATH_LEN - 128]; /* repository root (absolute) */
@@ -56,47 +59,6 @@ static char *g_dir;                 /* mkdtemp directory */
 /* ---- helpers -------------------------------------------------------------- */
 
 static char *write_sweep(const char *name, const char *text) { return tu_write_temp(g_dir, name, text); }
-
-static char *slurp_file(const char *path)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f) return NULL;
-    size_t cap = 4096, n = 0;
-    char *text = malloc(cap);
-    assert_non_null(text);
-    for (;;) {
-        n += fread(text + n, 1, cap - n - 1, f);
-        if (n < cap - 1) break;
-        cap *= 2;
-        text = realloc(text, cap);
-        assert_non_null(text);
-    }
-    text[n] = '\0';
-    fclose(f);
-    return text;
-}
-
-static void remove_tree(const char *path)
-{
-    struct stat st;
-    if (lstat(path, &st) != 0) return;
-    if (S_ISDIR(st.st_mode)) {
-        DIR *d = opendir(path);
-        if (d) {
-            struct dirent *e;
-            char sub[PATH_LEN];
-            while ((e = readdir(d)) != NULL) {
-                if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-                snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
-                remove_tree(sub);
-            }
-            closedir(d);
-        }
-        rmdir(path);
-    } else {
-        unlink(path);
-    }
-}
 
 static int count_lines(const char *text)
 {
@@ -677,13 +639,7 @@ static Outcome run_sweep_with(const char *file, const char *out, int jobs, const
 {
     char log[PATH_LEN];
     snprintf(log, sizeof log, "%s/stderr.txt", g_dir);
-    fflush(stderr);
-    int saved = dup(2);
-    assert_true(saved >= 0);
-    int fd = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    assert_true(fd >= 0);
-    dup2(fd, 2);
-    close(fd);
+    const int saved = stderr_to(log);
     SweepOptions o;
     memset(&o, 0, sizeof o);
     o.out_dir = out;
@@ -696,9 +652,7 @@ static Outcome run_sweep_with(const char *file, const char *out, int jobs, const
     o.calibrator = calibrator;
     Outcome r;
     r.status = sweep_run(file, &o);
-    fflush(stderr);
-    dup2(saved, 2);
-    close(saved);
+    stderr_restore(saved);
     r.err = slurp_file(log);
     assert_non_null(r.err);
     unlink(log);
@@ -1089,17 +1043,10 @@ static void test_cli_errors(void **state)
     char *argv3[] = { "pst", "sweep", "x.ini", "--bogus", NULL };
     char *argv4[] = { "pst", "sweep", "/nonexistent/x.ini", NULL };
     char *argv5[] = { "pst", "sweep", "x.ini", "--set", NULL };
-    fflush(stderr);
-    int saved = dup(2);
-    int fd = open("/dev/null", O_WRONLY);
-    assert_true(saved >= 0 && fd >= 0);
-    dup2(fd, 2);
-    close(fd);
+    const int saved = stderr_to("/dev/null");
     const int s1 = sweep_main(2, argv1), s2 = sweep_main(5, argv2), s3 = sweep_main(4, argv3);
     const int s5 = sweep_main(4, argv5);
-    fflush(stderr);
-    dup2(saved, 2);
-    close(saved);
+    stderr_restore(saved);
     assert_int_equal(s1, 2);
     assert_int_equal(s2, 2);
     assert_int_equal(s3, 2);
@@ -1111,23 +1058,9 @@ static void test_cli_errors(void **state)
 
 int main(void)
 {
-    const char *root = getenv("SNOWDEM_ROOT");
-    char cwd[PATH_LEN / 2];
-    if (!getcwd(cwd, sizeof cwd)) return 1;
-    if (!root || !root[0]) root = ".";
-    if (root[0] == '/') snprintf(g_root, sizeof g_root, "%s", root);
-    else snprintf(g_root, sizeof g_root, "%s/%s", cwd, root);
-    snprintf(g_pst, sizeof g_pst, "%s/bin/pst", g_root);
-    if (access(g_pst, X_OK) != 0) {
-        fprintf(stderr, "test_sweep: %s not found (build it with make bin/pst, or set SNOWDEM_ROOT)\n", g_pst);
-        return 1;
-    }
-    char tmpl[] = "/tmp/snowdem-test-sweep-XXXXXX";
-    g_dir = mkdtemp(tmpl);
-    if (!g_dir) {
-        perror("mkdtemp");
-        return 1;
-    }
+    if (find_pst("test_sweep", 1, g_root, sizeof g_root, g_pst, sizeof g_pst)) return 1;
+    g_dir = make_temp_dir("sweep");
+    if (!g_dir) return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_expand_one_key),
         cmocka_unit_test(test_crlf_and_bom),
