@@ -19,6 +19,7 @@
 #include "json_get.h"
 #include "sim.h"
 #include "sweep.h"
+#include "text.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -69,14 +70,6 @@ static int fail_at(const Where *w, const char *fmt, ...)
     return 1;
 }
 
-static char *trim(char *s)
-{
-    s += strspn(s, " \t");
-    size_t n = strlen(s);
-    while (n > 0 && isspace((unsigned char)s[n - 1])) s[--n] = '\0';
-    return s;
-}
-
 static const char *regime_name(int regime)
 {
     return regime == ADVISE_SF ? "SF" : regime == ADVISE_END ? "END" : "BOUNDARY";
@@ -113,7 +106,7 @@ static int split_fields(char *line, char *field[MAX_FIELDS])
         if (n == MAX_FIELDS) return -1;
         char *comma = strchr(p, ',');
         if (comma) *comma = '\0';
-        field[n] = trim(p);
+        field[n] = text_trim(p);
         if (!comma) return n + 1;
         p = comma + 1;
     }
@@ -144,12 +137,12 @@ static int parse_positive(const Where *w, const char *key, const char *text, dou
 /* "# meta: key = value"; other comments are free text. */
 static int read_meta(Reader *r, char *comment)
 {
-    char *s = trim(comment);
+    char *s = text_trim(comment);
     if (strncmp(s, "meta:", 5) != 0) return 0;
     char *eq = strchr(s + 5, '=');
     if (!eq) return fail_at(&r->w, "meta line needs 'key = value'");
     *eq = '\0';
-    char *key = trim(s + 5), *value = trim(eq + 1);
+    char *key = text_trim(s + 5), *value = text_trim(eq + 1);
     AdviseTable *t = r->t;
     if (!strcmp(key, "base")) {
         if (!*value || strlen(value) >= sizeof t->base) return fail_at(&r->w, "meta base: expected a scene path");
@@ -240,7 +233,7 @@ static int read_row(Reader *r, char **field, int n)
 
 static int read_line(Reader *r, char *line)
 {
-    char *s = trim(line);
+    char *s = text_trim(line);
     if (!*s) return 0;
     if (*s == '#') return read_meta(r, s + 1);
     char *field[MAX_FIELDS];
@@ -791,16 +784,6 @@ static int read_convention(const Cli *c, Convention *cv, char *err, size_t len)
     if (isfinite(t.wl_strength_over_load)) cv->K = t.wl_strength_over_load;
     advise_table_free(&t);
     return 0;
-}
-
-/* Shortest %g text that reads back to the same double (keeps --set exact). */
-static void format_exact(char *buf, size_t n, double x)
-{
-    for (int prec = 15; prec < 17; prec++) {
-        snprintf(buf, n, "%.*g", prec, x);
-        if (strtod(buf, NULL) == x) return;
-    }
-    snprintf(buf, n, "%.17g", x);
 }
 
 static void set_arg(char *buf, size_t n, const char *key, double x)

@@ -9,6 +9,7 @@
 #include "params.h"
 #include "error.h"
 #include "inifile.h"
+#include "text.h"
 
 #include <ini.h>
 
@@ -497,12 +498,6 @@ static int on_entry(void *user, const char *section, const char *name, const cha
     return 1;
 }
 
-static void strip_trailing_space(char *s)
-{
-    size_t n = strlen(s);
-    while (n > 0 && isspace((unsigned char)s[n - 1])) s[--n] = '\0';
-}
-
 /* inih only reports the number of a line it could not parse; quote that line
  * so the user sees what was wrong with it. */
 static void msg_syntax_error(SceneReader *r, int line)
@@ -553,13 +548,6 @@ int params_read_file(Params *p, const char *path, char *err, size_t errlen)
 
 /* ---- --set overrides ------------------------------------------------------ */
 
-static char *trim(char *s)
-{
-    s += strspn(s, " \t");
-    strip_trailing_space(s);
-    return s;
-}
-
 /* Splits "section.key=value" in place (the key ends at the first '=', the
  * section at the first '.' before it); 0 if the text has not that form. */
 static int split_assignment(char *s, char **section, char **key, char **value)
@@ -569,9 +557,9 @@ static int split_assignment(char *s, char **section, char **key, char **value)
     if (!dot) return 0;
     *eq = '\0';
     *dot = '\0';
-    *section = trim(s);
-    *key = trim(dot + 1);
-    *value = trim(eq + 1);
+    *section = text_trim(s);
+    *key = text_trim(dot + 1);
+    *value = text_trim(eq + 1);
     return (*section)[0] != '\0' && (*key)[0] != '\0';
 }
 
@@ -633,17 +621,6 @@ int params_check(const Params *p, char *err, size_t errlen)
 }
 
 /* ---- JSON ----------------------------------------------------------------- */
-
-/* Shortest %g text that reads back to the same double (%.17g always does, but
- * prints 0.2 as 0.20000000000000001). */
-static void format_exact(char *buf, size_t n, double x)
-{
-    for (int prec = 15; prec < 17; prec++) {
-        snprintf(buf, n, "%.*g", prec, x);
-        if (strtod(buf, NULL) == x) return;
-    }
-    snprintf(buf, n, "%.17g", x);
-}
 
 /* JSON has no infinity; "inf" is written as a string, as the scene file
  * spells it. */

@@ -12,6 +12,7 @@
 #include "inifile.h"
 #include "json_get.h"
 #include "params.h"
+#include "text.h"
 
 #include <ini.h>
 
@@ -66,16 +67,6 @@ static void msg_clear(Msg *m)
     if (m->cap) m->buf[0] = '\0';
 }
 
-/* Shortest %g text that reads back to the same double. */
-static void format_exact(char *buf, size_t n, double x)
-{
-    for (int prec = 15; prec < 17; prec++) {
-        snprintf(buf, n, "%.*g", prec, x);
-        if (strtod(buf, NULL) == x) return;
-    }
-    snprintf(buf, n, "%.17g", x);
-}
-
 /* dir/name into out; an empty string (and 1) if it does not fit. */
 static int path_join(char *out, size_t n, const char *dir, const char *name)
 {
@@ -97,14 +88,6 @@ static void copy_text(char *dst, size_t n, const char *src)
     if (k >= n) k = n - 1;
     memcpy(dst, src, k);
     dst[k] = '\0';
-}
-
-static char *trim(char *s)
-{
-    s += strspn(s, " \t");
-    size_t n = strlen(s);
-    while (n > 0 && isspace((unsigned char)s[n - 1])) s[--n] = '\0';
-    return s;
 }
 
 /* ---- empirical relations (SPEC 5) ----------------------------------------- */
@@ -258,7 +241,7 @@ static int parse_ignore(Reader *r, const char *value)
     snprintf(copy, sizeof copy, "%s", value);
     char *save = NULL;
     for (char *t = strtok_r(copy, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
-        const char *key = trim(t);
+        const char *key = text_trim(t);
         if (!params_has_key(key))
             return fail_here(r, "sweep.calibrate_ignore: '%s' is not a scene key (allowed section.key, "
                              "e.g. slab.tensile_strength; see pst --list-keys)", key);
@@ -360,11 +343,11 @@ static int on_vary_key(Reader *r, const char *name, const char *value)
     char copy[1024];
     snprintf(copy, sizeof copy, "%s", value);
     char *p = copy;
-    if (!trim(p)[0]) return fail_here(r, "[vary] %s has no values (allowed a comma list, e.g. 100, 200, 300)", name);
+    if (!text_trim(p)[0]) return fail_here(r, "[vary] %s has no values (allowed a comma list, e.g. 100, 200, 300)", name);
     for (int index = 1;; index++) {
         char *comma = strchr(p, ',');
         if (comma) *comma = '\0';
-        char *v = trim(p);
+        char *v = text_trim(p);
         if (!v[0]) return fail_here(r, "[vary] %s: entry %d is empty", name, index);
         if (ax->n == SWEEP_MAX_VALUES) return fail_here(r, "[vary] %s has more than %d values", name, SWEEP_MAX_VALUES);
         if (strlen(v) >= sizeof ax->value[0]) return fail_here(r, "[vary] %s: entry %d is too long", name, index);
@@ -394,13 +377,13 @@ static int parse_table(Reader *r, const char *value)
     for (int index = 1;; index++) {
         char *comma = strchr(p, ',');
         if (comma) *comma = '\0';
-        char *e = trim(p), *end;
+        char *e = text_trim(p), *end;
         double rho = strtod(e, &end);
         char *colon = end + strspn(end, " \t");
         if (end == e || *colon != ':' || !isfinite(rho))
             return fail_here(r, "derive.thickness_table: entry %d '%s' is not density:thickness "
                              "(e.g. 100:0.30, 150:0.40)", index, e);
-        char *dtext = trim(colon + 1);
+        char *dtext = text_trim(colon + 1);
         double d = strtod(dtext, &end);
         if (end == dtext || *end != '\0' || !isfinite(d))
             return fail_here(r, "derive.thickness_table: entry %d '%s' is not density:thickness "
@@ -412,7 +395,7 @@ static int parse_table(Reader *r, const char *value)
                              "(allowed ascending densities)", index, rho, s->table_rho[s->n_table - 1]);
         char a[SWEEP_TEXT], ctx[64];
         snprintf(a, sizeof a, "slab.density=%.*s", (int)(colon - e), e);
-        trim(a);
+        text_trim(a);
         snprintf(ctx, sizeof ctx, "derive.thickness_table entry %d: ", index);
         if (!check_assignment(r, a, ctx)) return 0;
         snprintf(a, sizeof a, "slab.thickness=%s", dtext);
@@ -640,7 +623,7 @@ int sweep_add_set(Sweep *s, const char *assignment, char *err, size_t errlen)
     const char *eq = strchr(assignment, '=');
     char text[SWEEP_TEXT];
     snprintf(text, sizeof text, "%.*s", eq ? (int)(eq - assignment) : 0, assignment);
-    const char *key = trim(text);
+    const char *key = text_trim(text);
     if (!eq || !valid_param_name(key)) {
         msg_add(&m, "--set %s: expected section.key=value (e.g. --set run.t_end=0.2)", assignment);
         return 1;
@@ -951,7 +934,7 @@ static int up_to_date(const char *run_dir, uint64_t key)
     if (!fgets(got, sizeof got, f)) got[0] = '\0';
     fclose(f);
     key_text(key, want, sizeof want);
-    return !strcmp(trim(got), want);
+    return !strcmp(text_trim(got), want);
 }
 
 /* Last non-empty line of a log file, for a failure report. */
@@ -960,9 +943,9 @@ static void last_line(const char *path, char *out, size_t n)
     out[0] = '\0';
     char *text = json_read_file(path); /* any text file, read whole */
     if (!text) return;
-    char *t = trim(text);
+    char *t = text_trim(text);
     char *nl = strrchr(t, '\n');
-    snprintf(out, n, "%s", nl ? trim(nl + 1) : t);
+    snprintf(out, n, "%s", nl ? text_trim(nl + 1) : t);
     free(text);
 }
 
