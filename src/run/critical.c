@@ -101,7 +101,11 @@ static double inrun_ac(const Params *p, double sc)
 
 int critical_calibrate(const Params *p, const char *scene, double target, double rel_tol)
 {
-    double lo = 0.2 * p->weak_layer_compressive_strength, hi = 5.0 * p->weak_layer_compressive_strength;
+    /* The bracket follows the slab's weight per area as well as the scene's
+     * strength: a layer at its overburden collapses (a_c = 0), one at 10x it
+     * holds; 0.2x..5x of 750 Pa alone misses heavy slabs (2.2 kPa at 0.8 m). */
+    const double sc0 = p->weak_layer_compressive_strength, load = p->slab_density * G_ACCEL * p->slab_thickness;
+    double lo = fmin(0.2 * sc0, load), hi = fmax(5.0 * sc0, 10.0 * load);
     double a_lo = inrun_ac(p, lo), a_hi = inrun_ac(p, hi);
     int runs = 2;
     if (!(a_lo <= target) || !(isnan(a_hi) || a_hi >= target)) {
