@@ -108,6 +108,14 @@ int critical_calibrate(const Params *p, const char *scene, double target, double
     double lo = fmin(0.2 * sc0, load), hi = fmax(5.0 * sc0, 10.0 * load);
     double a_lo = inrun_ac(p, lo), a_hi = inrun_ac(p, hi);
     int runs = 2;
+    /* a layer still too weak at the top (taller Lambda forms are weaker than
+     * their nominal sigma_c): widen upward, the old top becoming the bottom */
+    for (int widen = 0; widen < 3 && a_hi < target && a_lo <= target; widen++, runs++) {
+        lo = hi;
+        a_lo = a_hi;
+        hi *= 4.0;
+        a_hi = inrun_ac(p, hi);
+    }
     if (!(a_lo <= target) || !(isnan(a_hi) || a_hi >= target)) {
         fprintf(stderr, "pst: error: %s: a_c = %.3f m at sigma_c^WL = %.0f Pa and %.3f m at %.0f Pa do not bracket the "
                         "target %.3f m\n", scene, a_lo, lo, a_hi, hi, target);
@@ -115,13 +123,24 @@ int critical_calibrate(const Params *p, const char *scene, double target, double
     }
     for (; runs < 40 && hi / lo - 1.0 > rel_tol; runs++) {
         const double mid = sqrt(lo * hi), a = inrun_ac(p, mid);
-        if (isnan(a) || a >= target) hi = mid;
-        else lo = mid;
+        if (isnan(a) || a >= target) {
+            hi = mid;
+            a_hi = a;
+        }
+        else {
+            lo = mid;
+            a_lo = a;
+        }
     }
-    const double sc = sqrt(lo * hi), a_found = inrun_ac(p, sc);
+    /* a_c jumps with sigma_c (the crack starts after a whole number of forms):
+     * the target is usually inside a jump, so answer the end nearer to it */
+    const int use_hi = isfinite(a_hi) && fabs(a_hi - target) < fabs(a_lo - target);
+    const double sc = use_hi ? hi : lo, a_found = use_hi ? a_hi : a_lo;
     printf("{\n  \"scene\": \"%s\",\n  \"target_critical_length_m\": %.4f,\n", scene, target);
     printf("  \"compressive_strength_pa\": %.6g,\n  \"critical_length_m\": %.4f,\n", sc, a_found);
-    printf("  \"relative_tolerance\": %g,\n  \"runs\": %d\n}\n", rel_tol, runs + 1);
+    printf("  \"bracket_pa\": [%.6g, %.6g],\n  \"bracket_critical_length_m\": [%.4f, ", lo, hi, a_lo);
+    printf(isfinite(a_hi) ? "%.4f],\n" : "null],\n", a_hi);
+    printf("  \"relative_tolerance\": %g,\n  \"runs\": %d\n}\n", rel_tol, runs);
     fprintf(stderr, "pst: set weak_layer.compressive_strength = %.6g (a_c = %.3f m, target %.3f m)\n", sc, a_found, target);
     return 0;
 }
