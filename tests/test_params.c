@@ -6,6 +6,7 @@
  * Markdown writers.  Scene files go to a mkdtemp directory under /tmp.
  */
 #include "testutil.h"
+#include "fsutil.h"
 
 #include "params.h"
 
@@ -573,6 +574,24 @@ static void test_markdown_tables(void **state)
     free(md);
 }
 
+/* params/README.md's key tables are params_write_markdown()'s output, so the
+ * shipped documentation cannot drift from the table (it once did). */
+static void test_readme_tables_current(void **state)
+{
+    (void)state;
+    const char *root = getenv("SNOWDEM_ROOT");
+    char path[1024];
+    snprintf(path, sizeof path, "%s/params/README.md", root ? root : ".");
+    char *readme = slurp_file(path), *md = capture_markdown();
+    if (!readme) fail_msg("cannot read %s", path);
+    const char *tables = strstr(readme, "## [slab]\n");
+    if (!tables) fail_msg("%s: no '## [slab]' section", path);
+    if (strcmp(tables, md) != 0)
+        fail_msg("%s is stale: regenerate its tables from '## [slab]' on with bin/pst --list-keys", path);
+    free(readme);
+    free(md);
+}
+
 int main(void)
 {
     char tmpl[] = "/tmp/snowdem-test-params-XXXXXX";
@@ -610,6 +629,7 @@ int main(void)
         cmocka_unit_test(test_json_defaults),
         cmocka_unit_test(test_json_values_round_trip),
         cmocka_unit_test(test_markdown_tables),
+        cmocka_unit_test(test_readme_tables_current),
     };
     int failed = cmocka_run_group_tests_name("params", tests, NULL, NULL);
     rmdir(g_dir);
