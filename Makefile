@@ -71,9 +71,11 @@ accuracy: deps bin/pst
 reproduce: deps bin/pst
 	@tools/reproduce.sh
 	@tools/advise_table.sh
+	@tools/repro_report.sh
 
 reproduce-quick: deps bin/pst
 	@tools/reproduce.sh --quick
+	@tools/repro_report.sh
 
 # The fracture-arrest regime map behind `pst advise` (params/advise/arrest_table.csv,
 # plots/advise/regime_map.png): 50 PSTs over density x thickness at psi = 0 and 23 deg.
