@@ -365,6 +365,54 @@ static void test_no_propagation(void **state)
     free(json);
 }
 
+/* The outcome rule (docs/MODEL.md 13): SF iff the slab's tensile crack opened
+ * before the WL front reached the far end; then l* is that crack's x.  A crack
+ * that opens later (the fallen slab breaking) is END with the crack kept as
+ * slab_fracture_x_m.  Two 2 m columns: the default (the slab breaks about when
+ * the front arrives) and a weak slab on the cut (Fig. 11d's setting: it breaks
+ * 60 ms before the front arrives, so it must be SF). */
+static void check_outcome_rule(const char *name, const char *const *sets, int expect_sf)
+{
+    char out[PATH_LEN + 16], path[2 * PATH_LEN];
+    snprintf(out, sizeof out, "%s/%s", g_dir, name);
+    Result r = run_pst(ARGS("run", g_scene, "--out", out, "--threads", "1", "--quiet", "--set", "run.dt_factor=0.5",
+                            "--set", "run.t_end=0.35", "--set", "output.plots=off", "--set", "output.vtk_times=",
+                            "--set", "output.snapshot_times=", "--set", "analysis.stress=off", "--set", sets[0],
+                            "--set", sets[1], "--set", sets[2]));
+    if (r.status != 0) print_error("pst run: status %d, stderr: %s\n", r.status, r.err);
+    assert_int_equal(r.status, 0);
+    result_free(&r);
+    snprintf(path, sizeof path, "%s/summary.json", out);
+    char *json = slurp_file(path);
+    assert_non_null(json);
+    const char *a = need_member(json, "analysis");
+    double t_frac, t_end, x_frac, lstar;
+    const int has_frac = json_number(need_member(a, "slab_fracture_time_s"), &t_frac, NULL, 0);
+    const int has_end = json_number(need_member(a, "wl_front_end_time_s"), &t_end, NULL, 0);
+    json_number(need_member(a, "slab_fracture_x_m"), &x_frac, NULL, 0);
+    const int has_l = json_number(need_member(a, "propagation_distance_m"), &lstar, NULL, 0);
+    const int sf = !strncmp(need_member(a, "outcome"), "\"SF\"", 4);
+    const int after = !strncmp(need_member(a, "slab_fracture_after_collapse"), "true", 4);
+    print_message("%s: outcome %s, slab crack at x = %g m, t = %g s; WL front at the end at %g s\n", name,
+                  sf ? "SF" : "END", x_frac, t_frac, t_end);
+    assert_true(has_frac);                       /* both scenes break the slab */
+    assert_int_equal(sf, !has_end || t_frac < t_end);
+    assert_int_equal(after, !sf);
+    if (sf) tu_assert_close(lstar, x_frac, 0.0, 0.0);
+    else assert_false(has_l);
+    if (expect_sf) assert_true(sf);
+    free(json);
+}
+
+static void test_outcome_rule(void **state)
+{
+    (void)state;
+    static const char *const dflt[] = {"saw.mode=blade", "slab.tensile_strength=1e4", "slab.youngs_modulus=7.8e6"};
+    static const char *const weak[] = {"saw.mode=cut", "slab.tensile_strength=2000", "slab.youngs_modulus=4e6"};
+    check_outcome_rule("outcome_default", dflt, 0);
+    check_outcome_rule("outcome_weak", weak, 1);
+}
+
 /* ---- main -------------------------------------------------------------------- */
 
 static int setup(void **state)
@@ -390,6 +438,7 @@ int main(void)
         cmocka_unit_test(test_speed_errors),
         cmocka_unit_test(test_critical_length),
         cmocka_unit_test(test_no_propagation),
+        cmocka_unit_test(test_outcome_rule),
     };
     int failed = cmocka_run_group_tests_name("insitu", tests, setup, NULL);
     fprintf(stderr, "test_insitu: %.1f s wall in all\n", now_s() - t0);
