@@ -351,6 +351,36 @@ static void test_figure_drawn(void **state)
     check_png("plots/fig15.png");
 }
 
+/* tools/repro_report.sh on the pipeline's tables: the measured section of
+ * REPRODUCTION.md, printed (a DIR argument leaves the page alone), carries the
+ * reduced sweep's speeds and the Fig. 15 row. */
+static void test_report_measured(void **state)
+{
+    (void)state;
+    require_pipeline();
+    char plots[PATH_LEN], cmd[2 * PATH_LEN];
+    path_of(plots, sizeof plots, "plots");
+    snprintf(cmd, sizeof cmd, "cd '%s' && sh tools/repro_report.sh '%s'", g_root, plots);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    static char out[1 << 16];
+    const size_t n = fread(out, 1, sizeof out - 1, p);
+    out[n] = '\0';
+    const int status = pclose(p);
+    if (status != 0) print_error("repro_report.sh: status %d, output:\n%s\n", status, out);
+    assert_int_equal(status, 0);
+    tu_assert_contains(out, "<!-- BEGIN MEASURED (tools/repro_report.sh) -->");
+    tu_assert_contains(out, "<!-- END MEASURED -->");
+    const char *row = strstr(out, "| case #1 c at ρ = 100 / 300, WL front |");
+    if (!row) print_error("no case #1 speed row in:\n%s\n", out);
+    assert_non_null(row);
+    const char *eol = strchr(row, '\n');
+    assert_non_null(eol);
+    const char *na = strstr(row, "n/a");
+    assert_true(!na || na > eol); /* both densities of the reduced sweep were measured */
+    tu_assert_contains(out, "| 15 σxx^m / beam theory vs ρ | 100: ");
+}
+
 /* ---- main ------------------------------------------------------------------- */
 
 int main(void)
@@ -371,6 +401,7 @@ int main(void)
         cmocka_unit_test(test_pipeline_runs),
         cmocka_unit_test(test_speed_rises_with_density),
         cmocka_unit_test(test_figure_drawn),
+        cmocka_unit_test(test_report_measured),
     };
     int failed = cmocka_run_group_tests_name("repro", tests, NULL, NULL);
     if (failed) fprintf(stderr, "test_repro: outputs kept in %s\n", g_dir);
