@@ -133,7 +133,7 @@ ratio2() {
 f=$dir
 variant=$(awk -F, 'NR == 2 { print $2 }' "$f/provenance.csv" 2>/dev/null || echo unknown)
 binary=$(awk -F, 'NR == 2 { print $6 }' "$f/provenance.csv" 2>/dev/null || echo unknown)
-walls=$(awk -F, 'NR > 1 { s += $4; n++ } END { printf "%d sweeps, %.0f s of wall time", n, s }' "$f/provenance.csv" 2>/dev/null || echo "?")
+walls=$(awk -F, 'NR > 1 { s += $4; n++ } END { printf "%d sweeps; the last call took %.0f s, up-to-date runs skipped", n, s }' "$f/provenance.csv" 2>/dev/null || echo "?")
 t250="$(pick "$f/case1_front.csv" id case1-006 onset_time_s)"
 
 gen() {
