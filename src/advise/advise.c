@@ -34,7 +34,7 @@
 
 #define DEFAULT_TABLE "params/advise/arrest_table.csv"
 #define DEFAULT_BASE "params/advise/base.ini"
-#define DEFAULT_K 2.96       /* sigma_c^WL / (rho g D cos psi) of the table's convention */
+#define DEFAULT_K 2.945      /* sigma_c^WL / (rho g D cos psi) of the table's convention (params/sweeps/regime_psi0.ini) */
 #define MAX_FIELDS 128
 #define PATHLEN 4096
 
@@ -486,8 +486,8 @@ static void print_regime_text(FILE *f, const Advice *a)
 
 static void print_quantities_text(FILE *f, const Advice *a)
 {
-    fprintf(f, "  crack speed c = ");
-    fprintf(f, isfinite(a->crack_speed_mps) ? "%.1f m/s" : "unknown", a->crack_speed_mps);
+    fprintf(f, "  crack speed c = "); /* the weak-layer front's, the robust one (docs/ACCURACY.md) */
+    fprintf(f, isfinite(a->crack_speed_mps) ? "%.1f m/s (weak-layer front)" : "unknown", a->crack_speed_mps);
     fprintf(f, ", critical cut length a_c = ");
     fprintf(f, isfinite(a->critical_length_m) ? "%.3f m\n" : "unknown\n", a->critical_length_m);
 }
@@ -869,7 +869,8 @@ static int advice_from_run(const char *dir, const Cli *c, Advice *a, double *L_m
     a->slope_deg = c->psi;
     json_get_string(text, "analysis.outcome", outcome, sizeof outcome);
     a->l_star_m = json_get_number(text, "analysis.propagation_distance_m");
-    a->crack_speed_mps = json_get_number(text, "analysis.crack_speed_mps");
+    /* the table's speed is the weak-layer front's (robust, docs/ACCURACY.md): the same here */
+    a->crack_speed_mps = json_get_number(text, "analysis.crack_speed_wl_front_mps");
     a->critical_length_m = json_get_number(text, "analysis.critical_length_m");
     *L_m = json_get_number(text, "geometry.column_length_m");
     free(text);
