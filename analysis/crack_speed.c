@@ -62,6 +62,7 @@
 #include "crack_speed.h"
 
 #include "error.h"
+#include "sorted.h"
 
 #include <gsl/gsl_fit.h>
 #include <gsl/gsl_statistics_double.h>
@@ -291,43 +292,17 @@ typedef struct {
     double *dy; /* dy[k * nx + j] at (t[k], x[j]); NAN where no row */
 } Grid;
 
-static int cmp_double(const void *a, const void *b)
-{
-    double u = *(const double *)a, v = *(const double *)b;
-    return (u > v) - (u < v);
-}
-
-/* The sorted distinct finite values of v[0..n-1], malloc'd; count in *out_n. */
-static double *distinct_sorted(const double *v, int n, int *out_n)
-{
-    double *u = dem_malloc((size_t)n * sizeof *u);
-    int k = 0;
-    for (int i = 0; i < n; i++)
-        if (isfinite(v[i])) u[k++] = v[i];
-    qsort(u, (size_t)k, sizeof *u, cmp_double);
-    int d = 0;
-    for (int i = 0; i < k; i++)
-        if (d == 0 || u[i] != u[d - 1]) u[d++] = u[i];
-    *out_n = d;
-    return u;
-}
-
-static int index_of(const double *sorted, int n, double v)
-{
-    const double *p = bsearch(&v, sorted, (size_t)n, sizeof *sorted, cmp_double);
-    return p ? (int)(p - sorted) : -1;
-}
 
 /* Rows with a non-finite x or t are left out. */
 static void grid_build(const MarkerTracks *m, Grid *g)
 {
-    g->t = distinct_sorted(m->t, m->n, &g->nt);
-    g->x = distinct_sorted(m->x, m->n, &g->nx);
+    g->t = sorted_distinct(m->t, m->n, &g->nt);
+    g->x = sorted_distinct(m->x, m->n, &g->nx);
     size_t cells = (size_t)g->nt * (size_t)g->nx;
     g->dy = dem_malloc(cells * sizeof *g->dy);
     for (size_t c = 0; c < cells; c++) g->dy[c] = NAN;
     for (int i = 0; i < m->n; i++) {
-        int k = index_of(g->t, g->nt, m->t[i]), j = index_of(g->x, g->nx, m->x[i]);
+        int k = sorted_index(g->t, g->nt, m->t[i]), j = sorted_index(g->x, g->nx, m->x[i]);
         if (k >= 0 && j >= 0) g->dy[(size_t)k * (size_t)g->nx + (size_t)j] = m->dy[i];
     }
 }
@@ -407,7 +382,7 @@ static double marker_spacing(const Grid *g)
     int n = g->nx - 1;
     double *gap = dem_malloc((size_t)n * sizeof *gap);
     for (int j = 0; j < n; j++) gap[j] = g->x[j + 1] - g->x[j];
-    qsort(gap, (size_t)n, sizeof *gap, cmp_double);
+    qsort(gap, (size_t)n, sizeof *gap, sorted_cmp_double);
     double med = n % 2 ? gap[n / 2] : 0.5 * (gap[n / 2 - 1] + gap[n / 2]);
     free(gap);
     return med;

@@ -18,6 +18,7 @@
 #include "error.h"
 #include "json_get.h"
 #include "sim.h"
+#include "sorted.h"
 #include "sweep.h"
 #include "text.h"
 
@@ -258,31 +259,17 @@ static int read_lines(Reader *r, FILE *f)
 
 /* ---- the grid ------------------------------------------------------------- */
 
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-/* The distinct values of one coordinate of the rows, ascending (malloc'd). */
+/* The distinct values of one coordinate of the rows, ascending (malloc'd;
+ * the reader has checked they are finite). */
 static double *axis_values(const AdvisePoint *row, int n_row, size_t offset, int *n_out)
 {
     double *v = dem_malloc((size_t)(n_row > 0 ? n_row : 1) * sizeof *v);
     for (int k = 0; k < n_row; k++) v[k] = *(const double *)((const char *)&row[k] + offset);
-    qsort(v, (size_t)n_row, sizeof *v, cmp_double);
-    int n = 0;
-    for (int k = 0; k < n_row; k++)
-        if (n == 0 || v[k] != v[n - 1]) v[n++] = v[k];
-    *n_out = n;
-    return v;
+    double *axis = sorted_distinct(v, n_row, n_out);
+    free(v);
+    return axis;
 }
 
-/* Index of x in the ascending values v[n] (exact), or -1. */
-static int axis_index(const double *v, int n, double x)
-{
-    const double *hit = bsearch(&x, v, (size_t)n, sizeof *v, cmp_double);
-    return hit ? (int)(hit - v) : -1;
-}
 
 static size_t slot(const AdviseTable *t, int s, int i, int j) { return ((size_t)s * t->n_rho + i) * t->n_d + j; }
 
@@ -292,9 +279,9 @@ static int fill_grid(const Reader *r, AdviseTable *t)
     Where w = r->w;
     for (int k = 0; k < r->n_row; k++) {
         const AdvisePoint *p = &r->row[k];
-        size_t q = slot(t, axis_index(t->slope_deg, t->n_slope, p->slope_deg),
-                        axis_index(t->density_kg_m3, t->n_rho, p->density_kg_m3),
-                        axis_index(t->thickness_m, t->n_d, p->thickness_m));
+        size_t q = slot(t, sorted_index(t->slope_deg, t->n_slope, p->slope_deg),
+                        sorted_index(t->density_kg_m3, t->n_rho, p->density_kg_m3),
+                        sorted_index(t->thickness_m, t->n_d, p->thickness_m));
         w.line = p->line;
         if (t->point[q].line)
             return fail_at(&w, "duplicate point slope_deg = %g, density_kg_m3 = %g, thickness_m = %g "
