@@ -57,12 +57,13 @@ int critical_trial(const Params *p, double cut, double *front, double *ac_inrun)
     return propagates;
 }
 
-double critical_bisect(const Params *p, double tol, int *runs)
+double critical_bisect(const Params *p, double tol, int *runs, double *ac_inrun)
 {
     double front, ac, lo = 0.0, hi = 0.5 * p->geometry_column_length;
     *runs = 0;
     int r = critical_trial(p, hi, &front, &ac);
     (*runs)++;
+    if (ac_inrun) *ac_inrun = ac; /* the L/2 trial is a full saw pass: its in-run a_c */
     if (r <= 0) return NAN;
     while (hi - lo > tol) {
         const double mid = 0.5 * (lo + hi);
@@ -78,9 +79,8 @@ double critical_bisect(const Params *p, double tol, int *runs)
 int critical_bisect_cmd(const Params *p, const char *scene)
 {
     int runs;
-    double front, ac_inrun;
-    critical_trial(p, 0.5 * p->geometry_column_length, &front, &ac_inrun);
-    const double ac = critical_bisect(p, 0.01, &runs);
+    double ac_inrun = NAN;
+    const double ac = critical_bisect(p, 0.01, &runs, &ac_inrun);
     printf("{\n  \"scene\": \"%s\",\n  \"critical_length_bisection_m\": ", scene);
     printf(isfinite(ac) ? "%.4f" : "null", ac);
     printf(",\n  \"bisection_tolerance_m\": 0.01,\n  \"trial_runs\": %d,\n  \"critical_length_inrun_m\": ", runs);

@@ -18,8 +18,9 @@
 /* One trial cut; returns 1 if the crack propagates, 0 if not.  *front: the WL
  * front at the end (m); *ac_inrun: the in-run onset estimate (NAN if none). */
 int critical_trial(const Params *p, double cut, double *front, double *ac_inrun);
-/* Bisection; returns a_c (m), NAN if even L/2 does not propagate; *runs counts trials. */
-double critical_bisect(const Params *p, double tol, int *runs);
+/* Bisection; returns a_c (m), NAN if even L/2 does not propagate; *runs counts
+ * trials; *ac_inrun (may be NULL): the in-run a_c of the first (L/2) trial. */
+double critical_bisect(const Params *p, double tol, int *runs, double *ac_inrun);
 int critical_bisect_cmd(const Params *p, const char *scene);
 /* Prints JSON with "compressive_strength_pa" on stdout; the bisection stops
  * when the bracket's relative width hi/lo - 1 is at most rel_tol (in (0, 0.5]).
