@@ -10,7 +10,7 @@
 # scenes: "default" (params/pst_default.ini) and "stiff" (the same with
 # slab.density = 300, slab.youngs_modulus = 50e6).
 #   dt_factor     run.dt_factor = 0.05 0.1 0.25 0.5 0.75 1.0 (1.0 = the stable bound)
-#   grain_radius  slab.grain_radius = 0.02 0.01 0.0076923 m (0.2/26: 13 rows, so D
+#   grain_radius  slab.grain_radius = $R_VALUES m (was 0.02 0.01 0.0076923: 0.2/26, 13 rows, so D
 #                 stays 0.2 m), D_wl = 0.04 m, WL bond constants recalibrated for
 #                 each radius with `pst calibrate weak-layer` (README: rerun it when
 #                 the grain radius changes).  r = 0.005 m cannot be run with
@@ -42,6 +42,7 @@
 #   ACCURACY_OUT    run directory (runs/accuracy; removed and rebuilt)
 #   ACCURACY_JOBS   runs side by side (2)
 #   ACCURACY_T_END  simulated time after settling (0.4 s)
+#   ACCURACY_R_VALUES  slab grain radii of the resolution study ("0.02 0.01")
 #   ACCURACY_CSV    CSV written (plots/accuracy_cost.csv)
 #   ACCURACY_PNG    picture drawn (plots/accuracy_cost.png)
 # Without make:  make bin/pst && tools/accuracy.sh     (about 6 minutes on 2 cores)
@@ -56,7 +57,10 @@ PNG=${ACCURACY_PNG:-plots/accuracy_cost.png}
 SCENE=params/pst_default.ini
 SCENES="default stiff"
 DT_VALUES="0.05 0.1 0.25 0.5 0.75 1.0"
-R_VALUES="0.02 0.01 0.0076923"
+# r < 0.01 m: the compliant weak layer (8e3 N/m) cannot be calibrated there (sigma_t^WL
+# stops at 146-167 Pa for r = 0.0077-0.0087 m: the Lambda forms keep pitch 6 r at D_wl
+# = 4 cm); ACCURACY_R_VALUES overrides the list
+R_VALUES=${ACCURACY_R_VALUES:-"0.02 0.01"}
 R_BAD=0.005
 N_VALUES="1 10 100"
 SAW_VALUES="blade cut"
@@ -164,13 +168,13 @@ done
 jobs_list() {
     for scene in $SCENES; do echo "$scene:dt_factor:0.05"; done
     for scene in $SCENES; do echo "$scene:a_c:bisection"; done
-    for scene in $SCENES; do echo "$scene:dt_factor:0.1"; echo "$scene:grain_radius:0.0076923"; done
+    for scene in $SCENES; do echo "$scene:dt_factor:0.1"; done
     for scene in $SCENES; do
         echo "$scene:dt_factor:0.25"; echo "$scene:interval:1"
-        echo "$scene:grain_radius:0.01"; echo "$scene:dt_factor:0.5"; echo "$scene:interval:10"
+        echo "$scene:dt_factor:0.5"; echo "$scene:interval:10"
         echo "$scene:saw:blade"; echo "$scene:saw:cut"; echo "$scene:a_c:inrun"
         echo "$scene:interval:100"; echo "$scene:dt_factor:0.75"; echo "$scene:dt_factor:1.0"
-        echo "$scene:grain_radius:0.02"
+        for r in $R_VALUES; do echo "$scene:grain_radius:$r"; done
         for v in $NOISE_VALUES; do echo "$scene:noise:$v"; done
     done
 }
