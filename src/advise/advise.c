@@ -35,7 +35,7 @@
 
 #define DEFAULT_TABLE "params/advise/arrest_table.csv"
 #define DEFAULT_BASE "params/advise/base.ini"
-#define DEFAULT_K 2.945      /* sigma_c^WL / (rho g D cos psi) of the table's convention (params/sweeps/regime_psi0.ini) */
+#define REGIME_SWEEP "params/sweeps/regime_psi0.ini" /* builds the table: its K when there is no table */
 #define MAX_FIELDS 128
 #define PATHLEN 4096
 
@@ -763,8 +763,13 @@ typedef struct {
 static int read_convention(const Cli *c, Convention *cv, char *err, size_t len)
 {
     snprintf(cv->base, sizeof cv->base, "%s", DEFAULT_BASE);
-    cv->K = DEFAULT_K;
-    if (!c->table && !file_exists(DEFAULT_TABLE)) return 0;
+    if (!c->table && !file_exists(DEFAULT_TABLE)) {
+        /* no table: the convention of the sweep that would build it, not a copy of its K */
+        static Sweep sw;
+        if (sweep_parse(&sw, REGIME_SWEEP, NULL, err, len)) return 1;
+        cv->K = sw.wl_strength_over_load;
+        return 0;
+    }
     AdviseTable t;
     if (read_table(c, &t, err, len)) return 1;
     if (t.base[0]) snprintf(cv->base, sizeof cv->base, "%s", t.base);
@@ -786,13 +791,12 @@ static void set_arg(char *buf, size_t n, const char *key, double x)
 #define N_SETS 7
 static int point_sets(const Cli *c, const Convention *cv, double L, char set[N_SETS][96])
 {
-    const double cos_psi = cos(c->psi * M_PI / 180.0);
     set_arg(set[0], 96, "slab.density", c->rho);
     set_arg(set[1], 96, "slab.thickness", c->D);
     set_arg(set[2], 96, "geometry.slope_deg", c->psi);
     set_arg(set[3], 96, "slab.youngs_modulus", sweep_youngs_from_density(c->rho));
     set_arg(set[4], 96, "slab.tensile_strength", sweep_tensile_from_density(c->rho));
-    set_arg(set[5], 96, "weak_layer.compressive_strength", cv->K * c->rho * G_ACCEL * c->D * cos_psi);
+    set_arg(set[5], 96, "weak_layer.compressive_strength", sweep_wl_strength_over_load(cv->K, c->rho, c->D, c->psi));
     if (isnan(L)) return N_SETS - 1;
     set_arg(set[6], 96, "geometry.column_length", L);
     return N_SETS;
