@@ -48,9 +48,9 @@ static void map_bonds_to_lambdas(Insitu *a, const Sim *s)
     a->bond_tri = dem_malloc((size_t)(b->n ? b->n : 1) * sizeof(int));
     for (int k = 0; k < b->n; k++) {
         a->bond_tri[k] = -1;
-        if (b->kind[k] == BOND_SLAB) continue;
+        if (b->kind[k] == BOND_SLAB || a->pitch <= 0.0) continue;
         const double xm = 0.5 * (g->x_ref[b->i[k]] + g->x_ref[b->j[k]]);
-        const int m = (int)floor(xm / a->pitch);
+        const int m = (int)floor((xm - s->wl_x0) / a->pitch);
         if (m >= 0 && m < a->n_tri) a->bond_tri[k] = m;
     }
 }
@@ -67,8 +67,8 @@ void insitu_init(Insitu *a, const Sim *s, MarkerTracks *tracks)
     a->interval = p->analysis_interval;
     a->onset_gap_m = p->analysis_onset_gap;
     a->tracks = tracks;
-    a->pitch = 3.0 * s->lattice.pitch;
-    a->n_tri = s->lattice.nx / 3;
+    a->pitch = s->wl_pitch;
+    a->n_tri = s->wl_n_forms;
     a->tri_failed = dem_calloc((size_t)(a->n_tri ? a->n_tri : 1), 1);
     map_bonds_to_lambdas(a, s);
     a->t_attached = a->saw_attached = a->t_onset = a->a_c = NAN;
@@ -102,7 +102,7 @@ static double wl_front(Insitu *a, const Sim *s)
         if (m >= 0) a->tri_failed[m] = 1;
     }
     while (a->n_contig < a->n_tri && a->tri_failed[a->n_contig]) a->n_contig++;
-    return a->n_contig * a->pitch;
+    return s->wl_x0 + a->n_contig * a->pitch;
 }
 
 static void track_onset(Insitu *a, double t, double saw, double front)

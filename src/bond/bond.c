@@ -20,14 +20,14 @@ void bonds_alloc(Bonds *b, int cap)
     b->mode = dem_calloc(n, 1);
     b->flag = dem_calloc(n, 1);
     b->handover = dem_calloc(n, 1);
-    double **dbl[] = {&b->L0, &b->fn, &b->fs, &b->mom, &b->cfs, &b->t_break, &b->px, &b->py, &b->ti, &b->tj, &b->diss, &b->fdp};
+    double **dbl[] = {&b->L0, &b->fn, &b->fs, &b->mom, &b->cfs, &b->umax, &b->t_break, &b->px, &b->py, &b->ti, &b->tj, &b->diss, &b->fdp};
     for (size_t k = 0; k < sizeof dbl / sizeof dbl[0]; k++) *dbl[k] = dem_calloc(n, sizeof(double));
 }
 
 void bonds_free(Bonds *b)
 {
     void *all[] = {b->i, b->j, b->kind, b->intact, b->mode, b->flag, b->handover, b->L0, b->fn, b->fs,
-                   b->mom, b->cfs, b->t_break, b->px, b->py, b->ti, b->tj, b->log, b->diss, b->fdp};
+                   b->mom, b->cfs, b->umax, b->t_break, b->px, b->py, b->ti, b->tj, b->log, b->diss, b->fdp};
     for (size_t k = 0; k < sizeof all / sizeof all[0]; k++) free(all[k]);
     incidence_free(&b->inc);
     memset(b, 0, sizeof *b);
@@ -88,6 +88,15 @@ void bonds_finalize(Bonds *b, int n_grains, const int breakable[N_BOND_KINDS])
     incidence_build(&b->inc, n_grains, n, b->i, b->j);
 }
 
+/* Energy (J) of the springs the glue holds, undamaged: the bond's own springs
+ * and the contact springs in tension and shear. */
+static inline double glue_energy(const BondKindParams *kp, double fn, double fs, double mom, double cfs, double stretch)
+{
+    double e = fn * fn / kp->kn + fs * fs / kp->ks + mom * mom / kp->km;
+    e += (stretch > 0.0 ? kp->kcn * stretch * stretch : 0.0) + cfs * cfs / kp->kcs;
+    return 0.5 * e;
+}
+
 /* One bonded pair: updates the history, writes the pair force and torques,
  * and with CHECK raises the failure flag.  CHECK and DAMPING are literal at
  * each call site (STYLE 12). */
@@ -113,8 +122,25 @@ static inline void bond_pair(Sim *s, int k, const int CHECK, const int DAMPING, 
     const double fn = kp->kn * stretch;
     const double fs = b->fs[k] + kp->ks * vt * dt;
     const double mom = b->mom[k] + kp->km * (g->om[j] - g->om[i]) * dt;
+    /* failure and softening from the undamaged springs' rim stresses */
+    double keep = 1.0;
+    if (CHECK) {
+        const double us = (fn / kp->area + fabs(mom) * kp->rb / kp->inertia) / kp->sig_t;
+        const double ut = fabs(fs) / kp->area / kp->sig_s;
+        const double u_old = b->umax[k], u_max = fmax(u_old, fmax(us, ut));
+        if (u_max >= kp->u_fail) {
+            b->flag[k] = us >= ut ? (fn > 0.0 ? BREAK_TENSION : BREAK_BENDING) : BREAK_SHEAR;
+        } else if (u_max > 1.0) {
+            keep = bond_keep(u_max, kp->u_fail);
+        }
+        if (ENERGY && u_max > u_old) /* the glue's share of the stored energy let go */
+            b->diss[k] += (bond_keep(u_old, kp->u_fail) - keep) * glue_energy(kp, fn, fs, mom, b->cfs[k], stretch);
+        b->umax[k] = u_max;
+    }
+    /* the contact springs in parallel, glued: they hold in tension and shear
+     * too, and soften with the bond; in compression the contact presses */
     const double cfs = b->cfs[k] + kp->kcs * vt * dt;
-    double f_normal = fn + kp->kcn * stretch;
+    double f_normal = keep * fn + kp->kcn * (stretch > 0.0 ? keep * stretch : stretch);
     if (DAMPING) {
         const double vn = dvx * nx + dvy * ny;
         const double m_eff = 1.0 / (g->inv_m[i] + g->inv_m[j]);
@@ -125,21 +151,15 @@ static inline void bond_pair(Sim *s, int k, const int CHECK, const int DAMPING, 
             b->fdp[k] = fd;
         }
     }
-    const double f_shear = fs + cfs;
+    const double f_shear = keep * (fs + cfs);
     b->fn[k] = fn;
     b->fs[k] = fs;
     b->mom[k] = mom;
     b->cfs[k] = cfs;
     b->px[k] = f_normal * nx + f_shear * tx;
     b->py[k] = f_normal * ny + f_shear * ty;
-    b->ti[k] = ai * f_shear + mom;
-    b->tj[k] = aj * f_shear - mom;
-    if (CHECK) {
-        const double sigma = fn / kp->area + fabs(mom) * kp->rb / kp->inertia;
-        const double tau = fabs(fs) / kp->area;
-        if (sigma >= kp->sig_t) b->flag[k] = fn > 0.0 ? BREAK_TENSION : BREAK_BENDING;
-        else if (tau >= kp->sig_s) b->flag[k] = BREAK_SHEAR;
-    }
+    b->ti[k] = ai * f_shear + keep * mom;
+    b->tj[k] = aj * f_shear - keep * mom;
 }
 
 /* CHECK selects the range: the breakable bonds [n_stable, n) with failure
@@ -170,14 +190,14 @@ static void bond_log(Bonds *b, const Grains *g, int k, double t)
     e->kind = b->kind[k];
 }
 
-/* Elastic energy of an intact bonded pair: bond springs and the contact springs
- * glued to them (J). */
+/* Elastic energy of an intact bonded pair: what the glue still holds of the
+ * bond and glued contact springs, and the contact pressed in compression (J). */
 static double bonded_pair_energy(const Bonds *b, int k)
 {
     const BondKindParams *kp = &b->kp[b->kind[k]];
-    const double fc = b->fn[k] * kp->kcn / kp->kn; /* contact part of the normal spring */
-    return 0.5 * (b->fn[k] * b->fn[k] / kp->kn + b->fs[k] * b->fs[k] / kp->ks + b->mom[k] * b->mom[k] / kp->km
-                  + fc * fc / kp->kcn + b->cfs[k] * b->cfs[k] / kp->kcs);
+    const double stretch = b->fn[k] / kp->kn;
+    const double pressed = stretch < 0.0 ? 0.5 * kp->kcn * stretch * stretch : 0.0;
+    return bond_keep(b->umax[k], kp->u_fail) * glue_energy(kp, b->fn[k], b->fs[k], b->mom[k], b->cfs[k], stretch) + pressed;
 }
 
 /* Energy the pair keeps as an ordinary contact after breaking (J). */

@@ -18,6 +18,16 @@
 
 #include "sim.h"
 
+/* Softening: once a bond's peak utilisation u = max(sigma / sigma_t^b,
+ * tau / sigma_s^b) has passed 1, its springs carry the fraction
+ * keep(u) = (u_f - u) / (u (u_f - 1)) of their undamaged forces, so the force
+ * falls linearly from its peak to zero at u_f times the peak's deformation;
+ * it breaks there.  u_f = 1 is PFC's elastic-brittle bond. */
+static inline double bond_keep(double u_max, double u_fail)
+{
+    return u_max <= 1.0 ? 1.0 : (u_fail - u_max) / (u_max * (u_fail - 1.0));
+}
+
 void bonds_alloc(Bonds *b, int cap);
 void bonds_free(Bonds *b);
 /* Append a bond between grains a and b of the given kind; rest length from

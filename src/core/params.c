@@ -29,7 +29,7 @@ static const double PARAMS_PI = 3.14159265358979323846;
 
 /* ---- the table ------------------------------------------------------------ */
 
-typedef enum { T_DBL, T_DBLINF, T_INT, T_BOOL, T_SAWMODE, T_TIMES } ParamType;
+typedef enum { T_DBL, T_DBLINF, T_INT, T_BOOL, T_SAWMODE, T_WLFORM, T_TIMES } ParamType;
 
 typedef struct {
     const char *section;
@@ -63,6 +63,9 @@ static const char BOOL_ALLOWED[] = "on/off, yes/no, true/false, 1/0";
 
 static const Word SAWMODE_WORDS[] = { { "blade", SAW_BLADE }, { "cut", SAW_CUT } };
 static const char SAWMODE_ALLOWED[] = "blade, cut";
+
+static const Word WLFORM_WORDS[] = { { "lambda", WL_FORM_LAMBDA }, { "triangle", WL_FORM_TRIANGLE } };
+static const char WLFORM_ALLOWED[] = "lambda, triangle";
 
 /* A parsed value before it is stored, so a failed parse changes nothing. */
 typedef struct {
@@ -362,6 +365,9 @@ static int parse_value(const ParamInfo *pi, const char *text, Value *v, Msg *why
     case T_SAWMODE:
         return parse_word(SAWMODE_WORDS, sizeof SAWMODE_WORDS / sizeof SAWMODE_WORDS[0], text,
                           "a saw mode", SAWMODE_ALLOWED, v, why);
+    case T_WLFORM:
+        return parse_word(WLFORM_WORDS, sizeof WLFORM_WORDS / sizeof WLFORM_WORDS[0], text,
+                          "a weak-layer form", WLFORM_ALLOWED, v, why);
     case T_TIMES: return parse_times(pi, text, v, why);
     }
     return 1;
@@ -375,7 +381,8 @@ static void store_value(Params *p, const ParamInfo *pi, const Value *v)
     case T_DBLINF: *(double *)f = v->d; break;
     case T_INT:
     case T_BOOL:
-    case T_SAWMODE: *(int *)f = v->i; break;
+    case T_SAWMODE:
+    case T_WLFORM: *(int *)f = v->i; break;
     case T_TIMES: *(TimeList *)f = v->t; break;
     }
 }
@@ -600,10 +607,14 @@ int params_check(const Params *p, char *err, size_t errlen)
     Msg m = msg_begin(err, errlen);
     double r = p->slab_grain_radius;
     double e_min = p->contact_normal_stiffness / (PARAMS_PI * r);
-    if (p->weak_layer_present && !(p->weak_layer_thickness >= 2 * r))
-        return check_failed(&m, "weak_layer.thickness = %g m must be >= 2 * slab.grain_radius = %g m "
-                            "(two weak-layer grain diameters; weak-layer grains have radius "
-                            "slab.grain_radius / 2)", p->weak_layer_thickness, 2 * r);
+    const double rw = p->weak_layer_grain_radius > 0.0 ? p->weak_layer_grain_radius : 0.5 * r;
+    if (p->weak_layer_present && !(p->weak_layer_thickness >= (2.0 + sqrt(3.0)) * rw * (1.0 - 1e-9)))
+        return check_failed(&m, "weak_layer.thickness = %g m must be >= (2 + sqrt 3) * r_wl = %g m "
+                            "(two lattice rows of weak-layer grains of radius r_wl = %g m; "
+                            "see weak_layer.grain_radius)", p->weak_layer_thickness, (2.0 + sqrt(3.0)) * rw, rw);
+    if (p->weak_layer_present && !(p->weak_layer_form_width >= 2.0 * rw * (1.0 - 1e-9)))
+        return check_failed(&m, "weak_layer.form_width = %g m must be >= 2 * r_wl = %g m (one grain)",
+                            p->weak_layer_form_width, 2.0 * rw);
     if (!(p->slab_youngs_modulus > e_min))
         return check_failed(&m, "slab.youngs_modulus = %g Pa must be > contact.normal_stiffness / "
                             "(pi * slab.grain_radius) = %g Pa (else the slab bond stiffness "
@@ -614,9 +625,9 @@ int params_check(const Params *p, char *err, size_t errlen)
     if (!(p->geometry_column_length >= 20 * r))
         return check_failed(&m, "geometry.column_length = %g m must be >= 20 * slab.grain_radius = "
                             "%g m (at least ten slab grains)", p->geometry_column_length, 20 * r);
-    if (!(p->saw_thickness < r))
-        return check_failed(&m, "saw.thickness = %g m must be < slab.grain_radius = %g m "
-                            "(the weak-layer grain diameter)", p->saw_thickness, r);
+    if (!(p->saw_thickness < 2.0 * rw))
+        return check_failed(&m, "saw.thickness = %g m must be < 2 * r_wl = %g m "
+                            "(the weak-layer grain diameter)", p->saw_thickness, 2.0 * rw);
     return 0;
 }
 
@@ -656,6 +667,7 @@ static void write_json_value(FILE *f, const Params *p, const ParamInfo *pi)
     case T_INT: fprintf(f, "%d", *(const int *)v); break;
     case T_BOOL: fputs(*(const int *)v ? "true" : "false", f); break;
     case T_SAWMODE: fputs(*(const int *)v == SAW_CUT ? "\"cut\"" : "\"blade\"", f); break;
+    case T_WLFORM: fputs(*(const int *)v == WL_FORM_TRIANGLE ? "\"triangle\"" : "\"lambda\"", f); break;
     case T_TIMES: write_json_times(f, v); break;
     }
 }
@@ -712,6 +724,7 @@ static void write_md_allowed(FILE *f, const ParamInfo *pi)
         break;
     case T_BOOL: msg_add(&m, "%s", BOOL_ALLOWED); break;
     case T_SAWMODE: msg_add(&m, "%s", SAWMODE_ALLOWED); break;
+    case T_WLFORM: msg_add(&m, "%s", WLFORM_ALLOWED); break;
     case T_TIMES:
         msg_add(&m, "up to %d ascending times, each ", PARAM_MAX_TIMES);
         msg_range(&m, pi, 0);

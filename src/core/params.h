@@ -11,6 +11,7 @@
 #include <stdio.h>
 
 enum { SAW_BLADE = 0, SAW_CUT = 1 };
+enum { WL_FORM_LAMBDA = 0, WL_FORM_TRIANGLE = 1 };
 #define PARAM_MAX_TIMES 32
 
 typedef struct {
@@ -23,6 +24,7 @@ typedef struct {
 #define PT_INT int
 #define PT_BOOL int
 #define PT_SAWMODE int
+#define PT_WLFORM int
 #define PT_TIMES TimeList
 
 typedef struct {

@@ -64,6 +64,7 @@ typedef struct {
     double kcn, kcs;        /* contact springs acting with the bond while it is intact (N/m) */
     double rb, area, inertia; /* bond radius (m), cross-section A = 2 rb depth (m^2), I = 2 depth rb^3/3 (m^4) */
     double sig_t, sig_s;    /* tensile and shear strength of the bond (Pa); inf: unbreakable */
+    double u_fail;          /* softening: the bond breaks at u_fail times its peak deformation (1: brittle) */
 } BondKindParams;
 
 /* One bond breakage, logged in the serial break phase (STYLE 17). */
@@ -85,6 +86,7 @@ typedef struct {
     double *L0;             /* rest length (m) */
     double *fn, *fs, *mom;  /* bond history: normal (tension > 0, N), shear (N), moment (N m) */
     double *cfs;            /* contact tangential force carried while bonded (N) */
+    double *umax;           /* largest utilisation max(sigma/sigma_t, tau/sigma_s) reached (softening history) */
     double *t_break;        /* time of breakage (s) */
     double *diss;           /* energy accounting: dashpot dissipation of each bond (J) */
     double *fdp;            /* energy accounting: dashpot force of the last step (N) */
@@ -205,6 +207,8 @@ struct Sim {
     double t;               /* time (s); negative during settling */
     long step;
     double skin;            /* neighbour skin (m) */
+    double wl_pitch, wl_x0; /* weak-layer form spacing (m); form m spans [x0 + m pitch, x0 + (m+1) pitch) */
+    int wl_n_forms;
     double local_damping;   /* local non-viscous damping coefficient (settling only) */
     int need_rebuild;       /* a bond broke with contact history to hand over */
     long n_rebuilds;

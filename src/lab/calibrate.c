@@ -172,7 +172,7 @@ static int envelope(const Params *p, int n_tri, double step, EnvelopePoint *pts,
     int n = 0;
     for (double a = 0.0; a <= 180.0 + 1e-9; a += step, n++) {
         Curve c = {0};
-        lab_wl_test(p, a, n_tri, &pts[n], curves ? &c : NULL);
+        lab_wl_run(p, a, n_tri, 1, &pts[n], curves ? &c : NULL);
         for (int k = 0; curves && k < c.n; k++)
             fprintf(curves, "%g,%.6e,%.6g,%.6g,%.6g\n", a, c.strain[k], c.stress[k], c.normal[k], c.shear[k]);
         curve_free(&c);
@@ -184,9 +184,42 @@ static void write_envelope_json(FILE *f, const EnvelopePoint *e, int n)
 {
     fprintf(f, "  \"envelope\": [");
     for (int k = 0; k < n; k++)
-        fprintf(f, "%s\n    {\"angle_deg\": %g, \"normal_pa\": %.6g, \"shear_pa\": %.6g, \"peak_pa\": %.6g, \"displacement_at_peak_m\": %.4g}",
-                k ? "," : "", e[k].angle_deg, e[k].normal_pa, e[k].shear_pa, e[k].peak_pa, e[k].disp_at_peak_m);
+        fprintf(f, "%s\n    {\"angle_deg\": %g, \"normal_pa\": %.6g, \"shear_pa\": %.6g, \"peak_pa\": %.6g, \"displacement_at_peak_m\": %.4g, "
+                   "\"stiffness_pa_per_m\": %.5g, \"fracture_energy_j_per_m2\": %.5g, \"end_displacement_m\": %.4g, \"complete\": %s}",
+                k ? "," : "", e[k].angle_deg, e[k].normal_pa, e[k].shear_pa, e[k].peak_pa, e[k].disp_at_peak_m, e[k].stiffness_pa_per_m,
+                e[k].fracture_energy_j_per_m2, e[k].end_disp_m, e[k].complete ? "true" : "false");
     fprintf(f, "\n  ],\n");
+}
+
+/* The envelope point at `angle` (the envelope is sampled every `step`). */
+static const EnvelopePoint *at_angle(const EnvelopePoint *e, int n, double angle)
+{
+    for (int k = 0; k < n; k++)
+        if (fabs(e[k].angle_deg - angle) < 1e-9) return &e[k];
+    return NULL;
+}
+
+/* The layer's own numbers: stiffness, displacement at the peak and fracture
+ * energy in compression (0), shear (90) and tension (180 degrees), and what
+ * one bond does: its spring per unit of its section and the opening at which
+ * it breaks (or starts to soften). */
+static void write_layer_numbers(FILE *f, const Params *q, const EnvelopePoint *e, int n)
+{
+    static const struct { double angle; const char *name; } modes[] = {{0.0, "compression"}, {90.0, "shear"}, {180.0, "tension"}};
+    for (size_t m = 0; m < sizeof modes / sizeof modes[0]; m++) {
+        const EnvelopePoint *pt = at_angle(e, n, modes[m].angle);
+        if (!pt) continue;
+        fprintf(f, "  \"%s\": {\"strength_pa\": %.6g, \"stiffness_pa_per_m\": %.5g, \"displacement_at_peak_m\": %.4g, "
+                   "\"fracture_energy_j_per_m2\": %.5g, \"complete\": %s},\n",
+                modes[m].name, pt->peak_pa, pt->stiffness_pa_per_m, pt->disp_at_peak_m, pt->fracture_energy_j_per_m2,
+                pt->complete ? "true" : "false");
+    }
+    const BondKindParams b = micro_wl_bond(q);
+    const double per_area = b.kn / b.area;
+    fprintf(f, "  \"bond\": {\"spring_n_per_m\": %.6g, \"section_m2\": %.6g, \"stiffness_per_area_pa_per_m\": %.6g, "
+               "\"tensile_strength_pa\": %.6g, \"shear_strength_pa\": %.6g, \"opening_at_peak_m\": %.4g, \"slip_at_peak_m\": %.4g, "
+               "\"softening\": %.6g},\n",
+            b.kn, b.area, per_area, b.sig_t, b.sig_s, b.sig_t / per_area, b.sig_s / (b.ks / b.area), b.u_fail);
 }
 
 int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char *dir)
@@ -225,9 +258,10 @@ int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char 
     const double sig_c = env[0].peak_pa, sig_t = env[n - 1].peak_pa, wall = wall_clock() - t0;
     AtomicFile ef;
     FILE *f = atomic_open(&ef, dir, "envelope.csv");
-    fprintf(f, "angle_deg,normal_pa,shear_pa,peak_pa,displacement_at_peak_m\n");
+    fprintf(f, "angle_deg,normal_pa,shear_pa,peak_pa,displacement_at_peak_m,stiffness_pa_per_m,fracture_energy_j_per_m2\n");
     for (int k = 0; k < n; k++)
-        fprintf(f, "%g,%.6g,%.6g,%.6g,%.4g\n", env[k].angle_deg, env[k].normal_pa, env[k].shear_pa, env[k].peak_pa, env[k].disp_at_peak_m);
+        fprintf(f, "%g,%.6g,%.6g,%.6g,%.4g,%.5g,%.5g\n", env[k].angle_deg, env[k].normal_pa, env[k].shear_pa, env[k].peak_pa,
+                env[k].disp_at_peak_m, env[k].stiffness_pa_per_m, env[k].fracture_energy_j_per_m2);
     fail |= atomic_commit(&ef);
     AtomicFile jf;
     f = atomic_open(&jf, dir, "calibration.json");
@@ -247,6 +281,7 @@ int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char 
     json_num(f, "porosity", env[0].porosity, ",");
     json_num(f, "linearity_max_rel_deviation", lin_max, ",");
     fprintf(f, "  \"root_evaluations\": %d,\n  \"converged\": %s,\n", sp.evaluations, fail ? "false" : "true");
+    write_layer_numbers(f, &q, env, n);
     write_envelope_json(f, env, n);
     json_num(f, "wall_time_s", wall, "\n}");
     fail |= atomic_commit(&jf);
@@ -259,6 +294,14 @@ int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char 
            micro_wl_bond(&q).sig_s, micro_wl_bond(&q).sig_t / micro_wl_bond(&q).sig_s);
     printf("  envelope (angle, normal Pa, shear Pa):\n");
     for (int k = 0; k < n; k++) printf("    %5.1f  %8.1f  %8.1f\n", env[k].angle_deg, env[k].normal_pa, env[k].shear_pa);
+    const EnvelopePoint *ec = at_angle(env, n, 0.0), *es = at_angle(env, n, 90.0), *et = at_angle(env, n, 180.0);
+    if (ec && es && et)
+        printf("  stiffness (Pa/m): compression %.3g  shear %.3g  tension %.3g\n"
+               "  displacement at peak (mm): compression %.3f  shear %.3f  tension %.3f\n"
+               "  fracture energy (J/m^2): compression %.3g  shear %.3g  tension %.3g\n",
+               ec->stiffness_pa_per_m, es->stiffness_pa_per_m, et->stiffness_pa_per_m, 1e3 * ec->disp_at_peak_m,
+               1e3 * es->disp_at_peak_m, 1e3 * et->disp_at_peak_m, ec->fracture_energy_j_per_m2, es->fracture_energy_j_per_m2,
+               et->fracture_energy_j_per_m2);
     printf("  linearity (sigma_c^WL x2): max deviation %.2f %%\n", 100 * lin_max);
     plot_run(dir, "", "calib_envelope.gp");
     return fail ? 3 : 0;

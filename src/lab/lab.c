@@ -18,6 +18,9 @@
 
 #define SAMPLES_PER_TEST 400
 #define LAB_DT_FACTOR 0.5
+/* weak-layer plate speed per metre of layer thickness (1/s): 4 mm/s for 4 cm;
+ * four times slower moves the peaks by < 1 % (docs/MODEL.md section 12) */
+#define LAB_WL_RATE 0.1
 
 
 void curve_free(Curve *c)
@@ -68,13 +71,14 @@ static void lab_start(Sim *s)
     step_prime(s);
 }
 
-/* Young's modulus: slope of stress against strain over the points whose
- * |stress| lies in [lo, hi] (Pa). */
-static double fit_slope(const Curve *c, double lo, double hi)
+/* Slope of stress against strain over the first n points of the curve whose
+ * |stress| lies in [lo, hi] (Pa): Young's modulus of a slab test, or the
+ * stiffness (Pa/m) of a weak-layer test before its peak. */
+static double fit_slope_first(const Curve *c, int n, double lo, double hi)
 {
-    double *x = dem_malloc((size_t)(c->n ? c->n : 1) * sizeof(double)), *y = dem_malloc((size_t)(c->n ? c->n : 1) * sizeof(double));
+    double *x = dem_malloc((size_t)(n > 0 ? n : 1) * sizeof(double)), *y = dem_malloc((size_t)(n > 0 ? n : 1) * sizeof(double));
     size_t m = 0;
-    for (int k = 0; k < c->n; k++)
+    for (int k = 0; k < n; k++)
         if (fabs(c->stress[k]) >= lo && fabs(c->stress[k]) <= hi) {
             x[m] = c->strain[k];
             y[m] = c->stress[k];
@@ -87,6 +91,8 @@ static double fit_slope(const Curve *c, double lo, double hi)
     free(y);
     return slope;
 }
+
+static double fit_slope(const Curve *c, double lo, double hi) { return fit_slope_first(c, c->n, lo, hi); }
 
 /* Pull (sign +1) or push (-1) the right plate of a slab sample at a constant
  * strain rate until |strain| = eps_max or, in tension, the stress has fallen
@@ -146,20 +152,33 @@ int lab_slab_test(const Params *p, int nx, int ny, SlabTest *out)
     return isfinite(out->youngs_tension) && isfinite(out->youngs_compression) ? 0 : 1;
 }
 
-int lab_wl_test(const Params *p, double angle_deg, int n_tri, EnvelopePoint *out, Curve *curve)
+/* Work of the resisting stress along the displacement (J/m^2), trapezoids. */
+static double curve_work(const Curve *c)
+{
+    double w = 0.0;
+    for (int k = 1; k < c->n; k++) w += 0.5 * (c->stress[k] + c->stress[k - 1]) * (c->strain[k] - c->strain[k - 1]);
+    return w;
+}
+
+int lab_wl_run(const Params *p, double angle_deg, int n_tri, int to_failure, EnvelopePoint *out, Curve *curve)
 {
     static Sim s;
     lab_prepare(&s, p);
     scene_build_wl_sample(&s, n_tri);
     lab_start(&s);
     const double th = angle_deg * M_PI / 180.0, ux = sin(th), uy = -cos(th);
-    const double area = s.column_length * s.depth, speed = 0.00625 * p->weak_layer_thickness; /* m/s: 4x slower changes the constants by < 0.3 % */
+    const double area = s.column_length * s.depth, speed = LAB_WL_RATE * p->weak_layer_thickness;
     s.rig[0].vx = speed * ux;
     s.rig[0].vy = speed * uy;
-    const double d_max = 0.25 * p->weak_layer_thickness;
+    /* the strength is the first peak: the largest resistance before it first
+     * falls to half of it (softening forms may load up again at large
+     * travel); to failure: on to 1 % of it, or a plate travel of D_wl */
+    const double d_max = (to_failure ? 1.0 : 0.25) * p->weak_layer_thickness, stop = to_failure ? 0.01 : 0.5;
     const long n_max = (long)ceil(d_max / speed / s.dt);
     const long every = 20;
     double peak = -INFINITY;
+    int i_peak = 0, past_peak = 0;
+    Curve own = {0}, *c = curve ? curve : &own;
     memset(out, 0, sizeof *out);
     out->angle_deg = angle_deg;
     out->porosity = s.porosity_wl;
@@ -170,17 +189,31 @@ int lab_wl_test(const Params *p, double angle_deg, int n_tri, EnvelopePoint *out
         rig_force(&s, 0, &fx, &fy);
         const double resist = -(fx * ux + fy * uy) / area, normal = fy / area, shear = -fx / area;
         const double disp = speed * (double)k * s.dt;
-        if (curve) curve_add(curve, disp, resist, normal, shear);
-        if (resist > peak) {
+        curve_add(c, disp, resist, normal, shear);
+        if (!past_peak && resist > peak) {
             peak = resist;
+            i_peak = c->n;
             out->peak_pa = resist;
             out->normal_pa = normal;
             out->shear_pa = shear;
             out->disp_at_peak_m = disp;
         }
         out->steps = k;
-        if (peak > 0.0 && resist < 0.5 * peak) break;
+        out->end_disp_m = disp;
+        past_peak |= peak > 0.0 && resist < 0.5 * peak;
+        if (past_peak && resist < stop * peak) {
+            out->complete = 1;
+            break;
+        }
     }
+    out->stiffness_pa_per_m = fit_slope_first(c, i_peak, 0.1 * peak, 0.5 * peak);
+    out->fracture_energy_j_per_m2 = curve_work(c);
+    if (!curve) curve_free(&own);
     sim_free(&s);
     return peak > 0.0 ? 0 : 1;
+}
+
+int lab_wl_test(const Params *p, double angle_deg, int n_tri, EnvelopePoint *out, Curve *curve)
+{
+    return lab_wl_run(p, angle_deg, n_tri, 0, out, curve);
 }

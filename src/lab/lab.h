@@ -39,11 +39,21 @@ typedef struct {
     double shear_pa;          /* shear stress at peak */
     double peak_pa;           /* peak stress along the loading direction */
     double disp_at_peak_m;
+    double stiffness_pa_per_m;        /* slope of the resisting stress against the plate travel, 10-50 % of the peak, before it */
+    double fracture_energy_j_per_m2;  /* work of the resisting stress over the whole test */
+    double end_disp_m;                /* plate travel at the end of the test */
+    int complete;                     /* the resistance fell below the stop fraction of the peak (else: travel limit) */
     double porosity;          /* of the sample's weak layer */
     long steps;
 } EnvelopePoint;
 
-/* Mixed-mode test of n_tri triangles at one loading angle; curve optional. */
+/* Mixed-mode test of n_tri forms at one loading angle; curve optional.  The
+ * plate moves along (sin a, -cos a) at 0.1 D_wl per second.  to_failure = 0:
+ * until the resistance falls to half its peak (the strength); 1: to 1 % of it
+ * or a travel of D_wl (the stress-displacement curve to complete failure, for
+ * the fracture energy). */
+int lab_wl_run(const Params *p, double angle_deg, int n_tri, int to_failure, EnvelopePoint *out, Curve *curve);
+/* lab_wl_run to the peak. */
 int lab_wl_test(const Params *p, double angle_deg, int n_tri, EnvelopePoint *out, Curve *curve);
 
 #endif

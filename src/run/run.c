@@ -132,7 +132,7 @@ void run_settle(Sim *s)
     for (int q = 0; q < g->n_mobile; q++) g->vx[q] = g->vy[q] = g->om[q] = 0.0;
     grains_set_reference(g);
     s->t = 0.0;
-    s->local_damping = 0.0;
+    s->local_damping = s->p.run_damping;
     s->gx = s->gx_full;
     s->gy = s->gy_full;
     s->energy.on = s->p.analysis_energy;

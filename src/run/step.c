@@ -56,7 +56,7 @@ void step_assemble(Sim *s, int settling)
     step_add(s, "gather", pick_gather(bonds, contacts), T_GATHER);
     if (saw && s->saw.mode == SAW_BLADE)
         step_add(s, "saw_blade", p->effects_friction ? saw_blade : saw_blade_frictionless, T_SAW);
-    step_add(s, "kick", pick_kick(p->effects_gravity, settling), T_INTEGRATE);
+    step_add(s, "kick", pick_kick(p->effects_gravity, settling || s->local_damping > 0.0), T_INTEGRATE);
     if (s->b.n_stable < s->b.n) step_add(s, "breaks", bond_apply_breaks, T_BREAK);
 }
 

@@ -29,6 +29,7 @@ static BondKindParams bond_kind(const Params *p, double kbar_n, double rb)
     k.km = kbar_n * k.inertia / k.area;
     k.kcn = p->contact_normal_stiffness;
     k.kcs = p->contact_normal_stiffness / p->contact_stiffness_ratio;
+    k.u_fail = 1.0;
     return k;
 }
 
@@ -46,9 +47,16 @@ BondKindParams micro_slab_bond(const Params *p)
  * constants found by the virtual mixed-mode tests (src/lab/calibrate.c): the
  * triangles fail in tension at their legs (tensile strength of the bonds) and
  * in compression at their feet (shear strength of the bonds). */
+double micro_wl_grain_radius(const Params *p)
+{
+    return p->weak_layer_grain_radius > 0.0 ? p->weak_layer_grain_radius : 0.5 * p->slab_grain_radius;
+}
+
 BondKindParams micro_wl_bond(const Params *p)
 {
-    BondKindParams k = bond_kind(p, p->weak_layer_bond_stiffness, 0.5 * p->slab_grain_radius);
+    const double rb = micro_wl_grain_radius(p);
+    BondKindParams k = bond_kind(p, p->weak_layer_bond_stiffness, rb);
+    k.u_fail = p->weak_layer_bond_softening;
     const double sc = p->weak_layer_compressive_strength;
     k.sig_t = isinf(sc) ? INFINITY : p->weak_layer_bond_tension_per_pa * p->weak_layer_tension_compression_ratio * sc;
     k.sig_s = isinf(sc) ? INFINITY : p->weak_layer_bond_shear_per_pa * sc;

@@ -18,6 +18,7 @@
 double micro_depth(const Params *p);                 /* m */
 double micro_slab_grain_density(const Params *p);    /* kg/m^3 */
 double micro_slab_bond_stiffness(const Params *p);   /* kbar_n, N/m */
+double micro_wl_grain_radius(const Params *p);       /* r_wl, m */
 /* Bond-kind constants for the slab and the weak layer. */
 BondKindParams micro_slab_bond(const Params *p);
 BondKindParams micro_wl_bond(const Params *p);

@@ -27,24 +27,12 @@
 #include "saw.h"
 
 
-/* The substratum runs SUB_MARGIN slab grains beyond both column ends, as the
- * snowpack does around a field column: debris and slab ends that fall off the
- * column land on it instead of falling forever. */
-void build_substratum(Builder *bl, PstLayout *lay)
-{
-    lay->n_sub = (int)floor(lay->L / lay->r + 0.5) + 1;
-    lay->sub_id = dem_malloc((size_t)lay->n_sub * sizeof(int));
-    for (int k = -lay->sub_margin; k < lay->n_sub + lay->sub_margin; k++) {
-        int id = builder_grain(bl, k * lay->r, -lay->rw, lay->rw, 1000.0, LAYER_SUBSTRATUM, 1);
-        if (k >= 0 && k < lay->n_sub) lay->sub_id[k] = id;
-    }
-}
-
 /* Rig grains (rigid plates) are fixed grains of layer LAYER_RIG moved by
  * the rig stage; bonds between two of them would carry nothing and are skipped. */
 static int slab_is_rig(const PstLayout *lay, int ix)
 {
-    return lay->slab_rig == SLAB_RIG_ALL || (lay->slab_rig == SLAB_RIG_ENDS && (ix == 0 || ix == lay->nx - 1));
+    return lay->slab_rig == SLAB_RIG_ALL || (lay->slab_rig == SLAB_RIG_ENDS && (ix == 0 || ix == lay->nx - 1))
+           || (lay->slab_rig == SLAB_RIG_FIRST && ix == 0);
 }
 
 void build_slab(Builder *bl, PstLayout *lay, double rho_p)
@@ -64,52 +52,6 @@ void build_slab(Builder *bl, PstLayout *lay, double rho_p)
             if (iy + 1 < lay->ny && !slab_is_rig(lay, ix))
                 builder_bond(bl, id, lay->slab_id[(iy + 1) * lay->nx + ix], BOND_SLAB);
         }
-}
-
-/* Grains on the segment (x0,y0)-(x1,y1), ends excluded, evenly spaced no closer
- * than `gap`; bonded in a chain from `first` to `last`. */
-static void build_chain(Builder *bl, int first, int last, double gap, double rho, double rw)
-{
-    double x0 = bl->x[first], y0 = bl->y[first], x1 = bl->x[last], y1 = bl->y[last];
-    int nseg = (int)floor(hypot(x1 - x0, y1 - y0) / gap * (1.0 + 1e-12));
-    if (nseg < 1) nseg = 1;
-    int prev = first;
-    for (int k = 1; k < nseg; k++) {
-        double f = (double)k / nseg;
-        int id = builder_grain(bl, x0 + f * (x1 - x0), y0 + f * (y1 - y0), rw, rho, LAYER_WL, 0);
-        builder_bond(bl, prev, id, BOND_WL);
-        prev = id;
-    }
-    builder_bond(bl, prev, last, BOND_WL);
-}
-
-/* One Lambda with apex under slab column ix; returns its grain count. */
-static int build_triangle(Builder *bl, const PstLayout *lay, int ix, double rho)
-{
-    const double r = lay->r, rw = lay->rw;
-    const double xa = r + 2.0 * r * ix;
-    const int half = lay->dwl >= 3.0 * r - 1e-12 ? 2 : 1; /* half-width at the feet, in units of r */
-    const int ka = (int)floor(xa / r + 0.5);
-    int n0 = bl->n, feet[2];
-    for (int side = 0; side < 2; side++) {
-        const int m = side ? half : -half;
-        feet[side] = builder_grain(bl, (ka + m) * r, rw, rw, rho, LAYER_WL, 0);
-        builder_bond(bl, feet[side], lay->sub_id[ka + m], BOND_WL);
-    }
-    int apex = builder_grain(bl, xa, lay->dwl - rw, rw, rho, LAYER_WL, 0);
-    builder_bond(bl, apex, lay->slab_id[ix], BOND_INTERFACE);
-    build_chain(bl, feet[0], apex, 2.0 * rw, rho, rw);
-    build_chain(bl, feet[1], apex, 2.0 * rw, rho, rw);
-    return bl->n - n0;
-}
-
-void build_weak_layer(Builder *bl, const PstLayout *lay, double rho, double *solid_area)
-{
-    *solid_area = 0.0;
-    for (int ix = 1; ix + 1 < lay->nx; ix += 3) {
-        int ng = build_triangle(bl, lay, ix, rho);
-        *solid_area += ng * M_PI * lay->rw * lay->rw;
-    }
 }
 
 /* Engine indices of the slab lattice and of its horizontal bonds. */
@@ -154,13 +96,17 @@ void scene_build_pst(Sim *s)
      * beyond each end (on 45 degrees the slab slid 1.5 m in 0.6 s) */
     const double slide = 0.5 * G_ACCEL * sin(p->geometry_slope_deg * M_PI / 180.0) * p->run_t_end * p->run_t_end;
     lay.sub_margin = SUB_MARGIN + (int)ceil((0.5 * p->geometry_column_length + slide) / lay.r);
-    lay.rw = 0.5 * lay.r;
     const int wl = p->weak_layer_present;
+    if (wl) DEM_CHECK(wl_template(&lay.wl, p, lay.r) == 0, "weak layer: no form fits (checked by params_check)");
+    lay.rw = wl ? lay.wl.rw : 0.5 * lay.r;
     lay.dwl = wl ? p->weak_layer_thickness : 0.0;
-    /* whole triangles (pitch 3 slab grains): the end triangles then carry the
-     * same tributary length as the others, 1.5 grains beyond each apex */
-    lay.nx = wl ? 3 * (int)floor(p->geometry_column_length / (6.0 * lay.r) + 0.5)
-                : (int)floor(p->geometry_column_length / (2.0 * lay.r) + 0.5);
+    /* whole forms: the end forms then carry the same tributary length as the
+     * others (a partial pitch at one end overloaded its form); the slab is
+     * the whole number of grains nearest to that length */
+    lay.n_forms = wl ? (int)floor(p->geometry_column_length / lay.wl.pitch + 0.5) : 0;
+    if (wl && lay.n_forms < 1) lay.n_forms = 1;
+    const double L_want = wl ? lay.n_forms * lay.wl.pitch : p->geometry_column_length;
+    lay.nx = (int)floor(L_want / (2.0 * lay.r) + 0.5);
     if (lay.nx < 3) lay.nx = 3;
     lay.ny = (int)floor(p->slab_thickness / (2.0 * lay.r) + 0.5);
     lay.L = 2.0 * lay.r * lay.nx;
@@ -180,7 +126,10 @@ void scene_build_pst(Sim *s)
     s->slab_y0 = lay.dwl;
     s->slab_y1 = lay.dwl + s->slab_thickness;
     s->porosity_slab = 1.0 - (lay.nx * lay.ny * M_PI * lay.r * lay.r) / (lay.L * s->slab_thickness);
-    s->porosity_wl = wl ? 1.0 - wl_solid / (lay.L * lay.dwl) : NAN;
+    s->porosity_wl = wl ? 1.0 - wl_solid / (lay.n_forms * lay.wl.pitch * lay.dwl) : NAN;
+    s->wl_pitch = wl ? lay.wl.pitch : 0.0;
+    s->wl_x0 = wl ? lay.wl.x_first - 0.5 * lay.wl.pitch : 0.0;
+    s->wl_n_forms = lay.n_forms;
     free(lay.slab_id);
     free(lay.sub_id);
     const double margin = (lay.sub_margin + 2) * lay.r;

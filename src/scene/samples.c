@@ -46,14 +46,45 @@ void scene_build_slab_sample(Sim *s, int nx, int ny)
     }
 }
 
-void scene_build_wl_sample(Sim *s, int n_tri)
+void scene_build_cantilever(Sim *s, int nx, int ny)
 {
     scene_set_materials(s);
     PstLayout lay = {0};
     lay.r = s->p.slab_grain_radius;
     lay.rw = 0.5 * lay.r;
+    lay.nx = nx;
+    lay.ny = ny;
+    lay.L = 2.0 * lay.r * nx;
+    lay.slab_rig = SLAB_RIG_FIRST;
+    Builder bl;
+    builder_init(&bl);
+    build_slab(&bl, &lay, micro_slab_grain_density(&s->p));
+    scene_commit(s, &bl);
+    lattice_build(&s->lattice, &s->b, &lay, bl.rank);
+    builder_free(&bl);
+    free(lay.slab_id);
+    s->column_length = lay.L;
+    s->slab_thickness = 2.0 * lay.r * ny;
+    s->slab_y0 = 0.0;
+    s->slab_y1 = s->slab_thickness;
+    s->porosity_slab = 1.0 - M_PI / 4.0;
+    /* room below for the tip to deflect */
+    scene_finish(s, -2.0 * lay.r, lay.L + 2.0 * lay.r, -0.5 * lay.L, s->slab_y1 + 2.0 * lay.r);
+    int *col = plate_column(&s->lattice, 0);
+    rig_add(s, col, ny, 0.0, 0.0);
+    free(col);
+}
+
+void scene_build_wl_sample(Sim *s, int n_tri)
+{
+    scene_set_materials(s);
+    PstLayout lay = {0};
+    lay.r = s->p.slab_grain_radius;
+    DEM_CHECK(wl_template(&lay.wl, &s->p, lay.r) == 0, "weak layer: no form fits (checked by params_check)");
+    lay.rw = lay.wl.rw;
     lay.dwl = s->p.weak_layer_thickness;
-    lay.nx = 3 * n_tri;
+    lay.n_forms = n_tri;
+    lay.nx = (int)floor(n_tri * lay.wl.pitch / (2.0 * lay.r) + 0.5);
     lay.ny = 1;
     lay.L = 2.0 * lay.r * lay.nx;
     lay.slab_rig = SLAB_RIG_ALL;
@@ -69,12 +100,16 @@ void scene_build_wl_sample(Sim *s, int n_tri)
     builder_free(&bl);
     free(lay.slab_id);
     free(lay.sub_id);
-    s->column_length = lay.L;
+    /* stresses are forces over the forms' tributary length, not the plate's */
+    s->column_length = n_tri * lay.wl.pitch;
     s->wl_y0 = 0.0;
     s->wl_y1 = lay.dwl;
     s->slab_y0 = lay.dwl;
     s->slab_y1 = lay.dwl + 2.0 * lay.r;
-    s->porosity_wl = 1.0 - solid / (lay.L * lay.dwl);
+    s->porosity_wl = 1.0 - solid / (s->column_length * lay.dwl);
+    s->wl_pitch = lay.wl.pitch;
+    s->wl_x0 = lay.wl.x_first - 0.5 * lay.wl.pitch;
+    s->wl_n_forms = n_tri;
     scene_finish(s, -4.0 * lay.r, lay.L + 4.0 * lay.r, -2.0 * lay.r, s->slab_y1 + 2.0 * lay.r);
     int *plate = dem_malloc((size_t)lay.nx * sizeof(int));
     for (int ix = 0; ix < lay.nx; ix++) plate[ix] = s->lattice.grain[ix];

@@ -24,6 +24,9 @@ void sim_free(Sim *s);
  *  - weak layer: n_tri triangles between the substratum and a rigid top plate
  *    (rig 0) of slab-size grains bonded to the apexes. */
 void scene_build_slab_sample(Sim *s, int nx, int ny);
+/* A cantilever for closed-form checks: an nx x ny slab whose first column is
+ * a fixed plate (rig 0), free elsewhere; gravity as the effects say. */
+void scene_build_cantilever(Sim *s, int nx, int ny);
 void scene_build_wl_sample(Sim *s, int n_tri);
 
 #endif

@@ -1,0 +1,36 @@
+/* foundation.h -- closed forms for a slab as an Euler-Bernoulli beam: the
+ * cantilever under its own weight, and the sawn PST on an elastic (Winkler)
+ * foundation (SPEC section 9; docs/MODEL.md section 15).  Per unit width
+ * (depth) of the slab; SI units.  w is the deflection toward the substratum.
+ *
+ *   cantilever, clamped at x = 0, free at l, load q:
+ *     w(x) = q x^2 (6 l^2 - 4 l x + x^2) / (24 EI),  w(l) = q l^4 / (8 EI)
+ *     surface stress sigma_xx(x) = 6 M / D^2 = 3 q (l - x)^2 / D^2
+ *   sawn PST: free end at x = 0, no support over the cut [0, a), a Winkler
+ *   foundation of stiffness k (Pa/m) beyond; lambda = (k / (4 EI))^(1/4):
+ *     x >= a:  w = q/k + e^(-lambda s) (A cos lambda s + B sin lambda s), s = x - a
+ *              B = -q a^2 / (4 EI lambda^2),  A = q a / (2 EI lambda^3) - B
+ *     x <  a:  w = q x^4 / (24 EI) + C1 x + C0 (continuous w, w' at a)
+ *   and the foundation stress at the saw's tip k w(a) = q (1 + lambda a)^2.
+ */
+#ifndef SNOWDEM_FOUNDATION_H
+#define SNOWDEM_FOUNDATION_H
+
+/* Flexural rigidity per unit width of a slab of thickness D: E D^3 / 12 (N m).
+ * The square packing has no Poisson coupling (nu = 0), so no plane-strain factor. */
+double slab_rigidity(double E, double D);
+
+double cantilever_deflection(double q, double EI, double l, double x);
+double cantilever_surface_stress(double q, double D, double l, double x);
+
+/* Characteristic length 1/lambda of the beam on the foundation (m). */
+double winkler_length(double EI, double k);
+/* Deflection (m) at x of the sawn slab on the foundation (cut length a). */
+double winkler_sawn_deflection(double q, double EI, double k, double a, double x);
+/* Foundation stress (Pa) at the saw's tip, q (1 + lambda a)^2. */
+double winkler_tip_stress(double q, double EI, double k, double a);
+/* Cut length (m) at which the tip stress reaches sigma_c (stress criterion);
+ * 0 when the uncut layer is already overloaded (q >= sigma_c). */
+double winkler_critical_cut(double q, double EI, double k, double sigma_c);
+
+#endif
