@@ -1,5 +1,5 @@
 /* inifile.h -- the line layer under inih, shared by the scene reader
- * (params.c) and the sweep-file reader (sweep.c).
+ * (params.c) and the sweep-file reader (src/sweep/sweep_file.c).
  *
  * Both feed inih line by line through ini_parse_stream, for three reasons:
  * inih (as built by Debian) passes no line numbers to handlers, so the reader

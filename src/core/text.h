@@ -1,5 +1,5 @@
 /* text.h -- two small text helpers shared by the scene reader (params.c),
- * the sweep (sweep.c) and the advisor (advise.c). */
+ * the sweep (src/sweep/) and the advisor (src/advise/). */
 #ifndef SNOWDEM_TEXT_H
 #define SNOWDEM_TEXT_H
 

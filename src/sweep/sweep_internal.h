@@ -1,0 +1,137 @@
+/* sweep_internal.h -- what the files of src/sweep/ share, and only they.
+ *
+ * The sweep is split by concern (sweep.h says what a sweep does):
+ *   sweep_text.c     messages and path helpers
+ *   sweep_file.c     the sweep-file reader, --set options and the expansion into runs
+ *   sweep_keys.c     run and calibration keys, up-to-date checks, key.txt
+ *   sweep_child.c    the commands of the children (argv, shell text, fork/exec)
+ *   sweep_pool.c     the local job pool: calibrations and runs as children, sweep_run
+ *   sweep_results.c  summary.json values, results.csv and plan.txt
+ *   sweep_cli.c      the `pst sweep` command line
+ */
+#ifndef SNOWDEM_SWEEP_INTERNAL_H
+#define SNOWDEM_SWEEP_INTERNAL_H
+
+#include "params.h"
+#include "sweep.h"
+
+#include <stdint.h>
+#include <stdio.h>
+#include <sys/types.h>
+
+#define PATHLEN 4096
+#define WL_STRENGTH "weak_layer.compressive_strength" /* what a calibration gives */
+#define MESSAGE_LEN 512
+
+/* ---- sweep_text.c: messages, paths */
+typedef struct {
+    char *buf;
+    size_t cap, len;
+} Msg;
+
+Msg sw_msg_begin(char *buf, size_t cap);
+__attribute__((format(printf, 2, 3))) void sw_msg_add(Msg *m, const char *fmt, ...);
+void sw_msg_clear(Msg *m);
+/* dir/name into out; an empty string (and 1) if it does not fit. */
+int sw_path_join(char *out, size_t n, const char *dir, const char *name);
+/* Copies src into dst[n] (truncating). */
+void sw_copy_text(char *dst, size_t n, const char *src);
+
+/* ---- sweep_file.c: expansion helpers */
+/* Quantities read from summary.json's "analysis" object (a dot descends). */
+extern const char *const SW_QUANTITIES[];
+extern const size_t SW_N_QUANTITIES;
+/* The value text of key in assignment "key=value", or NULL. */
+const char *sw_assigned_value(const char *assignment, const char *key);
+/* This run's value of key as bin/pst will see it (its list, then the sweep's --set); NULL if none. */
+const char *sw_run_value(const Sweep *s, const SweepRun *run, const char *key);
+int sw_add_arg(SweepRun *run, const char *key, const char *value);
+/* The base scene (defaults, then the file); NULL with a message if it cannot be read. */
+Params *sw_read_scene(const Sweep *s, Msg *m);
+
+/* ---- sweep_keys.c */
+#define SW_RUN_KEY_TAG "snowdem sweep key 1: pst run BASE --threads 1 --quiet"
+#define SW_CALIBRATION_KEY_TAG "snowdem calibration key 1: pst calibrate critical-length BASE --threads 1"
+uint64_t sw_fnv_str(uint64_t h, const char *s);
+/* What every key of one kind shares: the tag, the base scene's path and
+ * contents, the size and mtime of the program run. */
+int sw_key_prefix(const char *tag, const Sweep *s, const char *base_path, const char *prog, uint64_t *h, Msg *m);
+uint64_t sw_run_key(uint64_t prefix, const SweepRun *run);
+void sw_key_text(uint64_t key, char *buf, size_t n);
+int sw_file_exists(const char *path);
+/* DIR/summary.json exists and DIR/key.txt holds key. */
+int sw_up_to_date(const char *run_dir, uint64_t key);
+int sw_write_key(const char *run_dir, uint64_t key);
+
+/* ---- sweep_child.c */
+/* An argv for execv; the texts it points to outlive it. */
+typedef struct {
+    int n;
+    const char *v[2 * SWEEP_MAX_ARGS + 24];
+    char target[32], tolerance[32];
+} Command;
+
+void sw_command_add(Command *c, const char *arg);
+void sw_command_set(Command *c, const char *assignment);
+/* bin/pst run BASE --out RUN_DIR --threads 1 --quiet --set ... */
+void sw_run_command(Command *c, const char *pst, const char *base, const char *run_dir, const SweepRun *run);
+/* bin/pst calibrate critical-length BASE --target A --tolerance T --threads 1 --set ... */
+void sw_calibration_command(Command *c, const char *pst, const char *base, const Sweep *s, const SweepRun *run);
+/* The command as a shell line (--set values quoted). */
+void sw_command_print(FILE *f, const Command *c);
+uint64_t sw_command_key(uint64_t prefix, const Command *c, int first);
+/* Starts c with stdout to out_path and stderr to err_path; returns its pid or -1. */
+pid_t sw_spawn(const Command *c, const char *out_path, const char *err_path);
+int sw_decode_status(int w);
+/* Last non-empty line of a log file, for a failure report. */
+void sw_last_line(const char *path, char *out, size_t n);
+
+/* ---- sweep_pool.c: the runner's state */
+enum { RS_PENDING, RS_SKIPPED, RS_RUNNING, RS_OK, RS_FAILED, RS_NOTRUN };
+/* One distinct calibration of a calibrating sweep: its input is the list of
+ * its first run minus the calibrate_ignore keys, shared by every run with
+ * the same list. */
+typedef struct {
+    uint64_t key;
+    int run;                /* the first run using it */
+    int n_runs;
+    int state;              /* RS_* */
+    char value[32];         /* compressive_strength_pa (Pa) as printed, once known */
+    char message[400];      /* why it failed */
+} Calibration;
+
+#define MESSAGE_LEN 512
+
+typedef struct {
+    const Sweep *s;
+    SweepPlan *plan;
+    const char *pst, *calibrator, *base, *out;
+    const Params *scene;    /* the base scene: values no run sets */
+    uint64_t run_prefix;
+    char cal_dir[PATHLEN + 16];
+    int n_cal;
+    Calibration *cal;
+    int *cal_of;            /* run -> its calibration, or -1 */
+    int *state;             /* run -> RS_* */
+    char (*message)[MESSAGE_LEN]; /* run -> why it failed */
+    int jobs, progress;
+    int n_done, n_skipped, n_failed, runtime_error;
+    int cal_skipped, cal_failed;
+} Runner;
+
+Calibration *sw_calibration_of(const Runner *R, int r);
+void sw_calibration_path(const Runner *R, const Calibration *c, const char *ext, char *out, size_t n);
+/* compressive_strength_pa of a calibration's JSON output, as text; nonzero if none. */
+int sw_read_calibration(const char *path, char *value, size_t n);
+double sw_now_s(void);
+/* The pst binary (o->pst, or next to the running executable), as an absolute path. */
+int sw_find_pst(const SweepOptions *o, char *pst, size_t n);
+void sw_parent_dir(char *path);
+
+/* ---- sweep_results.c */
+/* The value at a dotted path of a JSON text as results.csv text. */
+void sw_json_csv_value(const char *text, const char *path, char *out, size_t n);
+void sw_csv_write(const Runner *R);
+void sw_plan_write(const Runner *R, int quick);
+
+#endif

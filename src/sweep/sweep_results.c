@@ -1,0 +1,124 @@
+/* sweep_results.c -- owns what a sweep reports: the quantities read from each
+ * run's summary.json, results.csv (one row per run, with its status) and
+ * plan.txt (every key and command). */
+#include "sweep_internal.h"
+
+#include "atomic.h"
+#include "json_get.h"
+#include "text.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const STATUS_NAME[] = { "missing", "skipped", "missing", "ok", "failed", "missing" };
+
+/* ---- summary.json --------------------------------------------------------- */
+
+/* The value at a dotted path of a JSON text (json_get.h) as results.csv text:
+ * a string as written (commas, quotes and line breaks blanked), a number with
+ * %.8g, "inf" / "-inf", and "nan" for null, an empty string or a missing
+ * member. */
+void sw_json_csv_value(const char *text, const char *path, char *out, size_t n)
+{
+    if (!json_get_string(text, path, out, n) && out[0]) {
+        for (char *c = out; *c; c++)
+            if (*c == ',' || *c == '\n' || *c == '"') *c = ' ';
+        return;
+    }
+    const double x = json_get_number(text, path);
+    if (isfinite(x)) snprintf(out, n, "%.8g", x);
+    else snprintf(out, n, isinf(x) ? (x > 0 ? "inf" : "-inf") : "nan");
+}
+
+/* ---- results.csv and plan.txt --------------------------------------------- */
+
+/* The weak layer's strength the run used (Pa): its calibration's value, the
+ * last in its list, or the base scene's; nan when its calibration failed. */
+void sw_used_wl_strength(const Runner *R, int r, char *out, size_t n)
+{
+    const Calibration *c = sw_calibration_of(R, r);
+    const char *v = sw_run_value(R->s, &R->plan->run[r], WL_STRENGTH);
+    if (c) snprintf(out, n, "%s", c->state == RS_OK || c->state == RS_SKIPPED ? c->value : "nan");
+    else if (v) snprintf(out, n, "%s", v);
+    else format_exact(out, n, R->scene->weak_layer_compressive_strength);
+}
+
+void sw_csv_write(const Runner *R)
+{
+    const Sweep *s = R->s;
+    const SweepPlan *plan = R->plan;
+    AtomicFile af;
+    FILE *f = atomic_open(&af, R->out, "results.csv");
+    fprintf(f, "id");
+    for (int a = 0; a < s->n_axes; a++) fprintf(f, ",%s", s->axis[a].key);
+    if (plan->n > 0)
+        for (int d = 0; d < plan->run[0].n_derived; d++) fprintf(f, ",%s", plan->run[0].derived_key[d]);
+    for (size_t q = 0; q < SW_N_QUANTITIES; q++) fprintf(f, ",%s", SW_QUANTITIES[q]);
+    fprintf(f, ",status,wl_compressive_strength_pa,message\n");
+    for (int r = 0; r < plan->n; r++) {
+        const SweepRun *run = &plan->run[r];
+        const int st = R->state[r];
+        fprintf(f, "%s", run->id);
+        for (int a = 0; a < s->n_axes; a++) fprintf(f, ",%s", run->varied[a]);
+        for (int d = 0; d < run->n_derived; d++) fprintf(f, ",%s", run->derived[d]);
+        char run_dir[PATHLEN + 128], path[PATHLEN + 160], wl[64];
+        sw_path_join(run_dir, sizeof run_dir, R->out, run->id);
+        sw_path_join(path, sizeof path, run_dir, "summary.json");
+        char *text = st == RS_OK || st == RS_SKIPPED || st == RS_FAILED ? json_read_file(path) : NULL;
+        for (size_t q = 0; q < SW_N_QUANTITIES; q++) {
+            char v[64] = "nan", key[64];
+            snprintf(key, sizeof key, "analysis.%s", SW_QUANTITIES[q]);
+            if (text) sw_json_csv_value(text, key, v, sizeof v);
+            fprintf(f, ",%s", v);
+        }
+        sw_used_wl_strength(R, r, wl, sizeof wl);
+        fprintf(f, ",%s,%s,%s\n", STATUS_NAME[st], wl, R->message[r]);
+        free(text);
+    }
+    atomic_commit(&af);
+}
+
+void sw_plan_write(const Runner *R, int quick)
+{
+    const Sweep *s = R->s;
+    AtomicFile af;
+    FILE *f = atomic_open(&af, R->out, "plan.txt");
+    fprintf(f, "# sweep %s (%s)\n# file: %s\n# title: %s\n# figure: %s\n# measure: %s\n# base: %s\n",
+            s->name, quick ? "quick" : "full", s->path, s->title, s->figure, s->measure, s->base);
+    if (R->n_cal > 0)
+        fprintf(f, "# calibrate_critical_length = %g m (tolerance %g, %d ignored keys): %d calibrations in %s\n"
+                "# calibration-key command\n", s->calibrate_critical_length, s->calibrate_tolerance,
+                s->n_cal_ignore, R->n_cal, R->cal_dir);
+    Command c;
+    char key[32], pending[96];
+    for (int k = 0; k < R->n_cal; k++) {
+        sw_key_text(R->cal[k].key, key, sizeof key);
+        sw_calibration_command(&c, R->calibrator, R->base, s, &R->plan->run[R->cal[k].run]);
+        fprintf(f, "# %s ", key);
+        sw_command_print(f, &c);
+        fprintf(f, "\n");
+    }
+    fprintf(f, "# id key command\n");
+    for (int r = 0; r < R->plan->n; r++) {
+        const SweepRun *run = &R->plan->run[r];
+        const Calibration *cal = sw_calibration_of(R, r);
+        char run_dir[PATHLEN + 128];
+        sw_path_join(run_dir, sizeof run_dir, R->out, run->id);
+        sw_run_command(&c, R->pst, R->base, run_dir, run);
+        const int waiting = cal && !sw_run_value(s, run, WL_STRENGTH); /* strength not appended yet */
+        if (waiting) {
+            sw_key_text(cal->key, key, sizeof key);
+            snprintf(pending, sizeof pending, "%s=<calibration %s>", WL_STRENGTH, key);
+            sw_command_set(&c, pending);
+        }
+        sw_key_text(run->key, key, sizeof key);
+        fprintf(f, "%s %s ", run->id, waiting ? "pending" : key);
+        sw_command_print(f, &c);
+        fprintf(f, "\n");
+    }
+    atomic_commit(&af);
+}
