@@ -17,6 +17,7 @@
 #include "advise.h"
 #include "atomic.h"
 #include "calibrate.h"
+#include "cli.h"
 #include "crack_speed.h"
 #include "critical.h"
 #include "error.h"
@@ -59,9 +60,60 @@ typedef struct {
     int threads, quiet, triangles;
     double target;
     double tolerance; /* relative, calibrate critical-length; 0: not given */
+    double checkpoint_every; /* s of simulated time between checkpoints; 0: none */
     const char *sets[256];
     int n_sets;
 } Cli;
+
+enum { OPT_OUT = 256, OPT_THREADS, OPT_SET, OPT_TRIANGLES, OPT_TARGET, OPT_TOLERANCE, OPT_QUIET, OPT_CHECKPOINT,
+       OPT_JSON, OPT_THRESHOLDS };
+
+static const struct option RUN_OPTIONS[] = {
+    {"out", required_argument, NULL, OPT_OUT},
+    {"threads", required_argument, NULL, OPT_THREADS},
+    {"set", required_argument, NULL, OPT_SET},
+    {"triangles", required_argument, NULL, OPT_TRIANGLES},
+    {"target", required_argument, NULL, OPT_TARGET},
+    {"tolerance", required_argument, NULL, OPT_TOLERANCE},
+    {"quiet", no_argument, NULL, OPT_QUIET},
+    {"checkpoint-every", required_argument, NULL, OPT_CHECKPOINT},
+    {"help", no_argument, NULL, CLI_HELP},
+    {NULL, 0, NULL, 0}};
+
+/* One option of parse_cli with its value v. */
+static int cli_option(Cli *cli, int id, const char *v, char *err, size_t len)
+{
+    long n;
+    switch (id) {
+    case OPT_OUT: cli->out = v; return 0;
+    case OPT_QUIET: cli->quiet = 1; return 0;
+    case OPT_THREADS:
+        if (cli_long(v, 1, 256, &n)) return cli_fail(err, len, "--threads %s: allowed 1 .. 256", v);
+        cli->threads = (int)n;
+        return 0;
+    case OPT_SET:
+        if (cli->n_sets == 256) return cli_fail(err, len, "too many --set options (256 at most)");
+        cli->sets[cli->n_sets++] = v;
+        return 0;
+    case OPT_TRIANGLES:
+        if (cli_long(v, 1, 100, &n)) return cli_fail(err, len, "--triangles %s: allowed 1 .. 100", v);
+        cli->triangles = (int)n;
+        return 0;
+    case OPT_TARGET:
+        if (cli_double(v, 0.0, 50.0, &cli->target) || !(cli->target > 0.0 && cli->target < 50.0))
+            return cli_fail(err, len, "--target %s: allowed 0 .. 50 m", v);
+        return 0;
+    case OPT_TOLERANCE:
+        if (cli_double(v, 0.0, 0.5, &cli->tolerance) || !(cli->tolerance > 0.0))
+            return cli_fail(err, len, "--tolerance %s: allowed a relative width in (0, 0.5], e.g. 0.01", v);
+        return 0;
+    case OPT_CHECKPOINT:
+        if (cli_double(v, 1e-6, 1e3, &cli->checkpoint_every))
+            return cli_fail(err, len, "--checkpoint-every %s: allowed 1e-6 .. 1000 s of simulated time", v);
+        return 0;
+    }
+    return cli_fail(err, len, "unknown or incomplete option (see pst --help)");
+}
 
 /* Options from argv[first] on. */
 static int parse_cli(int argc, char **argv, int first, Cli *cli, char *err, size_t len)
@@ -69,50 +121,20 @@ static int parse_cli(int argc, char **argv, int first, Cli *cli, char *err, size
     memset(cli, 0, sizeof *cli);
     cli->threads = -1;
     cli->triangles = 6;
-    for (int k = first; k < argc; k++) {
-        const char *a = argv[k];
-        int has_value = k + 1 < argc;
-        if (!strcmp(a, "--out") && has_value) cli->out = argv[++k];
-        else if (!strcmp(a, "--threads") && has_value) {
-            char *end;
-            long v = strtol(argv[++k], &end, 10);
-            if (*end || v < 1 || v > 256) {
-                snprintf(err, len, "--threads %s: allowed 1 .. 256", argv[k]);
-                return 1;
-            }
-            cli->threads = (int)v;
-        } else if (!strcmp(a, "--set") && has_value) {
-            if (cli->n_sets == 256) { snprintf(err, len, "too many --set options (256 at most)"); return 1; }
-            cli->sets[cli->n_sets++] = argv[++k];
-        } else if (!strcmp(a, "--triangles") && has_value) {
-            char *end;
-            long v = strtol(argv[++k], &end, 10);
-            if (*end || v < 1 || v > 100) {
-                snprintf(err, len, "--triangles %s: allowed 1 .. 100", argv[k]);
-                return 1;
-            }
-            cli->triangles = (int)v;
-        } else if (!strcmp(a, "--target") && has_value) {
-            char *end;
-            cli->target = strtod(argv[++k], &end);
-            if (*end || !(cli->target > 0.0 && cli->target < 50.0)) {
-                snprintf(err, len, "--target %s: allowed 0 .. 50 m", argv[k]);
-                return 1;
-            }
-        } else if (!strcmp(a, "--tolerance") && has_value) {
-            char *end;
-            cli->tolerance = strtod(argv[++k], &end);
-            if (*end || end == argv[k] || !(cli->tolerance > 0.0 && cli->tolerance <= 0.5)) {
-                snprintf(err, len, "--tolerance %s: allowed a relative width in (0, 0.5], e.g. 0.01", argv[k]);
-                return 1;
-            }
-        } else if (!strcmp(a, "--quiet")) cli->quiet = 1;
-        else if (a[0] == '-' ) {
-            snprintf(err, len, "unknown or incomplete option '%s' (see pst --help)", a);
+    CliParser cp;
+    cli_begin(&cp, argc, argv, first, RUN_OPTIONS, "pst --help");
+    for (int id; (id = cli_next(&cp, err, len)) != CLI_END;) {
+        if (id == CLI_ERROR) return 1;
+        if (id == CLI_HELP) {
+            snprintf(err, len, "unknown or incomplete option '%s' (see pst --help)", cp.name);
             return 1;
-        } else if (!cli->scene) cli->scene = a;
-        else {
-            snprintf(err, len, "unexpected argument '%s' (one scene file per run)", a);
+        }
+        if (id != CLI_POSITIONAL) {
+            if (cli_option(cli, id, cp.arg, err, len)) return 1;
+        } else if (!cli->scene) {
+            cli->scene = cp.arg;
+        } else {
+            snprintf(err, len, "unexpected argument '%s' (one scene file per run)", cp.arg);
             return 1;
         }
     }
@@ -212,15 +234,22 @@ static int cmd_speed(int argc, char **argv)
     const char *path = NULL;
     int json = 0, n_thr = 0;
     double thr[CS_MAX_THRESHOLDS];
-    for (int k = 2; k < argc; k++) {
-        if (!strcmp(argv[k], "--json")) json = 1;
-        else if (!strcmp(argv[k], "--thresholds") && k + 1 < argc) {
-            if (parse_thresholds(argv[++k], thr, &n_thr, err, sizeof err)) return bad_input(err);
-        } else if (argv[k][0] == '-') {
-            snprintf(err, sizeof err, "unknown or incomplete option '%s' (see pst --help)", argv[k]);
+    static const struct option opts[] = {{"json", no_argument, NULL, OPT_JSON},
+                                         {"thresholds", required_argument, NULL, OPT_THRESHOLDS},
+                                         {NULL, 0, NULL, 0}};
+    CliParser cp;
+    cli_begin(&cp, argc, argv, 2, opts, "pst --help");
+    for (int id; (id = cli_next(&cp, err, sizeof err)) != CLI_END;) {
+        if (id == CLI_ERROR) return bad_input(err);
+        if (id == OPT_JSON) json = 1;
+        else if (id == OPT_THRESHOLDS) {
+            if (parse_thresholds(cp.arg, thr, &n_thr, err, sizeof err)) return bad_input(err);
+        } else if (id == CLI_POSITIONAL && !path) path = cp.arg;
+        else if (id == CLI_POSITIONAL) return bad_input("pst speed takes one marker file");
+        else {
+            snprintf(err, sizeof err, "unknown or incomplete option '%s' (see pst --help)", cp.name);
             return bad_input(err);
-        } else if (!path) path = argv[k];
-        else return bad_input("pst speed takes one marker file");
+        }
     }
     if (!path) return bad_input("pst speed needs a marker file (columns x_m, t_s, dy_m; see README)");
     MarkerTracks m;

@@ -3,6 +3,7 @@
  * its summary.json). */
 #include "advise_internal.h"
 
+#include "cli.h"
 #include "error.h"
 #include "json_get.h"
 #include "sim.h"
@@ -71,37 +72,35 @@ static int parse_threads(const char *text, int *threads, char *err, size_t len)
     return 0;
 }
 
-/* One option at argv[*k] (its value, if any, at argv[*k + 1]). */
-static int parse_option(Cli *c, int argc, char **argv, int *k, char *err, size_t len)
+enum { O_JSON = 256, O_SIMULATE, O_DENSITY, O_THICKNESS, O_SLOPE, O_COLUMN, O_TABLE, O_OUT, O_THREADS };
+
+static const struct option OPTIONS[] = {
+    {"help", no_argument, NULL, CLI_HELP},          {"json", no_argument, NULL, O_JSON},
+    {"simulate", no_argument, NULL, O_SIMULATE},    {"density", required_argument, NULL, O_DENSITY},
+    {"thickness", required_argument, NULL, O_THICKNESS}, {"slope", required_argument, NULL, O_SLOPE},
+    {"column-length", required_argument, NULL, O_COLUMN}, {"table", required_argument, NULL, O_TABLE},
+    {"out", required_argument, NULL, O_OUT},        {"threads", required_argument, NULL, O_THREADS},
+    {NULL, 0, NULL, 0}};
+
+/* One option (id) with its value v. */
+static int parse_option(Cli *c, int id, const char *v, char *err, size_t len)
 {
-    const char *a = argv[*k];
-    const char *v = *k + 1 < argc ? argv[*k + 1] : NULL;
-    if (!strcmp(a, "--help") || !strcmp(a, "-h")) c->help = 1;
-    else if (!strcmp(a, "--json")) c->json = 1;
-    else if (!strcmp(a, "--simulate")) c->simulate = 1;
-    else if (!v) return adv_fail(err, len, "unknown or incomplete option '%s' (see pst advise --help)", a);
-    else {
-        ++*k;
-        if (!strcmp(a, "--density")) {
-            c->have_rho = 1;
-            return parse_real(a, v, "kg/m^3", &c->rho, err, len);
-        }
-        if (!strcmp(a, "--thickness")) {
-            c->have_D = 1;
-            return parse_real(a, v, "m", &c->D, err, len);
-        }
-        if (!strcmp(a, "--slope")) return parse_real(a, v, "deg", &c->psi, err, len);
-        if (!strcmp(a, "--column-length")) {
-            if (parse_real(a, v, "m", &c->column_length_m, err, len)) return 1;
-            if (!(c->column_length_m > 0.0)) return adv_fail(err, len, "--column-length %s: must be > 0 m", v);
-            return 0;
-        }
-        if (!strcmp(a, "--table")) c->table = v;
-        else if (!strcmp(a, "--out")) c->out = v;
-        else if (!strcmp(a, "--threads")) return parse_threads(v, &c->threads, err, len);
-        else return adv_fail(err, len, "unknown option '%s' (see pst advise --help)", a);
+    switch (id) {
+    case CLI_HELP: c->help = 1; return 0;
+    case O_JSON: c->json = 1; return 0;
+    case O_SIMULATE: c->simulate = 1; return 0;
+    case O_DENSITY: c->have_rho = 1; return parse_real("--density", v, "kg/m^3", &c->rho, err, len);
+    case O_THICKNESS: c->have_D = 1; return parse_real("--thickness", v, "m", &c->D, err, len);
+    case O_SLOPE: return parse_real("--slope", v, "deg", &c->psi, err, len);
+    case O_COLUMN:
+        if (parse_real("--column-length", v, "m", &c->column_length_m, err, len)) return 1;
+        if (!(c->column_length_m > 0.0)) return adv_fail(err, len, "--column-length %s: must be > 0 m", v);
+        return 0;
+    case O_TABLE: c->table = v; return 0;
+    case O_OUT: c->out = v; return 0;
+    case O_THREADS: return parse_threads(v, &c->threads, err, len);
     }
-    return 0;
+    return adv_fail(err, len, "unknown option (see pst advise --help)");
 }
 
 /* Options from argv[2] on (argv[1] == "advise"). */
@@ -111,11 +110,13 @@ static int parse_cli(int argc, char **argv, Cli *c, char *err, size_t len)
     c->column_length_m = NAN;
     c->threads = 1;
     int have_sim_only = 0;
-    for (int k = 2; k < argc; k++) {
-        const char *a = argv[k];
-        have_sim_only |= !strcmp(a, "--column-length") || !strcmp(a, "--out") || !strcmp(a, "--threads");
-        if (a[0] != '-') return adv_fail(err, len, "unexpected argument '%s' (see pst advise --help)", a);
-        if (parse_option(c, argc, argv, &k, err, len)) return 1;
+    CliParser cp;
+    cli_begin(&cp, argc, argv, 2, OPTIONS, "pst advise --help");
+    for (int id; (id = cli_next(&cp, err, len)) != CLI_END;) {
+        if (id == CLI_ERROR) return 1;
+        if (id == CLI_POSITIONAL) return adv_fail(err, len, "unexpected argument '%s' (see pst advise --help)", cp.arg);
+        have_sim_only |= id == O_COLUMN || id == O_OUT || id == O_THREADS;
+        if (parse_option(c, id, cp.arg, err, len)) return 1;
     }
     if (c->help) return 0;
     if (!c->have_rho || !c->have_D)

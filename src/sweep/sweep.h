@@ -132,6 +132,13 @@ typedef struct {
     SweepRun *run;                          /* malloc'd */
 } SweepPlan;
 
+/* What sweep_run does with the plan (SweepOptions.mode). */
+enum { SWEEP_RUN = 0,        /* run every job here, `jobs` at once */
+       SWEEP_EMIT_PARALLEL,  /* write out_dir/jobs.txt for GNU parallel */
+       SWEEP_EMIT_SLURM,     /* write out_dir/slurm/: sbatch job arrays and submit.sh */
+       SWEEP_GATHER,         /* write results.csv from what is on disk */
+       SWEEP_JOB };          /* run the one job SweepOptions.job */
+
 typedef struct {
     const char *out_dir;  /* NULL: runs/sweeps/<name>[-quick] (relative to the cwd) */
     const char *pst;      /* NULL: "pst" next to the running executable (/proc/self/exe) */
@@ -144,6 +151,8 @@ typedef struct {
                              * for calibrate_critical_length (a hook for tests: a fake calibration) */
     int n_sets;           /* --set section.key=value, appended to every run's list */
     const char *const *sets;
+    int mode;             /* SWEEP_RUN, ... */
+    const char *job;      /* SWEEP_JOB: a run id, or calibration-<key> */
 } SweepOptions;
 
 /* Reads a sweep file.  Relative base paths are checked against root (NULL:

@@ -62,6 +62,12 @@ int sw_file_exists(const char *path);
 /* DIR/summary.json exists and DIR/key.txt holds key. */
 int sw_up_to_date(const char *run_dir, uint64_t key);
 int sw_write_key(const char *run_dir, uint64_t key);
+/* A failed job leaves its message in RUN_DIR/failed.txt (a calibration in
+ * calibration/KEY.failed), so that --gather reports it wherever it ran. */
+#define SW_FAILED_FILE "failed.txt"
+int sw_write_marker(const char *path, const char *text);
+/* The marker's text into out[n]; nonzero when there is none. */
+int sw_read_marker(const char *path, char *out, size_t n);
 
 /* ---- sweep_child.c */
 /* An argv for execv; the texts it points to outlive it. */
@@ -123,6 +129,8 @@ Calibration *sw_calibration_of(const Runner *R, int r);
 void sw_calibration_path(const Runner *R, const Calibration *c, const char *ext, char *out, size_t n);
 /* compressive_strength_pa of a calibration's JSON output, as text; nonzero if none. */
 int sw_read_calibration(const char *path, char *value, size_t n);
+/* Run r failed with this message (results.csv's text). */
+__attribute__((format(printf, 3, 4))) void sw_run_failed(Runner *R, int r, const char *fmt, ...);
 double sw_now_s(void);
 /* The pst binary (o->pst, or next to the running executable), as an absolute path. */
 int sw_find_pst(const SweepOptions *o, char *pst, size_t n);
@@ -133,5 +141,16 @@ void sw_parent_dir(char *path);
 void sw_json_csv_value(const char *text, const char *path, char *out, size_t n);
 void sw_csv_write(const Runner *R);
 void sw_plan_write(const Runner *R, int quick);
+/* Every job's state from what is on disk: calibrations RS_SKIPPED (done, value
+ * read), RS_FAILED (marker) or RS_NOTRUN; runs likewise, with the calibrated
+ * strength appended and the key made once the calibration is done. */
+void sw_scan(Runner *R);
+/* --gather: sw_scan, then results.csv; missing and failed jobs on stderr.
+ * 0 when every run is done, else 1. */
+int sw_gather(Runner *R);
+
+/* ---- sweep_emit.c */
+/* --emit parallel|slurm (o->mode): the jobs that are not up to date, for the engine. */
+int sw_emit(Runner *R, const SweepOptions *o, const char *file, char *err, size_t errlen);
 
 #endif

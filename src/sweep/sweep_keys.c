@@ -115,3 +115,21 @@ int sw_write_key(const char *run_dir, uint64_t key)
     fprintf(f, "%s\n", text);
     return atomic_commit(&af);
 }
+
+int sw_write_marker(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) return 1;
+    fprintf(f, "%s\n", text);
+    return fclose(f) != 0;
+}
+
+int sw_read_marker(const char *path, char *out, size_t n)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) return 1;
+    if (!fgets(out, (int)n, f)) out[0] = '\0';
+    fclose(f);
+    text_trim(out);
+    return 0;
+}

@@ -1,6 +1,7 @@
 /* sweep_pool.c -- owns the local job pool: calibrations and runs as children of
  * this process (at most `jobs` at once, calibrations first, a run waiting
  * only for its own calibration), their outcomes, SIGINT, and sweep_run. */
+#define _DEFAULT_SOURCE /* flock */
 #include "sweep_internal.h"
 
 #include "atomic.h"
@@ -14,7 +15,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -123,6 +126,8 @@ static int start_calibration(Runner *R, Calibration *c, pid_t *pid)
     }
     sw_calibration_path(R, c, ".json.part", part, sizeof part);
     sw_calibration_path(R, c, ".log", log, sizeof log);
+    sw_calibration_path(R, c, ".failed", json, sizeof json);
+    unlink(json);
     Command cmd;
     sw_calibration_command(&cmd, R->calibrator, R->base, R->s, &R->plan->run[c->run]);
     *pid = make_dirs(R->cal_dir) == 0 ? sw_spawn(&cmd, part, log) : -1;
@@ -158,6 +163,8 @@ static void finish_calibration(Runner *R, Calibration *c, int code, double dt)
     unlink(part);
     c->state = RS_FAILED;
     R->cal_failed++;
+    sw_calibration_path(R, c, ".failed", json, sizeof json);
+    sw_write_marker(json, c->message); /* for --gather and the other engines' jobs */
     fprintf(stderr, "pst sweep: calibration %s (for %s and %d more) failed (%s) (log: %s)\n", key,
             R->plan->run[c->run].id, c->n_runs - 1, c->message, log);
 }
@@ -197,6 +204,8 @@ static int start_run(Runner *R, int r, pid_t *pid)
     unlink(path);
     sw_path_join(path, sizeof path, run_dir, "summary.json");
     unlink(path);
+    sw_path_join(path, sizeof path, run_dir, SW_FAILED_FILE);
+    unlink(path);
     sw_path_join(log, sizeof log, run_dir, "pst.log");
     Command cmd;
     sw_run_command(&cmd, R->pst, R->base, run_dir, run);
@@ -227,6 +236,9 @@ static void finish_run(Runner *R, int r, int code, double dt)
     sw_last_line(log, last, sizeof last);
     const char *what = g_interrupted && code == 130 ? "interrupted" : "failed";
     sw_run_failed(R, r, "%s (exit status %d)%s%s", what, code, last[0] ? ": " : "", last);
+    sw_path_join(log, sizeof log, run_dir, SW_FAILED_FILE);
+    sw_write_marker(log, R->message[r]); /* for --gather */
+    sw_path_join(log, sizeof log, run_dir, "pst.log");
     fprintf(stderr, "pst sweep: [%d/%d] run %s %s (exit status %d)%s%s (log: %s)\n", R->n_done, R->plan->n, run->id,
             what, code, last[0] ? ": " : "", last, log);
 }
@@ -393,6 +405,87 @@ static int runner_prepare(Runner *R, const char *file, const SweepOptions *o, Sw
     return 0;
 }
 
+/* ---- one job (SWEEP_JOB) -------------------------------------------------- */
+
+/* Job j here and now: started, waited for, its outcome recorded. */
+static void run_now(Runner *R, int j)
+{
+    pid_t pid;
+    const double t0 = sw_now_s();
+    if (!start_job(R, j, &pid)) return;
+    int w;
+    while (waitpid(pid, &w, 0) < 0)
+        if (errno != EINTR) {
+            w = -1;
+            break;
+        }
+    finish_job(R, j, w == -1 ? 127 : sw_decode_status(w), sw_now_s() - t0);
+}
+
+/* Calibration k under an exclusive lock on its cal_dir/KEY.lock: jobs that
+ * run side by side (GNU parallel, Slurm) and need the same calibration wait
+ * for the one computing it, then find it up to date. */
+static void calibrate_locked(Runner *R, int k)
+{
+    char lock[PATHLEN + 64];
+    sw_calibration_path(R, &R->cal[k], ".lock", lock, sizeof lock);
+    const int fd = make_dirs(R->cal_dir) == 0 ? open(lock, O_CREAT | O_RDWR, 0666) : -1;
+    while (fd >= 0 && flock(fd, LOCK_EX) != 0 && errno == EINTR) {}
+    run_now(R, k);
+    if (fd >= 0) close(fd); /* releases the lock */
+}
+
+/* SWEEP_JOB: a run id, or calibration-KEY.  A run's calibration is computed
+ * first if no job has done it yet.  0 done or up to date, 1 failed, 2 no
+ * such job. */
+static int run_single(Runner *R, const char *id)
+{
+    char key[32];
+    for (int k = 0; k < R->n_cal; k++) {
+        sw_key_text(R->cal[k].key, key, sizeof key);
+        if (!strncmp(id, "calibration-", 12) && !strcmp(id + 12, key)) {
+            calibrate_locked(R, k);
+            return R->cal[k].state == RS_FAILED;
+        }
+    }
+    for (int r = 0; r < R->plan->n; r++) {
+        if (strcmp(R->plan->run[r].id, id)) continue;
+        if (R->cal_of[r] >= 0) calibrate_locked(R, R->cal_of[r]);
+        run_now(R, R->n_cal + r);
+        return R->state[r] == RS_FAILED;
+    }
+    fprintf(stderr, "pst: error: %s: no job '%s' in this sweep (ids: see plan.txt)\n", R->s->path, id);
+    return DEM_EXIT_BADINPUT;
+}
+
+/* The local pool over every job; the exit status. */
+static int run_pool(Runner *R, int quick)
+{
+    const Sweep *s = R->s;
+    sw_plan_write(R, quick);
+    const double t_start = sw_now_s();
+    g_interrupted = 0;
+    struct sigaction sa, old_sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_sigint;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_sa);
+    run_jobs(R);
+    sigaction(SIGINT, &old_sa, NULL);
+    for (int r = 0; r < R->plan->n; r++)
+        if (R->state[r] == RS_PENDING) R->state[r] = RS_NOTRUN;
+    sw_csv_write(R);
+    sw_plan_write(R, quick);
+    const int interrupted = g_interrupted != 0;
+    if (R->n_cal > 0)
+        fprintf(stderr, "sweep %s: %d calibrations, %d skipped (up to date), %d failed -> %s/\n", s->name, R->n_cal,
+                R->cal_skipped, R->cal_failed, R->cal_dir);
+    fprintf(stderr, "sweep %s: %d runs, %d skipped (up to date), %d failed, wall %.1f s%s -> %s/results.csv\n",
+            s->name, R->plan->n, R->n_skipped, R->n_failed, sw_now_s() - t_start, interrupted ? " (interrupted)" : "",
+            R->out);
+    return interrupted ? 130 : R->runtime_error ? DEM_EXIT_RUNTIME : R->n_failed ? 1 : 0;
+}
+
 int sweep_run(const char *file, const SweepOptions *o)
 {
     char err[2048];
@@ -402,28 +495,14 @@ int sweep_run(const char *file, const SweepOptions *o)
     Runner R = { .plan = &plan };
     int status = runner_prepare(&R, file, o, s, paths, err, sizeof err);
     if (status == 0) {
-        sw_plan_write(&R, o->quick);
-        const double t_start = sw_now_s();
-        g_interrupted = 0;
-        struct sigaction sa, old_sa;
-        memset(&sa, 0, sizeof sa);
-        sa.sa_handler = on_sigint;
-        sigemptyset(&sa.sa_mask);
-        sigaction(SIGINT, &sa, &old_sa);
-        run_jobs(&R);
-        sigaction(SIGINT, &old_sa, NULL);
-        for (int r = 0; r < plan.n; r++)
-            if (R.state[r] == RS_PENDING) R.state[r] = RS_NOTRUN;
-        sw_csv_write(&R);
-        sw_plan_write(&R, o->quick);
-        const int interrupted = g_interrupted != 0;
-        if (R.n_cal > 0)
-            fprintf(stderr, "sweep %s: %d calibrations, %d skipped (up to date), %d failed -> %s/\n", s->name, R.n_cal,
-                    R.cal_skipped, R.cal_failed, R.cal_dir);
-        fprintf(stderr, "sweep %s: %d runs, %d skipped (up to date), %d failed, wall %.1f s%s -> %s/results.csv\n",
-                s->name, plan.n, R.n_skipped, R.n_failed, sw_now_s() - t_start, interrupted ? " (interrupted)" : "",
-                R.out);
-        status = interrupted ? 130 : R.runtime_error ? DEM_EXIT_RUNTIME : R.n_failed ? 1 : 0;
+        switch (o->mode) {
+        case SWEEP_JOB: status = run_single(&R, o->job); break;
+        case SWEEP_GATHER: status = sw_gather(&R); break;
+        case SWEEP_EMIT_PARALLEL:
+        case SWEEP_EMIT_SLURM: status = sw_emit(&R, o, file, err, sizeof err); break;
+        default: status = run_pool(&R, o->quick);
+        }
+        if (status == DEM_EXIT_BADINPUT && o->mode != SWEEP_JOB) fprintf(stderr, "pst: error: %s\n", err);
     } else {
         fprintf(stderr, "pst: error: %s\n", err);
     }

@@ -122,3 +122,77 @@ void sw_plan_write(const Runner *R, int quick)
     }
     atomic_commit(&af);
 }
+
+/* ---- gathering ------------------------------------------------------------ */
+
+/* A calibration's state from its files: done (value read), failed (marker) or not run. */
+static void scan_calibration(Runner *R, Calibration *c)
+{
+    char path[PATHLEN + 64];
+    sw_calibration_path(R, c, ".json", path, sizeof path);
+    if (sw_read_calibration(path, c->value, sizeof c->value) == 0) {
+        c->state = RS_SKIPPED;
+        return;
+    }
+    sw_calibration_path(R, c, ".failed", path, sizeof path);
+    c->state = sw_read_marker(path, c->message, sizeof c->message) == 0 ? RS_FAILED : RS_NOTRUN;
+}
+
+static void scan_run(Runner *R, int r)
+{
+    SweepRun *run = &R->plan->run[r];
+    const Calibration *c = sw_calibration_of(R, r);
+    char key[32], run_dir[PATHLEN + 128], path[PATHLEN + 160];
+    if (c && c->state == RS_FAILED) {
+        sw_key_text(c->key, key, sizeof key);
+        sw_run_failed(R, r, "calibration %s failed: %s", key, c->message);
+        return;
+    }
+    R->state[r] = RS_NOTRUN;
+    if (c && c->state != RS_SKIPPED) return; /* its key needs the calibrated strength */
+    if (c) {
+        sw_add_arg(run, WL_STRENGTH, c->value);
+        run->key = sw_run_key(R->run_prefix, run);
+    }
+    sw_path_join(run_dir, sizeof run_dir, R->out, run->id);
+    sw_path_join(path, sizeof path, run_dir, SW_FAILED_FILE);
+    if (sw_up_to_date(run_dir, run->key)) R->state[r] = RS_SKIPPED;
+    else if (sw_read_marker(path, R->message[r], MESSAGE_LEN) == 0) R->state[r] = RS_FAILED;
+}
+
+void sw_scan(Runner *R)
+{
+    for (int k = 0; k < R->n_cal; k++) scan_calibration(R, &R->cal[k]);
+    for (int r = 0; r < R->plan->n; r++) scan_run(R, r);
+}
+
+/* "id id ..." of the runs in state st, at most n characters. */
+static void ids_in_state(const Runner *R, int st, char *out, size_t n)
+{
+    Msg m = sw_msg_begin(out, n);
+    for (int r = 0; r < R->plan->n; r++)
+        if (R->state[r] == st) sw_msg_add(&m, "%s%s", m.len ? " " : "", R->plan->run[r].id);
+}
+
+int sw_gather(Runner *R)
+{
+    sw_scan(R);
+    int n[RS_NOTRUN + 1] = { 0 };
+    for (int r = 0; r < R->plan->n; r++) {
+        if (R->state[r] == RS_SKIPPED) R->state[r] = RS_OK; /* done, wherever it ran */
+        n[R->state[r]]++;
+    }
+    sw_csv_write(R);
+    char ids[2048];
+    fprintf(stderr, "sweep %s: gathered %d runs: %d done, %d failed, %d missing -> %s/results.csv\n", R->s->name,
+            R->plan->n, n[RS_OK], n[RS_FAILED], n[RS_NOTRUN], R->out);
+    if (n[RS_FAILED]) {
+        ids_in_state(R, RS_FAILED, ids, sizeof ids);
+        fprintf(stderr, "  failed: %s\n", ids);
+    }
+    if (n[RS_NOTRUN]) {
+        ids_in_state(R, RS_NOTRUN, ids, sizeof ids);
+        fprintf(stderr, "  missing: %s\n", ids);
+    }
+    return n[RS_OK] == R->plan->n ? 0 : 1;
+}
