@@ -8,7 +8,7 @@ GSL_LIBS ?= -lgsl -lgslcblas
 CSTD     = -std=c11 -D_POSIX_C_SOURCE=200809L
 WARN     = -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter
 CFLAGS  += $(CSTD) $(WARN) $(OPT) -g -ffp-contract=off -fno-math-errno -Isrc $(addprefix -I,$(wildcard src/*/)) -Ianalysis -MMD -MP
-LDLIBS  += -linih $(GSL_LIBS) -lm
+LDLIBS  += -linih -ljansson $(GSL_LIBS) -lm
 ifeq ($(OPENMP),1)
 CFLAGS  += -fopenmp
 LDFLAGS += -fopenmp
@@ -21,7 +21,7 @@ LIB_OBJ  = $(LIB_SRC:%.c=build/%.o)
 TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=build/tests/%)
 
-.PHONY: all deps run test test-asan test-hard bench accuracy reproduce reproduce-quick advise-table clean
+.PHONY: all deps run test test-slurm test-asan test-hard bench accuracy reproduce reproduce-quick advise-table clean
 all: bin/pst
 
 deps:
@@ -49,6 +49,11 @@ run: deps bin/pst
 
 test: deps bin/pst $(TEST_BIN)
 	@tests/run_tests.sh $(TEST_BIN)
+
+# The emitted Slurm job arrays of a small sweep on a throwaway one-node Slurm
+# cluster started and stopped here (tools/test_slurm.sh; root, ~10 s).
+test-slurm: deps bin/pst
+	@tools/test_slurm.sh
 
 # Same tests built with address/undefined-behaviour sanitizers.
 test-asan:

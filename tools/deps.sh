@@ -2,8 +2,12 @@
 # deps.sh -- make sure the Debian packages snowdem needs are installed.
 # Installs them with apt-get when run as root (or through sudo without a
 # password); otherwise prints the exact command to run and fails.
+#   deps.sh        what `make` and `make test` need (libjansson-dev: JSON;
+#                  parallel: the GNU parallel test of emitted sweeps)
+#   deps.sh slurm  those, and slurm-wlm and munge for `make test-slurm`
 set -u
-PKGS="build-essential libgsl-dev libinih-dev libcmocka-dev gnuplot-nox"
+PKGS="build-essential libgsl-dev libinih-dev libcmocka-dev gnuplot-nox libjansson-dev parallel"
+[ "${1:-}" = slurm ] && PKGS="$PKGS slurm-wlm munge"
 missing=""
 for p in $PKGS; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

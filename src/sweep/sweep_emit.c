@@ -39,6 +39,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #define EST_PPS 5e6               /* particle-steps per second assumed */
 #define EST_OVERHEAD_S 120.0      /* start-up, scene, plots, file system */
@@ -182,7 +183,12 @@ static int write_sbatch(const Runner *R, const SweepOptions *o, const ArrayJob *
     *n_pending = array_ranges(a->state, a->n, ranges, sizeof ranges);
     snprintf(name, sizeof name, "%s.sbatch", a->kind);
     snprintf(list, sizeof list, "%s/%s.txt", slurm_dir, a->kind);
-    if (*n_pending == 0) return 0;
+    if (*n_pending == 0) {
+        char stale[PATHLEN + 64];
+        snprintf(stale, sizeof stale, "%s/%s", slurm_dir, name);
+        unlink(stale); /* of an earlier emit: submit.sh no longer names it */
+        return 0;
+    }
     slurm_time(a->worst.seconds, when, sizeof when);
     AtomicFile af;
     FILE *f = atomic_open(&af, slurm_dir, name);
