@@ -22,7 +22,11 @@
  *     when up to date; a fake calibrator (SweepOptions.calibrator, a shell
  *     script) for a failing calibration: its runs fail with its message, the
  *     others complete, and only it is retried;
- *   - `pst sweep` command-line errors (sweep_main).
+ *   - `pst sweep` command-line errors (sweep_main);
+ *   - other engines: tests/data/sweep_engines.ini emitted for GNU parallel,
+ *     run by `parallel` for real and gathered, results.csv byte-identical to
+ *     the local run's; --emit slurm's arrays, throttle and afterok chain;
+ *     --job; --gather's missing and failed runs (failed.txt) and idempotence.
  */
 #include "testutil.h"
 
@@ -1054,6 +1058,147 @@ static void test_cli_errors(void **state)
     (void)argv4; /* needs bin/pst next to the test binary: covered by sweep_run with o.pst */
 }
 
+/* ---- other engines: --emit, --job, --gather --------------------------------- */
+
+/* sweep_run in mode (SWEEP_EMIT_PARALLEL, ...) on file, out as its directory. */
+static Outcome run_mode(const char *file, const char *out, int mode, int jobs)
+{
+    char log[PATH_LEN];
+    snprintf(log, sizeof log, "%s/stderr.txt", g_dir);
+    const int saved = stderr_to(log);
+    SweepOptions o;
+    memset(&o, 0, sizeof o);
+    o.out_dir = out;
+    o.pst = g_pst;
+    o.root = g_root;
+    o.jobs = jobs;
+    o.mode = mode;
+    Outcome r;
+    r.status = sweep_run(file, &o);
+    stderr_restore(saved);
+    r.err = slurp_file(log);
+    assert_non_null(r.err);
+    unlink(log);
+    return r;
+}
+
+static char *read_in(const char *dir, const char *name)
+{
+    char path[PATH_LEN + 64];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    char *text = slurp_file(path);
+    if (!text) fail_msg("%s is missing", path);
+    return text;
+}
+
+/* tests/data/sweep_engines.ini (a real calibration and two runs): run here,
+ * then emitted for GNU parallel, run by `parallel` for real and gathered:
+ * results.csv is the same byte for byte.  Gathering again changes nothing, a
+ * second emit finds nothing to do, and a gather of a directory where nothing
+ * ran lists the missing runs (status 1). */
+static void test_emit_parallel(void **state)
+{
+    (void)state;
+    char file[PATH_LEN], local[PATH_LEN], par[PATH_LEN], cmd[3 * PATH_LEN];
+    snprintf(file, sizeof file, "%s/tests/data/sweep_engines.ini", g_root);
+    snprintf(local, sizeof local, "%s/engines_local", g_dir);
+    snprintf(par, sizeof par, "%s/engines_parallel", g_dir);
+    Outcome r = run_sweep(file, local, 2);
+    if (r.status) print_error("%s", r.err);
+    assert_int_equal(r.status, 0);
+    free(r.err);
+    r = run_mode(file, par, SWEEP_GATHER, 0);
+    assert_int_equal(r.status, 1);
+    tu_assert_contains(r.err, "gathered 2 runs: 0 done, 0 failed, 2 missing");
+    tu_assert_contains(r.err, "missing: engines-000 engines-001");
+    free(r.err);
+    r = run_mode(file, par, SWEEP_EMIT_PARALLEL, 0);
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.err, "3 jobs not up to date");
+    free(r.err);
+    char *jobs = read_in(par, "jobs.txt");
+    assert_int_equal(count_lines(jobs), 3);
+    tu_assert_contains(jobs, "--job calibration-"); /* first, then the runs */
+    assert_true(strstr(jobs, "--job calibration-") < strstr(jobs, "--job engines-000\n"));
+    free(jobs);
+    snprintf(cmd, sizeof cmd, "cd '%s' && parallel --will-cite -j 2 < jobs.txt >parallel.log 2>&1", par);
+    assert_int_equal(system(cmd), 0);
+    for (int k = 0; k < 2; k++) {
+        r = run_mode(file, par, SWEEP_GATHER, 0);
+        assert_int_equal(r.status, 0);
+        tu_assert_contains(r.err, "gathered 2 runs: 2 done, 0 failed, 0 missing");
+        free(r.err);
+        char *a = read_in(local, "results.csv"), *b = read_in(par, "results.csv");
+        assert_string_equal(a, b);
+        free(a);
+        free(b);
+    }
+    r = run_mode(file, par, SWEEP_EMIT_PARALLEL, 0);
+    tu_assert_contains(r.err, "0 jobs not up to date");
+    free(r.err);
+    remove_tree(local);
+    remove_tree(par);
+}
+
+/* --emit slurm: the calibrations and the runs as two arrays with the throttle,
+ * submit.sh chaining them with afterok; a run that failed (its failed.txt)
+ * is reported by --gather with its message and emitted again alone. */
+static void test_emit_slurm(void **state)
+{
+    (void)state;
+    char file[PATH_LEN], out[PATH_LEN], slurm[PATH_LEN + 16], path[PATH_LEN + 64];
+    snprintf(file, sizeof file, "%s/tests/data/sweep_engines.ini", g_root);
+    snprintf(out, sizeof out, "%s/engines_slurm", g_dir);
+    snprintf(slurm, sizeof slurm, "%s/slurm", out);
+    Outcome r = run_mode(file, out, SWEEP_EMIT_SLURM, 3);
+    assert_int_equal(r.status, 0);
+    free(r.err);
+    char *runs = read_in(slurm, "runs.sbatch"), *cal = read_in(slurm, "calibrations.sbatch");
+    char *submit = read_in(slurm, "submit.sh"), *ids = read_in(slurm, "runs.txt");
+    tu_assert_contains(runs, "#SBATCH --array=0-1%3\n");
+    tu_assert_contains(cal, "#SBATCH --array=0%3\n");
+    tu_assert_contains(runs, "#SBATCH --time=0-00:");
+    tu_assert_contains(runs, "#SBATCH --mem=");
+    tu_assert_contains(runs, "--job \"$id\"\n");
+    tu_assert_contains(submit, "sbatch --parsable --dependency=afterok:\"$cal\" runs.sbatch\n");
+    assert_string_equal(ids, "engines-000\nengines-001\n");
+    free(runs);
+    free(cal);
+    free(submit);
+    free(ids);
+    /* the calibration done and run 0 failed elsewhere: only run 0 is pending */
+    SweepOptions o;
+    memset(&o, 0, sizeof o);
+    o.out_dir = out;
+    o.pst = g_pst;
+    o.root = g_root;
+    o.mode = SWEEP_JOB;
+    o.job = "engines-001";
+    int saved = stderr_to("/dev/null");
+    assert_int_equal(sweep_run(file, &o), 0); /* computes the calibration it needs first */
+    stderr_restore(saved);
+    snprintf(path, sizeof path, "%s/engines-000", out);
+    mkdir(path, 0777);
+    free(tu_write_temp(path, "failed.txt", "failed (exit status 3): pst: something broke\n"));
+    r = run_mode(file, out, SWEEP_GATHER, 0);
+    assert_int_equal(r.status, 1);
+    tu_assert_contains(r.err, "1 done, 1 failed, 0 missing");
+    tu_assert_contains(r.err, "failed: engines-000");
+    free(r.err);
+    char *csv = read_in(out, "results.csv");
+    tu_assert_contains(csv, ",failed,");
+    tu_assert_contains(csv, "failed (exit status 3): pst: something broke");
+    free(csv);
+    r = run_mode(file, out, SWEEP_EMIT_SLURM, 0);
+    free(r.err);
+    runs = read_in(slurm, "runs.sbatch");
+    tu_assert_contains(runs, "#SBATCH --array=0\n");
+    free(runs);
+    snprintf(path, sizeof path, "%s/calibrations.sbatch", slurm);
+    assert_int_equal(access(path, F_OK), -1); /* nothing left to calibrate */
+    remove_tree(out);
+}
+
 /* ---- main ----------------------------------------------------------------- */
 
 int main(void)
@@ -1082,6 +1227,8 @@ int main(void)
         cmocka_unit_test(test_runner_failed_calibration),
         cmocka_unit_test(test_runner_bad_input),
         cmocka_unit_test(test_cli_errors),
+        cmocka_unit_test(test_emit_parallel),
+        cmocka_unit_test(test_emit_slurm),
     };
     int failed = cmocka_run_group_tests_name("sweep", tests, NULL, NULL);
     remove_tree(g_dir);
