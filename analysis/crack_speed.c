@@ -62,6 +62,7 @@
 #include "crack_speed.h"
 
 #include "error.h"
+#include "jsonio.h"
 #include "sorted.h"
 
 #include <gsl/gsl_fit.h>
@@ -668,26 +669,19 @@ int crack_auto_thresholds(const MarkerTracks *m, double *thr)
 
 /* ---- JSON --------------------------------------------------------------- */
 
-static void json_number(FILE *f, double v)
+void crack_speed_json(json_t *obj, const CrackSpeed *cs)
 {
-    if (isfinite(v)) fprintf(f, "%.8g", v);
-    else fprintf(f, "null");
-}
-
-void crack_speed_write_json(FILE *f, const CrackSpeed *cs, const char *indent)
-{
-    fprintf(f, "%s\"crack_speed_mps\": ", indent);
-    json_number(f, cs->speed_mean);
-    fprintf(f, ",\n%s\"crack_speed_std_mps\": ", indent);
-    json_number(f, cs->speed_std);
-    fprintf(f, ",\n%s\"crack_speed_by_threshold\": [", indent);
+    jo_num(obj, "crack_speed_mps", cs->speed_mean);
+    jo_num(obj, "crack_speed_std_mps", cs->speed_std);
+    json_t *list = jo_array();
     for (int k = 0; k < cs->n_thr; k++) {
-        const int plateau = cs->plateau_lo >= 0 && k >= cs->plateau_lo && k <= cs->plateau_hi;
-        fprintf(f, "%s{\"threshold_m\": %.6g, \"speed_mps\": ", k ? ", " : "", cs->thr[k]);
-        json_number(f, cs->speed[k]);
-        fprintf(f, ", \"r2\": ");
-        json_number(f, cs->r2[k]);
-        fprintf(f, ", \"points\": %d, \"plateau\": %s}", cs->n_fit[k], plateau ? "true" : "false");
+        json_t *one = jo_object();
+        jo_num(one, "threshold_m", cs->thr[k]);
+        jo_num(one, "speed_mps", cs->speed[k]);
+        jo_num(one, "r2", cs->r2[k]);
+        jo_int(one, "points", cs->n_fit[k]);
+        jo_bool(one, "plateau", cs->plateau_lo >= 0 && k >= cs->plateau_lo && k <= cs->plateau_hi);
+        jo_append(list, one);
     }
-    fprintf(f, "],\n");
+    jo_set(obj, "crack_speed_by_threshold", list);
 }

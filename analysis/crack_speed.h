@@ -13,6 +13,7 @@
 #ifndef SNOWDEM_CRACK_SPEED_H
 #define SNOWDEM_CRACK_SPEED_H
 
+#include <jansson.h>
 #include <stddef.h>
 #include <stdio.h>
 
@@ -61,9 +62,8 @@ double tracks_collapse_height(const MarkerTracks *m);
 #define CS_AUTO_THRESHOLDS 8
 #define CS_MIN_COLLAPSE 1e-3 /* m: below this h_c nothing collapsed (field marker noise is ~0.1 mm) */
 int crack_auto_thresholds(const MarkerTracks *m, double *thr);
-/* The JSON members crack_speed_mps, crack_speed_std_mps and
- * crack_speed_by_threshold (a list), each line prefixed by indent, each
- * followed by a comma (the caller closes the object).  NAN -> null. */
-void crack_speed_write_json(FILE *f, const CrackSpeed *cs, const char *indent);
+/* The members crack_speed_mps, crack_speed_std_mps and crack_speed_by_threshold
+ * (a list) added to obj (jsonio.h); NAN -> null. */
+void crack_speed_json(json_t *obj, const CrackSpeed *cs);
 
 #endif

@@ -10,6 +10,7 @@
 #include "atomic.h"
 #include "beam.h"
 #include "error.h"
+#include "jsonio.h"
 #include "love.h"
 
 /* ---- series ------------------------------------------------------------- */
@@ -144,12 +145,6 @@ void insitu_stress_map(Insitu *a, const Sim *s, const char *dir, double t_snap)
 
 /* ---- results ------------------------------------------------------------ */
 
-static void jnum(FILE *f, const char *key, double v, int last)
-{
-    if (isfinite(v)) fprintf(f, "    \"%s\": %.8g%s\n", key, v, last ? "" : ",");
-    else fprintf(f, "    \"%s\": null%s\n", key, last ? "" : ",");
-}
-
 static void write_series(const Insitu *a, const char *dir)
 {
     AtomicFile af;
@@ -206,7 +201,7 @@ static void write_speed_files(const CrackSpeed *cs, const MarkerTracks *m, const
     atomic_commit(&af);
 }
 
-static void finish_crack(Insitu *a, const Sim *s, const char *dir, FILE *json)
+static void finish_crack(Insitu *a, const Sim *s, const char *dir, json_t *json)
 {
     const Params *p = &s->p;
     double thr[CS_MAX_THRESHOLDS];
@@ -218,9 +213,9 @@ static void finish_crack(Insitu *a, const Sim *s, const char *dir, FILE *json)
     memset(&cs, 0, sizeof cs);
     cs.speed_mean = NAN;
     if (n_thr > 0 && crack_speed(a->tracks, thr, n_thr, &cs, err, sizeof err) == 0) write_speed_files(&cs, a->tracks, dir);
-    jnum(json, "critical_length_m", a->a_c, 0);
-    jnum(json, "onset_time_s", a->t_onset, 0);
-    crack_speed_write_json(json, &cs, "    ");
+    jo_num(json, "critical_length_m", a->a_c);
+    jo_num(json, "onset_time_s", a->t_onset);
+    crack_speed_json(json, &cs);
     if (n_thr == 0) snprintf(err, sizeof err, "no collapse (h_c below %g m): no crack speed", CS_MIN_COLLAPSE);
     const double ce = sqrt(p->slab_youngs_modulus / p->slab_density);
     /* a front faster than the slab's elastic waves is not a crack running
@@ -228,9 +223,9 @@ static void finish_crack(Insitu *a, const Sim *s, const char *dir, FILE *json)
     if (!err[0] && cs.speed_mean > ce)
         snprintf(err, sizeof err, "c = %.0f m/s exceeds the elastic wave speed %.0f m/s: the markers did not see a crack-like "
                  "front (simultaneous collapse or broken slab); use crack_speed_wl_front_mps", cs.speed_mean, ce);
-    fprintf(json, "    \"crack_speed_valid\": %s,\n", !err[0] && isfinite(cs.speed_mean) ? "true" : "false");
-    if (err[0]) fprintf(json, "    \"crack_speed_note\": \"%s\",\n", err);
-    jnum(json, "crack_speed_wl_front_mps", front_speed(a, s->column_length), 0);
+    jo_bool(json, "crack_speed_valid", !err[0] && isfinite(cs.speed_mean));
+    if (err[0]) jo_str(json, "crack_speed_note", err);
+    jo_num(json, "crack_speed_wl_front_mps", front_speed(a, s->column_length));
 }
 
 static Arrest finish_arrest(const Sim *s)
@@ -260,60 +255,55 @@ static double front_end_time(const Insitu *a, double L)
 /* Outcome in the paper's sense: SF (arrest) only when the slab's tensile crack
  * opened before the WL front reached the far end; a slab that breaks after the
  * whole layer collapsed (blocks of a fallen slab) did not stop the crack: END. */
-static void finish_outcome(const Insitu *a, const Sim *s, FILE *json)
+static void finish_outcome(const Insitu *a, const Sim *s, json_t *json)
 {
     const Arrest r = finish_arrest(s);
     const double t_end = front_end_time(a, s->column_length);
     const int arrested = r.outcome == ARREST_SF && !(r.t_fracture >= t_end);
-    fprintf(json, "    \"outcome\": \"%s\",\n", arrested ? "SF" : "END");
-    jnum(json, "propagation_distance_m", arrested ? r.l_star : NAN, 0);
-    jnum(json, "wl_front_end_time_s", t_end, 0);
-    jnum(json, "slab_fracture_x_m", r.l_star, 0);
-    jnum(json, "slab_fracture_time_s", r.t_fracture, 0);
-    fprintf(json, "    \"slab_fracture_after_collapse\": %s,\n", r.outcome == ARREST_SF && !arrested ? "true" : "false");
-    fprintf(json, "    \"slab_broke_in_settling\": %s,\n", r.outcome == ARREST_SF && r.t_fracture < 0.0 ? "true" : "false");
-    fprintf(json, "    \"slab_cracks\": %d,\n", r.n_cracks);
+    jo_str(json, "outcome", arrested ? "SF" : "END");
+    jo_num(json, "propagation_distance_m", arrested ? r.l_star : NAN);
+    jo_num(json, "wl_front_end_time_s", t_end);
+    jo_num(json, "slab_fracture_x_m", r.l_star);
+    jo_num(json, "slab_fracture_time_s", r.t_fracture);
+    jo_bool(json, "slab_fracture_after_collapse", r.outcome == ARREST_SF && !arrested);
+    jo_bool(json, "slab_broke_in_settling", r.outcome == ARREST_SF && r.t_fracture < 0.0);
+    jo_int(json, "slab_cracks", r.n_cracks);
 }
 
-static void finish_stress(const Insitu *a, FILE *json)
+static void finish_stress(const Insitu *a, json_t *json)
 {
     const Series *r = &a->ser;
     int best = -1;
     for (int k = 0; k < r->n; k++)
         if (isfinite(r->sxx_max[k]) && (best < 0 || r->sxx_max[k] > r->sxx_max[best])) best = k;
-    jnum(json, "sigma_xx_max_pa", best >= 0 ? r->sxx_max[best] : NAN, 0);
-    jnum(json, "sigma_xx_max_x_m", best >= 0 ? r->sxx_max_x[best] : NAN, 0);
-    jnum(json, "sigma_xx_max_time_s", best >= 0 ? r->t[best] : NAN, 0);
+    jo_num(json, "sigma_xx_max_pa", best >= 0 ? r->sxx_max[best] : NAN);
+    jo_num(json, "sigma_xx_max_x_m", best >= 0 ? r->sxx_max_x[best] : NAN);
+    jo_num(json, "sigma_xx_max_time_s", best >= 0 ? r->t[best] : NAN);
 }
 
-static void finish_beam(const Sim *s, double hc, FILE *json)
+static void finish_beam(const Sim *s, double hc, json_t *json)
 {
     const Params *p = &s->p;
     const double psi = p->geometry_slope_deg * M_PI / 180.0, D = s->slab_thickness, rho = p->slab_density;
     const double l0 = beam_touchdown_length(p->slab_youngs_modulus, D, hc, rho, psi);
     double lstar = NAN;
     const int none = beam_propagation_distance(rho, D, psi, p->slab_tensile_strength, 1e3, &lstar);
-    fprintf(json, "    \"beam_theory\": {\"l0_m\": ");
-    fprintf(json, isfinite(l0) ? "%.8g" : "null", l0);
-    const double smax = beam_sigma_xx(rho, D, psi, l0);
-    fprintf(json, ", \"sigma_xx_max_pa\": ");
-    fprintf(json, isfinite(smax) ? "%.8g" : "null", smax);
-    fprintf(json, ", \"propagation_distance_m\": ");
-    if (none == 0 && isfinite(lstar)) fprintf(json, "%.8g}", lstar);
-    else fprintf(json, "%s}", none == 1 ? "\"inf\"" : "null");
-    fprintf(json, ",\n");
+    json_t *beam = jo_object();
+    jo_num(beam, "l0_m", l0);
+    jo_num(beam, "sigma_xx_max_pa", beam_sigma_xx(rho, D, psi, l0));
+    /* "inf": no fracture within 1 km (sigma_t above any cantilever stress) */
+    jo_num_inf(beam, "propagation_distance_m", none == 1 ? INFINITY : none == 0 ? lstar : NAN);
+    jo_set(json, "beam_theory", beam);
 }
 
-void insitu_finish(Insitu *a, const Sim *s, const char *dir, FILE *json)
+void insitu_finish(Insitu *a, const Sim *s, const char *dir, json_t *json)
 {
     write_series(a, dir);
     const double hc = tracks_collapse_height(a->tracks);
-    fprintf(json, "{\n");
     if (a->crack) finish_crack(a, s, dir, json);
     if (a->arrest) finish_outcome(a, s, json);
     if (a->stress) finish_stress(a, json);
     if (a->beam) finish_beam(s, hc, json);
-    jnum(json, "collapse_height_m", hc, 0);
-    jnum(json, "elastic_wave_speed_mps", sqrt(s->p.slab_youngs_modulus / s->p.slab_density), 1);
-    fprintf(json, "  }");
+    jo_num(json, "collapse_height_m", hc);
+    jo_num(json, "elastic_wave_speed_mps", sqrt(s->p.slab_youngs_modulus / s->p.slab_density));
 }

@@ -22,6 +22,7 @@
 #ifndef SNOWDEM_INSITU_H
 #define SNOWDEM_INSITU_H
 
+#include <jansson.h>
 #include <stdio.h>
 
 #include "crack_speed.h"
@@ -59,7 +60,8 @@ void insitu_sample(Insitu *a, const Sim *s);
 /* sigma_xx map at a snapshot time (stress analysis), DIR/stress_T.csv, from
  * the stresses of the last sample (the run samples at every snapshot step). */
 void insitu_stress_map(Insitu *a, const Sim *s, const char *dir, double t_snap);
-/* Results: CSV files in dir and the body of summary.json's "analysis" object. */
-void insitu_finish(Insitu *a, const Sim *s, const char *dir, FILE *json);
+/* Results: CSV files in dir, and the members of summary.json's "analysis"
+ * object added to json (jsonio.h: one jo_num(json, "key", value) per key). */
+void insitu_finish(Insitu *a, const Sim *s, const char *dir, json_t *json);
 
 #endif

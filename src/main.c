@@ -21,6 +21,7 @@
 #include "crack_speed.h"
 #include "critical.h"
 #include "error.h"
+#include "jsonio.h"
 #include "params.h"
 #include "run.h"
 #include "scene.h"
@@ -266,11 +267,12 @@ static int cmd_speed(int argc, char **argv)
     int bad = n_thr == 0 || crack_speed(&m, thr, n_thr, &cs, err, sizeof err);
     if (n_thr == 0) snprintf(err, sizeof err, "%s: no marker moved: no thresholds, no speed", path);
     if (json) {
-        printf("{\n");
-        crack_speed_write_json(stdout, &cs, "  ");
-        printf("  \"collapse_height_m\": ");
-        printf(isfinite(hc) ? "%.8g" : "null", hc);
-        printf(",\n  \"markers_file\": \"%s\"\n}\n", path);
+        json_t *o = jo_object();
+        crack_speed_json(o, &cs);
+        jo_num(o, "collapse_height_m", hc);
+        jo_str(o, "markers_file", path);
+        jo_print(stdout, o);
+        json_decref(o);
     } else if (!bad) print_speed_text(path, &cs, hc);
     if (bad) fprintf(stderr, "pst: %s\n", err);
     tracks_free(&m);

@@ -28,13 +28,26 @@
 #include "testutil.h"
 
 #include "advise.h"
-#include "json_get.h"
+#include "jsonio.h"
 #include "sweep.h"
 
 #include <fcntl.h>
 #include <math.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+/* The number at a dotted path of a JSON text (element k of an array there when
+ * k >= 0); NAN for null, a missing member or text that is not JSON. */
+static double json_number_at(const char *text, const char *path, int k)
+{
+    char err[256];
+    json_t *doc = ji_loads(text, "output", err, sizeof err), *v = doc ? ji_path(doc, path) : NULL;
+    if (v && k >= 0) v = json_array_get(v, (size_t)k);
+    const double x = json_is_number(v) ? json_number_value(v) : NAN;
+    json_decref(doc);
+    return x;
+}
+#define json_get_number(text, path) json_number_at(text, path, -1)
 
 #define PATH_LEN 4096
 #include "fsutil.h"
@@ -355,7 +368,11 @@ static void test_cli_answers(void **state)
     tu_assert_contains(out, "\"recommended_column_length_m\": null");
     tu_assert_contains(out, "\"column_length_must_exceed_m\": 3");
     tu_assert_contains(out, "\"critical_length_m\": null");
-    tu_assert_contains(out, "\"valid_ranges\": {\"density_kg_m3\": [100, 300], \"thickness_m\": [0.2, 0.4], \"slope_deg\": [0, 20]}");
+    const double ranges[3][2] = { { 100, 300 }, { 0.2, 0.4 }, { 0, 20 } };
+    const char *const axes[3] = { "table.valid_ranges.density_kg_m3", "table.valid_ranges.thickness_m",
+                                  "table.valid_ranges.slope_deg" };
+    for (int a = 0; a < 3; a++)
+        for (int k = 0; k < 2; k++) tu_assert_close(json_number_at(out, axes[a], k), ranges[a][k], 0, 0);
     tu_assert_contains(out, "\"outcome\": \"END\"");
     assert_true(isnan(json_get_number(out, "simulation")));
     tu_assert_close(json_get_number(out, "inputs.density_kg_m3"), 250, 0, 0);

@@ -8,6 +8,7 @@
 #include "testutil.h"
 #include "fsutil.h"
 
+#include "jsonio.h"
 #include "params.h"
 
 #include <errno.h>
@@ -95,12 +96,13 @@ static char *slurp(FILE *f)
     return text;
 }
 
-static char *capture_json(const Params *p, const char *indent)
+/* params_json in the house layout (jsonio.h). */
+static char *capture_json(const Params *p)
 {
-    FILE *f = tmpfile();
-    assert_non_null(f);
-    params_write_json(f, p, indent);
-    return slurp(f);
+    json_t *o = params_json(p);
+    char *text = jo_dumps(o);
+    json_decref(o);
+    return text;
 }
 
 static char *capture_markdown(void)
@@ -519,7 +521,7 @@ static void test_json_defaults(void **state)
     (void)state;
     Params p;
     params_defaults(&p);
-    char *json = capture_json(&p, "    ");
+    char *json = capture_json(&p);
     tu_assert_contains(json, "\"slab\": {");
     tu_assert_contains(json, "\"density\": 250,");
     tu_assert_contains(json, "\"youngs_modulus\": 7800000,");
@@ -529,13 +531,8 @@ static void test_json_defaults(void **state)
     tu_assert_contains(json, "\"mode\": \"blade\"");
     tu_assert_contains(json, "\"threads\": 0");
     tu_assert_contains(json, "\"gravity\": true");
-    tu_assert_contains(json, "\"vtk_times\": [0.1, 0.26, 0.28, 0.45]");
-    /* every line carries the prefix; the object ends without a newline */
-    assert_int_equal(strncmp(json, "    {\n", 6), 0);
-    for (const char *nl = strchr(json, '\n'); nl; nl = strchr(nl + 1, '\n'))
-        assert_int_equal(strncmp(nl + 1, "    ", 4), 0);
-    size_t n = strlen(json);
-    assert_true(n > 0 && json[n - 1] == '}');
+    tu_assert_contains(json, "\"vtk_times\": [\n      0.1,\n      0.26,\n      0.28,\n      0.45\n    ]");
+    assert_int_equal(strncmp(json, "{\n  \"slab\": {\n", 14), 0);
     free(json);
 }
 
@@ -548,14 +545,17 @@ static void test_json_values_round_trip(void **state)
     assert_int_equal(params_set(&p, "saw.mode=cut", err, sizeof err), 0);
     assert_int_equal(params_set(&p, "output.snapshot_times=", err, sizeof err), 0);
     assert_int_equal(params_set(&p, "slab.density=123.456789012345678", err, sizeof err), 0);
-    char *json = capture_json(&p, "");
+    char *json = capture_json(&p);
     tu_assert_contains(json, "\"tensile_strength\": 0.1,");
     tu_assert_contains(json, "\"saw\": false");
     tu_assert_contains(json, "\"mode\": \"cut\"");
     tu_assert_contains(json, "\"snapshot_times\": []");
-    const char *d = strstr(json, "\"density\": ");
-    assert_non_null(d);
-    assert_true(strtod(d + strlen("\"density\": "), NULL) == p.slab_density);
+    /* every number reads back to the same double (shortest exact text) */
+    json_t *doc = ji_loads(json, "params", err, sizeof err);
+    assert_non_null(doc);
+    assert_true(json_number_value(ji_path(doc, "slab.density")) == p.slab_density);
+    assert_true(json_number_value(ji_path(doc, "slab.tensile_strength")) == 0.1);
+    json_decref(doc);
     free(json);
 }
 

@@ -26,7 +26,9 @@
  *   - other engines: tests/data/sweep_engines.ini emitted for GNU parallel,
  *     run by `parallel` for real and gathered, results.csv byte-identical to
  *     the local run's; --emit slurm's arrays, throttle and afterok chain;
- *     --job; --gather's missing and failed runs (failed.txt) and idempotence.
+ *     --job; --gather's missing and failed runs (failed.txt) and idempotence;
+ *     a truncated or edited summary.json and a calibration file with a
+ *     negative strength refused with exit 2 and the file named.
  */
 #include "testutil.h"
 
@@ -1196,6 +1198,42 @@ static void test_emit_slurm(void **state)
     free(runs);
     snprintf(path, sizeof path, "%s/calibrations.sbatch", slurm);
     assert_int_equal(access(path, F_OK), -1); /* nothing left to calibrate */
+    /* an edited or truncated record is refused (exit 2, the file named), never misread */
+    char run1[PATH_LEN + 32];
+    snprintf(run1, sizeof run1, "%s/engines-001", out);
+    char *summary = read_in(run1, "summary.json");
+    const size_t half = strlen(summary) / 2;
+    summary[half] = '\0';
+    free(tu_write_temp(run1, "summary.json", summary));
+    r = run_mode(file, out, SWEEP_GATHER, 0);
+    assert_int_equal(r.status, 2);
+    tu_assert_contains(r.err, "engines-001/summary.json: line ");
+    free(r.err);
+    free(tu_write_temp(run1, "summary.json", "{\"program\": \"snowdem pst\", \"analysis\": {\"critical_length_m\": \"0.1\"}}"));
+    r = run_mode(file, out, SWEEP_GATHER, 0);
+    assert_int_equal(r.status, 2);
+    tu_assert_contains(r.err, "analysis.critical_length_m: expected a number, \"inf\" or null, found a string \"0.1\"");
+    free(r.err);
+    free(summary);
+    /* a calibration file that is not one: refused, not recomputed over */
+    snprintf(path, sizeof path, "%s/calibration", out);
+    DIR *d = opendir(path);
+    assert_non_null(d);
+    struct dirent *e;
+    char name[256] = "";
+    while ((e = readdir(d)) != NULL)
+        if (strstr(e->d_name, ".json")) snprintf(name, sizeof name, "%s", e->d_name);
+    closedir(d);
+    assert_true(name[0] != '\0');
+    free(tu_write_temp(path, name, "{\"compressive_strength_pa\": -5}"));
+    r = run_mode(file, out, SWEEP_GATHER, 0);
+    assert_int_equal(r.status, 2);
+    tu_assert_contains(r.err, "compressive_strength_pa: expected a positive number");
+    free(r.err);
+    r = run_sweep(file, out, 1);
+    assert_int_equal(r.status, 2);
+    tu_assert_contains(r.err, "(delete it to recompute)");
+    free(r.err);
     remove_tree(out);
 }
 

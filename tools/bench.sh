@@ -58,8 +58,7 @@ fi
 
 want() { case " $TABLES " in *" $1 "*) return 0 ;; esac; return 1; }
 field() { sed -n "s/^  \"$2\": \([^,]*\),*$/\1/p" "$1/summary.json"; }
-timer() { sed -n 's/^  "timers_s": {\(.*\)},*$/\1/p' "$1/summary.json" | tr ',' '\n' |
-          sed -n "s/^ *\"$2\": *\([0-9.eE+-]*\).*/\1/p"; }
+timer() { sed -n '/^  "timers_s": {/,/^  }/p' "$1/summary.json" | sed -n "s/^    \"$2\": *\([0-9.eE+-]*\).*/\1/p"; }
 loadavg() { cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || uptime | sed 's/.*load average: //'; }
 # '*' after a time: other processes used more than a quarter of a core on
 # average during that run (measured, see measure), so the time is suspect.

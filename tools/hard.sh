@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.." || exit 1
 OUT=${HARD_OUT:-runs/hard}
 mkdir -p "$OUT"
 field() { sed -n "s/^  \"$2\": \([^,]*\),*$/\1/p" "$1/summary.json"; }
-energy() { sed -n 's/.*"balance_error": \([^}]*\)}.*/\1/p' "$1/summary.json"; }
+energy() { sed -n 's/^ *"balance_error": \([^,]*\),*$/\1/p' "$1/summary.json"; }
 for f in params/hard/*.ini; do
     name=$(basename "$f" .ini)
     [ "$name" = dt_beyond ] && continue

@@ -5,7 +5,8 @@
 
 #include "cli.h"
 #include "error.h"
-#include "json_get.h"
+#include "jsonio.h"
+#include "record.h"
 #include "sim.h"
 #include "sweep.h"
 #include "text.h"
@@ -269,19 +270,20 @@ static int advice_from_run(const char *dir, const Cli *c, Advice *a, double *L_m
 {
     char path[PATHLEN + 16], outcome[16];
     snprintf(path, sizeof path, "%s/summary.json", dir);
-    char *text = json_read_file(path);
-    if (!text) return adv_fail(err, len, "%s: cannot read: %s", path, strerror(errno));
+    json_t *doc = record_read_summary(path, err, len);
+    if (!doc) return DEM_EXIT_BADINPUT;
     memset(a, 0, sizeof *a);
     a->density_kg_m3 = c->rho;
     a->thickness_m = c->D;
     a->slope_deg = c->psi;
-    json_get_string(text, "analysis.outcome", outcome, sizeof outcome);
-    a->l_star_m = json_get_number(text, "analysis.propagation_distance_m");
     /* the table's speed is the weak-layer front's (robust, docs/ACCURACY.md): the same here */
-    a->crack_speed_mps = json_get_number(text, "analysis.crack_speed_wl_front_mps");
-    a->critical_length_m = json_get_number(text, "analysis.critical_length_m");
-    *L_m = json_get_number(text, "geometry.column_length_m");
-    free(text);
+    const int bad = ji_string(doc, "analysis.outcome", outcome, sizeof outcome, path, err, len) ||
+                    ji_number(doc, "analysis.propagation_distance_m", 0, &a->l_star_m, path, err, len) ||
+                    ji_number(doc, "analysis.crack_speed_wl_front_mps", 0, &a->crack_speed_mps, path, err, len) ||
+                    ji_number(doc, "analysis.critical_length_m", 0, &a->critical_length_m, path, err, len) ||
+                    ji_number(doc, "geometry.column_length_m", 0, L_m, path, err, len);
+    json_decref(doc);
+    if (bad) return DEM_EXIT_BADINPUT;
     a->recommended_column_length_m = a->longer_than_m = NAN;
     if (!strcmp(outcome, "SF") && a->l_star_m > 0.0) {
         a->regime = ADVISE_SF;
@@ -292,8 +294,9 @@ static int advice_from_run(const char *dir, const Cli *c, Advice *a, double *L_m
         a->l_star_m = NAN;
         a->min_column_length_m = a->longer_than_m = *L_m;
     } else {
-        return adv_fail(err, len, "%s: analysis.outcome '%s' with l* = %g m is neither SF nor END (is analysis.arrest "
-                    "on in the base scene?)", path, outcome, a->l_star_m);
+        adv_fail(err, len, "%s: analysis.outcome '%s' with l* = %g m is neither SF nor END (is analysis.arrest "
+                 "on in the base scene?)", path, outcome, a->l_star_m);
+        return DEM_EXIT_RUNTIME;
     }
     return 0;
 }
@@ -315,11 +318,9 @@ static int simulate_once(const char *pst, const Convention *cv, const Cli *c, co
         fprintf(stderr, "pst: error: pst run failed with exit status %d (%s)\n", status, dir);
         return DEM_EXIT_RUNTIME;
     }
-    if (advice_from_run(dir, c, a, L_run, err, sizeof err)) {
-        fprintf(stderr, "pst: error: %s\n", err);
-        return DEM_EXIT_RUNTIME;
-    }
-    return 0;
+    const int st = advice_from_run(dir, c, a, L_run, err, sizeof err);
+    if (st) fprintf(stderr, "pst: error: %s\n", err);
+    return st;
 }
 
 static int find_self(char *buf, size_t n)

@@ -1,6 +1,8 @@
 /* advise_print.c -- owns the printed answer of pst advise: text and JSON. */
 #include "advise_internal.h"
 
+#include "jsonio.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -82,97 +84,75 @@ void advise_print_text(FILE *f, const Advice *a, const AdviseSource *src)
     print_source_text(f, a, src);
 }
 
-static void json_number(FILE *f, double v)
+static json_t *corner_json(const AdvisePoint *p, double weight)
 {
-    if (isfinite(v)) fprintf(f, "%.8g", v);
-    else fputs("null", f);
+    json_t *o = jo_object();
+    jo_num(o, "slope_deg", p->slope_deg);
+    jo_num(o, "density_kg_m3", p->density_kg_m3);
+    jo_num(o, "thickness_m", p->thickness_m);
+    jo_str(o, "outcome", adv_regime_name(p->outcome));
+    jo_num(o, "propagation_distance_m", p->l_star_m);
+    jo_num(o, "crack_speed_mps", p->crack_speed_mps);
+    jo_num(o, "critical_length_m", p->critical_length_m);
+    jo_num(o, "column_length_m", p->column_length_m);
+    jo_num(o, "weight", weight);
+    jo_int(o, "line", p->line);
+    return o;
 }
 
-static void json_string(FILE *f, const char *s)
+/* [first, last] of an ascending axis. */
+static json_t *range_json(const double *x, int n)
 {
-    fputc('"', f);
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\') fprintf(f, "\\%c", c);
-        else if (c < 0x20) fprintf(f, "\\u%04x", c);
-        else fputc(c, f);
-    }
-    fputc('"', f);
+    json_t *a = jo_array();
+    jo_append(a, jo_number(x[0]));
+    jo_append(a, jo_number(x[n - 1]));
+    return a;
 }
 
-/* "name": value, -- the members of the answer, in order. */
-static void json_member_number(FILE *f, const char *indent, const char *name, double v)
-{
-    fprintf(f, "%s\"%s\": ", indent, name);
-    json_number(f, v);
-    fputs(",\n", f);
-}
-
-static void json_corners(FILE *f, const Advice *a)
-{
-    fputs("  \"corners\": [", f);
-    for (int k = 0; k < a->n_corner; k++) {
-        const AdvisePoint *p = &a->corner[k];
-        fprintf(f, "%s\n    {\"slope_deg\": %.8g, \"density_kg_m3\": %.8g, \"thickness_m\": %.8g, \"outcome\": \"%s\", "
-                   "\"propagation_distance_m\": ", k ? "," : "", p->slope_deg, p->density_kg_m3, p->thickness_m,
-                adv_regime_name(p->outcome));
-        json_number(f, p->l_star_m);
-        fputs(", \"crack_speed_mps\": ", f);
-        json_number(f, p->crack_speed_mps);
-        fputs(", \"critical_length_m\": ", f);
-        json_number(f, p->critical_length_m);
-        fputs(", \"column_length_m\": ", f);
-        json_number(f, p->column_length_m);
-        fprintf(f, ", \"weight\": %.8g, \"line\": %d}", a->corner_weight[k], p->line);
-    }
-    fputs(a->n_corner ? "\n  ],\n" : "],\n", f);
-}
-
-static void json_range(FILE *f, const char *name, const double *x, int n, const char *sep)
-{
-    fprintf(f, "\"%s\": [%.8g, %.8g]%s", name, x[0], x[n - 1], sep);
-}
-
-static void json_source(FILE *f, const AdviseSource *src)
+static void source_json(json_t *o, const AdviseSource *src)
 {
     const AdviseTable *t = src->table;
+    jo_str(o, "source", t ? "table" : "simulation");
     if (t) {
-        fputs("  \"source\": \"table\",\n  \"table\": {\"path\": ", f);
-        json_string(f, t->path);
-        fputs(", \"base\": ", f);
-        if (t->base[0]) json_string(f, t->base);
-        else fputs("null", f);
-        fputs(", \"wl_strength_over_load\": ", f);
-        json_number(f, t->wl_strength_over_load);
-        fputs(", \"column_length_m\": ", f);
-        json_number(f, t->column_length_m);
-        fputs(",\n            \"valid_ranges\": {", f);
-        json_range(f, "density_kg_m3", t->density_kg_m3, t->n_rho, ", ");
-        json_range(f, "thickness_m", t->thickness_m, t->n_d, ", ");
-        json_range(f, "slope_deg", t->slope_deg, t->n_slope, "}},\n");
-        fputs("  \"simulation\": null\n", f);
+        json_t *tab = jo_object(), *ranges = jo_object();
+        jo_str(tab, "path", t->path);
+        jo_set(tab, "base", t->base[0] ? json_string(t->base) : json_null());
+        jo_num(tab, "wl_strength_over_load", t->wl_strength_over_load);
+        jo_num(tab, "column_length_m", t->column_length_m);
+        jo_set(ranges, "density_kg_m3", range_json(t->density_kg_m3, t->n_rho));
+        jo_set(ranges, "thickness_m", range_json(t->thickness_m, t->n_d));
+        jo_set(ranges, "slope_deg", range_json(t->slope_deg, t->n_slope));
+        jo_set(tab, "valid_ranges", ranges);
+        jo_set(o, "table", tab);
+        jo_set(o, "simulation", json_null());
         return;
     }
-    fputs("  \"source\": \"simulation\",\n  \"table\": null,\n  \"simulation\": {\"run_dir\": ", f);
-    json_string(f, src->run_dir);
-    fputs(", \"column_length_m\": ", f);
-    json_number(f, src->column_length_m);
-    fprintf(f, ", \"reran_at_double_length\": %s}\n", src->reran_longer ? "true" : "false");
+    json_t *sim = jo_object();
+    jo_str(sim, "run_dir", src->run_dir);
+    jo_num(sim, "column_length_m", src->column_length_m);
+    jo_bool(sim, "reran_at_double_length", src->reran_longer);
+    jo_set(o, "table", json_null());
+    jo_set(o, "simulation", sim);
 }
 
 void advise_print_json(FILE *f, const Advice *a, const AdviseSource *src)
 {
-    fprintf(f, "{\n  \"inputs\": {\"density_kg_m3\": %.8g, \"thickness_m\": %.8g, \"slope_deg\": %.8g},\n",
-            a->density_kg_m3, a->thickness_m, a->slope_deg);
-    fprintf(f, "  \"regime\": \"%s\",\n", adv_regime_name(a->regime));
-    json_member_number(f, "  ", "l_star_m", a->l_star_m);
-    json_member_number(f, "  ", "recommended_column_length_m", a->recommended_column_length_m);
-    json_member_number(f, "  ", "min_column_length_m", a->min_column_length_m);
-    json_member_number(f, "  ", "column_length_must_exceed_m", a->longer_than_m);
-    json_member_number(f, "  ", "crack_speed_mps", a->crack_speed_mps);
-    json_member_number(f, "  ", "critical_length_m", a->critical_length_m);
-    fprintf(f, "  \"corners_sf\": %d,\n", a->n_corner_sf);
-    json_corners(f, a);
-    json_source(f, src);
-    fputs("}\n", f);
+    json_t *o = jo_object(), *in = jo_object(), *corners = jo_array();
+    jo_num(in, "density_kg_m3", a->density_kg_m3);
+    jo_num(in, "thickness_m", a->thickness_m);
+    jo_num(in, "slope_deg", a->slope_deg);
+    jo_set(o, "inputs", in);
+    jo_str(o, "regime", adv_regime_name(a->regime));
+    jo_num(o, "l_star_m", a->l_star_m);
+    jo_num(o, "recommended_column_length_m", a->recommended_column_length_m);
+    jo_num(o, "min_column_length_m", a->min_column_length_m);
+    jo_num(o, "column_length_must_exceed_m", a->longer_than_m);
+    jo_num(o, "crack_speed_mps", a->crack_speed_mps);
+    jo_num(o, "critical_length_m", a->critical_length_m);
+    jo_int(o, "corners_sf", a->n_corner_sf);
+    for (int k = 0; k < a->n_corner; k++) jo_append(corners, corner_json(&a->corner[k], a->corner_weight[k]));
+    jo_set(o, "corners", corners);
+    source_json(o, src);
+    jo_print(f, o);
+    json_decref(o);
 }

@@ -7,6 +7,8 @@
  * status (DEM_EXIT_BADINPUT) and makes sure no output is written.
  */
 #include "params.h"
+
+#include "jsonio.h"
 #include "error.h"
 #include "inifile.h"
 #include "text.h"
@@ -623,69 +625,35 @@ int params_check(const Params *p, char *err, size_t errlen)
 /* ---- JSON ----------------------------------------------------------------- */
 
 /* JSON has no infinity; "inf" is written as a string, as the scene file
- * spells it. */
-static void write_json_number(FILE *f, double x)
-{
-    char buf[40];
-    if (isinf(x) && x > 0) {
-        fputs("\"inf\"", f);
-    } else if (!isfinite(x)) {
-        fputs("null", f);
-    } else {
-        format_exact(buf, sizeof buf, x);
-        fputs(buf, f);
-    }
-}
-
-static void write_json_times(FILE *f, const TimeList *tl)
-{
-    fputc('[', f);
-    for (int k = 0; k < tl->n; k++) {
-        if (k) fputs(", ", f);
-        write_json_number(f, tl->t[k]);
-    }
-    fputc(']', f);
-}
-
-static void write_json_value(FILE *f, const Params *p, const ParamInfo *pi)
+ * spells it (jsonio.h). */
+static json_t *json_value(const Params *p, const ParamInfo *pi)
 {
     const void *v = field_of_const(p, pi);
     switch (pi->type) {
-    case T_DBL:
-    case T_DBLINF: write_json_number(f, *(const double *)v); break;
-    case T_INT: fprintf(f, "%d", *(const int *)v); break;
-    case T_BOOL: fputs(*(const int *)v ? "true" : "false", f); break;
-    case T_SAWMODE: fputs(*(const int *)v == SAW_CUT ? "\"cut\"" : "\"blade\"", f); break;
-    case T_TIMES: write_json_times(f, v); break;
+    case T_INT: return json_integer(*(const int *)v);
+    case T_BOOL: return json_boolean(*(const int *)v);
+    case T_SAWMODE: return json_string(*(const int *)v == SAW_CUT ? "cut" : "blade");
+    case T_TIMES: {
+        const TimeList *tl = v;
+        json_t *a = jo_array();
+        for (int k = 0; k < tl->n; k++) jo_append(a, jo_number(tl->t[k]));
+        return a;
+    }
+    default: return jo_number_inf(*(const double *)v); /* T_DBL, T_DBLINF */
     }
 }
 
-static void write_json_section(FILE *f, const Params *p, const char *section, const char *indent)
+json_t *params_json(const Params *p)
 {
-    const char *sep = "";
-    fprintf(f, "%s  \"%s\": {", indent, section);
+    json_t *o = jo_object(), *sec = NULL;
     for (size_t i = 0; i < N_PARAMS; i++) {
-        if (strcmp(TABLE[i].section, section) != 0) continue;
-        fprintf(f, "%s\n%s    \"%s\": ", sep, indent, TABLE[i].key);
-        write_json_value(f, p, &TABLE[i]);
-        sep = ",";
+        if (first_of_section(i)) {
+            sec = jo_object();
+            jo_set(o, TABLE[i].section, sec);
+        }
+        jo_set(sec, TABLE[i].key, json_value(p, &TABLE[i]));
     }
-    fprintf(f, "\n%s  }", indent);
-}
-
-/* Every line starts with indent; the closing brace ends without a newline so
- * the caller can follow it with "," or "\n" when embedding the object. */
-void params_write_json(FILE *f, const Params *p, const char *indent)
-{
-    const char *sep = "";
-    fprintf(f, "%s{", indent);
-    for (size_t i = 0; i < N_PARAMS; i++) {
-        if (!first_of_section(i)) continue;
-        fprintf(f, "%s\n", sep);
-        write_json_section(f, p, TABLE[i].section, indent);
-        sep = ",";
-    }
-    fprintf(f, "\n%s}", indent);
+    return o;
 }
 
 /* ---- Markdown ------------------------------------------------------------- */

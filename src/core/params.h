@@ -8,6 +8,7 @@
 #ifndef SNOWDEM_PARAMS_H
 #define SNOWDEM_PARAMS_H
 
+#include <jansson.h>
 #include <stdio.h>
 
 enum { SAW_BLADE = 0, SAW_CUT = 1 };
@@ -47,8 +48,8 @@ int params_has_key(const char *name);
 /* Cross-key consistency checks that need no scene (e.g. D_wl >= 2 r). */
 int params_check(const Params *p, char *err, size_t errlen);
 
-/* JSON object of all parameters ("section": {"key": value, ...}). */
-void params_write_json(FILE *f, const Params *p, const char *indent);
+/* JSON object of all parameters ("section": {"key": value, ...}; jsonio.h). */
+json_t *params_json(const Params *p);
 
 /* Markdown table of every key: section, key, default, allowed range, unit, doc. */
 void params_write_markdown(FILE *f);

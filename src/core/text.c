@@ -1,6 +1,8 @@
 /* text.c -- see text.h. */
 #include "text.h"
 
+#include "error.h"
+
 #include <ctype.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,4 +23,21 @@ char *text_trim(char *s)
     size_t n = strlen(s);
     while (n > 0 && isspace((unsigned char)s[n - 1])) s[--n] = '\0';
     return s;
+}
+
+char *text_read_file(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    size_t cap = 1 << 16, n = 0;
+    char *text = dem_malloc(cap);
+    for (;;) {
+        n += fread(text + n, 1, cap - n - 1, f);
+        if (n < cap - 1) break;
+        cap *= 2;
+        text = dem_realloc(text, cap);
+    }
+    text[n] = '\0';
+    fclose(f);
+    return text;
 }

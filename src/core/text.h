@@ -13,4 +13,7 @@ void format_exact(char *buf, size_t n, double x);
  * place; returns the first kept character. */
 char *text_trim(char *s);
 
+/* Whole file as a malloc'd NUL-terminated string, or NULL (errno set). */
+char *text_read_file(const char *path);
+
 #endif

@@ -1,6 +1,8 @@
 /* energy.c -- see energy.h. */
 #include "energy.h"
 
+#include "jsonio.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -51,24 +53,18 @@ EnergyReport energy_report(const Sim *s)
     return e;
 }
 
-static void jv(FILE *f, const char *key, double v, int last)
+json_t *energy_json(const EnergyReport *e)
 {
-    if (isfinite(v)) fprintf(f, "\"%s\": %.8g%s", key, v, last ? "" : ", ");
-    else fprintf(f, "\"%s\": null%s", key, last ? "" : ", ");
-}
-
-void energy_write_json(FILE *f, const EnergyReport *e)
-{
-    fprintf(f, "{");
-    jv(f, "kinetic_j", e->kinetic, 0);
-    jv(f, "elastic_j", e->elastic, 0);
-    jv(f, "work_gravity_j", e->work_gravity, 0);
-    jv(f, "work_saw_j", e->work_saw, 0);
-    jv(f, "dissipated_contacts_j", e->diss_contacts, 0);
-    jv(f, "dissipated_bonds_j", e->diss_bonds, 0);
-    jv(f, "broken_bonds_j", e->broken, 0);
-    jv(f, "dissipated_blade_j", e->diss_blade, 0);
-    jv(f, "dissipated_j", e->dissipated, 0);
-    jv(f, "balance_error", e->balance_error, 1);
-    fprintf(f, "}");
+    json_t *o = jo_object();
+    jo_num(o, "kinetic_j", e->kinetic);
+    jo_num(o, "elastic_j", e->elastic);
+    jo_num(o, "work_gravity_j", e->work_gravity);
+    jo_num(o, "work_saw_j", e->work_saw);
+    jo_num(o, "dissipated_contacts_j", e->diss_contacts);
+    jo_num(o, "dissipated_bonds_j", e->diss_bonds);
+    jo_num(o, "broken_bonds_j", e->broken);
+    jo_num(o, "dissipated_blade_j", e->diss_blade);
+    jo_num(o, "dissipated_j", e->dissipated);
+    jo_num(o, "balance_error", e->balance_error);
+    return o;
 }

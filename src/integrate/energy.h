@@ -15,6 +15,8 @@
 
 #include <stdio.h>
 
+#include <jansson.h>
+
 #include "sim.h"
 
 typedef struct {
@@ -28,6 +30,6 @@ typedef struct {
 void energy_begin(Sim *s);
 EnergyReport energy_report(const Sim *s);
 /* The "energy" member of summary.json (an object), indented by two spaces. */
-void energy_write_json(FILE *f, const EnergyReport *e);
+json_t *energy_json(const EnergyReport *e); /* the report as a JSON object (jsonio.h) */
 
 #endif

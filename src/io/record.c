@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "atomic.h"
+#include "jsonio.h"
 #include "bond.h"
 #include "energy.h"
 #include "micro.h"
@@ -36,28 +37,26 @@ void record_effects(const Params *p, char *buf, size_t len)
             used += (size_t)snprintf(buf + used, len - used, "%s\"%s\"", used ? ", " : "", fx[k].name);
 }
 
-/* JSON number, or null when not finite. */
-static void jnum(FILE *f, const char *key, double v, int last)
+static json_t *bond_kind_json(const BondKindParams *k)
 {
-    if (isfinite(v)) fprintf(f, "  \"%s\": %.10g%s\n", key, v, last ? "" : ",");
-    else fprintf(f, "  \"%s\": %s%s\n", key, isinf(v) ? "\"inf\"" : "null", last ? "" : ",");
+    json_t *o = jo_object();
+    jo_num(o, "kbar_n_n_per_m", k->kn);
+    jo_num(o, "kbar_s_n_per_m", k->ks);
+    jo_num(o, "k_m_nm_per_rad", k->km);
+    jo_num(o, "radius_m", k->rb);
+    jo_num(o, "area_m2", k->area);
+    jo_num(o, "inertia_m4", k->inertia);
+    jo_num_inf(o, "tensile_strength_pa", k->sig_t);
+    jo_num_inf(o, "shear_strength_pa", isinf(k->sig_t) ? INFINITY : k->sig_s);
+    return o;
 }
 
-static void write_bond_kind(FILE *f, const char *name, const BondKindParams *k, int last)
-{
-    fprintf(f, "    \"%s\": {\"kbar_n_n_per_m\": %.10g, \"kbar_s_n_per_m\": %.10g, \"k_m_nm_per_rad\": %.10g, "
-               "\"radius_m\": %.10g, \"area_m2\": %.10g, \"inertia_m4\": %.10g, ",
-            name, k->kn, k->ks, k->km, k->rb, k->area, k->inertia);
-    if (isinf(k->sig_t)) fprintf(f, "\"tensile_strength_pa\": \"inf\", \"shear_strength_pa\": \"inf\"}%s\n", last ? "" : ",");
-    else fprintf(f, "\"tensile_strength_pa\": %.10g, \"shear_strength_pa\": %.10g}%s\n", k->sig_t, k->sig_s, last ? "" : ",");
-}
-
-static void write_timers(FILE *f, const Sim *s)
+static json_t *timers_json(const Sim *s)
 {
     static const char *names[N_TIMERS] = {"neighbours", "contacts", "bonds", "saw", "gather", "integrate", "breaks", "output"};
-    fprintf(f, "  \"timers_s\": {");
-    for (int k = 0; k < N_TIMERS; k++) fprintf(f, "%s\"%s\": %.4f", k ? ", " : "", names[k], s->timer[k]);
-    fprintf(f, "},\n");
+    json_t *o = jo_object();
+    for (int k = 0; k < N_TIMERS; k++) jo_num(o, names[k], s->timer[k]);
+    return o;
 }
 
 /* Grains whose state is not finite, and grains outside the cell grid's box
@@ -77,60 +76,103 @@ void record_health(const Sim *s, int *nonfinite, int *outside)
     }
 }
 
+/* The effects switched on, as names ("gravity", ...). */
+static json_t *effects_json(const Params *p)
+{
+    char buf[1024];
+    record_effects(p, buf, sizeof buf);
+    json_t *a = jo_array();
+    for (char *q = buf; (q = strchr(q, '"')) != NULL;) {
+        char *end = strchr(q + 1, '"');
+        *end = '\0';
+        jo_append(a, json_string(q + 1));
+        q = end + 1;
+    }
+    return a;
+}
+
+static json_t *micro_json(const Sim *s)
+{
+    json_t *o = jo_object();
+    jo_num(o, "slab_grain_density_kg_m3", micro_slab_grain_density(&s->p));
+    jo_num(o, "contact_kn_n_per_m", s->law.kn);
+    jo_num(o, "contact_damping_ratio", s->law.damp_ratio);
+    jo_set(o, "slab_bond", bond_kind_json(&s->b.kp[BOND_SLAB]));
+    jo_set(o, "wl_bond", bond_kind_json(&s->b.kp[BOND_WL]));
+    jo_set(o, "interface_bond", bond_kind_json(&s->b.kp[BOND_INTERFACE]));
+    return o;
+}
+
+static json_t *geometry_json(const Sim *s)
+{
+    json_t *o = jo_object();
+    jo_num(o, "column_length_m", s->column_length);
+    jo_num(o, "slab_thickness_m", s->slab_thickness);
+    jo_num(o, "weak_layer_thickness_m", s->wl_y1 - s->wl_y0);
+    jo_num(o, "depth_m", s->depth);
+    return o;
+}
+
+/* Counts, time step, cost: the members before the scene's. */
+static void summary_run(json_t *o, const Sim *s, const TimestepReport *tr, const RunRecord *rec)
+{
+    const Params *p = &s->p;
+    jo_str(o, "program", "snowdem pst");
+    jo_str(o, "scene", rec->scene_path);
+    jo_bool(o, "interrupted", rec->interrupted);
+    jo_int(o, "particles", s->g.n);
+    jo_int(o, "particles_mobile", s->g.n_mobile);
+    jo_int(o, "bonds_initial", s->b.n);
+    jo_int(o, "bonds_broken", s->b.n_broken[BOND_SLAB] + bonds_broken_weak_layer(&s->b));
+    jo_int(o, "bonds_broken_slab", s->b.n_broken[BOND_SLAB]);
+    jo_int(o, "bonds_broken_weak_layer", bonds_broken_weak_layer(&s->b));
+    jo_int(o, "steps", rec->steps_run);
+    jo_num(o, "dt_s", s->dt);
+    jo_num_inf(o, "dt_crit_s", tr->dt_crit);
+    jo_num_inf(o, "dt_translation_bound_s", tr->dt_trans);
+    jo_num_inf(o, "dt_rotation_bound_s", tr->dt_rot);
+    jo_num(o, "dt_damping_factor", tr->damping_factor);
+    jo_num_inf(o, "dt_paper_estimate_s", tr->dt_paper);
+    jo_num(o, "t_end_s", s->t);
+    jo_num(o, "settle_time_s", p->run_settle_time);
+    jo_num(o, "wall_time_s", rec->wall_time_s);
+    jo_num(o, "settle_wall_time_s", rec->settle_wall_s);
+    jo_num(o, "particle_steps_per_second",
+           rec->wall_time_s > 0 ? (double)s->g.n_mobile * (double)s->step / rec->wall_time_s : 0.0);
+    jo_int(o, "threads", s->threads);
+}
+
 int record_write_summary(const Sim *s, const TimestepReport *tr, const RunRecord *rec, const char *dir)
 {
-    AtomicFile af;
-    FILE *f = atomic_open(&af, dir, "summary.json");
     const Params *p = &s->p;
     char buf[1024];
-    fprintf(f, "{\n  \"program\": \"snowdem pst\",\n  \"scene\": \"%s\",\n", rec->scene_path ? rec->scene_path : "");
-    fprintf(f, "  \"interrupted\": %s,\n", rec->interrupted ? "true" : "false");
-    fprintf(f, "  \"particles\": %d,\n  \"particles_mobile\": %d,\n", s->g.n, s->g.n_mobile);
-    fprintf(f, "  \"bonds_initial\": %d,\n  \"bonds_broken\": %d,\n", s->b.n, s->b.n_broken[BOND_SLAB] + bonds_broken_weak_layer(&s->b));
-    fprintf(f, "  \"bonds_broken_slab\": %d,\n  \"bonds_broken_weak_layer\": %d,\n", s->b.n_broken[BOND_SLAB], bonds_broken_weak_layer(&s->b));
-    fprintf(f, "  \"steps\": %ld,\n", rec->steps_run);
-    jnum(f, "dt_s", s->dt, 0);
-    jnum(f, "dt_crit_s", tr->dt_crit, 0);
-    jnum(f, "dt_translation_bound_s", tr->dt_trans, 0);
-    jnum(f, "dt_rotation_bound_s", tr->dt_rot, 0);
-    jnum(f, "dt_damping_factor", tr->damping_factor, 0);
-    jnum(f, "dt_paper_estimate_s", tr->dt_paper, 0);
-    jnum(f, "t_end_s", s->t, 0);
-    jnum(f, "settle_time_s", p->run_settle_time, 0);
-    jnum(f, "wall_time_s", rec->wall_time_s, 0);
-    jnum(f, "settle_wall_time_s", rec->settle_wall_s, 0);
-    jnum(f, "particle_steps_per_second", rec->wall_time_s > 0 ? (double)s->g.n_mobile * (double)s->step / rec->wall_time_s : 0.0, 0);
-    fprintf(f, "  \"threads\": %d,\n", s->threads);
-    record_effects(p, buf, sizeof buf);
-    fprintf(f, "  \"effects\": [%s],\n", buf);
+    json_t *o = jo_object();
+    summary_run(o, s, tr, rec);
+    jo_set(o, "effects", effects_json(p));
     step_describe(s, buf, sizeof buf);
-    fprintf(f, "  \"stages\": \"%s\",\n", buf);
-    fprintf(f, "  \"neighbour_rebuilds\": %ld,\n", s->n_rebuilds);
+    jo_str(o, "stages", buf);
+    jo_int(o, "neighbour_rebuilds", s->n_rebuilds);
     int nonfinite, outside;
     record_health(s, &nonfinite, &outside);
-    fprintf(f, "  \"grains_nonfinite\": %d,\n  \"grains_outside_domain\": %d,\n", nonfinite, outside);
-    fprintf(f, "  \"porosity\": {\"slab\": %.6f, \"weak_layer\": ", s->porosity_slab);
-    fprintf(f, isfinite(s->porosity_wl) ? "%.6f},\n" : "null},\n", s->porosity_wl);
-    fprintf(f, "  \"geometry\": {\"column_length_m\": %.6g, \"slab_thickness_m\": %.6g, \"weak_layer_thickness_m\": %.6g, "
-               "\"depth_m\": %.6g},\n", s->column_length, s->slab_thickness, s->wl_y1 - s->wl_y0, s->depth);
-    fprintf(f, "  \"micro\": {\n    \"slab_grain_density_kg_m3\": %.10g,\n    \"contact_kn_n_per_m\": %.10g,\n"
-               "    \"contact_damping_ratio\": %.10g,\n", micro_slab_grain_density(p), s->law.kn, s->law.damp_ratio);
-    write_bond_kind(f, "slab_bond", &s->b.kp[BOND_SLAB], 0);
-    write_bond_kind(f, "wl_bond", &s->b.kp[BOND_WL], 0);
-    write_bond_kind(f, "interface_bond", &s->b.kp[BOND_INTERFACE], 1);
-    fprintf(f, "  },\n");
-    jnum(f, "elastic_wave_speed_mps", sqrt(p->slab_youngs_modulus / p->slab_density), 0);
-    write_timers(f, s);
+    jo_int(o, "grains_nonfinite", nonfinite);
+    jo_int(o, "grains_outside_domain", outside);
+    json_t *por = jo_object();
+    jo_num(por, "slab", s->porosity_slab);
+    jo_num(por, "weak_layer", s->porosity_wl);
+    jo_set(o, "porosity", por);
+    jo_set(o, "geometry", geometry_json(s));
+    jo_set(o, "micro", micro_json(s));
+    jo_num(o, "elastic_wave_speed_mps", sqrt(p->slab_youngs_modulus / p->slab_density));
+    jo_set(o, "timers_s", timers_json(s));
     if (s->energy.on) {
         const EnergyReport e = energy_report(s);
-        fprintf(f, "  \"energy\": ");
-        energy_write_json(f, &e);
-        fprintf(f, ",\n");
+        jo_set(o, "energy", energy_json(&e));
     }
-    fprintf(f, "  \"parameters\": ");
-    params_write_json(f, p, "  ");
-    fprintf(f, ",\n  \"analysis\": %s\n}\n", rec->analysis_json ? rec->analysis_json : "{}");
-    return atomic_commit(&af);
+    jo_set(o, "parameters", params_json(p));
+    jo_set(o, "analysis", rec->analysis ? json_incref(rec->analysis) : jo_object());
+    const int status = jo_write(o, dir, "summary.json");
+    json_decref(o);
+    return status;
 }
 
 int record_write_breaks(const Sim *s, const char *dir)
@@ -144,4 +186,24 @@ int record_write_breaks(const Sim *s, const char *dir)
                 break_mode_name(e->mode), e->x, e->y);
     }
     return atomic_commit(&af);
+}
+
+json_t *record_read_summary(const char *path, char *err, size_t len)
+{
+    json_t *doc = ji_load(path, err, len);
+    if (!doc) return NULL;
+    const json_t *program = ji_path(doc, "program"), *analysis = ji_path(doc, "analysis");
+    const json_t *outcome = ji_path(doc, "analysis.outcome");
+    const char *why = NULL;
+    if (!json_is_object(doc)) why = "not a JSON object";
+    else if (!json_is_string(program) || strcmp(json_string_value(program), "snowdem pst"))
+        why = "no \"program\": \"snowdem pst\" (not a run record of pst)";
+    else if (!json_is_object(analysis)) why = "\"analysis\" is not an object";
+    else if (outcome && !(json_is_string(outcome) && (!strcmp(json_string_value(outcome), "SF") ||
+                                                      !strcmp(json_string_value(outcome), "END"))))
+        why = "analysis.outcome is neither \"SF\" nor \"END\"";
+    if (!why) return doc;
+    snprintf(err, len, "%s: %s", path, why);
+    json_decref(doc);
+    return NULL;
 }

@@ -4,6 +4,8 @@
 #ifndef SNOWDEM_RECORD_H
 #define SNOWDEM_RECORD_H
 
+#include <jansson.h>
+
 #include "sim.h"
 #include "timestep.h"
 
@@ -12,11 +14,16 @@ typedef struct {
     double wall_time_s, settle_wall_s;
     long steps_run;
     int interrupted;
-    const char *analysis_json; /* body of "analysis" (an object), or NULL for {} */
+    json_t *analysis;       /* the "analysis" object (the in-situ analyses fill it), or NULL for {} */
 } RunRecord;
 
 int record_write_summary(const Sim *s, const TimestepReport *tr, const RunRecord *rec, const char *dir);
 int record_write_breaks(const Sim *s, const char *dir);
+/* summary.json read back (jsonio.h's strict parser), checked to be a run
+ * record: an object with "program": "snowdem pst", an "analysis" object and,
+ * if present, analysis.outcome "SF" or "END".  NULL with a message naming
+ * the file (and line and column for a syntax error) otherwise. */
+json_t *record_read_summary(const char *path, char *err, size_t len);
 /* Counts of grains with a non-finite state and of grains outside the domain. */
 void record_health(const Sim *s, int *nonfinite, int *outside);
 /* Names of the effects switched on, as a JSON array body ("gravity", ...). */

@@ -1,8 +1,11 @@
 /* critical.c -- see critical.h. */
 #include "critical.h"
 
+#include "jsonio.h"
+
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "insitu.h"
@@ -76,16 +79,28 @@ double critical_bisect(const Params *p, double tol, int *runs, double *ac_inrun)
     return hi;
 }
 
+/* x as printed with fmt and read back: the JSON carries the value a user
+ * is told to set (e.g. %.6g Pa), not more digits than it was decided to. */
+static double rounded(const char *fmt, double x)
+{
+    char buf[64];
+    snprintf(buf, sizeof buf, fmt, x);
+    return isfinite(x) ? strtod(buf, NULL) : x;
+}
+
 int critical_bisect_cmd(const Params *p, const char *scene)
 {
     int runs;
     double ac_inrun = NAN;
     const double ac = critical_bisect(p, 0.01, &runs, &ac_inrun);
-    printf("{\n  \"scene\": \"%s\",\n  \"critical_length_bisection_m\": ", scene);
-    printf(isfinite(ac) ? "%.4f" : "null", ac);
-    printf(",\n  \"bisection_tolerance_m\": 0.01,\n  \"trial_runs\": %d,\n  \"critical_length_inrun_m\": ", runs);
-    printf(isfinite(ac_inrun) ? "%.4f" : "null", ac_inrun);
-    printf("\n}\n");
+    json_t *o = jo_object();
+    jo_str(o, "scene", scene);
+    jo_num(o, "critical_length_bisection_m", rounded("%.4f", ac));
+    jo_num(o, "bisection_tolerance_m", 0.01);
+    jo_int(o, "trial_runs", runs);
+    jo_num(o, "critical_length_inrun_m", rounded("%.4f", ac_inrun));
+    jo_print(stdout, o);
+    json_decref(o);
     return isfinite(ac) ? 0 : 3;
 }
 
@@ -136,11 +151,21 @@ int critical_calibrate(const Params *p, const char *scene, double target, double
      * the target is usually inside a jump, so answer the end nearer to it */
     const int use_hi = isfinite(a_hi) && fabs(a_hi - target) < fabs(a_lo - target);
     const double sc = use_hi ? hi : lo, a_found = use_hi ? a_hi : a_lo;
-    printf("{\n  \"scene\": \"%s\",\n  \"target_critical_length_m\": %.4f,\n", scene, target);
-    printf("  \"compressive_strength_pa\": %.6g,\n  \"critical_length_m\": %.4f,\n", sc, a_found);
-    printf("  \"bracket_pa\": [%.6g, %.6g],\n  \"bracket_critical_length_m\": [%.4f, ", lo, hi, a_lo);
-    printf(isfinite(a_hi) ? "%.4f],\n" : "null],\n", a_hi);
-    printf("  \"relative_tolerance\": %g,\n  \"runs\": %d\n}\n", rel_tol, runs);
+    json_t *o = jo_object(), *bracket = jo_array(), *bracket_ac = jo_array();
+    jo_str(o, "scene", scene);
+    jo_num(o, "target_critical_length_m", rounded("%.4f", target));
+    jo_num(o, "compressive_strength_pa", rounded("%.6g", sc));
+    jo_num(o, "critical_length_m", rounded("%.4f", a_found));
+    jo_append(bracket, jo_number(rounded("%.6g", lo)));
+    jo_append(bracket, jo_number(rounded("%.6g", hi)));
+    jo_set(o, "bracket_pa", bracket);
+    jo_append(bracket_ac, jo_number(rounded("%.4f", a_lo)));
+    jo_append(bracket_ac, jo_number(rounded("%.4f", a_hi)));
+    jo_set(o, "bracket_critical_length_m", bracket_ac);
+    jo_num(o, "relative_tolerance", rel_tol);
+    jo_int(o, "runs", runs);
+    jo_print(stdout, o);
+    json_decref(o);
     fprintf(stderr, "pst: set weak_layer.compressive_strength = %.6g (a_c = %.3f m, target %.3f m)\n", sc, a_found, target);
     return 0;
 }

@@ -19,6 +19,7 @@
 #include "grains.h"
 #include "insitu.h"
 #include "integrate.h"
+#include "jsonio.h"
 #include "markers.h"
 #include "micro.h"
 #include "neigh.h"
@@ -201,17 +202,12 @@ static int snapshot_due(const Sim *s, const Streams *st)
     return st->next_snap < sn->n && s->t + 0.5 * s->dt >= sn->t[st->next_snap];
 }
 
-/* The analyses' results as a JSON object, in memory for the run record. */
-static char *analysis_results(Streams *st, const Sim *s, const char *dir)
+/* The analyses' results: summary.json's "analysis" object. */
+static json_t *analysis_results(Streams *st, const Sim *s, const char *dir)
 {
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *f = open_memstream(&buf, &len);
-    if (!f) return NULL;
-    if (st->ana.any) insitu_finish(&st->ana, s, dir, f);
-    else fprintf(f, "{}");
-    fclose(f);
-    return buf;
+    json_t *o = jo_object();
+    if (st->ana.any) insitu_finish(&st->ana, s, dir, o);
+    return o;
 }
 
 static void progress_bar(const Sim *s, double t_end, double wall0, int final)
@@ -337,11 +333,11 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
     if (opt->progress) progress_bar(s, t_end, wall0, 1);
     int ok = atomic_commit(&st.ts) == 0;
     ok &= atomic_commit(&st.mk) == 0;
-    char *analysis = analysis_results(&st, s, dir);
+    json_t *analysis = analysis_results(&st, s, dir);
     RunRecord rec = {opt->scene_path, wall_clock() - wall0, wall_settle, s->step - step0, run_interrupted, analysis};
     ok &= record_write_breaks(s, dir) == 0;
     ok &= record_write_summary(s, tr, &rec, dir) == 0;
-    free(analysis);
+    json_decref(analysis);
     if (s->p.output_plots && !run_interrupted) draw_plots(s, &st, dir);
     markers_free(&st.markers);
     tracks_free(&st.tracks);

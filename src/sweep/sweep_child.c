@@ -3,7 +3,6 @@
  * fork/exec with the output redirected. */
 #include "sweep_internal.h"
 
-#include "json_get.h"
 #include "text.h"
 
 #include <errno.h>
@@ -108,7 +107,7 @@ int sw_decode_status(int w)
 void sw_last_line(const char *path, char *out, size_t n)
 {
     out[0] = '\0';
-    char *text = json_read_file(path); /* any text file, read whole */
+    char *text = text_read_file(path);
     if (!text) return;
     char *t = text_trim(text);
     char *nl = strrchr(t, '\n');

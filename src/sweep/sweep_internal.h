@@ -123,12 +123,18 @@ typedef struct {
     int jobs, progress;
     int n_done, n_skipped, n_failed, runtime_error;
     int cal_skipped, cal_failed;
+    int bad_input;          /* a calibration file was refused: exit 2 */
 } Runner;
 
 Calibration *sw_calibration_of(const Runner *R, int r);
 void sw_calibration_path(const Runner *R, const Calibration *c, const char *ext, char *out, size_t n);
-/* compressive_strength_pa of a calibration's JSON output, as text; nonzero if none. */
-int sw_read_calibration(const char *path, char *value, size_t n);
+/* compressive_strength_pa of a calibration's JSON output (jsonio.h), as %.8g
+ * text: SW_CAL_OK, SW_CAL_MISSING (no file), or SW_CAL_BAD with a message
+ * (not JSON, not an object, not a positive number). */
+enum { SW_CAL_OK = 0, SW_CAL_MISSING = 1, SW_CAL_BAD = 2 };
+int sw_read_calibration(const char *path, char *value, size_t n, char *err, size_t len);
+/* Reports a refused document (stderr) and makes the sweep exit 2. */
+void sw_bad_document(Runner *R, const char *msg);
 /* Run r failed with this message (results.csv's text). */
 __attribute__((format(printf, 3, 4))) void sw_run_failed(Runner *R, int r, const char *fmt, ...);
 double sw_now_s(void);
@@ -137,9 +143,9 @@ int sw_find_pst(const SweepOptions *o, char *pst, size_t n);
 void sw_parent_dir(char *path);
 
 /* ---- sweep_results.c */
-/* The value at a dotted path of a JSON text as results.csv text. */
-void sw_json_csv_value(const char *text, const char *path, char *out, size_t n);
-void sw_csv_write(const Runner *R);
+/* results.csv (atomically); DEM_EXIT_BADINPUT, and no file, when a done
+ * run's summary.json is not a sound run record (message on stderr). */
+int sw_csv_write(const Runner *R);
 void sw_plan_write(const Runner *R, int quick);
 /* Every job's state from what is on disk: calibrations RS_SKIPPED (done, value
  * read), RS_FAILED (marker) or RS_NOTRUN; runs likewise, with the calibrated

@@ -6,7 +6,7 @@
 
 #include "atomic.h"
 #include "error.h"
-#include "json_get.h"
+#include "jsonio.h"
 #include "text.h"
 
 #include <errno.h>
@@ -80,16 +80,28 @@ int sw_plan_calibrations(Runner *R, char *err, size_t errlen)
     return 0;
 }
 
-/* compressive_strength_pa of a calibration's JSON output, as text; nonzero
- * if the file has none (or not a positive number). */
-int sw_read_calibration(const char *path, char *value, size_t n)
+int sw_read_calibration(const char *path, char *value, size_t n, char *err, size_t len)
 {
-    char *text = json_read_file(path);
-    if (!text) return 1;
-    sw_json_csv_value(text, "compressive_strength_pa", value, n);
-    free(text);
-    const double x = strtod(value, NULL);
-    return !(isfinite(x) && x > 0.0);
+    if (access(path, F_OK) != 0) return SW_CAL_MISSING;
+    json_t *doc = ji_load(path, err, len);
+    double x = NAN;
+    int bad = !doc || ji_number(doc, "compressive_strength_pa", 0, &x, path, err, len);
+    if (!bad && !(json_is_object(doc) && isfinite(x) && x > 0.0)) {
+        snprintf(err, len, "%s: compressive_strength_pa: expected a positive number (Pa) in a JSON object", path);
+        bad = 1;
+    }
+    json_decref(doc);
+    if (bad) return SW_CAL_BAD;
+    snprintf(value, n, "%.8g", x);
+    return SW_CAL_OK;
+}
+
+/* A calibration file that is there but not one (edited, truncated): refused,
+ * its runs fail, and the sweep exits 2. */
+void sw_bad_document(Runner *R, const char *msg)
+{
+    fprintf(stderr, "pst: error: %s (delete it to recompute)\n", msg);
+    R->bad_input = 1;
 }
 
 /* results.csv's text: no commas, quotes or line breaks. */
@@ -119,9 +131,11 @@ static int start_calibration(Runner *R, Calibration *c, pid_t *pid)
 {
     char json[PATHLEN + 64], part[PATHLEN + 64], log[PATHLEN + 64];
     sw_calibration_path(R, c, ".json", json, sizeof json);
-    if (sw_read_calibration(json, c->value, sizeof c->value) == 0) {
-        c->state = RS_SKIPPED;
-        R->cal_skipped++;
+    const int got = sw_read_calibration(json, c->value, sizeof c->value, c->message, sizeof c->message);
+    if (got != SW_CAL_MISSING) {
+        c->state = got == SW_CAL_OK ? RS_SKIPPED : RS_FAILED;
+        if (got == SW_CAL_OK) R->cal_skipped++;
+        else sw_bad_document(R, c->message);
         return 0;
     }
     sw_calibration_path(R, c, ".json.part", part, sizeof part);
@@ -149,7 +163,9 @@ static void finish_calibration(Runner *R, Calibration *c, int code, double dt)
     sw_calibration_path(R, c, ".json", json, sizeof json);
     sw_calibration_path(R, c, ".json.part", part, sizeof part);
     sw_calibration_path(R, c, ".log", log, sizeof log);
-    if (code == 0 && sw_read_calibration(part, c->value, sizeof c->value) == 0 && rename(part, json) == 0) {
+    char why[sizeof c->message];
+    if (code == 0 && sw_read_calibration(part, c->value, sizeof c->value, why, sizeof why) == SW_CAL_OK &&
+        rename(part, json) == 0) {
         c->state = RS_OK;
         if (R->progress)
             fprintf(stderr, "pst sweep: calibration %s (%d run%s) done in %.1f s: %s = %s Pa\n", key, c->n_runs,
@@ -474,7 +490,7 @@ static int run_pool(Runner *R, int quick)
     sigaction(SIGINT, &old_sa, NULL);
     for (int r = 0; r < R->plan->n; r++)
         if (R->state[r] == RS_PENDING) R->state[r] = RS_NOTRUN;
-    sw_csv_write(R);
+    const int bad_csv = sw_csv_write(R);
     sw_plan_write(R, quick);
     const int interrupted = g_interrupted != 0;
     if (R->n_cal > 0)
@@ -483,7 +499,9 @@ static int run_pool(Runner *R, int quick)
     fprintf(stderr, "sweep %s: %d runs, %d skipped (up to date), %d failed, wall %.1f s%s -> %s/results.csv\n",
             s->name, R->plan->n, R->n_skipped, R->n_failed, sw_now_s() - t_start, interrupted ? " (interrupted)" : "",
             R->out);
-    return interrupted ? 130 : R->runtime_error ? DEM_EXIT_RUNTIME : R->n_failed ? 1 : 0;
+    if (interrupted) return 130;
+    if (bad_csv || R->bad_input) return DEM_EXIT_BADINPUT;
+    return R->runtime_error ? DEM_EXIT_RUNTIME : R->n_failed ? 1 : 0;
 }
 
 int sweep_run(const char *file, const SweepOptions *o)

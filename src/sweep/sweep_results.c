@@ -4,7 +4,9 @@
 #include "sweep_internal.h"
 
 #include "atomic.h"
-#include "json_get.h"
+#include "error.h"
+#include "jsonio.h"
+#include "record.h"
 #include "text.h"
 
 #include <errno.h>
@@ -18,20 +20,47 @@ static const char *const STATUS_NAME[] = { "missing", "skipped", "missing", "ok"
 
 /* ---- summary.json --------------------------------------------------------- */
 
-/* The value at a dotted path of a JSON text (json_get.h) as results.csv text:
- * a string as written (commas, quotes and line breaks blanked), a number with
- * %.8g, "inf" / "-inf", and "nan" for null, an empty string or a missing
- * member. */
-void sw_json_csv_value(const char *text, const char *path, char *out, size_t n)
+/* Quantity q of a run record as results.csv text: a number with %.8g,
+ * "inf" / "-inf", "nan" for null or a missing member, the outcome as
+ * written (record_read_summary checked it is SF or END). */
+static int quantity_text(const json_t *doc, const char *q, char *out, size_t n, const char *path, char *err,
+                         size_t len)
 {
-    if (!json_get_string(text, path, out, n) && out[0]) {
-        for (char *c = out; *c; c++)
-            if (*c == ',' || *c == '\n' || *c == '"') *c = ' ';
-        return;
+    char key[96];
+    snprintf(key, sizeof key, "analysis.%s", q);
+    if (!strcmp(q, "outcome")) {
+        if (ji_string(doc, key, out, n, path, err, len)) return 1;
+        if (!out[0]) snprintf(out, n, "nan");
+        return 0;
     }
-    const double x = json_get_number(text, path);
+    double x;
+    if (ji_number(doc, key, 1, &x, path, err, len)) return 1;
     if (isfinite(x)) snprintf(out, n, "%.8g", x);
     else snprintf(out, n, isinf(x) ? (x > 0 ? "inf" : "-inf") : "nan");
+    return 0;
+}
+
+/* The quantities of run r into v[q] ("nan" where not known); nonzero with a
+ * message when a done run's summary.json is not a run record or a quantity
+ * has the wrong type.  A failed run's record is used when it is sound. */
+static int run_quantities(const Runner *R, int r, char v[][64], char *err, size_t len)
+{
+    for (size_t q = 0; q < SW_N_QUANTITIES; q++) snprintf(v[q], 64, "nan");
+    const int st = R->state[r];
+    if (st != RS_OK && st != RS_SKIPPED && st != RS_FAILED) return 0;
+    char run_dir[PATHLEN + 128], path[PATHLEN + 160];
+    sw_path_join(run_dir, sizeof run_dir, R->out, R->plan->run[r].id);
+    sw_path_join(path, sizeof path, run_dir, "summary.json");
+    if (st == RS_FAILED && !sw_file_exists(path)) return 0;
+    json_t *doc = record_read_summary(path, err, len);
+    int bad = !doc;
+    for (size_t q = 0; !bad && q < SW_N_QUANTITIES; q++) bad = quantity_text(doc, SW_QUANTITIES[q], v[q], 64, path, err, len);
+    json_decref(doc);
+    if (bad && st == RS_FAILED) {
+        for (size_t q = 0; q < SW_N_QUANTITIES; q++) snprintf(v[q], 64, "nan");
+        return 0;
+    }
+    return bad;
 }
 
 /* ---- results.csv and plan.txt --------------------------------------------- */
@@ -47,11 +76,12 @@ void sw_used_wl_strength(const Runner *R, int r, char *out, size_t n)
     else format_exact(out, n, R->scene->weak_layer_compressive_strength);
 }
 
-void sw_csv_write(const Runner *R)
+int sw_csv_write(const Runner *R)
 {
     const Sweep *s = R->s;
     const SweepPlan *plan = R->plan;
     AtomicFile af;
+    char err[1024], (*v)[64] = dem_malloc(SW_N_QUANTITIES * sizeof *v);
     FILE *f = atomic_open(&af, R->out, "results.csv");
     fprintf(f, "id");
     for (int a = 0; a < s->n_axes; a++) fprintf(f, ",%s", s->axis[a].key);
@@ -59,27 +89,25 @@ void sw_csv_write(const Runner *R)
         for (int d = 0; d < plan->run[0].n_derived; d++) fprintf(f, ",%s", plan->run[0].derived_key[d]);
     for (size_t q = 0; q < SW_N_QUANTITIES; q++) fprintf(f, ",%s", SW_QUANTITIES[q]);
     fprintf(f, ",status,wl_compressive_strength_pa,message\n");
-    for (int r = 0; r < plan->n; r++) {
+    int bad = 0;
+    for (int r = 0; r < plan->n && !bad; r++) {
         const SweepRun *run = &plan->run[r];
-        const int st = R->state[r];
+        char wl[64];
+        bad = run_quantities(R, r, v, err, sizeof err);
         fprintf(f, "%s", run->id);
         for (int a = 0; a < s->n_axes; a++) fprintf(f, ",%s", run->varied[a]);
         for (int d = 0; d < run->n_derived; d++) fprintf(f, ",%s", run->derived[d]);
-        char run_dir[PATHLEN + 128], path[PATHLEN + 160], wl[64];
-        sw_path_join(run_dir, sizeof run_dir, R->out, run->id);
-        sw_path_join(path, sizeof path, run_dir, "summary.json");
-        char *text = st == RS_OK || st == RS_SKIPPED || st == RS_FAILED ? json_read_file(path) : NULL;
-        for (size_t q = 0; q < SW_N_QUANTITIES; q++) {
-            char v[64] = "nan", key[64];
-            snprintf(key, sizeof key, "analysis.%s", SW_QUANTITIES[q]);
-            if (text) sw_json_csv_value(text, key, v, sizeof v);
-            fprintf(f, ",%s", v);
-        }
+        for (size_t q = 0; q < SW_N_QUANTITIES; q++) fprintf(f, ",%s", v[q]);
         sw_used_wl_strength(R, r, wl, sizeof wl);
-        fprintf(f, ",%s,%s,%s\n", STATUS_NAME[st], wl, R->message[r]);
-        free(text);
+        fprintf(f, ",%s,%s,%s\n", STATUS_NAME[R->state[r]], wl, R->message[r]);
     }
-    atomic_commit(&af);
+    free(v);
+    if (bad) { /* never a results.csv that misreads a record */
+        atomic_abort(&af);
+        fprintf(stderr, "pst: error: %s (delete the run's directory to rerun it)\n", err);
+        return DEM_EXIT_BADINPUT;
+    }
+    return atomic_commit(&af) ? DEM_EXIT_RUNTIME : 0;
 }
 
 void sw_plan_write(const Runner *R, int quick)
@@ -130,8 +158,14 @@ static void scan_calibration(Runner *R, Calibration *c)
 {
     char path[PATHLEN + 64];
     sw_calibration_path(R, c, ".json", path, sizeof path);
-    if (sw_read_calibration(path, c->value, sizeof c->value) == 0) {
+    const int got = sw_read_calibration(path, c->value, sizeof c->value, c->message, sizeof c->message);
+    if (got == SW_CAL_OK) {
         c->state = RS_SKIPPED;
+        return;
+    }
+    if (got == SW_CAL_BAD) {
+        sw_bad_document(R, c->message);
+        c->state = RS_FAILED;
         return;
     }
     sw_calibration_path(R, c, ".failed", path, sizeof path);
@@ -182,7 +216,8 @@ int sw_gather(Runner *R)
         if (R->state[r] == RS_SKIPPED) R->state[r] = RS_OK; /* done, wherever it ran */
         n[R->state[r]]++;
     }
-    sw_csv_write(R);
+    const int bad = sw_csv_write(R);
+    if (bad || R->bad_input) return DEM_EXIT_BADINPUT;
     char ids[2048];
     fprintf(stderr, "sweep %s: gathered %d runs: %d done, %d failed, %d missing -> %s/results.csv\n", R->s->name,
             R->plan->n, n[RS_OK], n[RS_FAILED], n[RS_NOTRUN], R->out);
