@@ -15,6 +15,8 @@
  *   - --help and --list-keys exit 0 and print usage / one row per key;
  *   - a tiny valid run exits 0 and commits summary.json (with its main keys),
  *     timeseries.csv, markers.csv and breaks.csv, leaving no temporaries;
+ *   - output.vtk_interval with output.vtk_times, and the grains.pvd /
+ *     bonds.pvd collections listing every dump;
  *   - SIGINT during a longer run: exit status 130, summary.json complete and
  *     marked "interrupted": true, timeseries.csv ending with a whole line.
  */
@@ -445,6 +447,47 @@ static void test_tiny_run(void **state)
     free(br);
 }
 
+/* output.vtk_interval beside output.vtk_times: a dump every 1 ms and at the
+ * listed 2.5 ms and 3 ms (3 ms given both ways: dumped once), names with the
+ * decimals the times need, and grains.pvd / bonds.pvd listing every dump
+ * in time order, each file present. */
+static void test_vtk_series(void **state)
+{
+    (void)state;
+    Case c;
+    char scene[PATH_LEN + 32];
+    case_init(&c, "vtk_series");
+    snprintf(scene, sizeof scene, "%s/params/pst_default.ini", g_root);
+    Result r = run_pst(ARGS("run", scene, "--out", c.out, "--quiet", TINY_SETS, "--set", "run.t_end=0.004",
+                            "--set", "output.vtk_interval=0.001", "--set", "output.vtk_times=0.0025,0.003"));
+    if (r.status != 0) print_error("stderr: %s\n", r.err);
+    assert_int_equal(r.status, 0);
+    result_free(&r);
+    static const char *const times[] = { "0.0000", "0.0010", "0.0020", "0.0025", "0.0030", "0.0040" };
+    for (int what = 0; what < 2; what++) {
+        char name[64];
+        snprintf(name, sizeof name, "%s.pvd", what ? "bonds" : "grains");
+        char *pvd = read_output(&c, name);
+        tu_assert_contains(pvd, "<VTKFile type=\"Collection\"");
+        int n = 0;
+        const char *at = pvd;
+        for (const char *d = pvd; (d = strstr(d, "<DataSet ")) != NULL; d++) n++;
+        assert_int_equal(n, 6);
+        for (size_t k = 0; k < sizeof times / sizeof times[0]; k++) {
+            char want[96], vtk[64];
+            snprintf(vtk, sizeof vtk, "%s_%s.vtk", what ? "bonds" : "grains", times[k]);
+            snprintf(want, sizeof want, "file=\"%s\"", vtk);
+            const char *hit = strstr(at, want);
+            if (!hit) print_error("%s: no %s after the earlier dumps\n", name, want);
+            assert_non_null(hit);
+            at = hit;
+            free(read_output(&c, vtk)); /* it exists */
+        }
+        free(pvd);
+    }
+    assert_no_temporaries(c.out);
+}
+
 static void test_interrupted_run(void **state)
 {
     (void)state;
@@ -529,6 +572,7 @@ int main(void)
         cmocka_unit_test(test_help),
         cmocka_unit_test(test_list_keys),
         cmocka_unit_test(test_tiny_run),
+        cmocka_unit_test(test_vtk_series),
         cmocka_unit_test(test_interrupted_run),
     };
     int failed = cmocka_run_group_tests_name("cli", tests, setup, NULL);

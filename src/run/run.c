@@ -148,7 +148,8 @@ typedef struct {
     Markers markers;
     MarkerTracks tracks;    /* markers.csv as written, for the crack analysis */
     Insitu ana;
-    int next_vtk, next_snap;
+    VtkSchedule vtk;
+    int next_snap;
     double next_out;
 } Streams;
 
@@ -180,13 +181,10 @@ static void write_outputs_due(Sim *s, Streams *st, const char *dir)
         markers_write(&st->markers, s, st->mk.f, &st->tracks);
         st->next_out += s->p.output_interval;
     }
-    const TimeList *vt = &s->p.output_vtk_times, *sn = &s->p.output_snapshot_times;
-    while (st->next_vtk < vt->n && s->t + eps >= vt->t[st->next_vtk]) {
-        snprintf(name, sizeof name, "grains_%.3f.vtk", vt->t[st->next_vtk]);
-        vtk_write_grains(s, dir, name);
-        snprintf(name, sizeof name, "bonds_%.3f.vtk", vt->t[st->next_vtk]);
-        vtk_write_bonds(s, dir, name);
-        st->next_vtk++;
+    const TimeList *sn = &s->p.output_snapshot_times;
+    for (double tv; s->t + eps >= (tv = vtk_schedule_next(&st->vtk, &s->p, eps, 0));) {
+        vtk_write_dump(s, dir, tv);
+        vtk_schedule_next(&st->vtk, &s->p, eps, 1);
     }
     while (st->next_snap < sn->n && s->t + eps >= sn->t[st->next_snap]) {
         snprintf(name, sizeof name, "snap_%.3f.csv", sn->t[st->next_snap]);
@@ -337,6 +335,7 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
     RunRecord rec = {opt->scene_path, wall_clock() - wall0, wall_settle, s->step - step0, run_interrupted, analysis};
     ok &= record_write_breaks(s, dir) == 0;
     ok &= record_write_summary(s, tr, &rec, dir) == 0;
+    vtk_write_collections(&s->p, dir, s->t, 0.5 * s->dt);
     json_decref(analysis);
     if (s->p.output_plots && !run_interrupted) draw_plots(s, &st, dir);
     markers_free(&st.markers);
