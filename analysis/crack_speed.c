@@ -135,6 +135,9 @@ typedef struct {
     int col[N_REQUIRED]; /* field index of each required column, -1 if absent */
     char *err;
     size_t errlen;
+    char *buf;          /* getline's line */
+    size_t cap;
+    int have_header, rows;
 } CsvReader;
 
 /* Strips leading and trailing blanks (and the CR of CRLF files) in place. */
@@ -203,9 +206,8 @@ static int parse_number(CsvReader *r, const char *text, const char *column, doub
     return 0;
 }
 
-static int csv_row(CsvReader *r, char *line, MarkerTracks *m)
+static int csv_row(CsvReader *r, char *line, double v[N_REQUIRED])
 {
-    double v[N_REQUIRED] = { 0 };
     int k = 0;
     for (char *rest = line; rest; k++) {
         char *field = next_field(rest, &rest);
@@ -217,7 +219,6 @@ static int csv_row(CsvReader *r, char *line, MarkerTracks *m)
                 k, r->n_cols);
         return 1;
     }
-    tracks_add(m, v[COL_X], v[COL_T], v[COL_DY]);
     return 0;
 }
 
@@ -234,36 +235,45 @@ static void drop_bom(char *s)
     if (n >= 3 && strncmp(s, "\xEF\xBB\xBF", 3) == 0) memmove(s, s + 3, n - 2);
 }
 
-/* Reads every line of f; 0 or 1 with the message set. */
+/* The next data row of f into v: 1, 0 at the end of the file, -1 with the
+ * message set (r->line counts lines; the header is read on the way). */
+static int csv_next(CsvReader *r, FILE *f, double v[N_REQUIRED])
+{
+    while (getline(&r->buf, &r->cap, f) >= 0) {
+        r->line++;
+        if (r->line == 1) drop_bom(r->buf);
+        if (skip_line(r->buf)) continue;
+        if (!r->have_header) {
+            if (csv_header(r, r->buf)) return -1;
+            r->have_header = 1;
+            continue;
+        }
+        if (csv_row(r, r->buf, v)) return -1;
+        r->rows++;
+        return 1;
+    }
+    if (ferror(f)) {
+        set_err(r->err, r->errlen, "cannot read '%s': %s", r->path, strerror(errno));
+        return -1;
+    }
+    if (!r->have_header) {
+        set_err(r->err, r->errlen, "%s: no header line (need x_m, t_s, dy_m)", r->path);
+        return -1;
+    }
+    if (r->rows == 0) {
+        set_err(r->err, r->errlen, "%s: no data rows after the header", r->path);
+        return -1;
+    }
+    return 0;
+}
+
+/* Reads every line of f into m; 0 or 1 with the message set. */
 static int csv_lines(CsvReader *r, FILE *f, MarkerTracks *m)
 {
-    char *line = NULL;
-    size_t cap = 0;
-    int have_header = 0, status = 0, rows = 0;
-    while (status == 0 && getline(&line, &cap, f) >= 0) {
-        r->line++;
-        if (r->line == 1) drop_bom(line);
-        if (skip_line(line)) continue;
-        if (!have_header) {
-            status = csv_header(r, line);
-            have_header = 1;
-        } else {
-            status = csv_row(r, line, m);
-            rows++;
-        }
-    }
-    if (status == 0 && ferror(f)) {
-        set_err(r->err, r->errlen, "cannot read '%s': %s", r->path, strerror(errno));
-        status = 1;
-    } else if (status == 0 && !have_header) {
-        set_err(r->err, r->errlen, "%s: no header line (need x_m, t_s, dy_m)", r->path);
-        status = 1;
-    } else if (status == 0 && rows == 0) {
-        set_err(r->err, r->errlen, "%s: no data rows after the header", r->path);
-        status = 1;
-    }
-    free(line);
-    return status;
+    double v[N_REQUIRED] = { 0 };
+    int got;
+    while ((got = csv_next(r, f, v)) == 1) tracks_add(m, v[COL_X], v[COL_T], v[COL_DY]);
+    return got < 0;
 }
 
 /* Rows are appended to m (initialised by the caller); on error m keeps the
@@ -279,68 +289,214 @@ int tracks_read_csv(const char *path, MarkerTracks *m, char *err, size_t errlen)
     CsvReader r = { .path = path, .err = err, .errlen = errlen };
     int n0 = m->n;
     int status = csv_lines(&r, f, m);
+    free(r.buf);
     fclose(f);
     if (status) m->n = n0;
     return status;
 }
 
-/* ---- grid of marker x by sample time -------------------------------------- */
+/* ---- marker rows by sample time -------------------------------------------- */
 
-typedef struct {
-    int nt, nx;
-    double *t;  /* distinct sample times, ascending */
-    double *x;  /* distinct marker positions, ascending */
-    double *dy; /* dy[k * nx + j] at (t[k], x[j]); NAN where no row */
-} Grid;
+/* The data seen as a grid: the distinct marker positions x_j, and for each
+ * distinct sample time t_k (ascending) a row of dy at every x_j (NAN where
+ * no row).  Every computation below walks the rows in time order, holding
+ * the current row and the one before: from tracks in memory (the grid is
+ * built, any row order), or streamed from a CSV whose times never decrease
+ * (a run's markers.csv), with memory for two rows whatever its length. */
+struct MarkerRows {
+    int nx;
+    double *x;              /* distinct marker positions, ascending */
+    double t, t_prev;       /* times of the current and the previous row */
+    const double *row, *prev; /* dy of the current and the previous row (prev NULL at the first) */
+    /* in memory */
+    int nt, k;
+    double *gt, *gdy;       /* distinct times; dy[k * nx + j] */
+    /* streamed */
+    FILE *f;
+    CsvReader rd;
+    double *buf[2];
+    int have_next, ended;
+    double next[N_REQUIRED]; /* the row read ahead (of the next time) */
+};
 
+static MarkerRows *rows_alloc(void) { return dem_calloc(1, sizeof(MarkerRows)); }
 
-/* Rows with a non-finite x or t are left out. */
-static void grid_build(const MarkerTracks *m, Grid *g)
+MarkerRows *rows_from_tracks(const MarkerTracks *m)
 {
-    g->t = sorted_distinct(m->t, m->n, &g->nt);
-    g->x = sorted_distinct(m->x, m->n, &g->nx);
-    size_t cells = (size_t)g->nt * (size_t)g->nx;
-    g->dy = dem_malloc(cells * sizeof *g->dy);
-    for (size_t c = 0; c < cells; c++) g->dy[c] = NAN;
-    for (int i = 0; i < m->n; i++) {
-        int k = sorted_index(g->t, g->nt, m->t[i]), j = sorted_index(g->x, g->nx, m->x[i]);
-        if (k >= 0 && j >= 0) g->dy[(size_t)k * (size_t)g->nx + (size_t)j] = m->dy[i];
+    MarkerRows *r = rows_alloc();
+    r->gt = sorted_distinct(m->t, m->n, &r->nt);
+    r->x = sorted_distinct(m->x, m->n, &r->nx);
+    size_t cells = (size_t)r->nt * (size_t)r->nx;
+    r->gdy = dem_malloc((cells ? cells : 1) * sizeof *r->gdy);
+    for (size_t c = 0; c < cells; c++) r->gdy[c] = NAN;
+    for (int i = 0; i < m->n; i++) { /* rows with a non-finite x or t are left out */
+        int k = sorted_index(r->gt, r->nt, m->t[i]), j = sorted_index(r->x, r->nx, m->x[i]);
+        if (k >= 0 && j >= 0) r->gdy[(size_t)k * (size_t)r->nx + (size_t)j] = m->dy[i];
     }
+    r->k = -1;
+    return r;
 }
 
-static void grid_free(Grid *g)
+void rows_free(MarkerRows *r)
 {
-    free(g->t);
-    free(g->x);
-    free(g->dy);
+    if (!r) return;
+    if (r->f) fclose(r->f);
+    free(r->rd.buf);
+    free(r->x);
+    free(r->gt);
+    free(r->gdy);
+    free(r->buf[0]);
+    free(r->buf[1]);
+    free(r);
 }
 
-static double grid_dy(const Grid *g, int k, int j) { return g->dy[(size_t)k * (size_t)g->nx + (size_t)j]; }
-
-/* x_s(t_k) for every sample time into tips[0..nt-1]. */
-static void grid_tips(const Grid *g, double s, double *tips)
+/* Adds x to the ascending distinct set r->x (capacity *cap). */
+static void distinct_insert(MarkerRows *r, int *cap, double x)
 {
-    for (int k = 0; k < g->nt; k++) {
-        tips[k] = NAN;
-        for (int j = g->nx - 1; j >= 0; j--) {
-            if (grid_dy(g, k, j) > s) {
-                tips[k] = g->x[j];
-                break;
-            }
-        }
+    int lo = 0, hi = r->nx;
+    while (lo < hi) {
+        const int mid = (lo + hi) / 2;
+        if (r->x[mid] < x) lo = mid + 1;
+        else hi = mid;
     }
+    if (lo < r->nx && r->x[lo] == x) return;
+    if (r->nx == *cap) {
+        *cap = *cap ? 2 * *cap : 64;
+        r->x = dem_realloc(r->x, (size_t)*cap * sizeof *r->x);
+    }
+    memmove(r->x + lo + 1, r->x + lo, (size_t)(r->nx - lo) * sizeof *r->x);
+    r->x[lo] = x;
+    r->nx++;
+}
+
+static void rows_rewind(MarkerRows *r)
+{
+    r->row = r->prev = NULL;
+    if (!r->f) {
+        r->k = -1;
+        return;
+    }
+    rewind(r->f);
+    r->rd.line = r->rd.rows = r->rd.have_header = 0;
+    r->have_next = r->ended = 0;
+}
+
+/* The next data row of the stream with a finite x and t (the grid's rule). */
+static int stream_read(MarkerRows *r, double v[N_REQUIRED])
+{
+    int got;
+    while ((got = csv_next(&r->rd, r->f, v)) == 1)
+        if (isfinite(v[COL_X]) && isfinite(v[COL_T])) return 1;
+    return got;
+}
+
+/* Advances to the next row; 0 after the last. */
+static int rows_next(MarkerRows *r)
+{
+    r->prev = r->row;
+    r->t_prev = r->t;
+    if (!r->f) {
+        if (++r->k >= r->nt) return 0;
+        r->t = r->gt[r->k];
+        r->row = r->gdy + (size_t)r->k * (size_t)r->nx;
+        return 1;
+    }
+    if (!r->have_next && (r->ended || stream_read(r, r->next) != 1)) {
+        r->ended = 1;
+        return 0;
+    }
+    double *row = r->buf[r->row == r->buf[0]]; /* not the one prev now points at */
+    for (int j = 0; j < r->nx; j++) row[j] = NAN;
+    r->t = r->next[COL_T];
+    do { /* a (x, t) given twice keeps the later row, as in the grid */
+        const int j = sorted_index(r->x, r->nx, r->next[COL_X]);
+        if (j >= 0) row[j] = r->next[COL_DY];
+        r->have_next = stream_read(r, r->next) == 1;
+    } while (r->have_next && r->next[COL_T] == r->t);
+    r->ended = !r->have_next;
+    r->row = row;
+    return 1;
+}
+
+MarkerRows *rows_from_csv(const char *path, char *err, size_t errlen)
+{
+    set_err(err, errlen, "%s", "");
+    MarkerRows *r = rows_alloc();
+    r->f = fopen(path, "r");
+    if (!r->f) {
+        set_err(err, errlen, "cannot open '%s': %s", path, strerror(errno));
+        rows_free(r);
+        return NULL;
+    }
+    r->rd = (CsvReader){ .path = path, .err = err, .errlen = errlen };
+    /* first pass: the markers, and whether the times never decrease */
+    double v[N_REQUIRED] = { 0 }, t_last = -INFINITY;
+    int cap = 0, got, ordered = 1;
+    while ((got = stream_read(r, v)) == 1) {
+        distinct_insert(r, &cap, v[COL_X]);
+        ordered &= v[COL_T] >= t_last;
+        t_last = v[COL_T];
+    }
+    if (got < 0) {
+        rows_free(r);
+        return NULL;
+    }
+    if (ordered) {
+        r->buf[0] = dem_malloc(((size_t)r->nx + 1) * sizeof(double));
+        r->buf[1] = dem_malloc(((size_t)r->nx + 1) * sizeof(double));
+        rows_rewind(r);
+        return r;
+    }
+    /* rows in any order (a field file): the whole grid in memory */
+    rows_free(r);
+    MarkerTracks m;
+    tracks_init(&m);
+    if (tracks_read_csv(path, &m, err, errlen)) {
+        tracks_free(&m);
+        return NULL;
+    }
+    r = rows_from_tracks(&m);
+    tracks_free(&m);
+    return r;
+}
+
+/* x_s of the current row: the largest x_j with dy > s, NAN when none. */
+static double row_tip(const MarkerRows *r, double s)
+{
+    for (int j = r->nx - 1; j >= 0; j--)
+        if (r->row[j] > s) return r->x[j];
+    return NAN;
+}
+
+/* Number of rows (one pass). */
+static int rows_count(MarkerRows *r)
+{
+    int n = 0;
+    for (rows_rewind(r); rows_next(r);) n++;
+    return n;
 }
 
 void crack_tip_series(const MarkerTracks *m, double s, double **times, double **tips, int *n)
 {
-    Grid g;
-    grid_build(m, &g);
-    *times = g.t;
-    *tips = dem_malloc((size_t)g.nt * sizeof **tips);
-    grid_tips(&g, s, *tips);
-    *n = g.nt;
-    free(g.x);
-    free(g.dy);
+    MarkerRows *r = rows_from_tracks(m);
+    *n = rows_count(r);
+    *times = dem_malloc(((size_t)*n + 1) * sizeof **times);
+    *tips = dem_malloc(((size_t)*n + 1) * sizeof **tips);
+    int k = 0;
+    for (rows_rewind(r); rows_next(r); k++) {
+        (*times)[k] = r->t;
+        (*tips)[k] = row_tip(r, s);
+    }
+    rows_free(r);
+}
+
+void rows_write_tips(MarkerRows *r, const double *thr, int n_thr, FILE *f)
+{
+    for (int i = 0; i < n_thr; i++)
+        for (rows_rewind(r); rows_next(r);) {
+            const double x = row_tip(r, thr[i]);
+            if (isfinite(x)) fprintf(f, "%.6g,%.6g,%.6g\n", r->t, thr[i], x);
+        }
 }
 
 void crack_default_thresholds(double s_min, double s_max, int n, double *thr)
@@ -350,35 +506,32 @@ void crack_default_thresholds(double s_min, double s_max, int n, double *thr)
 
 /* ---- arrival points ------------------------------------------------------- */
 
-/* Time at which the tip reaches marker j, first seen at sample k. */
-static double refined_arrival(const Grid *g, int k, int j, double s)
+/* Time at which the tip reaches marker j, first seen at the current row. */
+static double refined_arrival(const MarkerRows *r, int j, double s)
 {
-    if (k == 0) return g->t[0];
-    double a = grid_dy(g, k - 1, j), b = grid_dy(g, k, j);
-    if (!(a <= s && b > s)) return g->t[k];
-    return g->t[k - 1] + (s - a) / (b - a) * (g->t[k] - g->t[k - 1]);
+    if (!r->prev) return r->t;
+    double a = r->prev[j], b = r->row[j];
+    if (!(a <= s && b > s)) return r->t;
+    return r->t_prev + (s - a) / (b - a) * (r->t - r->t_prev);
 }
 
 /* One arrival time ta[j] per marker j up to the reach; returns how many
- * (markers 0..n-1, in ascending x).  0 when the tip never appears. */
-static int arrivals(const Grid *g, const double *tips, double s, double *ta)
+ * (markers 0..n-1, in ascending x).  0 when the tip never appears.  Marker j
+ * arrives at the first row whose running maximum of x_s reaches x_j. */
+static int arrivals(MarkerRows *r, double s, double *ta)
 {
-    int n = 0, k = 0;
-    double reach = -INFINITY; /* running maximum of x_s up to sample k */
-    for (int j = 0; j < g->nx; j++) {
-        /* k: first sample whose running maximum of x_s reaches x_j */
-        while (k < g->nt && !(reach >= g->x[j])) {
-            if (tips[k] > reach) reach = tips[k];
-            if (!(reach >= g->x[j])) k++;
-        }
-        if (k == g->nt) break;
-        ta[n++] = refined_arrival(g, k, j, s);
+    int n = 0;
+    double reach = -INFINITY; /* running maximum of x_s up to the current row */
+    for (rows_rewind(r); n < r->nx && rows_next(r);) {
+        const double tip = row_tip(r, s);
+        if (tip > reach) reach = tip;
+        for (; n < r->nx && reach >= r->x[n]; n++) ta[n] = refined_arrival(r, n, s);
     }
     return n;
 }
 
 /* Median gap between neighbouring marker positions (nx >= 2). */
-static double marker_spacing(const Grid *g)
+static double marker_spacing(const MarkerRows *g)
 {
     int n = g->nx - 1;
     double *gap = dem_malloc((size_t)n * sizeof *gap);
@@ -449,11 +602,9 @@ static void trimmed_range(const double *x, int n, int *lo, int *hi)
 }
 
 /* c(s) and its fit for threshold index i into out; 1 if the fit is usable. */
-static int speed_for_threshold(const Grid *g, double s, double dx, double *tips, double *ta,
-                               CrackSpeed *out, int i)
+static int speed_for_threshold(MarkerRows *g, double s, double dx, double *ta, CrackSpeed *out, int i)
 {
-    grid_tips(g, s, tips);
-    int n = arrivals(g, tips, s, ta), lo, hi;
+    int n = arrivals(g, s, ta), lo, hi;
     if (n < CS_MIN_FIT) return 0;
     trimmed_range(g->x, n, &lo, &hi);
     LineFit f;
@@ -565,11 +716,12 @@ static int check_thresholds(const double *thr, int n_thr, char *err, size_t errl
     return 0;
 }
 
-static double max_dy(const MarkerTracks *m)
+static double max_dy(MarkerRows *r)
 {
     double mx = -INFINITY;
-    for (int i = 0; i < m->n; i++)
-        if (m->dy[i] > mx) mx = m->dy[i];
+    for (rows_rewind(r); rows_next(r);)
+        for (int j = 0; j < r->nx; j++)
+            if (r->row[j] > mx) mx = r->row[j];
     return mx;
 }
 
@@ -582,37 +734,39 @@ static void plateau_stats(CrackSpeed *out)
     out->speed_std = w > 1 ? gsl_stats_sd(v, 1, w) : 0.0;
 }
 
-int crack_speed(const MarkerTracks *m, const double *thr, int n_thr, CrackSpeed *out, char *err,
-                size_t errlen)
+int rows_crack_speed(MarkerRows *g, const double *thr, int n_thr, CrackSpeed *out, char *err, size_t errlen)
 {
     set_err(err, errlen, "%s", "");
     result_clear(out, thr, n_thr);
     if (check_thresholds(thr, n_thr, err, errlen)) return 1;
-    Grid g;
-    grid_build(m, &g);
-    if (g.nx < 2 || g.nt < 2) {
+    const int nt = rows_count(g);
+    if (g->nx < 2 || nt < 2) {
         set_err(err, errlen, "crack speed: need at least 2 markers and 2 sample times (have %d and %d)",
-                g.nx, g.nt);
-        grid_free(&g);
+                g->nx, nt);
         return 1;
     }
-    double dx = marker_spacing(&g);
-    double *tips = dem_malloc((size_t)g.nt * sizeof *tips);
-    double *ta = dem_malloc((size_t)g.nx * sizeof *ta);
+    double dx = marker_spacing(g);
+    double *ta = dem_malloc((size_t)g->nx * sizeof *ta);
     int usable = 0;
-    for (int i = 0; i < n_thr; i++) usable += speed_for_threshold(&g, thr[i], dx, tips, ta, out, i);
-    free(tips);
+    for (int i = 0; i < n_thr; i++) usable += speed_for_threshold(g, thr[i], dx, ta, out, i);
     free(ta);
-    grid_free(&g);
     if (usable == 0) {
         set_err(err, errlen,
                 "crack speed: no threshold gives a usable fit (no straight run of %d marker "
                 "arrivals in the middle of the tip's reach); largest dy %.3g m, thresholds %.3g to %.3g m",
-                CS_MIN_FIT, max_dy(m), thr[0], thr[n_thr - 1]);
+                CS_MIN_FIT, max_dy(g), thr[0], thr[n_thr - 1]);
         return 1;
     }
     plateau_stats(out);
     return 0;
+}
+
+int crack_speed(const MarkerTracks *m, const double *thr, int n_thr, CrackSpeed *out, char *err, size_t errlen)
+{
+    MarkerRows *r = rows_from_tracks(m);
+    const int st = rows_crack_speed(r, thr, n_thr, out, err, errlen);
+    rows_free(r);
+    return st;
 }
 
 /* ---- collapse height ---------------------------------------------------- */
@@ -628,22 +782,18 @@ static int cmp_dbl(const void *a, const void *b)
  * (A quarter of the *largest* was the first rule: slab ends that fall off the
  * column then became the reference and h_c came out at 9.5 cm for a 4 cm
  * layer.)  The final displacement is the one at each marker's latest sample. */
-double tracks_collapse_height(const MarkerTracks *m)
+double rows_collapse_height(MarkerRows *g)
 {
-    Grid g;
-    grid_build(m, &g);
-    if (g.nx == 0 || g.nt == 0) {
-        grid_free(&g);
-        return NAN;
-    }
-    double *last = dem_malloc((size_t)g.nx * sizeof(double));
+    if (g->nx == 0) return NAN;
+    double *last = dem_malloc((size_t)g->nx * sizeof(double));
+    for (int j = 0; j < g->nx; j++) last[j] = NAN;
+    int any = 0;
+    for (rows_rewind(g); rows_next(g); any = 1)
+        for (int j = 0; j < g->nx; j++)
+            if (isfinite(g->row[j])) last[j] = g->row[j];
     int n_fin = 0;
-    for (int j = 0; j < g.nx; j++) {
-        double v = NAN;
-        for (int k = g.nt - 1; k >= 0 && isnan(v); k--)
-            if (isfinite(grid_dy(&g, k, j))) v = grid_dy(&g, k, j);
-        if (isfinite(v)) last[n_fin++] = v;
-    }
+    for (int j = 0; any && j < g->nx; j++)
+        if (isfinite(last[j])) last[n_fin++] = last[j];
     qsort(last, (size_t)n_fin, sizeof(double), cmp_dbl);
     const double ref = n_fin ? last[(3 * (n_fin - 1)) / 4] : NAN;
     int n = 0;
@@ -655,16 +805,31 @@ double tracks_collapse_height(const MarkerTracks *m)
         h = n % 2 ? last[n / 2] : 0.5 * (last[n / 2 - 1] + last[n / 2]);
     }
     free(last);
-    grid_free(&g);
     return h;
+}
+
+double tracks_collapse_height(const MarkerTracks *m)
+{
+    MarkerRows *r = rows_from_tracks(m);
+    const double h = rows_collapse_height(r);
+    rows_free(r);
+    return h;
+}
+
+int rows_auto_thresholds(MarkerRows *r, double *thr)
+{
+    const double h = rows_collapse_height(r);
+    if (!(h >= CS_MIN_COLLAPSE)) return 0; /* elastic deflection only: no crack to time */
+    crack_default_thresholds(0.1 * h, 0.8 * h, CS_AUTO_THRESHOLDS, thr);
+    return CS_AUTO_THRESHOLDS;
 }
 
 int crack_auto_thresholds(const MarkerTracks *m, double *thr)
 {
-    const double h = tracks_collapse_height(m);
-    if (!(h >= CS_MIN_COLLAPSE)) return 0; /* elastic deflection only: no crack to time */
-    crack_default_thresholds(0.1 * h, 0.8 * h, CS_AUTO_THRESHOLDS, thr);
-    return CS_AUTO_THRESHOLDS;
+    MarkerRows *r = rows_from_tracks(m);
+    const int n = rows_auto_thresholds(r, thr);
+    rows_free(r);
+    return n;
 }
 
 /* ---- JSON --------------------------------------------------------------- */

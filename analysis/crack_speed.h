@@ -62,6 +62,23 @@ double tracks_collapse_height(const MarkerTracks *m);
 #define CS_AUTO_THRESHOLDS 8
 #define CS_MIN_COLLAPSE 1e-3 /* m: below this h_c nothing collapsed (field marker noise is ~0.1 mm) */
 int crack_auto_thresholds(const MarkerTracks *m, double *thr);
+/* The same analysis over marker rows by sample time, which may be streamed:
+ * rows_from_csv reads a file whose times never decrease (a run's
+ * markers.csv) a row at a time, with memory for two rows however long the
+ * run (flat memory, issue #12); a file in any other order is loaded whole.
+ * rows_from_tracks views tracks in memory.  The functions on MarkerTracks
+ * above are these on rows_from_tracks, so results are the same either way. */
+typedef struct MarkerRows MarkerRows;
+MarkerRows *rows_from_tracks(const MarkerTracks *m);
+/* NULL with the message of tracks_read_csv (file, line) on a bad file. */
+MarkerRows *rows_from_csv(const char *path, char *err, size_t errlen);
+void rows_free(MarkerRows *r);
+double rows_collapse_height(MarkerRows *r);
+int rows_auto_thresholds(MarkerRows *r, double *thr);
+int rows_crack_speed(MarkerRows *r, const double *thr, int n_thr, CrackSpeed *out, char *err, size_t errlen);
+/* crack_tip.csv's rows "t,threshold,x" for every threshold, then every time (finite x only). */
+void rows_write_tips(MarkerRows *r, const double *thr, int n_thr, FILE *f);
+
 /* The members crack_speed_mps, crack_speed_std_mps and crack_speed_by_threshold
  * (a list) added to obj (jsonio.h); NAN -> null. */
 void crack_speed_json(json_t *obj, const CrackSpeed *cs);

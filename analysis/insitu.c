@@ -13,31 +13,6 @@
 #include "jsonio.h"
 #include "love.h"
 
-/* ---- series ------------------------------------------------------------- */
-
-static void series_add(Series *r, double t, double saw, double front, double smax, double smax_x, double sbeam)
-{
-    if (r->n == r->cap) {
-        r->cap = r->cap ? 2 * r->cap : 1024;
-        double **v[] = {&r->t, &r->saw_x, &r->front_x, &r->sxx_max, &r->sxx_max_x, &r->sxx_beam};
-        for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) *v[k] = dem_realloc(*v[k], (size_t)r->cap * sizeof(double));
-    }
-    r->t[r->n] = t;
-    r->saw_x[r->n] = saw;
-    r->front_x[r->n] = front;
-    r->sxx_max[r->n] = smax;
-    r->sxx_max_x[r->n] = smax_x;
-    r->sxx_beam[r->n] = sbeam;
-    r->n++;
-}
-
-static void series_free(Series *r)
-{
-    void *v[] = {r->t, r->saw_x, r->front_x, r->sxx_max, r->sxx_max_x, r->sxx_beam};
-    for (size_t k = 0; k < sizeof v / sizeof v[0]; k++) free(v[k]);
-    memset(r, 0, sizeof *r);
-}
-
 /* ---- set-up ------------------------------------------------------------- */
 
 /* Lambda of each weak-layer bond, from its rest midpoint: form m spans
@@ -56,7 +31,7 @@ static void map_bonds_to_lambdas(Insitu *a, const Sim *s)
     }
 }
 
-void insitu_init(Insitu *a, const Sim *s, MarkerTracks *tracks)
+void insitu_init(Insitu *a, const Sim *s)
 {
     const Params *p = &s->p;
     memset(a, 0, sizeof *a);
@@ -67,7 +42,7 @@ void insitu_init(Insitu *a, const Sim *s, MarkerTracks *tracks)
     a->any = a->crack || a->stress || a->arrest || a->beam;
     a->interval = p->analysis_interval;
     a->onset_gap_m = p->analysis_onset_gap;
-    a->tracks = tracks;
+    series_init(&a->ser);
     a->pitch = 3.0 * s->lattice.pitch;
     a->n_tri = s->lattice.nx / 3;
     a->tri_failed = dem_calloc((size_t)(a->n_tri ? a->n_tri : 1), 1);
@@ -78,6 +53,11 @@ void insitu_init(Insitu *a, const Sim *s, MarkerTracks *tracks)
         a->syy = dem_calloc((size_t)s->g.n, sizeof(double));
         a->sxy = dem_calloc((size_t)s->g.n, sizeof(double));
     }
+}
+
+void insitu_open(Insitu *a, const char *dir)
+{
+    if (a->any) series_open(&a->ser, dir);
 }
 
 void insitu_free(Insitu *a)
@@ -131,7 +111,8 @@ void insitu_sample(Insitu *a, const Sim *s)
         if (a->stress) smax = love_surface_max(s, a->sxx, front, &smax_x);
         if (a->beam) sbeam = beam_sigma_xx(p->slab_density, s->slab_thickness, p->geometry_slope_deg * M_PI / 180.0, front);
         if (a->crack) track_onset(a, s->t, s->saw.x_tip, front);
-        series_add(&a->ser, s->t, s->saw.x_tip, front, smax, smax_x, sbeam);
+        const SeriesSample smp = {s->t, s->saw.x_tip, front, smax, smax_x, sbeam};
+        series_add(&a->ser, &smp, a->onset_found && s->t >= a->t_onset, s->column_length, a->onset_gap_m);
     }
 }
 
@@ -145,40 +126,18 @@ void insitu_stress_map(Insitu *a, const Sim *s, const char *dir, double t_snap)
 
 /* ---- results ------------------------------------------------------------ */
 
-static void write_series(const Insitu *a, const char *dir)
-{
-    AtomicFile af;
-    FILE *f = atomic_open(&af, dir, "analysis.csv");
-    fprintf(f, "t_s,saw_x_m,wl_front_x_m,sigma_xx_max_pa,sigma_xx_max_x_m,sigma_xx_beam_pa\n");
-    const Series *r = &a->ser;
-    for (int k = 0; k < r->n; k++)
-        fprintf(f, "%.6f,%.6f,%.6f,%.6g,%.6g,%.6g\n", r->t[k], r->saw_x[k], r->front_x[k], r->sxx_max[k], r->sxx_max_x[k],
-                r->sxx_beam[k]);
-    atomic_commit(&af);
-}
-
 /* Speed of the WL front: least squares over the samples after the onset
- * while the front is between 10 % and 90 % of the column. */
-static double front_speed(const Insitu *a, double L)
+ * while the front is between 10 % and 90 % of the column, one point per
+ * advance of the front (series.h keeps them). */
+static double front_speed(const Insitu *a)
 {
-    const Series *r = &a->ser;
-    double *t = dem_malloc((size_t)(r->n ? r->n : 1) * sizeof(double)), *x = dem_malloc((size_t)(r->n ? r->n : 1) * sizeof(double));
-    size_t m = 0;
-    for (int k = 0; k < r->n; k++)
-        if (a->onset_found && r->t[k] >= a->t_onset && r->front_x[k] > 0.1 * L && r->front_x[k] < 0.9 * L) {
-            if (m > 0 && x[m - 1] == r->front_x[k]) continue; /* one point per advance of the front */
-            t[m] = r->t[k];
-            x[m] = r->front_x[k];
-            m++;
-        }
+    const Points *f = &a->ser.fit;
     double c0, c1 = NAN, v00, v01, v11, ss;
-    if (m < 3 || gsl_fit_linear(t, 1, x, 1, m, &c0, &c1, &v00, &v01, &v11, &ss) != 0) c1 = NAN;
-    free(t);
-    free(x);
+    if (f->n < 3 || gsl_fit_linear(f->t, 1, f->x, 1, (size_t)f->n, &c0, &c1, &v00, &v01, &v11, &ss) != 0) c1 = NAN;
     return c1;
 }
 
-static void write_speed_files(const CrackSpeed *cs, const MarkerTracks *m, const char *dir)
+static void write_speed_files(const CrackSpeed *cs, MarkerRows *m, const char *dir)
 {
     AtomicFile af;
     FILE *f = atomic_open(&af, dir, "crack_speed.csv");
@@ -189,30 +148,22 @@ static void write_speed_files(const CrackSpeed *cs, const MarkerTracks *m, const
     atomic_commit(&af);
     f = atomic_open(&af, dir, "crack_tip.csv");
     fprintf(f, "t_s,threshold_m,x_m\n");
-    for (int k = 0; k < cs->n_thr; k++) {
-        double *t, *x;
-        int n;
-        crack_tip_series(m, cs->thr[k], &t, &x, &n);
-        for (int q = 0; q < n; q++)
-            if (isfinite(x[q])) fprintf(f, "%.6g,%.6g,%.6g\n", t[q], cs->thr[k], x[q]);
-        free(t);
-        free(x);
-    }
+    rows_write_tips(m, cs->thr, cs->n_thr, f);
     atomic_commit(&af);
 }
 
-static void finish_crack(Insitu *a, const Sim *s, const char *dir, json_t *json)
+static void finish_crack(Insitu *a, const Sim *s, MarkerRows *m, const char *dir, json_t *json)
 {
     const Params *p = &s->p;
     double thr[CS_MAX_THRESHOLDS];
     int n_thr = p->analysis_thresholds.n;
     if (n_thr > 0) memcpy(thr, p->analysis_thresholds.t, (size_t)n_thr * sizeof(double));
-    else n_thr = crack_auto_thresholds(a->tracks, thr);
+    else n_thr = rows_auto_thresholds(m, thr);
     CrackSpeed cs;
     char err[512] = "";
     memset(&cs, 0, sizeof cs);
     cs.speed_mean = NAN;
-    if (n_thr > 0 && crack_speed(a->tracks, thr, n_thr, &cs, err, sizeof err) == 0) write_speed_files(&cs, a->tracks, dir);
+    if (n_thr > 0 && rows_crack_speed(m, thr, n_thr, &cs, err, sizeof err) == 0) write_speed_files(&cs, m, dir);
     jo_num(json, "critical_length_m", a->a_c);
     jo_num(json, "onset_time_s", a->t_onset);
     crack_speed_json(json, &cs);
@@ -225,7 +176,7 @@ static void finish_crack(Insitu *a, const Sim *s, const char *dir, json_t *json)
                  "front (simultaneous collapse or broken slab); use crack_speed_wl_front_mps", cs.speed_mean, ce);
     jo_bool(json, "crack_speed_valid", !err[0] && isfinite(cs.speed_mean));
     if (err[0]) jo_str(json, "crack_speed_note", err);
-    jo_num(json, "crack_speed_wl_front_mps", front_speed(a, s->column_length));
+    jo_num(json, "crack_speed_wl_front_mps", front_speed(a));
 }
 
 static Arrest finish_arrest(const Sim *s)
@@ -242,23 +193,13 @@ static Arrest finish_arrest(const Sim *s)
     return r;
 }
 
-/* First sample time at which the WL front came within analysis.onset_gap of
- * the column's far end (s); NAN if it never did. */
-static double front_end_time(const Insitu *a, double L)
-{
-    const Series *r = &a->ser;
-    for (int k = 0; k < r->n; k++)
-        if (r->front_x[k] >= L - a->onset_gap_m) return r->t[k];
-    return NAN;
-}
-
 /* Outcome in the paper's sense: SF (arrest) only when the slab's tensile crack
  * opened before the WL front reached the far end; a slab that breaks after the
  * whole layer collapsed (blocks of a fallen slab) did not stop the crack: END. */
 static void finish_outcome(const Insitu *a, const Sim *s, json_t *json)
 {
     const Arrest r = finish_arrest(s);
-    const double t_end = front_end_time(a, s->column_length);
+    const double t_end = a->ser.t_front_end; /* the front within onset_gap of the far end */
     const int arrested = r.outcome == ARREST_SF && !(r.t_fracture >= t_end);
     jo_str(json, "outcome", arrested ? "SF" : "END");
     jo_num(json, "propagation_distance_m", arrested ? r.l_star : NAN);
@@ -272,13 +213,9 @@ static void finish_outcome(const Insitu *a, const Sim *s, json_t *json)
 
 static void finish_stress(const Insitu *a, json_t *json)
 {
-    const Series *r = &a->ser;
-    int best = -1;
-    for (int k = 0; k < r->n; k++)
-        if (isfinite(r->sxx_max[k]) && (best < 0 || r->sxx_max[k] > r->sxx_max[best])) best = k;
-    jo_num(json, "sigma_xx_max_pa", best >= 0 ? r->sxx_max[best] : NAN);
-    jo_num(json, "sigma_xx_max_x_m", best >= 0 ? r->sxx_max_x[best] : NAN);
-    jo_num(json, "sigma_xx_max_time_s", best >= 0 ? r->t[best] : NAN);
+    jo_num(json, "sigma_xx_max_pa", a->ser.sxx_best);
+    jo_num(json, "sigma_xx_max_x_m", a->ser.sxx_best_x);
+    jo_num(json, "sigma_xx_max_time_s", a->ser.sxx_best_t);
 }
 
 static void finish_beam(const Sim *s, double hc, json_t *json)
@@ -298,12 +235,17 @@ static void finish_beam(const Sim *s, double hc, json_t *json)
 
 void insitu_finish(Insitu *a, const Sim *s, const char *dir, json_t *json)
 {
-    write_series(a, dir);
-    const double hc = tracks_collapse_height(a->tracks);
-    if (a->crack) finish_crack(a, s, dir, json);
+    series_commit(&a->ser);
+    char path[4200], err[1024];
+    snprintf(path, sizeof path, "%s/markers.csv", dir);
+    MarkerRows *m = rows_from_csv(path, err, sizeof err); /* streamed: the run's memory stays flat */
+    if (!m) dem_fatal("in-situ analysis: %s", err);
+    const double hc = rows_collapse_height(m);
+    if (a->crack) finish_crack(a, s, m, dir, json);
     if (a->arrest) finish_outcome(a, s, json);
     if (a->stress) finish_stress(a, json);
     if (a->beam) finish_beam(s, hc, json);
     jo_num(json, "collapse_height_m", hc);
     jo_num(json, "elastic_wave_speed_mps", sqrt(s->p.slab_youngs_modulus / s->p.slab_density));
+    rows_free(m);
 }

@@ -26,12 +26,8 @@
 #include <stdio.h>
 
 #include "crack_speed.h"
+#include "series.h"
 #include "sim.h"
-
-typedef struct {
-    int n, cap;
-    double *t, *saw_x, *front_x, *sxx_max, *sxx_max_x, *sxx_beam;
-} Series;
 
 typedef struct Insitu {
     int any;                /* at least one analysis named */
@@ -48,11 +44,12 @@ typedef struct Insitu {
     double t_attached, saw_attached, t_onset, a_c;
     /* stress */
     double *sxx, *syy, *sxy;
-    Series ser;
-    MarkerTracks *tracks;   /* the markers as written to markers.csv */
+    Series ser;             /* analysis.csv, streamed, and what the results need of it */
 } Insitu;
 
-void insitu_init(Insitu *a, const Sim *s, MarkerTracks *tracks);
+void insitu_init(Insitu *a, const Sim *s);
+/* Stream the analysis series to DIR/analysis.csv (a run; a trial keeps none). */
+void insitu_open(Insitu *a, const char *dir);
 void insitu_free(Insitu *a);
 /* Every thread of the team calls it at analysis steps (Love stress is a
  * work-shared loop, the rest runs in one thread). */
@@ -60,7 +57,8 @@ void insitu_sample(Insitu *a, const Sim *s);
 /* sigma_xx map at a snapshot time (stress analysis), DIR/stress_T.csv, from
  * the stresses of the last sample (the run samples at every snapshot step). */
 void insitu_stress_map(Insitu *a, const Sim *s, const char *dir, double t_snap);
-/* Results: CSV files in dir, and the members of summary.json's "analysis"
+/* Results: CSV files in dir (the crack analysis reads DIR/markers.csv,
+ * which must be complete), and the members of summary.json's "analysis"
  * object added to json (jsonio.h: one jo_num(json, "key", value) per key). */
 void insitu_finish(Insitu *a, const Sim *s, const char *dir, json_t *json);
 

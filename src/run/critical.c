@@ -26,7 +26,7 @@ static int trial_after_step(Sim *s, void *ctx)
     const TrialHook *h = ctx;
     const Series *r = &h->ana->ser;
     if (r->n == 0) return 0;
-    const double front = r->front_x[r->n - 1];
+    const double front = r->front_last;
     return front > h->cut + h->lead || front >= h->L - 1e-9;
 }
 
@@ -47,12 +47,12 @@ int critical_trial(const Params *p, double cut, double *front, double *ac_inrun)
     }
     run_settle(&s);
     static Insitu ana;
-    insitu_init(&ana, &s, NULL);
+    insitu_init(&ana, &s);
     TrialHook h = {&ana, cut, 3.0 * p->analysis_onset_gap, s.column_length};
     RunHooks hooks = {NULL, trial_after_step, &h};
     const double t_saw = (cut - p->saw_start_x) / p->saw_speed;
     run_until(&s, t_saw + s.column_length / CRIT_SPEED_MIN + 0.05, &ana, &hooks);
-    *front = ana.ser.n ? ana.ser.front_x[ana.ser.n - 1] : 0.0;
+    *front = ana.ser.front_last;
     *ac_inrun = ana.a_c;
     const int propagates = *front > cut + h.lead || *front >= s.column_length - 1e-9;
     insitu_free(&ana);

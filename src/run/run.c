@@ -146,7 +146,6 @@ void run_settle(Sim *s)
 typedef struct {
     AtomicFile ts, mk;
     Markers markers;
-    MarkerTracks tracks;    /* markers.csv as written, for the crack analysis */
     Insitu ana;
     VtkSchedule vtk;
     int next_snap;
@@ -178,7 +177,7 @@ static void write_outputs_due(Sim *s, Streams *st, const char *dir)
     char name[64];
     if (s->t + eps >= st->next_out) {
         timeseries_row(s, st->ts.f);
-        markers_write(&st->markers, s, st->mk.f, &st->tracks);
+        markers_write(&st->markers, s, st->mk.f, NULL); /* streamed: the analysis reads the file back */
         st->next_out += s->p.output_interval;
     }
     const TimeList *sn = &s->p.output_snapshot_times;
@@ -226,14 +225,6 @@ static void on_signal(int sig)
     run_interrupted = 1;
 }
 
-/* WL front at time t from the analysis series (NAN without it). */
-static double front_at(const Insitu *a, double t)
-{
-    double x = NAN;
-    for (int k = 0; k < a->ser.n && a->ser.t[k] <= t + 1e-12; k++) x = a->ser.front_x[k];
-    return x;
-}
-
 static void draw_plots(const Sim *s, const Streams *st, const char *dir)
 {
     char vars[4096], one[256];
@@ -252,7 +243,7 @@ static void draw_plots(const Sim *s, const Streams *st, const char *dir)
     }
     if (st->ana.crack) plot_run(dir, "", "figA1_speed.gp");
     for (int k = 0; st->ana.stress && k < sn->n; k++) {
-        const double xt = front_at(&st->ana, sn->t[k]);
+        const double xt = series_front_at(&st->ana.ser, sn->t[k]);
         snprintf(vars, sizeof vars, "file='stress_%.3f.csv'; t=%.3f; xtip=%.4f", sn->t[k], sn->t[k], isfinite(xt) ? xt : NAN);
         if (!isfinite(xt)) snprintf(vars, sizeof vars, "file='stress_%.3f.csv'; t=%.3f", sn->t[k], sn->t[k]);
         plot_run(dir, vars, "fig14_stress.gp");
@@ -319,8 +310,8 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
     static Streams st;
     memset(&st, 0, sizeof st);
     markers_init(&st.markers, s);
-    tracks_init(&st.tracks);
-    insitu_init(&st.ana, s, &st.tracks);
+    insitu_init(&st.ana, s);
+    insitu_open(&st.ana, dir);
     timeseries_header(atomic_open(&st.ts, dir, "timeseries.csv"));
     markers_write_header(atomic_open(&st.mk, dir, "markers.csv"));
     const double t_end = s->p.run_t_end;
@@ -339,7 +330,6 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
     json_decref(analysis);
     if (s->p.output_plots && !run_interrupted) draw_plots(s, &st, dir);
     markers_free(&st.markers);
-    tracks_free(&st.tracks);
     insitu_free(&st.ana);
     if (run_interrupted) fprintf(stderr, "pst: INTERRUPTED at t = %.4f s: outputs are complete up to that time\n", s->t);
     fprintf(stderr, "pst: %s %d grains, %d bonds (%d broken), %ld steps of %.3g s, %.1f s wall -> %s\n",
