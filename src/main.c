@@ -17,6 +17,7 @@
 #include "advise.h"
 #include "atomic.h"
 #include "calibrate.h"
+#include "checkpoint.h"
 #include "cli.h"
 #include "crack_speed.h"
 #include "critical.h"
@@ -31,6 +32,8 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: pst run SCENE.ini [--out DIR] [--threads N] [--set section.key=value]... [--quiet]\n"
+            "               [--checkpoint-every T]   a checkpoint every T s of simulated time, and on Ctrl-C\n"
+            "       pst resume DIR [--threads N] [--quiet] [--checkpoint-every T]   continue an interrupted run\n"
             "       pst calibrate slab SCENE.ini [--out DIR] [--set ...]...\n"
             "       pst calibrate weak-layer SCENE.ini [--out DIR] [--triangles N] [--set ...]...\n"
             "       pst speed MARKERS.csv [--json] [--thresholds S1,S2,...]\n"
@@ -322,8 +325,42 @@ static int cmd_run(int argc, char **argv)
         fprintf(stderr, "pst: error: cannot create output directory '%s'\n", out);
         return DEM_EXIT_RUNTIME;
     }
-    RunOptions opt = {cli.scene, out, !cli.quiet && isatty(2)};
+    RunOptions opt = {cli.scene, out, !cli.quiet && isatty(2), cli.checkpoint_every};
     int status = run_pst(&sim, &tr, &opt);
+    sim_free(&sim);
+    return status;
+}
+
+/* pst resume DIR [--threads N] [--quiet] [--checkpoint-every T]: the run of
+ * DIR/checkpoint.bin continued (checkpoint.h); its parameters are the run's own. */
+static int cmd_resume(int argc, char **argv)
+{
+    Cli cli;
+    char err[4200];
+    if (parse_cli(argc, argv, 2, &cli, err, sizeof err)) {
+        if (strstr(err, "needs a scene file")) snprintf(err, sizeof err, "pst resume needs a run directory (see pst --help)");
+        return bad_input(err);
+    }
+    if (cli.n_sets || cli.out) return bad_input("pst resume takes the run's own parameters and directory: no --set, no --out");
+    const char *dir = cli.scene;
+    static Sim sim;
+    static RunStreams st;
+    Checkpoint ck;
+    if (checkpoint_load(dir, &ck, err, sizeof err) || checkpoint_params(&ck, &sim.p, err, sizeof err)) {
+        checkpoint_free(&ck);
+        return bad_input(err);
+    }
+    int threads = cli.threads > 0 ? cli.threads : sim.p.run_threads;
+#ifdef _OPENMP
+    if (threads > 0) omp_set_num_threads(threads);
+#endif
+    TimestepReport tr;
+    const int bad = run_prepare(&sim, &tr, err, sizeof err) || checkpoint_restore(&ck, &sim, &st, dir, err, sizeof err);
+    checkpoint_free(&ck);
+    if (bad) return bad_input(err);
+    fprintf(stderr, "pst: resuming %s at t = %.6f s (step %ld)\n", dir, sim.t, sim.step);
+    RunOptions opt = {st.scene, dir, !cli.quiet && isatty(2), cli.checkpoint_every};
+    const int status = run_resume(&sim, &tr, &opt, &st);
     sim_free(&sim);
     return status;
 }
@@ -357,6 +394,7 @@ int main(int argc, char **argv)
         return 0;
     }
     if (!strcmp(argv[1], "run")) return cmd_run(argc, argv);
+    if (!strcmp(argv[1], "resume")) return cmd_resume(argc, argv);
     if (!strcmp(argv[1], "calibrate")) {
         if (argc > 2 && !strcmp(argv[2], "critical-length")) return cmd_critical(argc, argv, 1);
         return cmd_calibrate(argc, argv);

@@ -13,7 +13,10 @@
 #      the same particle-step count in every run (t_end = BENCH_SLAB_T x 10 m / L);
 #   3. memory: peak resident set size per grain (all grains, fixed included);
 #   4. the default PST (1 and 2 threads, slab fracture named or not, no saw,
-#      analyses every 1/10/100 steps or none) and a long column.
+#      analyses every 1/10/100 steps or none) and a long column;
+#   5. flat memory: peak RSS per grain of the default PST at L = 10 m with
+#      t_end = 0.6 s and 6 s (every output row streams to disk; target: within
+#      10 %), at run.dt_factor BENCH_MEM_DT_FACTOR.
 # Scenes under 4000 mobile grains run on one thread whatever --threads says
 # (README "Threads"): the "used" column is the team size the run reports.
 # Timings are distorted by anything else running: the load average is printed
@@ -30,7 +33,8 @@
 #                  the scene's own)
 #   BENCH_SLAB_T   simulated time of the slab_500x20 runs at L = 10 m (0.2 s)
 #   BENCH_REPEAT   runs per row, the fastest kept (1; use 3 on a noisy machine)
-#   BENCH_TABLES   which tables to run, e.g. "1 2 3" (all: "1 2 3 4")
+#   BENCH_TABLES   which tables to run, e.g. "1 2 3" (all: "1 2 3 4 5")
+#   BENCH_MEM_DT_FACTOR  run.dt_factor of table 5 (0.5: about 2.5 min for the 6 s run)
 #   BENCH_RSS      auto | time (/usr/bin/time -f %M) | proc (poll VmHWM) | off
 set -u
 cd "$(dirname "$0")/.." || exit 1
@@ -39,7 +43,8 @@ T_END=${BENCH_T_END:-0.3}
 DT_FACTOR=${BENCH_DT_FACTOR-0.5}
 SLAB_T=${BENCH_SLAB_T:-0.2}
 REPEAT=${BENCH_REPEAT:-1}
-TABLES=${BENCH_TABLES:-1 2 3 4}
+TABLES=${BENCH_TABLES:-1 2 3 4 5}
+MEM_DT_FACTOR=${BENCH_MEM_DT_FACTOR:-0.5}
 RSS=${BENCH_RSS:-auto}
 SLAB=params/bench/slab_500x20.ini
 DEFAULT=params/pst_default.ini
@@ -281,6 +286,31 @@ if want 4; then
     d1="$OUT/long column (L=10 m, D=0.5 m)-1"; d2="$OUT/long column (L=10 m, D=0.5 m)-2"
     ok "$d1" && ok "$d2" && awk -v a="$(pps "$d1")" -v b="$(pps "$d2")" \
         'BEGIN { if (a > 0) printf "2-thread speed-up on the long column: %.2f\n", b / a }'
+fi
+
+# ---- 5. flat memory -------------------------------------------------------------
+if want 5; then
+    echo
+    if [ "$RSS" = off ]; then
+        echo "== 5. flat memory: skipped (no peak RSS measurement)"
+    else
+        echo "== 5. flat memory: default PST at L = 10 m, peak RSS per grain against simulated time" \
+            "(1 thread, run.dt_factor = $MEM_DT_FACTOR; outputs stream to disk)"
+        printf '%8s %8s %9s %10s %12s %10s\n' t_end_s grains steps peak_kB bytes/grain vs_0.6s
+        ref=
+        for te in 0.6 6; do
+            d="$OUT/flat-t$te"
+            bench_run "$d" "$DEFAULT" 1 --set geometry.column_length=10 --set run.t_end="$te" \
+                --set run.dt_factor="$MEM_DT_FACTOR" || continue
+            n=$(field "$d" particles); kb=$(cat "$d/rss_kb" 2>/dev/null)
+            [ -n "$kb" ] || continue
+            bpg=$(awk -v k="$kb" -v n="$n" 'BEGIN { printf "%.0f", 1024 * k / n }')
+            [ -n "$ref" ] || ref=$bpg
+            printf '%8s %8s %9s %10s %12s %10s\n' "$te" "$n" "$(field "$d" steps)" "$kb" "$bpg" \
+                "$(awk -v a="$bpg" -v b="$ref" 'BEGIN { printf "%.3f", a / b }')"
+        done
+        echo "   target: the 6 s run within 10 % of the 0.6 s run (vs_0.6s <= 1.10)"
+    fi
 fi
 
 echo

@@ -12,6 +12,8 @@ FILE *atomic_open(AtomicFile *a, const char *dir, const char *name)
 {
     snprintf(a->path, sizeof a->path, "%s/%s", dir, name);
     snprintf(a->tmp, sizeof a->tmp, "%s/.%s.tmp", dir, name);
+    a->hash = 0xcbf29ce484222325ULL; /* FNV-1a 64 offset basis: nothing hashed yet */
+    a->hashed = 0;
     a->f = fopen(a->tmp, "w");
     if (!a->f) dem_fatal("cannot write '%s': %s", a->tmp, strerror(errno));
     return a->f;

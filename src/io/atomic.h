@@ -9,9 +9,13 @@
 
 #include <stdio.h>
 
+#include <stdint.h>
+
 typedef struct {
     FILE *f;
     char tmp[4096], path[4096];
+    uint64_t hash;          /* FNV-1a 64 of the first `hashed` bytes written (kept by checkpoints) */
+    long hashed;
 } AtomicFile;
 
 /* Open DIR/NAME for writing through a temporary; exits with a message on failure. */

@@ -180,6 +180,8 @@ static void ensure_capacity(Contacts *c, int n_pairs, int n_grains)
     for (int k = 0; k < 7; k++) *dv[k] = dem_realloc(*dv[k], (size_t)c->cap * sizeof(double));
 }
 
+void contacts_reserve(Contacts *c, int n_pairs, int n_grains) { ensure_capacity(c, n_pairs, n_grains); }
+
 /* History of pair (i, j): from the old list (two sorted lists merged by j),
  * else from a freshly broken bond, else zero. */
 static void fill_pairs_of(Sim *s, int i)

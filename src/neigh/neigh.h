@@ -20,6 +20,8 @@ void cells_bin(Cells *c, const Grains *g);
 int cells_index(const Cells *c, double x, double y);
 
 void contacts_free(Contacts *c);
+/* Room for n_pairs pairs and the per-grain index (a restored checkpoint fills them). */
+void contacts_reserve(Contacts *c, int n_pairs, int n_grains);
 /* Rebuild the potential-contact list (cells binned first). */
 void neigh_rebuild(Sim *s);
 /* Stage: rebuild if needed (displacement > skin/2 or a bond broke). */

@@ -14,6 +14,7 @@
 #include "atomic.h"
 #include "clock.h"
 #include "bond.h"
+#include "checkpoint.h"
 #include "contact.h"
 #include "energy.h"
 #include "grains.h"
@@ -142,16 +143,6 @@ void run_settle(Sim *s)
     energy_begin(s);
 }
 
-/* Files streamed during the run, committed together at the end. */
-typedef struct {
-    AtomicFile ts, mk;
-    Markers markers;
-    Insitu ana;
-    VtkSchedule vtk;
-    int next_snap;
-    double next_out;
-} Streams;
-
 static void timeseries_header(FILE *f)
 {
     fprintf(f, "t_s,saw_x_m,kinetic_j,bond_elastic_j,contact_elastic_j,gravity_potential_j,"
@@ -171,7 +162,7 @@ static void timeseries_row(const Sim *s, FILE *f)
     }
 }
 
-static void write_outputs_due(Sim *s, Streams *st, const char *dir)
+static void write_outputs_due(Sim *s, RunStreams *st, const char *dir)
 {
     const double eps = 0.5 * s->dt;
     char name[64];
@@ -193,14 +184,14 @@ static void write_outputs_due(Sim *s, Streams *st, const char *dir)
     }
 }
 
-static int snapshot_due(const Sim *s, const Streams *st)
+static int snapshot_due(const Sim *s, const RunStreams *st)
 {
     const TimeList *sn = &s->p.output_snapshot_times;
     return st->next_snap < sn->n && s->t + 0.5 * s->dt >= sn->t[st->next_snap];
 }
 
 /* The analyses' results: summary.json's "analysis" object. */
-static json_t *analysis_results(Streams *st, const Sim *s, const char *dir)
+static json_t *analysis_results(RunStreams *st, const Sim *s, const char *dir)
 {
     json_t *o = jo_object();
     if (st->ana.any) insitu_finish(&st->ana, s, dir, o);
@@ -225,7 +216,7 @@ static void on_signal(int sig)
     run_interrupted = 1;
 }
 
-static void draw_plots(const Sim *s, const Streams *st, const char *dir)
+static void draw_plots(const Sim *s, const RunStreams *st, const char *dir)
 {
     char vars[4096], one[256];
     plot_run(dir, "", "fig8_markers.gp");
@@ -275,12 +266,14 @@ void run_until(Sim *s, double t_end, Insitu *ana, const RunHooks *h)
     }
 }
 
-/* The PST run's hooks: outputs, snapshots, progress. */
+/* The PST run's hooks: outputs, snapshots, checkpoints, progress. */
 typedef struct {
-    Streams *st;
+    RunStreams *st;
     const char *dir;
     const RunOptions *opt;
     double wall0, last_bar, t_end;
+    double seg0;            /* wall clock since which st->wall_before does not count */
+    int checkpoint_failed;
 } PstHook;
 
 static int pst_sample_now(const Sim *s, void *ctx) { return snapshot_due(s, ((PstHook *)ctx)->st); }
@@ -288,14 +281,76 @@ static int pst_sample_now(const Sim *s, void *ctx) { return snapshot_due(s, ((Ps
 static int pst_after_step(Sim *s, void *ctx)
 {
     PstHook *h = ctx;
+    RunStreams *st = h->st;
     double t0 = wall_clock();
-    write_outputs_due(s, h->st, h->dir);
+    write_outputs_due(s, st, h->dir);
+    if (st->checkpoint_every > 0.0 && s->t + 0.5 * s->dt >= st->next_checkpoint) {
+        /* the next one first: a run resumed from this checkpoint goes on from there */
+        while (st->next_checkpoint <= s->t + 0.5 * s->dt) st->next_checkpoint += st->checkpoint_every;
+        st->wall_before += wall_clock() - h->seg0;
+        h->seg0 = wall_clock();
+        h->checkpoint_failed |= checkpoint_write(h->dir, s, st) != 0;
+    }
     s->timer[T_OUTPUT] += wall_clock() - t0;
     if (h->opt->progress && wall_clock() - h->last_bar > 0.25) {
         progress_bar(s, h->t_end, h->wall0, 0);
         h->last_bar = wall_clock();
     }
     return 0;
+}
+
+void run_streams_init(Sim *s, RunStreams *st)
+{
+    markers_init(&st->markers, s);
+    insitu_init(&st->ana, s);
+}
+
+void run_streams_free(RunStreams *st)
+{
+    markers_free(&st->markers);
+    insitu_free(&st->ana);
+}
+
+/* From the current state to t_end, then every output committed; the exit status. */
+static int run_to_end(Sim *s, const TimestepReport *tr, const RunOptions *opt, RunStreams *st)
+{
+    const char *dir = opt->out_dir;
+    const double t_end = s->p.run_t_end;
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
+    PstHook hk = {st, dir, opt, wall_clock(), 0.0, t_end, wall_clock(), 0};
+    RunHooks hooks = {pst_sample_now, pst_after_step, &hk};
+    run_until(s, t_end, &st->ana, &hooks);
+    if (opt->progress) progress_bar(s, t_end, hk.wall0, 1);
+    const double wall = st->wall_before + wall_clock() - hk.seg0;
+    /* interrupted: a checkpoint at the stop, so that nothing is lost */
+    if (run_interrupted && st->checkpoint_every > 0.0) {
+        st->wall_before = wall;
+        hk.checkpoint_failed |= checkpoint_write(dir, s, st) != 0;
+    }
+    int ok = atomic_commit(&st->ts) == 0;
+    ok &= atomic_commit(&st->mk) == 0;
+    json_t *analysis = analysis_results(st, s, dir);
+    RunRecord rec = {st->scene, wall, st->settle_wall, s->step - st->step0, run_interrupted, analysis};
+    ok &= record_write_breaks(s, dir) == 0;
+    ok &= record_write_summary(s, tr, &rec, dir) == 0;
+    vtk_write_collections(&s->p, dir, s->t, 0.5 * s->dt);
+    json_decref(analysis);
+    if (s->p.output_plots && !run_interrupted) draw_plots(s, st, dir);
+    run_streams_free(st);
+    if (!run_interrupted && st->checkpoint_every > 0.0) { /* done: nothing to resume */
+        char path[4200];
+        snprintf(path, sizeof path, "%s/%s", dir, CHECKPOINT_FILE);
+        unlink(path);
+    }
+    if (run_interrupted)
+        fprintf(stderr, "pst: INTERRUPTED at t = %.4f s: outputs are complete up to that time%s\n", s->t,
+                st->checkpoint_every > 0.0 ? "; pst resume DIR continues the run" : "");
+    fprintf(stderr, "pst: %s %d grains, %d bonds (%d broken), %ld steps of %.3g s, %.1f s wall -> %s\n",
+            run_interrupted ? "stopped:" : "done:", s->g.n, s->b.n,
+            s->b.n_broken[BOND_SLAB] + bonds_broken_weak_layer(&s->b), s->step - st->step0, s->dt, rec.wall_time_s, dir);
+    if (run_interrupted) return 130;
+    return ok && !hk.checkpoint_failed ? 0 : 3;
 }
 
 int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
@@ -305,36 +360,27 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
     signal(SIGTERM, on_signal);
     double wall0 = wall_clock();
     run_settle(s);
-    double wall_settle = wall_clock() - wall0;
-    long step0 = s->step;
-    static Streams st;
+    static RunStreams st;
     memset(&st, 0, sizeof st);
-    markers_init(&st.markers, s);
-    insitu_init(&st.ana, s);
+    st.settle_wall = wall_clock() - wall0;
+    st.step0 = s->step;
+    st.checkpoint_every = opt->checkpoint_every;
+    st.next_checkpoint = opt->checkpoint_every;
+    snprintf(st.scene, sizeof st.scene, "%s", opt->scene_path ? opt->scene_path : "");
+    run_streams_init(s, &st);
     insitu_open(&st.ana, dir);
     timeseries_header(atomic_open(&st.ts, dir, "timeseries.csv"));
     markers_write_header(atomic_open(&st.mk, dir, "markers.csv"));
-    const double t_end = s->p.run_t_end;
     write_outputs_due(s, &st, dir);
-    PstHook hk = {&st, dir, opt, wall0, 0.0, t_end};
-    RunHooks hooks = {pst_sample_now, pst_after_step, &hk};
-    run_until(s, t_end, &st.ana, &hooks);
-    if (opt->progress) progress_bar(s, t_end, wall0, 1);
-    int ok = atomic_commit(&st.ts) == 0;
-    ok &= atomic_commit(&st.mk) == 0;
-    json_t *analysis = analysis_results(&st, s, dir);
-    RunRecord rec = {opt->scene_path, wall_clock() - wall0, wall_settle, s->step - step0, run_interrupted, analysis};
-    ok &= record_write_breaks(s, dir) == 0;
-    ok &= record_write_summary(s, tr, &rec, dir) == 0;
-    vtk_write_collections(&s->p, dir, s->t, 0.5 * s->dt);
-    json_decref(analysis);
-    if (s->p.output_plots && !run_interrupted) draw_plots(s, &st, dir);
-    markers_free(&st.markers);
-    insitu_free(&st.ana);
-    if (run_interrupted) fprintf(stderr, "pst: INTERRUPTED at t = %.4f s: outputs are complete up to that time\n", s->t);
-    fprintf(stderr, "pst: %s %d grains, %d bonds (%d broken), %ld steps of %.3g s, %.1f s wall -> %s\n",
-            run_interrupted ? "stopped:" : "done:", s->g.n, s->b.n,
-            s->b.n_broken[BOND_SLAB] + bonds_broken_weak_layer(&s->b), s->step - step0, s->dt, rec.wall_time_s, dir);
-    if (run_interrupted) return 130;
-    return ok ? 0 : 3;
+    st.wall_before = wall_clock() - wall0;
+    return run_to_end(s, tr, opt, &st);
+}
+
+int run_resume(Sim *s, const TimestepReport *tr, const RunOptions *opt, RunStreams *st)
+{
+    if (opt->checkpoint_every > 0.0) {
+        st->checkpoint_every = opt->checkpoint_every;
+        st->next_checkpoint = s->t + opt->checkpoint_every;
+    }
+    return run_to_end(s, tr, opt, st);
 }

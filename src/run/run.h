@@ -9,14 +9,41 @@
 #ifndef SNOWDEM_RUN_H
 #define SNOWDEM_RUN_H
 
+#include "atomic.h"
+#include "insitu.h"
+#include "markers.h"
 #include "sim.h"
 #include "timestep.h"
+#include "vtk.h"
 
 typedef struct {
     const char *scene_path;
     const char *out_dir;
     int progress;           /* 1: progress bar on stderr */
+    double checkpoint_every; /* s of simulated time between checkpoints (checkpoint.h); 0: none */
 } RunOptions;
+
+/* A run's output state: the files streamed during the run (committed
+ * together at the end), what is due next, and the run's bookkeeping; all of
+ * it goes into a checkpoint (checkpoint.h). */
+typedef struct {
+    AtomicFile ts, mk;      /* timeseries.csv, markers.csv */
+    Markers markers;
+    Insitu ana;
+    VtkSchedule vtk;
+    int next_snap;          /* index of the next output.snapshot_times entry */
+    double next_out;        /* time of the next timeseries/markers row (s) */
+    long step0;             /* step at t = 0, the end of the settling */
+    double settle_wall;     /* wall time of the settling (s) */
+    double wall_before;     /* wall time of the run before its last resume (s) */
+    double checkpoint_every; /* s; 0: no checkpoints */
+    double next_checkpoint; /* simulated time of the next checkpoint (s) */
+    char scene[1024];       /* the scene's path, for the record */
+} RunStreams;
+
+/* Markers and analyses of a settled scene (no files opened). */
+void run_streams_init(Sim *s, RunStreams *st);
+void run_streams_free(RunStreams *st);
 
 /* Build the scene and compute the time step; returns 0 or writes a message
  * to err and returns nonzero (bad input: nothing is written). */
@@ -27,6 +54,9 @@ int run_team_size(const Sim *s);
 void run_settle(Sim *s);
 /* The whole run with outputs in opt->out_dir.  Returns the exit status. */
 int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt);
+/* The rest of a run restored from a checkpoint (checkpoint_restore filled s
+ * and st); opt->checkpoint_every > 0 replaces the saved interval. */
+int run_resume(Sim *s, const TimestepReport *tr, const RunOptions *opt, RunStreams *st);
 
 /* Hooks of run_until: sample_now (read-only, evaluated by every thread on
  * shared state, so all decide alike) asks for an analysis sample at this

@@ -1,0 +1,555 @@
+/* checkpoint.c -- see checkpoint.h.
+ *
+ * Every struct of the state has one table below: each member is saved
+ * (CK_VAL: its bytes; CK_ARR: the array it points to, with a count; CK_SUB:
+ * a nested struct with its own table; CK_FILE: a streamed file's length and
+ * hash), checked (CK_SAME: built again from the parameters and compared), or
+ * rebuilt (CK_NOT, with what rebuilds it).  A member added to a struct and
+ * not to its table fails tests/test_checkpoint.c's layout test; a member
+ * listed but handled wrongly fails its resume-equals-uninterrupted tests.
+ * CK_CALL entries run at their place when restoring (reserving the capacity
+ * of grown arrays before they are read, rebuilding derived lists after).
+ * Tables list counts before the arrays they size: restoring goes in order.
+ */
+#include "checkpoint.h"
+
+#include <errno.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "error.h"
+#include "grains.h"
+#include "neigh.h"
+#include "step.h"
+
+#define CK_MAGIC "snowdem checkpt\n" /* 16 bytes */
+#define CK_VERSION 1u
+#define FNV_OFFSET 0xcbf29ce484222325ULL
+
+enum { CK_VALUE, CK_SAME_VALUE, CK_ARRAY, CK_STRUCT, CK_STREAM, CK_REBUILT, CK_HOOK };
+
+typedef struct CkTable CkTable;
+typedef long (*CkCount)(const void *owner, const Sim *s);
+typedef void (*CkHook)(void *owner, Sim *s);
+
+typedef struct {
+    const char *name;
+    size_t off, size;
+    int kind;
+    size_t elem;            /* CK_ARRAY: element size */
+    CkCount count;          /* CK_ARRAY: element count */
+    const CkTable *sub;     /* CK_STRUCT */
+    CkHook hook;            /* CK_HOOK */
+    const char *why;        /* CK_REBUILT: what rebuilds it */
+} CkField;
+
+struct CkTable {
+    const char *name;
+    size_t size;
+    const CkField *f;
+    int n;
+};
+
+#define MSIZE(S, m) sizeof(((S *)0)->m)
+#define CK_VAL(S, m) { #m, offsetof(S, m), MSIZE(S, m), CK_VALUE, 0, NULL, NULL, NULL, NULL }
+#define CK_SAME(S, m) { #m, offsetof(S, m), MSIZE(S, m), CK_SAME_VALUE, 0, NULL, NULL, NULL, NULL }
+#define CK_ARR(S, m, cnt) { #m, offsetof(S, m), MSIZE(S, m), CK_ARRAY, sizeof(*((S *)0)->m), cnt, NULL, NULL, NULL }
+#define CK_SUB(S, m, tab) { #m, offsetof(S, m), MSIZE(S, m), CK_STRUCT, 0, NULL, &tab, NULL, NULL }
+#define CK_FILE(S, m) { #m, offsetof(S, m), MSIZE(S, m), CK_STREAM, 0, NULL, NULL, NULL, NULL }
+#define CK_NOT(S, m, why) { #m, offsetof(S, m), MSIZE(S, m), CK_REBUILT, 0, NULL, NULL, NULL, why }
+#define CK_CALL(fn) { #fn, 0, 0, CK_HOOK, 0, NULL, NULL, fn, NULL }
+#define CK_TABLE(S, fields) { #S, sizeof(S), fields, (int)(sizeof fields / sizeof fields[0]) }
+
+/* ---- counts and hooks --------------------------------------------------------- */
+
+static long n_grains(const void *o, const Sim *s) { (void)o; return s->g.n; }
+static long n_grains_plus1(const void *o, const Sim *s) { (void)o; return s->g.n + 1L; }
+static long n_bonds(const void *o, const Sim *s) { (void)s; return ((const Bonds *)o)->n; }
+static long n_breaks(const void *o, const Sim *s) { (void)s; return ((const Bonds *)o)->n_log; }
+static long n_contacts(const void *o, const Sim *s) { (void)s; return ((const Contacts *)o)->n; }
+static long n_cuts(const void *o, const Sim *s) { (void)s; return ((const Saw *)o)->n_cut; }
+static long n_blade(const void *o, const Sim *s) { return ((const Saw *)o)->ft ? s->g.n : 0; }
+static long n_forms(const void *o, const Sim *s) { (void)s; return ((const Insitu *)o)->n_tri; }
+static long n_stress(const void *o, const Sim *s) { return ((const Insitu *)o)->sxx ? s->g.n : 0; }
+static long n_points(const void *o, const Sim *s) { (void)s; return ((const Points *)o)->n; }
+
+static void reserve_contacts(void *o, Sim *s) { contacts_reserve(o, ((Contacts *)o)->n, s->g.n); }
+static void rebuild_contact_incidence(void *o, Sim *s)
+{
+    Contacts *c = o;
+    incidence_build(&c->inc, s->g.n, c->n, c->i, c->j);
+}
+static void reserve_breaks(void *o, Sim *s)
+{
+    (void)s;
+    Bonds *b = o;
+    if (b->n_log <= b->cap_log) return;
+    b->cap_log = b->n_log;
+    b->log = dem_realloc(b->log, (size_t)b->cap_log * sizeof *b->log);
+}
+static void reserve_points(void *o, Sim *s)
+{
+    (void)s;
+    Points *p = o;
+    if (p->n <= p->cap) return;
+    p->cap = p->n;
+    p->t = dem_realloc(p->t, (size_t)p->cap * sizeof *p->t);
+    p->x = dem_realloc(p->x, (size_t)p->cap * sizeof *p->x);
+}
+
+/* ---- the tables ------------------------------------------------------------------ */
+
+static const CkField GRAINS_F[] = {
+    CK_SAME(Grains, n), CK_SAME(Grains, n_mobile),
+    CK_ARR(Grains, x, n_grains), CK_ARR(Grains, y, n_grains), CK_ARR(Grains, vx, n_grains),
+    CK_ARR(Grains, vy, n_grains), CK_ARR(Grains, th, n_grains), CK_ARR(Grains, om, n_grains),
+    CK_ARR(Grains, fx, n_grains), CK_ARR(Grains, fy, n_grains), CK_ARR(Grains, tq, n_grains),
+    CK_ARR(Grains, r, n_grains), CK_ARR(Grains, m, n_grains), CK_ARR(Grains, inv_m, n_grains),
+    CK_ARR(Grains, moi, n_grains), CK_ARR(Grains, inv_moi, n_grains), CK_ARR(Grains, x_ref, n_grains),
+    CK_ARR(Grains, y_ref, n_grains), CK_ARR(Grains, x_build, n_grains), CK_ARR(Grains, y_build, n_grains),
+    CK_ARR(Grains, layer, n_grains),
+};
+static const CkTable GRAINS_T = CK_TABLE(Grains, GRAINS_F);
+
+static const CkField BONDS_F[] = {
+    CK_SAME(Bonds, n), CK_SAME(Bonds, n_stable),
+    CK_ARR(Bonds, i, n_bonds), CK_ARR(Bonds, j, n_bonds), CK_ARR(Bonds, kind, n_bonds),
+    CK_ARR(Bonds, intact, n_bonds), CK_ARR(Bonds, mode, n_bonds), CK_ARR(Bonds, flag, n_bonds),
+    CK_ARR(Bonds, handover, n_bonds), CK_ARR(Bonds, L0, n_bonds), CK_ARR(Bonds, fn, n_bonds),
+    CK_ARR(Bonds, fs, n_bonds), CK_ARR(Bonds, mom, n_bonds), CK_ARR(Bonds, cfs, n_bonds),
+    CK_ARR(Bonds, t_break, n_bonds), CK_ARR(Bonds, diss, n_bonds), CK_ARR(Bonds, fdp, n_bonds),
+    CK_ARR(Bonds, px, n_bonds), CK_ARR(Bonds, py, n_bonds), CK_ARR(Bonds, ti, n_bonds), CK_ARR(Bonds, tj, n_bonds),
+    CK_NOT(Bonds, inc, "bonds_finalize at the scene build (the bond topology never changes)"),
+    CK_VAL(Bonds, kp), CK_VAL(Bonds, n_broken), CK_VAL(Bonds, n_log), CK_CALL(reserve_breaks),
+    CK_ARR(Bonds, log, n_breaks), CK_NOT(Bonds, cap_log, "reserve_breaks: this process's allocation"),
+};
+static const CkTable BONDS_T = CK_TABLE(Bonds, BONDS_F);
+
+static const CkField CONTACTS_F[] = {
+    CK_VAL(Contacts, n), CK_CALL(reserve_contacts), CK_NOT(Contacts, cap, "contacts_reserve: this process's allocation"),
+    CK_ARR(Contacts, i, n_contacts), CK_ARR(Contacts, j, n_contacts), CK_ARR(Contacts, ft, n_contacts),
+    CK_ARR(Contacts, px, n_contacts), CK_ARR(Contacts, py, n_contacts), CK_ARR(Contacts, ti, n_contacts),
+    CK_ARR(Contacts, tj, n_contacts), CK_ARR(Contacts, first, n_grains_plus1),
+    CK_ARR(Contacts, diss, n_contacts), CK_ARR(Contacts, fdp, n_contacts),
+    CK_NOT(Contacts, inc, "rebuild_contact_incidence, from i and j"), CK_CALL(rebuild_contact_incidence),
+    CK_NOT(Contacts, tmp, "scratch of a neighbour rebuild"), CK_NOT(Contacts, tmp_n, "scratch of a neighbour rebuild"),
+    CK_NOT(Contacts, tmp_cap, "scratch of a neighbour rebuild"),
+    CK_NOT(Contacts, old_first, "copied from the list at every neighbour rebuild"),
+    CK_NOT(Contacts, old_j, "copied from the list at every neighbour rebuild"),
+    CK_NOT(Contacts, old_ft, "copied from the list at every neighbour rebuild"),
+    CK_NOT(Contacts, old_cap, "copied from the list at every neighbour rebuild"),
+    CK_NOT(Contacts, old_fdp, "copied from the list at every neighbour rebuild"),
+};
+static const CkTable CONTACTS_T = CK_TABLE(Contacts, CONTACTS_F);
+
+static const CkField SAW_F[] = {
+    CK_SAME(Saw, mode), CK_VAL(Saw, x_tip), CK_VAL(Saw, x_stop), CK_VAL(Saw, speed), CK_VAL(Saw, y_lo),
+    CK_VAL(Saw, y_hi), CK_VAL(Saw, length), CK_ARR(Saw, ft, n_blade), CK_VAL(Saw, fx_total),
+    CK_VAL(Saw, fx_grains), CK_VAL(Saw, work), CK_VAL(Saw, diss), CK_VAL(Saw, elastic), CK_ARR(Saw, fdp, n_blade),
+    CK_SAME(Saw, n_cut), CK_VAL(Saw, next_cut), CK_ARR(Saw, cut_bond, n_cuts), CK_ARR(Saw, cut_x, n_cuts),
+};
+static const CkTable SAW_T = CK_TABLE(Saw, SAW_F);
+
+static const CkField SIM_F[] = {
+    CK_SAME(Sim, p), CK_SUB(Sim, g, GRAINS_T), CK_SUB(Sim, b, BONDS_T), CK_SUB(Sim, c, CONTACTS_T),
+    CK_NOT(Sim, cells, "binned at every neighbour rebuild"), CK_VAL(Sim, law), CK_SUB(Sim, saw, SAW_T),
+    CK_VAL(Sim, depth), CK_VAL(Sim, gx), CK_VAL(Sim, gy), CK_VAL(Sim, gx_full), CK_VAL(Sim, gy_full),
+    CK_VAL(Sim, dt), CK_VAL(Sim, dt_crit), CK_VAL(Sim, t), CK_VAL(Sim, step), CK_VAL(Sim, skin),
+    CK_VAL(Sim, local_damping), CK_VAL(Sim, need_rebuild), CK_VAL(Sim, n_rebuilds),
+    CK_NOT(Sim, threads, "run_prepare: the team size of this process"),
+    CK_VAL(Sim, slab_y0), CK_VAL(Sim, slab_y1), CK_VAL(Sim, wl_y0), CK_VAL(Sim, wl_y1), CK_VAL(Sim, x_min),
+    CK_VAL(Sim, x_max), CK_VAL(Sim, slab_thickness), CK_VAL(Sim, column_length), CK_VAL(Sim, porosity_slab),
+    CK_VAL(Sim, porosity_wl), CK_NOT(Sim, lattice, "the scene builder"),
+    CK_NOT(Sim, rig, "the virtual laboratory (a PST has no rigs)"), CK_NOT(Sim, n_rigs, "the virtual laboratory"),
+    CK_VAL(Sim, energy), CK_NOT(Sim, stage, "step_assemble (function pointers of this process)"),
+    CK_NOT(Sim, n_stages, "step_assemble"), CK_VAL(Sim, timer),
+};
+static const CkTable SIM_T = CK_TABLE(Sim, SIM_F);
+
+static const CkField POINTS_F[] = {
+    CK_VAL(Points, n), CK_CALL(reserve_points), CK_ARR(Points, t, n_points), CK_ARR(Points, x, n_points),
+    CK_NOT(Points, cap, "reserve_points: this process's allocation"),
+};
+static const CkTable POINTS_T = CK_TABLE(Points, POINTS_F);
+
+static const CkField SERIES_F[] = {
+    CK_FILE(Series, out), CK_VAL(Series, n), CK_VAL(Series, front_last), CK_SUB(Series, advances, POINTS_T),
+    CK_SUB(Series, fit, POINTS_T), CK_VAL(Series, sxx_best), CK_VAL(Series, sxx_best_x), CK_VAL(Series, sxx_best_t),
+    CK_VAL(Series, t_front_end),
+};
+static const CkTable SERIES_T = CK_TABLE(Series, SERIES_F);
+
+static const CkField INSITU_F[] = {
+    CK_SAME(Insitu, any), CK_SAME(Insitu, crack), CK_SAME(Insitu, stress), CK_SAME(Insitu, arrest),
+    CK_SAME(Insitu, beam), CK_SAME(Insitu, interval), CK_SAME(Insitu, onset_gap_m), CK_SAME(Insitu, n_tri),
+    CK_SAME(Insitu, pitch), CK_NOT(Insitu, bond_tri, "insitu_init, from the rest positions"),
+    CK_ARR(Insitu, tri_failed, n_forms), CK_VAL(Insitu, n_contig), CK_VAL(Insitu, log_seen),
+    CK_VAL(Insitu, onset_found), CK_VAL(Insitu, t_attached), CK_VAL(Insitu, saw_attached), CK_VAL(Insitu, t_onset),
+    CK_VAL(Insitu, a_c), CK_ARR(Insitu, sxx, n_stress), CK_ARR(Insitu, syy, n_stress), CK_ARR(Insitu, sxy, n_stress),
+    CK_SUB(Insitu, ser, SERIES_T),
+};
+static const CkTable INSITU_T = CK_TABLE(Insitu, INSITU_F);
+
+static const CkField STREAMS_F[] = {
+    CK_FILE(RunStreams, ts), CK_FILE(RunStreams, mk),
+    CK_NOT(RunStreams, markers, "markers_init, from the rest positions"), CK_SUB(RunStreams, ana, INSITU_T),
+    CK_VAL(RunStreams, vtk), CK_VAL(RunStreams, next_snap), CK_VAL(RunStreams, next_out), CK_VAL(RunStreams, step0),
+    CK_VAL(RunStreams, settle_wall), CK_VAL(RunStreams, wall_before), CK_VAL(RunStreams, checkpoint_every),
+    CK_VAL(RunStreams, next_checkpoint), CK_VAL(RunStreams, scene),
+};
+static const CkTable STREAMS_T = CK_TABLE(RunStreams, STREAMS_F);
+
+/* ---- the payload ------------------------------------------------------------------- */
+
+typedef struct {
+    unsigned char *d;
+    size_t n, cap;
+} Buf;
+
+static void buf_put(Buf *b, const void *p, size_t n)
+{
+    if (b->n + n > b->cap) {
+        b->cap = 2 * (b->n + n) + 4096;
+        b->d = dem_realloc(b->d, b->cap);
+    }
+    if (n) memcpy(b->d + b->n, p, n);
+    b->n += n;
+}
+
+static uint64_t fnv(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *c = p;
+    for (size_t k = 0; k < n; k++) {
+        h ^= c[k];
+        h *= 0x100000001b3ULL;
+    }
+    return h;
+}
+
+/* One record: name (prefix.member), size, bytes. */
+static void put_record(Buf *b, const char *name, const void *p, uint64_t size)
+{
+    const uint32_t len = (uint32_t)strlen(name);
+    buf_put(b, &len, sizeof len);
+    buf_put(b, name, len);
+    buf_put(b, &size, sizeof size);
+    buf_put(b, p, (size_t)size);
+}
+
+/* A streamed file: flushed, and hashed from where the last checkpoint stopped. */
+typedef struct {
+    int64_t offset;         /* -1: not open */
+    uint64_t hash;
+    char name[256];
+} StreamMark;
+
+static StreamMark stream_mark(AtomicFile *a)
+{
+    StreamMark m = { -1, 0, "" };
+    if (!a->f) return m;
+    fflush(a->f);
+    m.offset = ftell(a->f);
+    const char *slash = strrchr(a->path, '/');
+    snprintf(m.name, sizeof m.name, "%.255s", slash ? slash + 1 : a->path);
+    FILE *in = fopen(a->tmp, "rb");
+    unsigned char chunk[65536];
+    if (in && fseek(in, a->hashed, SEEK_SET) == 0) {
+        for (long left = m.offset - a->hashed; left > 0;) {
+            const size_t got = fread(chunk, 1, left < (long)sizeof chunk ? (size_t)left : sizeof chunk, in);
+            if (got == 0) break;
+            a->hash = fnv(a->hash, chunk, got);
+            a->hashed += (long)got;
+            left -= (long)got;
+        }
+    }
+    if (in) fclose(in);
+    m.hash = a->hash;
+    return m;
+}
+
+static void save_table(Buf *b, const CkTable *t, const char *prefix, const void *owner, const Sim *s)
+{
+    char name[256];
+    for (int k = 0; k < t->n; k++) {
+        const CkField *f = &t->f[k];
+        const unsigned char *m = (const unsigned char *)owner + f->off;
+        snprintf(name, sizeof name, "%s.%s", prefix, f->name);
+        switch (f->kind) {
+        case CK_VALUE:
+        case CK_SAME_VALUE: put_record(b, name, m, f->size); break;
+        case CK_ARRAY: {
+            const void *p = *(void *const *)m;
+            const long n = p ? f->count(owner, s) : 0;
+            put_record(b, name, p, (uint64_t)(n > 0 ? n : 0) * f->elem);
+        } break;
+        case CK_STRUCT: save_table(b, f->sub, name, m, s); break;
+        case CK_STREAM: {
+            const StreamMark sm = stream_mark((AtomicFile *)m);
+            put_record(b, name, &sm, sizeof sm);
+        } break;
+        default: break; /* rebuilt, or a restore-time call */
+        }
+    }
+}
+
+unsigned char *checkpoint_payload(const Sim *s, RunStreams *st, size_t *len)
+{
+    Buf b = { NULL, 0, 0 };
+    save_table(&b, &SIM_T, "sim", s, s);
+    save_table(&b, &STREAMS_T, "run", st, s);
+    *len = b.n;
+    return b.d;
+}
+
+/* ---- the file --------------------------------------------------------------------------- */
+
+typedef struct {
+    char magic[16];
+    uint32_t version, pad;
+    uint64_t binary;        /* FNV-1a 64 of /proc/self/exe */
+    uint64_t params_len, payload_len;
+    uint64_t checksum;      /* FNV-1a 64 of the parameters and the payload */
+} Header;
+
+/* FNV-1a 64 of the running program's file (cached): another build, another hash. */
+static uint64_t binary_hash(void)
+{
+    static uint64_t h;
+    static int done;
+    if (done) return h;
+    h = FNV_OFFSET;
+    FILE *f = fopen("/proc/self/exe", "rb");
+    unsigned char chunk[65536];
+    size_t got;
+    while (f && (got = fread(chunk, 1, sizeof chunk, f)) > 0) h = fnv(h, chunk, got);
+    if (f) fclose(f);
+    done = 1;
+    return h;
+}
+
+int checkpoint_write(const char *dir, const Sim *s, RunStreams *st)
+{
+    size_t len;
+    unsigned char *payload = checkpoint_payload(s, st, &len);
+    Header h;
+    memset(&h, 0, sizeof h);
+    memcpy(h.magic, CK_MAGIC, sizeof h.magic);
+    h.version = CK_VERSION;
+    h.binary = binary_hash();
+    h.params_len = sizeof s->p;
+    h.payload_len = len;
+    h.checksum = fnv(fnv(FNV_OFFSET, &s->p, sizeof s->p), payload, len);
+    AtomicFile af;
+    FILE *f = atomic_open(&af, dir, CHECKPOINT_FILE);
+    int bad = fwrite(&h, sizeof h, 1, f) != 1 || fwrite(&s->p, sizeof s->p, 1, f) != 1 ||
+              (len && fwrite(payload, len, 1, f) != 1);
+    free(payload);
+    if (bad) {
+        atomic_abort(&af);
+        fprintf(stderr, "pst: error: cannot write %s/%s\n", dir, CHECKPOINT_FILE);
+        return -1;
+    }
+    return atomic_commit(&af);
+}
+
+int checkpoint_load(const char *dir, Checkpoint *ck, char *err, size_t errlen)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", dir, CHECKPOINT_FILE);
+    memset(ck, 0, sizeof *ck);
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, errlen, "%s: no checkpoint to resume (%s; pst run --checkpoint-every T writes one)", path,
+                 strerror(errno));
+        return 1;
+    }
+    Header h;
+    const int got = fread(&h, sizeof h, 1, f) == 1;
+    const char *why = NULL;
+    if (!got || memcmp(h.magic, CK_MAGIC, sizeof h.magic)) why = "not a snowdem checkpoint";
+    else if (h.version != CK_VERSION) why = "a checkpoint of another format version";
+    else if (h.binary != binary_hash())
+        why = "written by another build of pst (struct layouts may differ): resume it with that binary, or rerun";
+    else if (h.params_len != sizeof(Params)) why = "parameters of another size";
+    if (!why) {
+        ck->len = (size_t)(h.params_len + h.payload_len);
+        ck->data = dem_malloc(ck->len + 1);
+        if (fread(ck->data, 1, ck->len, f) != ck->len || fgetc(f) != EOF) why = "truncated or with trailing bytes";
+        else if (fnv(FNV_OFFSET, ck->data, ck->len) != h.checksum) why = "corrupted (checksum mismatch)";
+    }
+    fclose(f);
+    if (!why) return 0;
+    snprintf(err, errlen, "%s: refused: %s", path, why);
+    checkpoint_free(ck);
+    return 1;
+}
+
+void checkpoint_free(Checkpoint *ck)
+{
+    free(ck->data);
+    memset(ck, 0, sizeof *ck);
+}
+
+int checkpoint_params(Checkpoint *ck, Params *p, char *err, size_t errlen)
+{
+    if (ck->len < sizeof *p) {
+        snprintf(err, errlen, "checkpoint: no parameters");
+        return 1;
+    }
+    memcpy(p, ck->data, sizeof *p);
+    ck->pos = sizeof *p;
+    return 0;
+}
+
+/* ---- restoring ---------------------------------------------------------------------------- */
+
+/* The next record, which must be `name`: its bytes and size. */
+static const unsigned char *get_record(Checkpoint *ck, const char *name, uint64_t *size, char *err, size_t errlen)
+{
+    uint32_t len;
+    if (ck->pos + sizeof len > ck->len) goto short_;
+    memcpy(&len, ck->data + ck->pos, sizeof len);
+    ck->pos += sizeof len;
+    if (ck->pos + len + sizeof *size > ck->len) goto short_;
+    if (len != strlen(name) || memcmp(ck->data + ck->pos, name, len)) {
+        snprintf(err, errlen, "checkpoint: expected %s, found %.*s", name, (int)(len < 200 ? len : 200),
+                 (const char *)ck->data + ck->pos);
+        return NULL;
+    }
+    ck->pos += len;
+    memcpy(size, ck->data + ck->pos, sizeof *size);
+    ck->pos += sizeof *size;
+    if (ck->pos + *size > ck->len) goto short_;
+    const unsigned char *p = ck->data + ck->pos;
+    ck->pos += (size_t)*size;
+    return p;
+short_:
+    snprintf(err, errlen, "checkpoint: ends inside %s", name);
+    return NULL;
+}
+
+/* DIR/NAME reopened after its first m->offset bytes, taken from the temporary
+ * (a killed run) or the committed file (an interrupted run), hash checked. */
+static int reopen_stream(AtomicFile *a, const StreamMark *m, const char *dir, char *err, size_t errlen)
+{
+    char tmp[4400], fin[4400], aside[4400];
+    snprintf(tmp, sizeof tmp, "%s/.%s.tmp", dir, m->name);
+    snprintf(fin, sizeof fin, "%s/%s", dir, m->name);
+    snprintf(aside, sizeof aside, "%s/.%s.resume", dir, m->name);
+    const int from_tmp = access(tmp, F_OK) == 0 && rename(tmp, aside) == 0;
+    const char *src = from_tmp ? aside : fin;
+    FILE *in = fopen(src, "rb");
+    if (!in) {
+        snprintf(err, errlen, "%s: cannot resume it (%s): the checkpoint needs its first %lld bytes", fin,
+                 strerror(errno), (long long)m->offset);
+        return 1;
+    }
+    FILE *out = atomic_open(a, dir, m->name);
+    uint64_t h = FNV_OFFSET;
+    unsigned char chunk[65536];
+    int64_t left = m->offset;
+    while (left > 0) {
+        const size_t got = fread(chunk, 1, left < (int64_t)sizeof chunk ? (size_t)left : sizeof chunk, in);
+        if (got == 0) break;
+        h = fnv(h, chunk, got);
+        fwrite(chunk, 1, got, out);
+        left -= (int64_t)got;
+    }
+    fclose(in);
+    if (left > 0 || h != m->hash) {
+        atomic_abort(a);
+        if (from_tmp) rename(aside, tmp);
+        snprintf(err, errlen, "%s: %s since the checkpoint: cannot resume", fin, left > 0 ? "shorter" : "changed");
+        return 1;
+    }
+    if (from_tmp) unlink(aside);
+    a->hash = h;
+    a->hashed = (long)m->offset;
+    return 0;
+}
+
+static int restore_table(Checkpoint *ck, const CkTable *t, const char *prefix, void *owner, Sim *s, const char *dir,
+                         char *err, size_t errlen)
+{
+    char name[256];
+    for (int k = 0; k < t->n; k++) {
+        const CkField *f = &t->f[k];
+        unsigned char *m = (unsigned char *)owner + f->off;
+        snprintf(name, sizeof name, "%s.%s", prefix, f->name);
+        if (f->kind == CK_HOOK) {
+            f->hook(owner, s);
+            continue;
+        }
+        if (f->kind == CK_REBUILT) continue;
+        if (f->kind == CK_STRUCT) {
+            if (restore_table(ck, f->sub, name, m, s, dir, err, errlen)) return 1;
+            continue;
+        }
+        uint64_t size;
+        const unsigned char *p = get_record(ck, name, &size, err, errlen);
+        if (!p) return 1;
+        uint64_t want = f->size;
+        void *dst = m;
+        if (f->kind == CK_STREAM) want = sizeof(StreamMark);
+        if (f->kind == CK_ARRAY) {
+            dst = *(void **)m;
+            const long n = dst ? f->count(owner, s) : 0;
+            want = (uint64_t)(n > 0 ? n : 0) * f->elem;
+        }
+        if (size != want) {
+            snprintf(err, errlen, "checkpoint: %s has %llu bytes, this scene %llu", name, (unsigned long long)size,
+                     (unsigned long long)want);
+            return 1;
+        }
+        if (f->kind == CK_SAME_VALUE && memcmp(m, p, size)) {
+            snprintf(err, errlen, "checkpoint: %s differs from the scene built from its parameters", name);
+            return 1;
+        }
+        if (f->kind == CK_STREAM) {
+            StreamMark sm;
+            memcpy(&sm, p, sizeof sm);
+            if (sm.offset >= 0 && reopen_stream((AtomicFile *)m, &sm, dir, err, errlen)) return 1;
+            continue;
+        }
+        if (size) memcpy(dst, p, (size_t)size);
+    }
+    return 0;
+}
+
+int checkpoint_restore(Checkpoint *ck, Sim *s, RunStreams *st, const char *dir, char *err, size_t errlen)
+{
+    if (restore_table(ck, &SIM_T, "sim", s, s, dir, err, errlen)) return 1;
+    /* the run phase's stages (the settling is over), without priming: the
+     * saved forces are those of the last step, as velocity Verlet needs */
+    step_assemble(s, 0);
+    run_streams_init(s, st);
+    if (restore_table(ck, &STREAMS_T, "run", st, s, dir, err, errlen)) return 1;
+    if (ck->pos != ck->len) {
+        snprintf(err, errlen, "checkpoint: %zu bytes left after the last field", ck->len - ck->pos);
+        return 1;
+    }
+    return 0;
+}
+
+/* ---- the layouts, for the test ---------------------------------------------------------------- */
+
+int checkpoint_layouts(CheckpointLayout *out, int max)
+{
+    const CkTable *all[] = { &SIM_T, &GRAINS_T, &BONDS_T, &CONTACTS_T, &SAW_T, &STREAMS_T, &INSITU_T, &SERIES_T, &POINTS_T };
+    int n = 0;
+    for (size_t k = 0; k < sizeof all / sizeof all[0] && n < max; k++) {
+        CheckpointLayout *l = &out[n++];
+        l->name = all[k]->name;
+        l->size = all[k]->size;
+        l->n = 0;
+        for (int q = 0; q < all[k]->n && l->n < 64; q++) {
+            const CkField *f = &all[k]->f[q];
+            if (f->kind == CK_HOOK) continue;
+            l->member[l->n++] = (CheckpointMember){ f->name, f->off, f->size };
+        }
+    }
+    return n;
+}

@@ -1,0 +1,77 @@
+/* checkpoint.h -- exact checkpoint and restart of a PST run.
+ *
+ * `pst run ... --checkpoint-every T` writes DIR/checkpoint.bin every T of
+ * simulated time (and when interrupted: SIGINT, SIGTERM); `pst resume DIR`
+ * continues from it.  The resumed run's outputs are bit-identical to those
+ * of a run never interrupted, with any thread count (the engine's results do
+ * not depend on it), less wall times.
+ *
+ * What is saved: the parameters (Params, raw), then every member of Sim,
+ * Grains, Bonds, Contacts, Saw, Energy, the analyses (Insitu, Series), the
+ * run's output state (RunStreams: what is due next, where each streamed file
+ * stands), each written from ONE table of fields per struct
+ * (src/run/checkpoint.c).  A member is either saved (a value, or an array
+ * with its element count), or listed as rebuilt, with what rebuilds it (the
+ * scene builder, step_assemble, a neighbour rebuild, ...).  Nothing is
+ * random: there is no generator state to keep.
+ *
+ * A streamed file (timeseries.csv, markers.csv, analysis.csv) is saved as its
+ * length and an FNV-1a 64 hash of its content up to there; on resume its
+ * prefix is taken from the temporary file (a killed run) or the committed one
+ * (an interrupted run committed its outputs), checked against the hash, and
+ * writing goes on after it.  Files written once (VTK dumps, snapshots) stay
+ * as they are; those due after the checkpoint are written again.
+ *
+ * The file: a header (magic, format version, a hash of the running binary
+ * /proc/self/exe, payload length and FNV-1a 64 checksum) and the payload, a
+ * sequence of records "name, size, bytes" in table order.  A checkpoint of
+ * another binary (another build: struct layouts may differ), a corrupted or
+ * a truncated one is refused with a message (pst resume exits 2).  Written
+ * atomically (temporary, fsync, rename).
+ */
+#ifndef SNOWDEM_CHECKPOINT_H
+#define SNOWDEM_CHECKPOINT_H
+
+#include <stddef.h>
+
+#include "run.h"
+
+#define CHECKPOINT_FILE "checkpoint.bin"
+
+/* DIR/checkpoint.bin of the current state; 0 on success (else a message on stderr). */
+int checkpoint_write(const char *dir, const Sim *s, RunStreams *st);
+
+/* A checkpoint read and verified (header, binary, checksum), in memory. */
+typedef struct {
+    unsigned char *data;
+    size_t len, pos;
+} Checkpoint;
+
+/* DIR/checkpoint.bin into ck; nonzero with a message in err (refused). */
+int checkpoint_load(const char *dir, Checkpoint *ck, char *err, size_t errlen);
+/* Its parameters (the run's own, --set included). */
+int checkpoint_params(Checkpoint *ck, Params *p, char *err, size_t errlen);
+/* After run_prepare on those parameters: every saved member into s and st,
+ * the rebuilt ones rebuilt, the streamed files reopened in DIR after their
+ * saved prefix.  Nonzero with a message in err. */
+int checkpoint_restore(Checkpoint *ck, Sim *s, RunStreams *st, const char *dir, char *err, size_t errlen);
+void checkpoint_free(Checkpoint *ck);
+
+/* The payload of the current state (malloc'd, *len bytes): for tests that
+ * compare a resumed state with an uninterrupted one, field by field. */
+unsigned char *checkpoint_payload(const Sim *s, RunStreams *st, size_t *len);
+
+/* The tables, for the test that every member of every struct is listed. */
+typedef struct {
+    const char *name;       /* member */
+    size_t offset, size;    /* in its struct */
+} CheckpointMember;
+typedef struct {
+    const char *name;       /* struct */
+    size_t size;
+    int n;
+    CheckpointMember member[64];
+} CheckpointLayout;
+int checkpoint_layouts(CheckpointLayout *out, int max);
+
+#endif
