@@ -30,6 +30,9 @@
 #define FNV_OFFSET 0xcbf29ce484222325ULL
 
 enum { CK_VALUE, CK_SAME_VALUE, CK_ARRAY, CK_STRUCT, CK_STREAM, CK_REBUILT, CK_HOOK };
+/* An array of structs (CK_ARRAY with sub set) is written element by element
+ * through the element's own table, packed: padding bytes, whose content is
+ * whatever the allocator left, never reach the file. */
 
 typedef struct CkTable CkTable;
 typedef long (*CkCount)(const void *owner, const Sim *s);
@@ -57,6 +60,7 @@ struct CkTable {
 #define CK_VAL(S, m) { #m, offsetof(S, m), MSIZE(S, m), CK_VALUE, 0, NULL, NULL, NULL, NULL }
 #define CK_SAME(S, m) { #m, offsetof(S, m), MSIZE(S, m), CK_SAME_VALUE, 0, NULL, NULL, NULL, NULL }
 #define CK_ARR(S, m, cnt) { #m, offsetof(S, m), MSIZE(S, m), CK_ARRAY, sizeof(*((S *)0)->m), cnt, NULL, NULL, NULL }
+#define CK_ARRS(S, m, cnt, tab) { #m, offsetof(S, m), MSIZE(S, m), CK_ARRAY, sizeof(*((S *)0)->m), cnt, &tab, NULL, NULL }
 #define CK_SUB(S, m, tab) { #m, offsetof(S, m), MSIZE(S, m), CK_STRUCT, 0, NULL, &tab, NULL, NULL }
 #define CK_FILE(S, m) { #m, offsetof(S, m), MSIZE(S, m), CK_STREAM, 0, NULL, NULL, NULL, NULL }
 #define CK_NOT(S, m, why) { #m, offsetof(S, m), MSIZE(S, m), CK_REBUILT, 0, NULL, NULL, NULL, why }
@@ -114,6 +118,12 @@ static const CkField GRAINS_F[] = {
 };
 static const CkTable GRAINS_T = CK_TABLE(Grains, GRAINS_F);
 
+static const CkField BREAK_F[] = {
+    CK_VAL(BreakEvent, t), CK_VAL(BreakEvent, x), CK_VAL(BreakEvent, y), CK_VAL(BreakEvent, bond),
+    CK_VAL(BreakEvent, i), CK_VAL(BreakEvent, j), CK_VAL(BreakEvent, mode), CK_VAL(BreakEvent, kind),
+};
+static const CkTable BREAK_T = CK_TABLE(BreakEvent, BREAK_F);
+
 static const CkField BONDS_F[] = {
     CK_SAME(Bonds, n), CK_SAME(Bonds, n_stable),
     CK_ARR(Bonds, i, n_bonds), CK_ARR(Bonds, j, n_bonds), CK_ARR(Bonds, kind, n_bonds),
@@ -124,7 +134,7 @@ static const CkField BONDS_F[] = {
     CK_ARR(Bonds, px, n_bonds), CK_ARR(Bonds, py, n_bonds), CK_ARR(Bonds, ti, n_bonds), CK_ARR(Bonds, tj, n_bonds),
     CK_NOT(Bonds, inc, "bonds_finalize at the scene build (the bond topology never changes)"),
     CK_VAL(Bonds, kp), CK_VAL(Bonds, n_broken), CK_VAL(Bonds, n_log), CK_CALL(reserve_breaks),
-    CK_ARR(Bonds, log, n_breaks), CK_NOT(Bonds, cap_log, "reserve_breaks: this process's allocation"),
+    CK_ARRS(Bonds, log, n_breaks, BREAK_T), CK_NOT(Bonds, cap_log, "reserve_breaks: this process's allocation"),
 };
 static const CkTable BONDS_T = CK_TABLE(Bonds, BONDS_F);
 
@@ -270,6 +280,25 @@ static StreamMark stream_mark(AtomicFile *a)
     return m;
 }
 
+/* Bytes of one element of an array of structs, packed (its table: values only). */
+static size_t packed_size(const CkTable *t)
+{
+    size_t n = 0;
+    for (int k = 0; k < t->n; k++) n += t->f[k].size;
+    return n;
+}
+
+/* count elements of t at p packed into out, or (unpack) out into p. */
+static void pack(const CkTable *t, unsigned char *p, long count, unsigned char *out, int unpack)
+{
+    for (long e = 0; e < count; e++, p += t->size)
+        for (int k = 0; k < t->n; k++) {
+            if (unpack) memcpy(p + t->f[k].off, out, t->f[k].size);
+            else memcpy(out, p + t->f[k].off, t->f[k].size);
+            out += t->f[k].size;
+        }
+}
+
 static void save_table(Buf *b, const CkTable *t, const char *prefix, const void *owner, const Sim *s)
 {
     char name[256];
@@ -281,9 +310,18 @@ static void save_table(Buf *b, const CkTable *t, const char *prefix, const void 
         case CK_VALUE:
         case CK_SAME_VALUE: put_record(b, name, m, f->size); break;
         case CK_ARRAY: {
-            const void *p = *(void *const *)m;
-            const long n = p ? f->count(owner, s) : 0;
-            put_record(b, name, p, (uint64_t)(n > 0 ? n : 0) * f->elem);
+            void *p = *(void *const *)m;
+            long n = p ? f->count(owner, s) : 0;
+            n = n > 0 ? n : 0;
+            if (!f->sub) {
+                put_record(b, name, p, (uint64_t)n * f->elem);
+                break;
+            }
+            const size_t one = packed_size(f->sub);
+            unsigned char *packed = dem_malloc((size_t)n * one + 1);
+            pack(f->sub, p, n, packed, 0);
+            put_record(b, name, packed, (uint64_t)n * one);
+            free(packed);
         } break;
         case CK_STRUCT: save_table(b, f->sub, name, m, s); break;
         case CK_STREAM: {
@@ -355,7 +393,8 @@ int checkpoint_write(const char *dir, const Sim *s, RunStreams *st)
     return atomic_commit(&af);
 }
 
-int checkpoint_load(const char *dir, Checkpoint *ck, char *err, size_t errlen)
+/* check_binary = 0: a checkpoint of any build (two of one build are compared). */
+static int load_file(const char *dir, Checkpoint *ck, int check_binary, uint64_t *binary, char *err, size_t errlen)
 {
     char path[4200];
     snprintf(path, sizeof path, "%s/%s", dir, CHECKPOINT_FILE);
@@ -371,7 +410,7 @@ int checkpoint_load(const char *dir, Checkpoint *ck, char *err, size_t errlen)
     const char *why = NULL;
     if (!got || memcmp(h.magic, CK_MAGIC, sizeof h.magic)) why = "not a snowdem checkpoint";
     else if (h.version != CK_VERSION) why = "a checkpoint of another format version";
-    else if (h.binary != binary_hash())
+    else if (check_binary && h.binary != binary_hash())
         why = "written by another build of pst (struct layouts may differ): resume it with that binary, or rerun";
     else if (h.params_len != sizeof(Params)) why = "parameters of another size";
     if (!why) {
@@ -381,10 +420,17 @@ int checkpoint_load(const char *dir, Checkpoint *ck, char *err, size_t errlen)
         else if (fnv(FNV_OFFSET, ck->data, ck->len) != h.checksum) why = "corrupted (checksum mismatch)";
     }
     fclose(f);
+    *binary = h.binary;
     if (!why) return 0;
     snprintf(err, errlen, "%s: refused: %s", path, why);
     checkpoint_free(ck);
     return 1;
+}
+
+int checkpoint_load(const char *dir, Checkpoint *ck, char *err, size_t errlen)
+{
+    uint64_t binary;
+    return load_file(dir, ck, 1, &binary, err, errlen);
 }
 
 void checkpoint_free(Checkpoint *ck)
@@ -494,10 +540,12 @@ static int restore_table(Checkpoint *ck, const CkTable *t, const char *prefix, v
         uint64_t want = f->size;
         void *dst = m;
         if (f->kind == CK_STREAM) want = sizeof(StreamMark);
+        long n_elem = 0;
         if (f->kind == CK_ARRAY) {
             dst = *(void **)m;
-            const long n = dst ? f->count(owner, s) : 0;
-            want = (uint64_t)(n > 0 ? n : 0) * f->elem;
+            n_elem = dst ? f->count(owner, s) : 0;
+            n_elem = n_elem > 0 ? n_elem : 0;
+            want = (uint64_t)n_elem * (f->sub ? packed_size(f->sub) : f->elem);
         }
         if (size != want) {
             snprintf(err, errlen, "checkpoint: %s has %llu bytes, this scene %llu", name, (unsigned long long)size,
@@ -514,7 +562,8 @@ static int restore_table(Checkpoint *ck, const CkTable *t, const char *prefix, v
             if (sm.offset >= 0 && reopen_stream((AtomicFile *)m, &sm, dir, err, errlen)) return 1;
             continue;
         }
-        if (size) memcpy(dst, p, (size_t)size);
+        if (f->kind == CK_ARRAY && f->sub) pack(f->sub, dst, n_elem, (unsigned char *)p, 1);
+        else if (size) memcpy(dst, p, (size_t)size);
     }
     return 0;
 }
@@ -534,11 +583,64 @@ int checkpoint_restore(Checkpoint *ck, Sim *s, RunStreams *st, const char *dir, 
     return 0;
 }
 
+/* ---- comparing two checkpoints ------------------------------------------------------------------ */
+
+/* The next record of ck: its name (NUL-terminated copy), bytes and size; 0 at the end. */
+static int next_any(Checkpoint *ck, char *name, size_t n, const unsigned char **p, uint64_t *size)
+{
+    uint32_t len;
+    if (ck->pos + sizeof len > ck->len) return 0;
+    memcpy(&len, ck->data + ck->pos, sizeof len);
+    if (len >= n || ck->pos + sizeof len + len + sizeof *size > ck->len) return 0;
+    memcpy(name, ck->data + ck->pos + sizeof len, len);
+    name[len] = '\0';
+    ck->pos += sizeof len + len;
+    memcpy(size, ck->data + ck->pos, sizeof *size);
+    ck->pos += sizeof *size;
+    *p = ck->data + ck->pos;
+    ck->pos += (size_t)*size;
+    return ck->pos <= ck->len;
+}
+
+int checkpoint_compare(const char *dir_a, const char *dir_b, const char *const *skip, char *diff, size_t len)
+{
+    Checkpoint a, b;
+    uint64_t bin_a, bin_b;
+    if (load_file(dir_a, &a, 0, &bin_a, diff, len)) return -1;
+    if (load_file(dir_b, &b, 0, &bin_b, diff, len)) {
+        checkpoint_free(&a);
+        return -1;
+    }
+    int status = bin_a != bin_b || memcmp(a.data, b.data, sizeof(Params)) != 0;
+    if (status) snprintf(diff, len, bin_a != bin_b ? "written by different builds" : "the parameters differ");
+    a.pos = b.pos = sizeof(Params);
+    char na[256], nb[256];
+    const unsigned char *pa = NULL, *pb = NULL;
+    uint64_t sa = 0, sb = 0;
+    while (!status) {
+        const int ga = next_any(&a, na, sizeof na, &pa, &sa), gb = next_any(&b, nb, sizeof nb, &pb, &sb);
+        if (!ga || !gb) {
+            if (ga != gb) snprintf(diff, len, "one checkpoint has more fields (%s)", ga ? na : nb);
+            status = ga != gb;
+            break;
+        }
+        int skipped = 0;
+        for (int k = 0; skip && skip[k]; k++) skipped |= !strcmp(na, skip[k]);
+        if (strcmp(na, nb) || sa != sb || (!skipped && sa && memcmp(pa, pb, (size_t)sa))) {
+            snprintf(diff, len, "%s differs (%llu and %llu bytes)", na, (unsigned long long)sa, (unsigned long long)sb);
+            status = 1;
+        }
+    }
+    checkpoint_free(&a);
+    checkpoint_free(&b);
+    return status;
+}
+
 /* ---- the layouts, for the test ---------------------------------------------------------------- */
 
 int checkpoint_layouts(CheckpointLayout *out, int max)
 {
-    const CkTable *all[] = { &SIM_T, &GRAINS_T, &BONDS_T, &CONTACTS_T, &SAW_T, &STREAMS_T, &INSITU_T, &SERIES_T, &POINTS_T };
+    const CkTable *all[] = { &SIM_T, &GRAINS_T, &BONDS_T, &BREAK_T, &CONTACTS_T, &SAW_T, &STREAMS_T, &INSITU_T, &SERIES_T, &POINTS_T };
     int n = 0;
     for (size_t k = 0; k < sizeof all / sizeof all[0] && n < max; k++) {
         CheckpointLayout *l = &out[n++];

@@ -61,6 +61,13 @@ void checkpoint_free(Checkpoint *ck);
  * compare a resumed state with an uninterrupted one, field by field. */
 unsigned char *checkpoint_payload(const Sim *s, RunStreams *st, size_t *len);
 
+/* Compares DIR_A's and DIR_B's checkpoints field by field, except the
+ * fields named in skip (NULL-terminated, e.g. "sim.timer"): 0 equal, 1 with
+ * the first differing field named in diff, -1 when one cannot be read.
+ * With SNOWDEM_KEEP_FINAL_CHECKPOINT=1 in its environment a finished run
+ * writes (and keeps) a checkpoint of its final state, for this comparison. */
+int checkpoint_compare(const char *dir_a, const char *dir_b, const char *const *skip, char *diff, size_t len);
+
 /* The tables, for the test that every member of every struct is listed. */
 typedef struct {
     const char *name;       /* member */

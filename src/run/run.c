@@ -324,7 +324,9 @@ static int run_to_end(Sim *s, const TimestepReport *tr, const RunOptions *opt, R
     if (opt->progress) progress_bar(s, t_end, hk.wall0, 1);
     const double wall = st->wall_before + wall_clock() - hk.seg0;
     /* interrupted: a checkpoint at the stop, so that nothing is lost */
-    if (run_interrupted && st->checkpoint_every > 0.0) {
+    const char *keep = getenv("SNOWDEM_KEEP_FINAL_CHECKPOINT"); /* tests: the final state, compared */
+    const int keep_final = !run_interrupted && keep && !strcmp(keep, "1");
+    if ((run_interrupted && st->checkpoint_every > 0.0) || keep_final) {
         st->wall_before = wall;
         hk.checkpoint_failed |= checkpoint_write(dir, s, st) != 0;
     }
@@ -338,7 +340,7 @@ static int run_to_end(Sim *s, const TimestepReport *tr, const RunOptions *opt, R
     json_decref(analysis);
     if (s->p.output_plots && !run_interrupted) draw_plots(s, st, dir);
     run_streams_free(st);
-    if (!run_interrupted && st->checkpoint_every > 0.0) { /* done: nothing to resume */
+    if (!run_interrupted && !keep_final && st->checkpoint_every > 0.0) { /* done: nothing to resume */
         char path[4200];
         snprintf(path, sizeof path, "%s/%s", dir, CHECKPOINT_FILE);
         unlink(path);
