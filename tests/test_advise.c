@@ -1,4 +1,4 @@
-/* test_advise.c -- unit tests of src/advise/advise.c (`pst advise`).
+/* test_advise.c -- unit tests of src/advise/ (`pst advise`).
  *
  * Covers, on the synthetic table tests/data/advise_small.csv (slopes 0 and
  * 20 deg, densities 100, 200, 300 kg/m^3, thicknesses 0.2, 0.4 m; l* chosen

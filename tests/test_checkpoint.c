@@ -165,39 +165,44 @@ static void assert_same_run(const char *a, const char *b)
     if (st) fail_msg("final states differ: %s", diff);
 }
 
-static void kill_resume(const char *name, int sig, const char *threads, const char *length)
+/* The uninterrupted run (ref, made once per thread count and length) against
+ * one stopped by sig and resumed. */
+static void kill_resume(const char *name, int sig, const char *threads, const char *length, const char *t_end)
 {
-    char ref[PATH_LEN], run[PATH_LEN];
-    snprintf(ref, sizeof ref, "%s/%s-ref", g_dir, name);
+    char ref[PATH_LEN], run[PATH_LEN], ref_summary[PATH_LEN + 32];
+    snprintf(ref, sizeof ref, "%s/ref-%s-%s-%s", g_dir, threads, length, t_end);
     snprintf(run, sizeof run, "%s/%s-run", g_dir, name);
+    snprintf(ref_summary, sizeof ref_summary, "%s/summary.json", ref);
     set_keep();
-    run_ok(ARGS("run", g_scene, "--out", ref, "--threads", threads, "--set", length, RUN_SETS), "the reference run");
-    const int st = run_and_stop(ARGS("run", g_scene, "--out", run, "--threads", threads, "--set", length, RUN_SETS,
+    if (!exists(ref_summary))
+        run_ok(ARGS("run", g_scene, "--out", ref, "--threads", threads, RUN_SETS, "--set", length, "--set", t_end),
+               "the reference run");
+    const int st = run_and_stop(ARGS("run", g_scene, "--out", run, "--threads", threads, RUN_SETS, "--set", length,
+                                     "--set", t_end,
                                      "--checkpoint-every", "0.005"), run, sig);
     assert_int_equal(st, sig == SIGINT ? 130 : 128 + SIGKILL);
     run_ok(ARGS("resume", run, "--threads", threads, "--quiet"), "pst resume");
     assert_same_run(ref, run);
-    remove_tree(ref);
     remove_tree(run);
 }
 
 static void test_kill_and_resume(void **state)
 {
     (void)state;
-    kill_resume("kill", SIGKILL, "1", "geometry.column_length=2");
+    kill_resume("kill", SIGKILL, "1", "geometry.column_length=2", "run.t_end=0.05");
 }
 
 static void test_sigint_and_resume(void **state)
 {
     (void)state;
-    kill_resume("sigint", SIGINT, "1", "geometry.column_length=2");
+    kill_resume("sigint", SIGINT, "1", "geometry.column_length=2", "run.t_end=0.05");
 }
 
 /* 4300 mobile grains: the run loop uses both threads (RUN_PARALLEL_MIN_GRAINS). */
 static void test_two_threads(void **state)
 {
     (void)state;
-    kill_resume("threads2", SIGKILL, "2", "geometry.column_length=7");
+    kill_resume("threads2", SIGKILL, "2", "geometry.column_length=7", "run.t_end=0.025");
 }
 
 /* ---- refusals ------------------------------------------------------------------- */

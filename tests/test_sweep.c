@@ -1,4 +1,4 @@
-/* test_sweep.c -- unit tests of src/sweep/sweep.c (parametric sweeps as data).
+/* test_sweep.c -- unit tests of src/sweep/ (parametric sweeps as data).
  *
  * Covers:
  *   - parsing and expansion: run count, ids, --set lists in order (fixed,
