@@ -639,23 +639,16 @@ typedef struct {
     char *err; /* what sweep_run wrote to stderr */
 } Outcome;
 
-/* sweep_run with stderr captured; calibrator NULL: bin/pst. */
-static Outcome run_sweep_with(const char *file, const char *out, int jobs, const char *const *sets, int n_sets,
-                              const char *calibrator)
+/* sweep_run with stderr captured (o: the options besides bin/pst, the root
+ * and the progress lines, which are set here). */
+static Outcome run_sweep_opts(const char *file, SweepOptions o)
 {
     char log[PATH_LEN];
     snprintf(log, sizeof log, "%s/stderr.txt", g_dir);
     const int saved = stderr_to(log);
-    SweepOptions o;
-    memset(&o, 0, sizeof o);
-    o.out_dir = out;
     o.pst = g_pst;
     o.root = g_root;
-    o.jobs = jobs;
     o.progress = 1;
-    o.sets = sets;
-    o.n_sets = n_sets;
-    o.calibrator = calibrator;
     Outcome r;
     r.status = sweep_run(file, &o);
     stderr_restore(saved);
@@ -663,6 +656,20 @@ static Outcome run_sweep_with(const char *file, const char *out, int jobs, const
     assert_non_null(r.err);
     unlink(log);
     return r;
+}
+
+/* calibrator NULL: bin/pst. */
+static Outcome run_sweep_with(const char *file, const char *out, int jobs, const char *const *sets, int n_sets,
+                              const char *calibrator)
+{
+    SweepOptions o;
+    memset(&o, 0, sizeof o);
+    o.out_dir = out;
+    o.jobs = jobs;
+    o.sets = sets;
+    o.n_sets = n_sets;
+    o.calibrator = calibrator;
+    return run_sweep_opts(file, o);
 }
 
 static Outcome run_sweep(const char *file, const char *out, int jobs) { return run_sweep_with(file, out, jobs, NULL, 0, NULL); }
@@ -1065,23 +1072,12 @@ static void test_cli_errors(void **state)
 /* sweep_run in mode (SWEEP_EMIT_PARALLEL, ...) on file, out as its directory. */
 static Outcome run_mode(const char *file, const char *out, int mode, int jobs)
 {
-    char log[PATH_LEN];
-    snprintf(log, sizeof log, "%s/stderr.txt", g_dir);
-    const int saved = stderr_to(log);
     SweepOptions o;
     memset(&o, 0, sizeof o);
     o.out_dir = out;
-    o.pst = g_pst;
-    o.root = g_root;
     o.jobs = jobs;
     o.mode = mode;
-    Outcome r;
-    r.status = sweep_run(file, &o);
-    stderr_restore(saved);
-    r.err = slurp_file(log);
-    assert_non_null(r.err);
-    unlink(log);
-    return r;
+    return run_sweep_opts(file, o);
 }
 
 static char *read_in(const char *dir, const char *name)
@@ -1172,13 +1168,11 @@ static void test_emit_slurm(void **state)
     SweepOptions o;
     memset(&o, 0, sizeof o);
     o.out_dir = out;
-    o.pst = g_pst;
-    o.root = g_root;
     o.mode = SWEEP_JOB;
     o.job = "engines-001";
-    int saved = stderr_to("/dev/null");
-    assert_int_equal(sweep_run(file, &o), 0); /* computes the calibration it needs first */
-    stderr_restore(saved);
+    r = run_sweep_opts(file, o);
+    assert_int_equal(r.status, 0); /* computes the calibration it needs first */
+    free(r.err);
     snprintf(path, sizeof path, "%s/engines-000", out);
     mkdir(path, 0777);
     free(tu_write_temp(path, "failed.txt", "failed (exit status 3): pst: something broke\n"));

@@ -60,7 +60,7 @@ static int parse_real(const char *option, const char *text, const char *unit, do
 {
     char *end;
     *x = strtod(text, &end);
-    if (end == text || *end || !isfinite(*x)) return adv_fail(err, len, "%s %s: not a number (%s)", option, text, unit);
+    if (end == text || *end || !isfinite(*x)) return cli_fail(err, len, "%s %s: not a number (%s)", option, text, unit);
     return 0;
 }
 
@@ -68,7 +68,7 @@ static int parse_threads(const char *text, int *threads, char *err, size_t len)
 {
     char *end;
     long v = strtol(text, &end, 10);
-    if (end == text || *end || v < 1 || v > 256) return adv_fail(err, len, "--threads %s: allowed 1 .. 256", text);
+    if (end == text || *end || v < 1 || v > 256) return cli_fail(err, len, "--threads %s: allowed 1 .. 256", text);
     *threads = (int)v;
     return 0;
 }
@@ -95,13 +95,13 @@ static int parse_option(Cli *c, int id, const char *v, char *err, size_t len)
     case O_SLOPE: return parse_real("--slope", v, "deg", &c->psi, err, len);
     case O_COLUMN:
         if (parse_real("--column-length", v, "m", &c->column_length_m, err, len)) return 1;
-        if (!(c->column_length_m > 0.0)) return adv_fail(err, len, "--column-length %s: must be > 0 m", v);
+        if (!(c->column_length_m > 0.0)) return cli_fail(err, len, "--column-length %s: must be > 0 m", v);
         return 0;
     case O_TABLE: c->table = v; return 0;
     case O_OUT: c->out = v; return 0;
     case O_THREADS: return parse_threads(v, &c->threads, err, len);
     }
-    return adv_fail(err, len, "unknown option (see pst advise --help)");
+    return cli_fail(err, len, "unknown option (see pst advise --help)");
 }
 
 /* Options from argv[2] on (argv[1] == "advise"). */
@@ -115,15 +115,15 @@ static int parse_cli(int argc, char **argv, Cli *c, char *err, size_t len)
     cli_begin(&cp, argc, argv, 2, OPTIONS, "pst advise --help");
     for (int id; (id = cli_next(&cp, err, len)) != CLI_END;) {
         if (id == CLI_ERROR) return 1;
-        if (id == CLI_POSITIONAL) return adv_fail(err, len, "unexpected argument '%s' (see pst advise --help)", cp.arg);
+        if (id == CLI_POSITIONAL) return cli_fail(err, len, "unexpected argument '%s' (see pst advise --help)", cp.arg);
         have_sim_only |= id == O_COLUMN || id == O_OUT || id == O_THREADS;
         if (parse_option(c, id, cp.arg, err, len)) return 1;
     }
     if (c->help) return 0;
     if (!c->have_rho || !c->have_D)
-        return adv_fail(err, len, "pst advise needs --density RHO (kg/m^3) and --thickness D (m) (see pst advise --help)");
+        return cli_fail(err, len, "pst advise needs --density RHO (kg/m^3) and --thickness D (m) (see pst advise --help)");
     if (have_sim_only && !c->simulate)
-        return adv_fail(err, len, "--column-length, --out and --threads belong to --simulate (the table needs no run)");
+        return cli_fail(err, len, "--column-length, --out and --threads belong to --simulate (the table needs no run)");
     return 0;
 }
 
@@ -144,7 +144,7 @@ static int file_exists(const char *path)
 static int read_table(const Cli *c, AdviseTable *t, char *err, size_t len)
 {
     if (!c->table && !file_exists(DEFAULT_TABLE))
-        return adv_fail(err, len, "%s: no advise table here: generate it with `make advise-table` (from the repository "
+        return cli_fail(err, len, "%s: no advise table here: generate it with `make advise-table` (from the repository "
                     "root), or give --table FILE, or use --simulate", DEFAULT_TABLE);
     return advise_table_read(c->table ? c->table : DEFAULT_TABLE, t, err, len);
 }
@@ -294,7 +294,7 @@ static int advice_from_run(const char *dir, const Cli *c, Advice *a, double *L_m
         a->l_star_m = NAN;
         a->min_column_length_m = a->longer_than_m = *L_m;
     } else {
-        adv_fail(err, len, "%s: analysis.outcome '%s' with l* = %g m is neither SF nor END (is analysis.arrest "
+        cli_fail(err, len, "%s: analysis.outcome '%s' with l* = %g m is neither SF nor END (is analysis.arrest "
                  "on in the base scene?)", path, outcome, a->l_star_m);
         return DEM_EXIT_RUNTIME;
     }

@@ -10,11 +10,10 @@
 #define SNOWDEM_ADVISE_INTERNAL_H
 
 #include "advise.h"
+#include "cli.h" /* cli_fail: a message, then 1 */
 
 #include <stddef.h>
 
-/* Writes a message to err[len]; returns 1. */
-__attribute__((format(printf, 3, 4))) int adv_fail(char *err, size_t len, const char *fmt, ...);
 /* Index of grid point (slope s, density i, thickness j) in AdviseTable.point. */
 static inline size_t adv_slot(const AdviseTable *t, int s, int i, int j) { return ((size_t)s * t->n_rho + i) * t->n_d + j; }
 /* "SF", "END" or "BOUNDARY". */

@@ -43,7 +43,7 @@ static int check_range(const AdviseTable *t, const char *option, double v, const
                        const char *unit, char *err, size_t len)
 {
     if (v >= x[0] && v <= x[n - 1]) return 0;
-    return adv_fail(err, len, "%s %g: outside the table %s: allowed %g .. %g %s (no extrapolation; "
+    return cli_fail(err, len, "%s %g: outside the table %s: allowed %g .. %g %s (no extrapolation; "
                 "--simulate runs this point instead)", option, v, t->path, x[0], x[n - 1], unit);
 }
 

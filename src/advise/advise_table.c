@@ -4,6 +4,8 @@
  * documents the format. */
 #include "advise_internal.h"
 
+#include "cli.h"
+
 #include "error.h"
 #include "sorted.h"
 #include "text.h"
@@ -20,15 +22,6 @@
 
 /* ---- messages ------------------------------------------------------------- */
 
-__attribute__((format(printf, 3, 4)))
-int adv_fail(char *err, size_t len, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, len, fmt, ap);
-    va_end(ap);
-    return 1;
-}
 
 /* Where the reader is, for "FILE:LINE: " messages. */
 typedef struct {
@@ -226,7 +219,7 @@ static int read_lines(Reader *r, FILE *f)
         r->w.line++;
         bad = read_line(r, line);
     }
-    if (!bad && ferror(f)) bad = adv_fail(r->w.err, r->w.errlen, "%s: cannot read: %s", r->w.path, strerror(errno));
+    if (!bad && ferror(f)) bad = cli_fail(r->w.err, r->w.errlen, "%s: cannot read: %s", r->w.path, strerror(errno));
     free(line);
     return bad;
 }
@@ -271,7 +264,7 @@ static int check_complete(const AdviseTable *t, char *err, size_t len)
         for (int i = 0; i < t->n_rho; i++)
             for (int j = 0; j < t->n_d; j++)
                 if (!t->point[adv_slot(t, s, i, j)].line)
-                    return adv_fail(err, len, "%s: grid incomplete: no row for slope_deg = %g, density_kg_m3 = %g, "
+                    return cli_fail(err, len, "%s: grid incomplete: no row for slope_deg = %g, density_kg_m3 = %g, "
                                 "thickness_m = %g (every slope needs all %d densities x %d thicknesses)",
                                 t->path, t->slope_deg[s], t->density_kg_m3[i], t->thickness_m[j], t->n_rho, t->n_d);
     return 0;
@@ -279,7 +272,7 @@ static int check_complete(const AdviseTable *t, char *err, size_t len)
 
 static int build_grid(const Reader *r, AdviseTable *t, char *err, size_t len)
 {
-    if (r->n_row == 0) return adv_fail(err, len, "%s: no data rows (a header and one row per simulated PST)", t->path);
+    if (r->n_row == 0) return cli_fail(err, len, "%s: no data rows (a header and one row per simulated PST)", t->path);
     t->slope_deg = axis_values(r->row, r->n_row, offsetof(AdvisePoint, slope_deg), &t->n_slope);
     t->density_kg_m3 = axis_values(r->row, r->n_row, offsetof(AdvisePoint, density_kg_m3), &t->n_rho);
     t->thickness_m = axis_values(r->row, r->n_row, offsetof(AdvisePoint, thickness_m), &t->n_d);
@@ -303,11 +296,11 @@ int advise_table_read(const char *path, AdviseTable *t, char *err, size_t errlen
     t->wl_strength_over_load = t->column_length_m = NAN;
     snprintf(t->path, sizeof t->path, "%s", path);
     FILE *f = fopen(path, "r");
-    if (!f) return adv_fail(err, errlen, "%s: cannot open the advise table: %s", path, strerror(errno));
+    if (!f) return cli_fail(err, errlen, "%s: cannot open the advise table: %s", path, strerror(errno));
     Reader r = { .w = { t->path, 0, err, errlen }, .t = t };
     int bad = read_lines(&r, f);
     fclose(f);
-    if (!bad && !r.have_header) bad = adv_fail(err, errlen, "%s: no header line (column names)", path);
+    if (!bad && !r.have_header) bad = cli_fail(err, errlen, "%s: no header line (column names)", path);
     if (!bad) bad = build_grid(&r, t, err, errlen);
     free(r.row);
     if (bad) advise_table_free(t);
