@@ -226,8 +226,8 @@ if want 2; then
 fi
 
 # ---- 3. memory per grain --------------------------------------------------------
-# Short runs (t_end = 0.01 s), so that the peak is the simulation state: the
-# peak RSS also grows with the output rows written (markers, time series).
+# Short runs (t_end = 0.01 s): the peak is the simulation state (output rows
+# stream to disk and do not add to it: table 5).
 MEM_T=0.01
 if want 3; then
     echo
@@ -253,7 +253,7 @@ if want 3; then
         if ok "$d" && ok "$d0" && [ -s "$d/rss_kb" ] && [ -s "$d0/rss_kb" ] &&
            awk -v a="$SLAB_T" -v b="$MEM_T" 'BEGIN { exit !(a > b) }'; then
             echo "   the L = 10 m run of table 1 (t_end = $SLAB_T s) peaks at $(cat "$d/rss_kb") kB:" \
-                "$(( $(cat "$d/rss_kb") - $(cat "$d0/rss_kb") )) kB more, which grow with the output rows written"
+                "$(( $(cat "$d/rss_kb") - $(cat "$d0/rss_kb") )) kB more (the contact list and buffers of a longer run; output rows stream to disk: table 5)"
         fi
     fi
 fi
