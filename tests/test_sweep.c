@@ -1188,7 +1188,7 @@ static void test_emit_slurm(void **state)
     r = run_mode(file, out, SWEEP_EMIT_SLURM, 0);
     free(r.err);
     runs = read_in(slurm, "runs.sbatch");
-    tu_assert_contains(runs, "#SBATCH --array=0\n");
+    tu_assert_contains(runs, "#SBATCH --array=0%32\n"); /* the default throttle */
     free(runs);
     snprintf(path, sizeof path, "%s/calibrations.sbatch", slurm);
     assert_int_equal(access(path, F_OK), -1); /* nothing left to calibrate */

@@ -11,7 +11,7 @@
  *    lock, so the order of the lines is an optimisation, not a requirement.
  *  - slurm: DIR/slurm/calibrations.sbatch and runs.sbatch, one job array each
  *    (one task per job, --array ranges of the pending tasks, `%` throttle =
- *    --jobs, --time and --mem the largest estimate of its tasks, logs in
+ *    --jobs, default EMIT_THROTTLE, --time and --mem the largest estimate of its tasks, logs in
  *    DIR/slurm/logs/), task k runs line k+1 of calibrations.txt / runs.txt
  *    (every job of the sweep, so indices stay put across resubmissions), and
  *    DIR/slurm/submit.sh submitting the runs with --dependency=afterok on the
@@ -41,6 +41,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#define EMIT_THROTTLE 32          /* array tasks at once without --jobs */
 #define EST_PPS 5e6               /* particle-steps per second assumed */
 #define EST_OVERHEAD_S 120.0      /* start-up, scene, plots, file system */
 #define EST_CAL_TRIALS 16         /* runs of one critical-length calibration */
@@ -195,7 +196,7 @@ static int write_sbatch(const Runner *R, const SweepOptions *o, const ArrayJob *
     fprintf(f, "#!/bin/sh\n# sweep %s: its %s, one per array task (pst sweep --emit slurm; estimates from the scene)\n",
             R->s->name, a->kind);
     fprintf(f, "#SBATCH --job-name=%s-%s\n#SBATCH --array=%s", R->s->name, a->kind, ranges);
-    if (o->jobs > 0) fprintf(f, "%%%d", o->jobs);
+    fprintf(f, "%%%d", o->jobs > 0 ? o->jobs : EMIT_THROTTLE);
     fprintf(f, "\n#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n#SBATCH --time=%s\n#SBATCH --mem=%.0fM\n", when,
             32.0 * ceil(a->worst.mem_mb / 32.0));
     fprintf(f, "#SBATCH --output=%s/logs/%s-%%a.log\n", slurm_dir, a->kind);
