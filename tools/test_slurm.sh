@@ -23,7 +23,10 @@ SWEEP="$ROOT/tests/data/sweep_engines.ini"
 [ "$(id -u)" = 0 ] || { echo "test-slurm: needs root (munged and slurmd run as root here)" >&2; exit 1; }
 T=$(mktemp -d /tmp/snowdem-slurm.XXXXXX) || exit 1
 MUNGE_PID= CTLD_PID= SLURMD_PID= JOBS=
+# the job steps' processes (slurmstepd) are slurmd's: let them finish first
+steps_gone() { n=0; while [ $n -lt 40 ] && scontrol listpids 2>/dev/null | grep -q '^[0-9]'; do sleep 0.25; n=$((n + 1)); done; }
 stop() { # end each daemon by its own pid, then wait for it
+    [ -n "$SLURMD_PID" ] && steps_gone
     for p in $SLURMD_PID $CTLD_PID $MUNGE_PID; do kill "$p" 2>/dev/null; done
     for p in $SLURMD_PID $CTLD_PID $MUNGE_PID; do wait "$p" 2>/dev/null; done
 }
@@ -54,7 +57,7 @@ PORT=$((20000 + $$ % 20000))
 mkdir -p "$T/state" "$T/spool"
 cat >"$T/slurm.conf" <<CONF
 ClusterName=snowdemtest
-SlurmctldHost=$HOST
+SlurmctldHost=$HOST(127.0.0.1)
 SlurmUser=root
 SlurmdUser=root
 SlurmctldPort=$PORT
@@ -77,7 +80,7 @@ ReturnToService=2
 AccountingStorageType=accounting_storage/none
 JobAcctGatherType=jobacct_gather/none
 SchedulerType=sched/backfill
-NodeName=$HOST CPUs=$(nproc) RealMemory=$MEM_MB State=UNKNOWN
+NodeName=$HOST NodeAddr=127.0.0.1 CPUs=$(nproc) RealMemory=$MEM_MB State=UNKNOWN
 PartitionName=test Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF="$T/slurm.conf"
