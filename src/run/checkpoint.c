@@ -86,22 +86,26 @@ static void rebuild_contact_incidence(void *o, Sim *s)
     Contacts *c = o;
     incidence_build(&c->inc, s->g.n, c->n, c->i, c->j);
 }
+/* *p, an array of *cap elements of elem bytes, grown to hold n (capacity n). */
+static void grow(void **p, int *cap, int n, size_t elem)
+{
+    if (n <= *cap) return;
+    *cap = n;
+    *p = dem_realloc(*p, (size_t)n * elem);
+}
 static void reserve_breaks(void *o, Sim *s)
 {
     (void)s;
     Bonds *b = o;
-    if (b->n_log <= b->cap_log) return;
-    b->cap_log = b->n_log;
-    b->log = dem_realloc(b->log, (size_t)b->cap_log * sizeof *b->log);
+    grow((void **)&b->log, &b->cap_log, b->n_log, sizeof *b->log);
 }
 static void reserve_points(void *o, Sim *s)
 {
     (void)s;
     Points *p = o;
-    if (p->n <= p->cap) return;
-    p->cap = p->n;
-    p->t = dem_realloc(p->t, (size_t)p->cap * sizeof *p->t);
-    p->x = dem_realloc(p->x, (size_t)p->cap * sizeof *p->x);
+    int cap = p->cap; /* t and x share the capacity */
+    grow((void **)&p->t, &cap, p->n, sizeof *p->t);
+    grow((void **)&p->x, &p->cap, p->n, sizeof *p->x);
 }
 
 /* ---- the tables ------------------------------------------------------------------ */
