@@ -1,5 +1,5 @@
 /* text.h -- two small text helpers shared by the scene reader (params.c),
- * the sweep (sweep.c) and the advisor (advise.c). */
+ * the sweep (src/sweep/) and the advisor (src/advise/). */
 #ifndef SNOWDEM_TEXT_H
 #define SNOWDEM_TEXT_H
 
@@ -12,5 +12,8 @@ void format_exact(char *buf, size_t n, double x);
 /* Strips leading blanks (' ', '\t') and trailing white space (isspace) in
  * place; returns the first kept character. */
 char *text_trim(char *s);
+
+/* Whole file as a malloc'd NUL-terminated string, or NULL (errno set). */
+char *text_read_file(const char *path);
 
 #endif
