@@ -808,6 +808,53 @@ double rows_collapse_height(MarkerRows *g)
     return h;
 }
 
+Rebound rows_rebound(MarkerRows *g, double hc)
+{
+    Rebound out = {0.0, NAN, NAN};
+    if (g->nx == 0 || !(hc > 0.0)) return out;
+    /* per marker: the highest dy since it first reached 0.9 h_c, and the
+     * largest fall below it after that */
+    double *top = dem_malloc((size_t)g->nx * sizeof(double));
+    for (int j = 0; j < g->nx; j++) top[j] = NAN;
+    for (rows_rewind(g); rows_next(g);)
+        for (int j = 0; j < g->nx; j++) {
+            const double dy = g->row[j];
+            if (!isfinite(dy)) continue;
+            if (isnan(top[j])) {
+                if (dy >= 0.9 * hc) top[j] = dy;
+                continue;
+            }
+            top[j] = fmax(top[j], dy);
+            if (top[j] - dy > out.drop_m) {
+                out.drop_m = top[j] - dy;
+                out.x_m = g->x[j];
+                out.t_s = g->t;
+            }
+        }
+    free(top);
+    return out;
+}
+
+double rows_suspended_length(MarkerRows *g, double hc, double (*front_at)(double t, void *ctx), void *ctx,
+                             double x_lo, double x_hi, int *n_rows)
+{
+    double sum = 0.0;
+    int n = 0;
+    for (rows_rewind(g); hc > 0.0 && rows_next(g);) {
+        const double front = front_at(g->t, ctx);
+        if (!(front >= x_lo && front <= x_hi)) continue;
+        /* touchdown: the furthest marker behind the front lying on the layer */
+        double x_td = NAN;
+        for (int j = 0; j < g->nx && g->x[j] < front; j++)
+            if (isfinite(g->row[j]) && g->row[j] >= 0.9 * hc) x_td = g->x[j];
+        if (isnan(x_td)) continue;
+        sum += front - x_td;
+        n++;
+    }
+    *n_rows = n;
+    return n ? sum / n : NAN;
+}
+
 double tracks_collapse_height(const MarkerTracks *m)
 {
     MarkerRows *r = rows_from_tracks(m);

@@ -74,6 +74,17 @@ MarkerRows *rows_from_tracks(const MarkerTracks *m);
 MarkerRows *rows_from_csv(const char *path, char *err, size_t errlen);
 void rows_free(MarkerRows *r);
 double rows_collapse_height(MarkerRows *r);
+/* Rebound after the collapse (Fig. 8): the largest fall of a marker below
+ * the highest dy it reached since it first reached 0.9 h_c, with its x and t. */
+typedef struct { double drop_m, x_m, t_s; } Rebound;
+Rebound rows_rebound(MarkerRows *r, double hc);
+/* Suspended length behind the crack (paper Fig. 15a): for each marker row
+ * whose WL front (front_at(t)) lies in [x_lo, x_hi], the front minus the
+ * touchdown x (the furthest marker behind it whose dy reached 0.9 h_c: the
+ * slab lies on the collapsed layer there); the mean over those rows, n_rows
+ * of them (NAN if none). */
+double rows_suspended_length(MarkerRows *r, double hc, double (*front_at)(double t, void *ctx), void *ctx,
+                             double x_lo, double x_hi, int *n_rows);
 int rows_auto_thresholds(MarkerRows *r, double *thr);
 int rows_crack_speed(MarkerRows *r, const double *thr, int n_thr, CrackSpeed *out, char *err, size_t errlen);
 /* crack_tip.csv's rows "t,threshold,x" for every threshold, then every time (finite x only). */

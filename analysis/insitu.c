@@ -48,6 +48,8 @@ void insitu_init(Insitu *a, const Sim *s)
     a->tri_failed = dem_calloc((size_t)(a->n_tri ? a->n_tri : 1), 1);
     map_bonds_to_lambdas(a, s);
     a->t_attached = a->saw_attached = a->t_onset = a->a_c = NAN;
+    a->rise_max = 0.0;
+    a->rise_x = a->rise_t = NAN;
     if (a->stress) {
         a->sxx = dem_calloc((size_t)s->g.n, sizeof(double));
         a->syy = dem_calloc((size_t)s->g.n, sizeof(double));
@@ -100,11 +102,27 @@ static void track_onset(Insitu *a, double t, double saw, double front)
     }
 }
 
+/* The highest a mobile grain has risen above its rest position (Fig. 7: a
+ * grain thrown above the slab's surface). */
+static void track_rise(Insitu *a, const Sim *s)
+{
+    const Grains *g = &s->g;
+    for (int q = 0; q < g->n_mobile; q++) {
+        const double up = g->y[q] - g->y_ref[q];
+        if (up > a->rise_max) {
+            a->rise_max = up;
+            a->rise_x = g->x_ref[q];
+            a->rise_t = s->t;
+        }
+    }
+}
+
 void insitu_sample(Insitu *a, const Sim *s)
 {
     if (a->stress) love_stress(s, a->sxx, a->syy, a->sxy);
 #pragma omp single
     {
+        if (a->crack) track_rise(a, s);
         const Params *p = &s->p;
         const double front = wl_front(a, s);
         double smax = NAN, smax_x = NAN, sbeam = NAN;
@@ -218,6 +236,20 @@ static void finish_stress(const Insitu *a, json_t *json)
     jo_num(json, "sigma_xx_max_time_s", a->ser.sxx_best_t);
 }
 
+static double series_front(double t, void *ctx) { return series_front_at(ctx, t); }
+
+/* The slab behind the running crack against Eq. 8: the suspended length
+ * (front to touchdown) while the front crosses the middle half of the column. */
+static void finish_suspended(Insitu *a, const Sim *s, MarkerRows *m, double hc, double l0, json_t *json)
+{
+    int n = 0;
+    const double L = s->column_length;
+    const double len = rows_suspended_length(m, hc, series_front, &a->ser, 0.25 * L, 0.75 * L, &n);
+    jo_num(json, "suspended_length_m", len);
+    jo_num(json, "suspended_length_over_l0", len / l0);
+    jo_int(json, "suspended_length_samples", n);
+}
+
 static void finish_beam(const Sim *s, double hc, json_t *json)
 {
     const Params *p = &s->p;
@@ -245,6 +277,20 @@ void insitu_finish(Insitu *a, const Sim *s, const char *dir, json_t *json)
     if (a->arrest) finish_outcome(a, s, json);
     if (a->stress) finish_stress(a, json);
     if (a->beam) finish_beam(s, hc, json);
+    if (a->crack) {
+        const Params *p = &s->p;
+        const double l0 = beam_touchdown_length(p->slab_youngs_modulus, s->slab_thickness, hc, p->slab_density,
+                                                p->geometry_slope_deg * M_PI / 180.0);
+        finish_suspended(a, s, m, hc, l0, json);
+        const Rebound rb = rows_rebound(m, hc);
+        jo_num(json, "rebound_m", rb.drop_m);
+        jo_num(json, "rebound_over_hc", rb.drop_m / hc);
+        jo_num(json, "rebound_x_m", rb.x_m);
+        jo_num(json, "rebound_time_s", rb.t_s);
+        jo_num(json, "max_rise_m", a->rise_max);
+        jo_num(json, "max_rise_x_m", a->rise_x);
+        jo_num(json, "max_rise_time_s", a->rise_t);
+    }
     jo_num(json, "collapse_height_m", hc);
     jo_num(json, "elastic_wave_speed_mps", sqrt(s->p.slab_youngs_modulus / s->p.slab_density));
     rows_free(m);

@@ -44,6 +44,8 @@ typedef struct Insitu {
     double t_attached, saw_attached, t_onset, a_c;
     /* stress */
     double *sxx, *syy, *sxy;
+    /* grains thrown up: the largest upward displacement of a mobile grain (m), where and when */
+    double rise_max, rise_x, rise_t;
     Series ser;             /* analysis.csv, streamed, and what the results need of it */
 } Insitu;
 

@@ -608,7 +608,9 @@ int params_check(const Params *p, char *err, size_t errlen)
 {
     Msg m = msg_begin(err, errlen);
     double r = p->slab_grain_radius;
-    double e_min = p->contact_normal_stiffness / (PARAMS_PI * r);
+    /* the contact spring scales with the slice depth pi r from the reference
+     * depth pi x 1 cm (src/scene/micro.c), so its modulus does not depend on r */
+    double e_min = p->contact_normal_stiffness / (PARAMS_PI * 0.01);
     const double rw = p->weak_layer_grain_radius > 0.0 ? p->weak_layer_grain_radius : 0.5 * r;
     if (p->weak_layer_present && !(p->weak_layer_thickness >= (2.0 + sqrt(3.0)) * rw * (1.0 - 1e-9)))
         return check_failed(&m, "weak_layer.thickness = %g m must be >= (2 + sqrt 3) * r_wl = %g m "
@@ -619,8 +621,8 @@ int params_check(const Params *p, char *err, size_t errlen)
                             p->weak_layer_form_width, 2.0 * rw);
     if (!(p->slab_youngs_modulus > e_min))
         return check_failed(&m, "slab.youngs_modulus = %g Pa must be > contact.normal_stiffness / "
-                            "(pi * slab.grain_radius) = %g Pa (else the slab bond stiffness "
-                            "E pi r - k_n is not positive)", p->slab_youngs_modulus, e_min);
+                            "(pi * 0.01 m) = %g Pa, the contacts' own modulus (else the slab bond "
+                            "stiffness E pi r - k_n is not positive)", p->slab_youngs_modulus, e_min);
     if (!(p->slab_thickness >= 4 * r))
         return check_failed(&m, "slab.thickness = %g m must be >= 4 * slab.grain_radius = %g m "
                             "(at least two grain rows)", p->slab_thickness, 4 * r);

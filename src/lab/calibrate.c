@@ -60,7 +60,7 @@ int calibrate_slab(const Params *p, const CalibrateOptions *o, const char *dir)
     SlabTest rt[5];
     for (int k = 0; k < n_range; k++) {
         Params q = *p;
-        q.slab_youngs_modulus = micro_youngs_modulus(p->contact_normal_stiffness, range_kbar[k], p->slab_grain_radius);
+        q.slab_youngs_modulus = micro_youngs_modulus(micro_contact_stiffness(p), range_kbar[k], p->slab_grain_radius);
         bad |= lab_slab_test(&q, o->slab_nx, o->slab_ny, &rt[k]);
     }
     const double wall = wall_clock() - t0;

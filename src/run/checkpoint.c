@@ -204,6 +204,7 @@ static const CkField INSITU_F[] = {
     CK_ARR(Insitu, tri_failed, n_forms), CK_VAL(Insitu, n_contig), CK_VAL(Insitu, log_seen),
     CK_VAL(Insitu, onset_found), CK_VAL(Insitu, t_attached), CK_VAL(Insitu, saw_attached), CK_VAL(Insitu, t_onset),
     CK_VAL(Insitu, a_c), CK_ARR(Insitu, sxx, n_stress), CK_ARR(Insitu, syy, n_stress), CK_ARR(Insitu, sxy, n_stress),
+    CK_VAL(Insitu, rise_max), CK_VAL(Insitu, rise_x), CK_VAL(Insitu, rise_t),
     CK_SUB(Insitu, ser, SERIES_T),
 };
 static const CkTable INSITU_T = CK_TABLE(Insitu, INSITU_F);

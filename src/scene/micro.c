@@ -7,11 +7,19 @@
 
 double micro_depth(const Params *p) { return M_PI * p->slab_grain_radius; }
 
+/* Springs are given for the paper's slice (r = 1 cm, depth pi cm) and scale
+ * with the slice's depth: per unit depth the contacts and the weak layer stay
+ * the same material whatever the slab's grain radius. */
+#define REFERENCE_DEPTH (M_PI * 0.01)
+double micro_spring_scale(const Params *p) { return micro_depth(p) / REFERENCE_DEPTH; }
+
+double micro_contact_stiffness(const Params *p) { return p->contact_normal_stiffness * micro_spring_scale(p); }
+
 double micro_slab_grain_density(const Params *p) { return p->slab_density / (M_PI / 4.0); }
 
 double micro_slab_bond_stiffness(const Params *p)
 {
-    return p->slab_youngs_modulus * micro_depth(p) - p->contact_normal_stiffness;
+    return p->slab_youngs_modulus * micro_depth(p) - micro_contact_stiffness(p);
 }
 
 double micro_youngs_modulus(double kn, double kbar_n, double r) { return (kn + kbar_n) / (M_PI * r); }
@@ -27,8 +35,8 @@ static BondKindParams bond_kind(const Params *p, double kbar_n, double rb)
     k.area = 2.0 * rb * d;
     k.inertia = 2.0 * d * rb * rb * rb / 3.0;
     k.km = kbar_n * k.inertia / k.area;
-    k.kcn = p->contact_normal_stiffness;
-    k.kcs = p->contact_normal_stiffness / p->contact_stiffness_ratio;
+    k.kcn = micro_contact_stiffness(p);
+    k.kcs = k.kcn / p->contact_stiffness_ratio;
     k.u_fail = 1.0;
     return k;
 }
@@ -37,7 +45,7 @@ BondKindParams micro_slab_bond(const Params *p)
 {
     const double kbar = micro_slab_bond_stiffness(p);
     BondKindParams k = bond_kind(p, kbar, p->slab_grain_radius);
-    const double share = kbar / (kbar + p->contact_normal_stiffness); /* the bond's part of the chain force */
+    const double share = kbar / (kbar + micro_contact_stiffness(p)); /* the bond's part of the chain force */
     k.sig_t = isinf(p->slab_tensile_strength) ? INFINITY : p->slab_tensile_strength * share;
     k.sig_s = k.sig_t / p->slab_strength_ratio;
     return k;
@@ -55,7 +63,7 @@ double micro_wl_grain_radius(const Params *p)
 BondKindParams micro_wl_bond(const Params *p)
 {
     const double rb = micro_wl_grain_radius(p);
-    BondKindParams k = bond_kind(p, p->weak_layer_bond_stiffness, rb);
+    BondKindParams k = bond_kind(p, p->weak_layer_bond_stiffness * micro_spring_scale(p), rb);
     k.u_fail = p->weak_layer_bond_softening;
     const double sc = p->weak_layer_compressive_strength;
     k.sig_t = isinf(sc) ? INFINITY : p->weak_layer_bond_tension_per_pa * p->weak_layer_tension_compression_ratio * sc;
@@ -70,8 +78,8 @@ BondKindParams micro_interface_bond(const Params *p) { return micro_wl_bond(p); 
 ContactLaw micro_contact_law(const Params *p)
 {
     ContactLaw law;
-    law.kn = p->contact_normal_stiffness;
-    law.ks = p->contact_normal_stiffness / p->contact_stiffness_ratio;
+    law.kn = micro_contact_stiffness(p);
+    law.ks = law.kn / p->contact_stiffness_ratio;
     law.mu = p->contact_friction;
     law.damp_ratio = contact_damping_ratio(p->contact_restitution);
     return law;

@@ -16,6 +16,10 @@
 #include "sim.h"
 
 double micro_depth(const Params *p);                 /* m */
+/* Springs (contact k_n, the WL bond) are given at the reference depth pi x
+ * 0.01 m and scaled by depth / reference depth. */
+double micro_spring_scale(const Params *p);
+double micro_contact_stiffness(const Params *p);     /* k_n of this slice, N/m */
 double micro_slab_grain_density(const Params *p);    /* kg/m^3 */
 double micro_slab_bond_stiffness(const Params *p);   /* kbar_n, N/m */
 double micro_wl_grain_radius(const Params *p);       /* r_wl, m */
