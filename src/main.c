@@ -20,6 +20,7 @@
 #include "crack_speed.h"
 #include "critical.h"
 #include "error.h"
+#include "ompwait.h"
 #include "params.h"
 #include "run.h"
 #include "scene.h"
@@ -297,26 +298,9 @@ static int cmd_run(int argc, char **argv)
     return status;
 }
 
-/* libgomp's idle threads spin for a long while (GOMP_SPINCOUNT 300000) before
- * sleeping: on a busy machine (another run, the test suite) a spinning thread
- * steals the core the other one needs, and a 4 s run took 160 s (measured with
- * one competing process: 16.3 s by default, 3.5 s with a spin count of 1e4,
- * 1.3 s on one thread).  Unless the user chose a policy, re-execute once with
- * a short spin.  The runtime reads it only at start-up, hence the exec. */
-static void short_openmp_spin(char **argv)
-{
-#ifdef _OPENMP
-    if (getenv("GOMP_SPINCOUNT") || getenv("OMP_WAIT_POLICY")) return;
-    setenv("GOMP_SPINCOUNT", "10000", 1);
-    execv("/proc/self/exe", argv); /* on failure: go on with the default */
-#else
-    (void)argv;
-#endif
-}
-
 int main(int argc, char **argv)
 {
-    short_openmp_spin(argv);
+    ompwait_short_spin(argv); /* src/core/ompwait.h: a busy machine */
     if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
         usage(argc < 2 ? stderr : stdout);
         return argc < 2 ? DEM_EXIT_BADINPUT : 0;

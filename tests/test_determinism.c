@@ -1,30 +1,36 @@
 /* test_determinism.c -- the result does not depend on the number of threads.
  *
- * Verifies, in-process against the library, that a short propagation saw
- * test run with 1 and with 2 OpenMP threads gives bitwise identical states:
- * grain positions, rotations, velocities and angular velocities, every bond
- * history (fn, fs, mom, cfs, intact, mode, t_break), the contact list and its
- * tangential histories, and the break log (s.b.log, n_log).  The scene is
- * built exactly as src/main.c does (params_defaults, overrides, params_check,
- * run_prepare, run_settle) and stepped exactly as run_pst's loop does (one
- * parallel region, team-wide stop decision in `omp single`).  A weak layer
- * with weak bonds (weak_layer.compressive_strength = 150 Pa) collapses
- * under the saw, so breakage and contacts are exercised; both saw modes
- * (blade and cut) are checked.
+ * Verifies, in-process against the library, that a PST run through the real
+ * run loop (run_prepare, then run_pst: run_settle and run_until with every
+ * analysis named and the energy accounting on) gives the same outputs with 1
+ * and with 2 OpenMP threads:
+ *   - every file the run writes, byte for byte (summary.json without the
+ *     members that measure the run rather than the model: wall times, the
+ *     rate, the stage timers and the thread count);
+ *   - the final state bitwise: grain positions, rotations, velocities and
+ *     forces, every bond history (fn, fs, mom, cfs, intact, mode, t_break,
+ *     the dissipation sums), the contact list with its tangential histories
+ *     and dissipation, the break log, the saw and the energy accounts.
+ * The scene is the default PST on a 4.2 m column under a 0.4 m slab: 4690
+ * mobile grains, above the 4000 below which run_until keeps one thread
+ * (src/run/run.c), so the 2-thread runs really share the work (asserted).
+ * Its weak layer (compressive_strength = 0.3 x the slab load) fails at once,
+ * so breakage, contacts and the stress maps are exercised; both saw modes
+ * (blade and cut) are checked.  About 3 s on an idle 2-core machine.
  *
  * A watchdog (alarm) ends the binary with a message if one test takes longer
- * than $SNOWDEM_TEST_TIMEOUT seconds (default 120): a team of threads that
- * meets different work-sharing constructs deadlocks instead of failing.
- * Under valgrind, set OMP_WAIT_POLICY=passive (spinning threads are very
- * slow there) and a larger timeout if needed.
+ * than $SNOWDEM_TEST_TIMEOUT seconds (default 600, well over 10x the idle
+ * time): a team of threads that meets different work-sharing constructs
+ * deadlocks instead of failing.
  */
 #include "testutil.h"
 
+#include "fsutil.h"
+#include "ompwait.h"
 #include "params.h"
 #include "run.h"
 #include "scene.h"
 #include "sim.h"
-#include "step.h"
 
 #include <signal.h>
 #include <unistd.h>
@@ -33,35 +39,36 @@
 #include <omp.h>
 #endif
 
-#define N_STEPS 3000L
 #define ERRLEN 2048
+#define MIN_PARALLEL_GRAINS 4000 /* RUN_PARALLEL_MIN_GRAINS of src/run/run.c */
 
 /* Two states compared directly; zeroed before every build. */
 static Sim g_sims[2];
+static char *g_dir; /* mkdtemp directory: one output directory per run */
 
-/* The PST scene of main.c with a short column, built into s (zeroed). */
-static void build_and_run(Sim *s, int threads, int saw_mode)
+/* Overrides of the defaults: the big short scene described at the top. */
+static const char *const SCENE_SETS[] = {
+    "geometry.column_length=4.2", "slab.thickness=0.4",     "saw.start_x=-0.01",
+    "run.settle_time=0.005",      "run.t_end=0.03",         "run.dt_factor=0.5",
+    "analysis.energy=on",         "output.plots=off",       "output.vtk_times=0.02",
+    "output.snapshot_times=0.02",
+};
+
+/* The PST of main.c's `pst run` with the overrides, run with `threads`
+ * threads into g_dir/NAME; the state is left in s for comparison. */
+static void build_and_run(Sim *s, int threads, int saw_mode, const char *name, char *out, size_t out_len)
 {
     char err[ERRLEN] = "";
     memset(s, 0, sizeof *s);
 #ifdef _OPENMP
     omp_set_num_threads(threads);
-    s->threads = omp_get_max_threads();
-    assert_int_equal(s->threads, threads);
-#else
-    (void)threads;
-    s->threads = 1;
 #endif
     Params *p = &s->p;
     params_defaults(p);
-    p->geometry_column_length = 0.6;
-    p->slab_thickness = 0.1;
-    p->saw_start_x = -0.01;
-    p->saw_speed = 2;
+    for (size_t k = 0; k < sizeof SCENE_SETS / sizeof SCENE_SETS[0]; k++)
+        if (params_set(p, SCENE_SETS[k], err, sizeof err)) fail_msg("%s: %s", SCENE_SETS[k], err);
     p->saw_mode = saw_mode;
-    p->weak_layer_compressive_strength = 150;
-    p->run_settle_time = 0.005;
-    p->output_plots = 0;
+    p->weak_layer_compressive_strength = 0.3 * p->slab_density * G_ACCEL * p->slab_thickness;
     int status = params_check(p, err, sizeof err);
     if (status) print_error("params_check: %s\n", err);
     assert_int_equal(status, 0);
@@ -69,18 +76,17 @@ static void build_and_run(Sim *s, int threads, int saw_mode)
     status = run_prepare(s, &tr, err, sizeof err);
     if (status) print_error("run_prepare: %s\n", err);
     assert_int_equal(status, 0);
-    run_settle(s);
-
-    /* the loop of run_pst, without outputs */
-    int stop = 0;
-#pragma omp parallel shared(stop)
-    for (long k = 0;; k++) {
-#pragma omp single
-        stop = k >= N_STEPS || run_interrupted; /* one decision for the whole team */
-        if (stop) break;
-        step_once(s);
-    }
+    assert_true(s->g.n_mobile >= MIN_PARALLEL_GRAINS);
+#ifdef _OPENMP
+    assert_int_equal(run_team_size(s), threads); /* the run loop's team */
+#endif
+    snprintf(out, out_len, "%s/%s", g_dir, name);
+    assert_int_equal(mkdir(out, 0700), 0);
+    RunOptions opt = {"determinism", out, 0};
+    assert_int_equal(run_pst(s, &tr, &opt), 0);
 }
+
+/* ---- the final state ---------------------------------------------------------- */
 
 /* Bitwise equality of two arrays, naming the array and the first index that differs. */
 #define SAME_ARRAY(name, a, b, n) same_array_((name), (a), (b), sizeof *(a), (size_t)(n), __FILE__, __LINE__)
@@ -103,6 +109,8 @@ static void same_array_(const char *name, const void *a, const void *b, size_t s
     _fail(file, line);
 }
 
+#define SAME_VALUE(a, b) assert_memory_equal(&(a), &(b), sizeof(a))
+
 /* Break events are compared field by field: the struct has padding bytes
  * whose contents are unspecified. */
 static void same_log(const Bonds *a, const Bonds *b)
@@ -124,8 +132,9 @@ static void same_log(const Bonds *a, const Bonds *b)
 static void compare_states(const Sim *a, const Sim *b)
 {
     assert_int_equal(a->step, b->step);
-    assert_memory_equal(&a->t, &b->t, sizeof a->t);
-    assert_memory_equal(&a->dt, &b->dt, sizeof a->dt);
+    SAME_VALUE(a->t, b->t);
+    SAME_VALUE(a->dt, b->dt);
+    assert_int_equal(a->n_rebuilds, b->n_rebuilds);
 
     const Grains *ga = &a->g, *gb = &b->g;
     assert_int_equal(ga->n, gb->n);
@@ -152,6 +161,7 @@ static void compare_states(const Sim *a, const Sim *b)
     SAME_ARRAY("bond intact", ba->intact, bb->intact, ba->n);
     SAME_ARRAY("bond mode", ba->mode, bb->mode, ba->n);
     SAME_ARRAY("bond t_break", ba->t_break, bb->t_break, ba->n);
+    SAME_ARRAY("bond diss", ba->diss, bb->diss, ba->n);
     for (int k = 0; k < N_BOND_KINDS; k++) assert_int_equal(ba->n_broken[k], bb->n_broken[k]);
     same_log(ba, bb);
 
@@ -160,19 +170,112 @@ static void compare_states(const Sim *a, const Sim *b)
     SAME_ARRAY("contact i", ca->i, cb->i, ca->n);
     SAME_ARRAY("contact j", ca->j, cb->j, ca->n);
     SAME_ARRAY("contact ft", ca->ft, cb->ft, ca->n);
+    SAME_ARRAY("contact diss", ca->diss, cb->diss, ca->n);
 
-    assert_memory_equal(&a->saw.x_tip, &b->saw.x_tip, sizeof a->saw.x_tip);
-    assert_memory_equal(&a->saw.fx_total, &b->saw.fx_total, sizeof a->saw.fx_total);
+    SAME_VALUE(a->saw.x_tip, b->saw.x_tip);
+    SAME_VALUE(a->saw.fx_total, b->saw.fx_total);
+    SAME_VALUE(a->saw.work, b->saw.work);
+    SAME_VALUE(a->saw.diss, b->saw.diss);
+    SAME_VALUE(a->energy.e0, b->energy.e0);
+    SAME_VALUE(a->energy.broken, b->energy.broken);
+    SAME_VALUE(a->energy.contacts_folded, b->energy.contacts_folded);
 }
 
-/* Steps, breaks and rebuilds of both runs, printed when they disagree. */
-static void report_counts(const Sim *a, const Sim *b)
+/* ---- the output files --------------------------------------------------------- */
+
+/* Top-level summary.json members that measure the run, not the model (one
+ * line each, indented by two spaces; parameters.run.threads, deeper, stays). */
+static int measures_the_run(const char *line)
 {
-    if (a->step == b->step && a->b.n_log == b->b.n_log && a->n_rebuilds == b->n_rebuilds) return;
-    print_error("1 thread: %ld steps, %d breaks, %ld rebuilds, %d contacts; "
-                "2 threads: %ld steps, %d breaks, %ld rebuilds, %d contacts\n",
-                a->step, a->b.n_log, a->n_rebuilds, a->c.n, b->step, b->b.n_log, b->n_rebuilds, b->c.n);
+    static const char *const keys[] = {"  \"wall_time_s\"", "  \"settle_wall_time_s\"",
+                                       "  \"particle_steps_per_second\"", "  \"threads\"", "  \"timers_s\""};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
+        if (!strncmp(line, keys[k], strlen(keys[k]))) return 1;
+    return 0;
 }
+
+/* text without the lines measures_the_run() names, in place; returns how many went. */
+static int drop_run_measures(char *text)
+{
+    char *w = text;
+    int dropped = 0;
+    for (char *r = text; *r;) {
+        char *nl = strchr(r, '\n');
+        const size_t n = nl ? (size_t)(nl - r + 1) : strlen(r);
+        if (measures_the_run(r)) dropped++;
+        else {
+            memmove(w, r, n);
+            w += n;
+        }
+        r += n;
+    }
+    *w = '\0';
+    return dropped;
+}
+
+/* Sorted names of the files in dir. */
+typedef struct {
+    int n;
+    char name[128][64];
+} FileList;
+
+static int by_name(const void *a, const void *b) { return strcmp(a, b); }
+
+static void list_files(const char *dir, FileList *l)
+{
+    DIR *d = opendir(dir);
+    assert_non_null(d);
+    l->n = 0;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        if (e->d_name[0] == '.') continue;
+        assert_true(l->n < 128 && strlen(e->d_name) < 64);
+        snprintf(l->name[l->n++], 64, "%s", e->d_name);
+    }
+    closedir(d);
+    qsort(l->name, (size_t)l->n, sizeof l->name[0], by_name);
+}
+
+static int has_file(const FileList *l, const char *name)
+{
+    return bsearch(name, l->name, (size_t)l->n, sizeof l->name[0], by_name) != NULL;
+}
+
+/* Every file of dir_a equals its namesake in dir_b, and both hold the same names. */
+static void compare_outputs(const char *dir_a, const char *dir_b)
+{
+    static FileList la, lb;
+    list_files(dir_a, &la);
+    list_files(dir_b, &lb);
+    assert_int_equal(la.n, lb.n);
+    /* the run wrote what its analyses and outputs name */
+    static const char *const expected[] = {"summary.json", "timeseries.csv", "markers.csv", "breaks.csv", "analysis.csv",
+                                           "stress_0.020.csv", "snap_0.020.csv", "grains_0.020.vtk", "bonds_0.020.vtk"};
+    for (size_t k = 0; k < sizeof expected / sizeof expected[0]; k++) {
+        if (!has_file(&la, expected[k])) print_error("%s/%s was not written\n", dir_a, expected[k]);
+        assert_true(has_file(&la, expected[k]));
+    }
+    for (int k = 0; k < la.n; k++) {
+        assert_string_equal(la.name[k], lb.name[k]);
+        char pa[PATH_LEN + 80], pb[PATH_LEN + 80];
+        snprintf(pa, sizeof pa, "%s/%s", dir_a, la.name[k]);
+        snprintf(pb, sizeof pb, "%s/%s", dir_b, lb.name[k]);
+        char *a = slurp_file(pa), *b = slurp_file(pb);
+        assert_non_null(a);
+        assert_non_null(b);
+        if (!strcmp(la.name[k], "summary.json")) {
+            assert_int_equal(drop_run_measures(a), 5);
+            assert_int_equal(drop_run_measures(b), 5);
+        }
+        if (strcmp(a, b)) print_error("%s differs between 1 and 2 threads\n", la.name[k]);
+        assert_string_equal(a, b);
+        free(a);
+        free(b);
+    }
+    print_message("    %d output files identical\n", la.n);
+}
+
+/* ---- tests -------------------------------------------------------------------- */
 
 /* One run with 1 thread, then N_TWO runs with 2 threads, each compared with
  * it (a race shows up in some runs only). */
@@ -181,17 +284,21 @@ static void report_counts(const Sim *a, const Sim *b)
 static void check_mode(int saw_mode)
 {
     Sim *one = &g_sims[0], *two = &g_sims[1];
-    build_and_run(one, 1, saw_mode);
-    assert_true(one->step >= N_STEPS);
+    const char *mode = saw_mode == SAW_CUT ? "cut" : "blade";
+    char name[64], out_one[PATH_LEN], out_two[PATH_LEN];
+    snprintf(name, sizeof name, "%s_1", mode);
+    build_and_run(one, 1, saw_mode, name, out_one, sizeof out_one);
+    print_message("    %s: %d grains (%d mobile), %ld steps, %d breaks (%d weak layer), %d contacts\n", mode, one->g.n,
+                  one->g.n_mobile, one->step, one->b.n_log, bonds_broken_weak_layer(&one->b), one->c.n);
     /* the run exercises breakage and contacts */
-    if (one->b.n_log == 0) print_error("no bond broke in %ld steps\n", N_STEPS);
-    assert_true(one->b.n_log > 0);
     assert_true(one->b.n_broken[BOND_WL] > 0);
     assert_true(one->c.n > 0);
+    assert_true(one->energy.on);
     for (int r = 0; r < N_TWO; r++) {
-        build_and_run(two, 2, saw_mode);
-        report_counts(one, two);
+        snprintf(name, sizeof name, "%s_2_%d", mode, r);
+        build_and_run(two, 2, saw_mode, name, out_two, sizeof out_two);
         compare_states(one, two);
+        compare_outputs(out_one, out_two);
         sim_free(two);
         memset(two, 0, sizeof *two);
     }
@@ -215,10 +322,21 @@ static void test_threads_cut(void **state)
     check_mode(SAW_CUT);
 }
 
+/* Lines of summary.json that measure the run are recognised, and only those. */
+static void test_summary_filter(void **state)
+{
+    (void)state;
+    char text[] = "{\n  \"steps\": 12,\n  \"wall_time_s\": 1.5,\n  \"threads\": 2,\n  \"timers_s\": {\"a\": 1},\n"
+                  "  \"parameters\": {\n    \"threads\": 0\n  },\n  \"settle_wall_time_s\": 0.1,\n"
+                  "  \"particle_steps_per_second\": 3\n}\n";
+    assert_int_equal(drop_run_measures(text), 5);
+    assert_string_equal(text, "{\n  \"steps\": 12,\n  \"parameters\": {\n    \"threads\": 0\n  },\n}\n");
+}
+
 /* ---- watchdog --------------------------------------------------------------- */
 
 static char g_timeout_msg[256];
-static unsigned g_timeout_s = 120;
+static unsigned g_timeout_s = 600;
 
 static void on_alarm(int sig)
 {
@@ -232,8 +350,9 @@ static int setup(void **state)
 {
     const char *name = *state ? (const char *)*state : "a test";
     snprintf(g_timeout_msg, sizeof g_timeout_msg,
-             "\ntest_determinism: %s did not finish within %u s: the threads are probably "
-             "deadlocked (work-sharing constructs met in different orders)\n", name, g_timeout_s);
+             "\ntest_determinism: %s did not finish within %u s (over 10x its time on an idle machine): the "
+             "threads are probably deadlocked (work-sharing constructs met in different orders)\n",
+             name, g_timeout_s);
     *state = NULL;
     signal(SIGALRM, on_alarm);
     alarm(g_timeout_s);
@@ -250,13 +369,21 @@ static int teardown(void **state)
     return 0;
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    (void)argc;
+    ompwait_short_spin(argv); /* 2-thread teams on a machine that may be busy */
     const char *t = getenv("SNOWDEM_TEST_TIMEOUT");
     if (t && atoi(t) > 0) g_timeout_s = (unsigned)atoi(t);
+    g_dir = make_temp_dir("determinism");
+    if (!g_dir) return 1;
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_summary_filter),
         cmocka_unit_test_prestate_setup_teardown(test_threads_blade, setup, teardown, "test_threads_blade"),
         cmocka_unit_test_prestate_setup_teardown(test_threads_cut, setup, teardown, "test_threads_cut"),
     };
-    return cmocka_run_group_tests_name("determinism", tests, NULL, NULL);
+    const int failed = cmocka_run_group_tests_name("determinism", tests, NULL, NULL);
+    if (!failed) remove_tree(g_dir);
+    else fprintf(stderr, "test_determinism: outputs kept in %s\n", g_dir);
+    return failed;
 }

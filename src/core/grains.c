@@ -12,6 +12,10 @@
 #include "error.h"
 
 #define DS_CHUNK 1024
+/* Fewer chunks are summed by the calling thread: a team forked for a few
+ * thousand terms costs more than it saves, and far more when a core is busy
+ * (the energies of small scenes are summed at every output row). */
+#define DS_PARALLEL_MIN_CHUNKS 4
 
 void grains_alloc(Grains *g, int n)
 {
@@ -89,7 +93,7 @@ double det_sum(int n, TermFn term, const void *ctx)
     if (nchunk == 0) return 0.0;
     double stack_part[64];
     double *part = nchunk <= 64 ? stack_part : dem_malloc((size_t)nchunk * sizeof(double));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nchunk >= DS_PARALLEL_MIN_CHUNKS)
     for (int c = 0; c < nchunk; c++) {
         int lo = c * DS_CHUNK, hi = lo + DS_CHUNK < n ? lo + DS_CHUNK : n;
         double s = 0.0;

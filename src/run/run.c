@@ -121,7 +121,8 @@ void run_settle(Sim *s)
     }
     step_prime(s);
     int stop = 0;
-#pragma omp parallel shared(stop)
+    /* the team of run_until: small scenes settle on one thread too */
+#pragma omp parallel shared(stop) if (s->g.n_mobile >= RUN_PARALLEL_MIN_GRAINS)
     for (long k = 0;; k++) {
 #pragma omp single
         stop = k >= n || run_interrupted; /* one decision for the whole team */
