@@ -16,7 +16,12 @@
  *     list (zeroed for tension, friction-capped for shear);
  *   - unbreakable kinds never break, however loaded;
  *   - Newton's third law and the balance of angular momentum of a bonded pair
- *     for random states (sum of r x F + torques = 0).
+ *     for random states (sum of r x F + torques = 0);
+ *   - energy released by a break (src/integrate/energy.c's `broken`): the
+ *     whole stored energy for a tension break, the stored energy less what
+ *     the pair keeps as a contact for a shear break, and, broken by the step
+ *     itself, the energy stored at the breaking stretch sigma_t A / k_tot,
+ *     all against hand-computed energies.
  * Why: the bonds carry the slab and the weak layer; their stiffness sets the
  * wave speeds and their strengths decide where and when the PST fractures.
  *
@@ -178,7 +183,9 @@ static void test_shear_force(void **state)
     tu_assert_close(s.g.x[1], xj, 1e-15, 0.0);
     tu_assert_close(s.b.fs[0], fs, 1e-12, 0.0);
     tu_assert_close(s.b.cfs[0], cfs, 1e-12, 0.0);
-    tu_assert_close(fsh, (k->ks + k->kcs) * v * dt, 1e-9, 0.0);
+    /* by hand: (kbar_s + k_s) v dt = (235044.227 / 2 + 5000) N/m x 0.01 m/s x 1e-6 s
+     * = 1.2252211e-3 N; v_t = v cos(v dt / L) differs from v by 1e-13 */
+    tu_assert_close(s.b.fs[0] + s.b.cfs[0], 1.225221135e-3, 1e-9, 0.0);
     tu_assert_close(s.b.px[0], F * nx + fsh * tx, 1e-12, 0.0);
     tu_assert_close(s.b.py[0], F * ny + fsh * ty, 1e-12, 0.0);
     tu_assert_close(s.b.ti[0], ai * fsh, 1e-12, 0.0);
@@ -568,6 +575,108 @@ static void test_momentum_balance(void **state)
     check_balance_random(0.5 * R, BOND_WL, 1.0, 3); /* 1 m from the origin: larger r x F terms */
 }
 
+/* ---- (g) energy released by a break --------------------------------------- */
+
+/* Hand values of the default slab bond (E = 7.8 MPa, r = 0.01 m, d = pi r):
+ * k_tot = E pi r = 245044.227 N/m = kbar_n + k_n; kbar_s = 117522.1135 N/m;
+ * k_m = kbar_n r^2 / 3 = 7.834807567 N m/rad; A = 2 r d = 6.283185307e-4 m^2. */
+#define KTOT_HAND 245044.2270
+#define KBAR_S_HAND 117522.1135
+#define KM_HAND 7.834807567
+#define AREA_HAND 6.283185307e-4
+
+/* A tension break releases all the pair's energy: stretched by u = 1e-5 m
+ * (sigma = kbar_n u / A = 3741 Pa < sigma_t^b), it stores k_tot u^2 / 2 =
+ * 1.225221135e-5 J; the pair is not in contact (gap u), so nothing is kept. */
+static void test_break_energy_tension(void **state)
+{
+    (void)state;
+    bond_defaults(1);
+    make_bonded_pair(R, 0.4, BOND_SLAB, 1e-5, 1e-6);
+    tu_energy_start(&s);
+    tu_assert_close(s.energy.e0, 1.225221135e-5, 1e-8, 0.0);
+    bond_break(&s, 0, BREAK_TENSION);
+    const EnergyReport r = energy_report(&s);
+    tu_assert_close(r.broken, 1.225221135e-5, 1e-8, 0.0);
+    assert_true(r.elastic == 0.0 && r.kinetic == 0.0);
+    tu_assert_close(r.kinetic + r.elastic - s.energy.e0 + r.dissipated, 0.0, 0.0, 1e-20);
+    sim_free(&s);
+}
+
+/* A shear break keeps the contact: compressed by delta = 1e-5 m with shear
+ * histories fs = 0.1 N (bond), cfs = 0.08 N (its contact spring) and a moment
+ * M = 1e-3 N m, the pair stores
+ *   k_tot delta^2/2 + fs^2/(2 kbar_s) + cfs^2/(2 k_s) + M^2/(2 k_m)
+ *   = 1.225221135e-5 + 4.254517e-8 + 6.4e-7 + 6.381778e-8 J = 1.299858e-5 J;
+ * the contact keeps k_n delta^2/2 = 5e-7 J and its shear force capped at
+ * mu k_n delta = 0.05 N, 0.05^2/(2 k_s) = 2.5e-7 J: the break releases
+ * 1.224858e-5 J.  A step later the pair is a contact holding those 7.5e-7 J
+ * and the balance closes. */
+static void test_break_energy_shear(void **state)
+{
+    (void)state;
+    bond_defaults(1);
+    make_bonded_pair(R, -0.2, BOND_SLAB, -1e-5, 1e-6);
+    s.b.fs[0] = 0.1;
+    s.b.cfs[0] = 0.08;
+    s.b.mom[0] = 1e-3;
+    tu_energy_start(&s); /* priming at dt = 0 keeps the histories */
+    const double stored = 0.5 * KTOT_HAND * 1e-10 + 0.5 * 0.01 / KBAR_S_HAND + 0.5 * 0.0064 / 5e3 + 0.5 * 1e-6 / KM_HAND;
+    const double kept = 0.5 * 1e4 * 1e-10 + 0.5 * 0.0025 / 5e3;
+    tu_assert_close(s.energy.e0, stored, 1e-8, 0.0);
+    bond_break(&s, 0, BREAK_SHEAR);
+    EnergyReport r = energy_report(&s);
+    print_message("    shear break: stored %.10g J, released %.10g J (hand %.10g J)\n", s.energy.e0, r.broken, stored - kept);
+    tu_assert_close(r.broken, stored - kept, 1e-8, 0.0);
+    tu_prescribe(&s, 0, 0.0, 0.0, 0.0);
+    tu_prescribe(&s, 1, 0.0, 0.0, 0.0);
+    step_once(&s);
+    assert_int_equal(tu_contact_of(&s, 0, 1), 0);
+    r = energy_report(&s);
+    tu_assert_close(r.elastic, kept, 1e-8, 0.0);
+    /* the step's second half kick adds (dt F)^2 / 8m ~ 1e-12 J of kinetic energy */
+    tu_assert_close(r.kinetic + r.elastic - s.energy.e0 + r.dissipated, 0.0, 0.0, 1e-11);
+    sim_free(&s);
+}
+
+/* Broken by the step itself: pre-stretched by 2e-5 m and pulled apart at
+ * 0.2 m/s each, the free pair (no damping; it would reach 3.78e-5 m) passes
+ * the breaking stretch u_b = sigma_t A / k_tot = 1e4 x 6.2832e-4 / 245044.2
+ * = 2.56410e-5 m (chain force F_b = sigma_t A = 6.2832 N) and breaks in the
+ * first step that reaches it, within one step's stretch 2 v dt = 4e-8 m of
+ * u_b: the energy released lies in [k_tot u_b^2 / 2, k_tot (u_b + 2 v dt)^2 / 2]
+ * = [8.05537e-5, 8.08052e-5] J.  The balance holds at the breaking step to
+ * the Verlet error (w dt)^2 E_0 (w = sqrt(k_tot / m_eff) = 12490 rad/s), but
+ * the next step's first half kick still applies the bond's last force, which
+ * no energy pays for: F_b v dt per grain, 2 F_b v dt (2.5e-7 J) in all
+ * (first order in dt, as at a contact's lift-off, docs/MODEL.md section 14). */
+static void test_break_energy_dynamic(void **state)
+{
+    (void)state;
+    bond_defaults(1);
+    const double dt = 1e-7, v = 0.2, ub = 1e4 * AREA_HAND / KTOT_HAND;
+    make_bonded_pair(R, 0.0, BOND_SLAB, 2e-5, dt);
+    s.g.vx[0] = -v;
+    s.g.vx[1] = v;
+    tu_energy_start(&s);
+    int n = 0;
+    while (s.b.intact[0] && n < 100000) { step_once(&s); n++; }
+    assert_int_equal(s.b.intact[0], 0);
+    assert_int_equal(s.b.mode[0], BREAK_TENSION);
+    EnergyReport r = energy_report(&s);
+    const double lo = 0.5 * KTOT_HAND * ub * ub, hi = 0.5 * KTOT_HAND * (ub + 2.0 * v * dt) * (ub + 2.0 * v * dt);
+    const double at_break = r.kinetic + r.elastic - s.energy.e0 + r.dissipated, w = sqrt(KTOT_HAND / (0.5 * M_PI * 1e-3));
+    assert_true(r.broken >= lo && r.broken <= hi);
+    tu_assert_close(at_break, 0.0, 0.0, w * dt * w * dt * s.energy.e0);
+    step_once(&s);
+    r = energy_report(&s);
+    const double after = r.kinetic + r.elastic - s.energy.e0 + r.dissipated;
+    print_message("    broke at step %d: released %.8g J in [%.8g, %.8g] J; imbalance %.3g J, a step later %.3g J\n", n,
+                  r.broken, lo, hi, at_break, after);
+    tu_assert_close(after, 0.0, 0.0, 2.0 * 1e4 * AREA_HAND * v * dt);
+    sim_free(&s);
+}
+
 /* Frees the scene even when an assertion ended the test early (sim_free of a
  * freed or empty Sim is a no-op). */
 static int teardown(void **state)
@@ -591,6 +700,9 @@ int main(void)
         cmocka_unit_test_teardown(test_break_combined, teardown),
         cmocka_unit_test_teardown(test_unbreakable, teardown),
         cmocka_unit_test_teardown(test_momentum_balance, teardown),
+        cmocka_unit_test_teardown(test_break_energy_tension, teardown),
+        cmocka_unit_test_teardown(test_break_energy_shear, teardown),
+        cmocka_unit_test_teardown(test_break_energy_dynamic, teardown),
     };
     return cmocka_run_group_tests_name("bond", tests, NULL, NULL);
 }

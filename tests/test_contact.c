@@ -13,8 +13,16 @@
  *     through one full step_once (hand-made kick-drift);
  *   - the Coulomb cap |F_t| <= mu F_n, and elastic unloading from it;
  *   - separated pairs: zero force and the tangential history dropped;
- *   - a binary head-on collision: the measured restitution equals e (the
- *     clamped dashpot's 0.2527 is computed beside it: the engine once clamped).
+ *   - a binary head-on collision: the measured restitution equals e, the
+ *     contact lasts half a damped period pi / w_d (w_d from Table 1's
+ *     numbers, worked out by hand), and the clamped dashpot's restitution
+ *     (0.2527: the engine once clamped) is checked against an independent
+ *     integration of the contact's equation of motion;
+ *   - dissipation bookkeeping (src/integrate/energy.c, the kernels' diss
+ *     arrays): the collision dissipates exactly (1 - e^2) of the normal
+ *     kinetic energy, and the recorded dissipation closes the balance;
+ *     friction sliding dissipates mu F_n times the slip, and a contact that
+ *     opens releases its tangential spring energy F_t^2 / 2 k_s.
  * Why: every grain-grain and grain-blade interaction goes through this one
  * kernel; sign or lever-arm mistakes here would bias every run silently.
  *
@@ -27,6 +35,13 @@
 #include "micro.h"
 
 #define R 0.01 /* slab grain radius of the defaults (m) */
+/* Hand values of the defaults, independent of the engine's formulas:
+ * grain density rho / (pi/4) = 1000/pi kg/m^3, depth d = pi r, so
+ * m = (1000/pi) pi r^2 (pi r) = pi 1e-3 kg;  Table 1: k_n = 1e4 N/m, mu = 0.5,
+ * e = 0.1, hence xi = -ln e / sqrt(pi^2 + ln^2 e) = 0.5911550338. */
+#define M_GRAIN (M_PI * 1e-3)
+#define KN_TABLE1 1e4
+#define XI_E01 0.5911550338
 
 static Sim s;
 
@@ -91,22 +106,22 @@ static void test_static_overlap(void **state)
     /* delta recomputed from the stored positions differs from 1e-4 by the
      * rounding of x_j: ~eps 2R / delta ~ 1e-14 relative */
     tu_assert_close(q.delta, delta, 1e-12, 0.0);
-    const double fn = s.law.kn * q.delta; /* F_n = k_n delta = 1e4 * 1e-4 = 1 N */
-    tu_assert_close(fn, 1.0, 1e-12, 0.0);
+    assert_true(s.law.kn == KN_TABLE1);
+    const double fn = 1.0; /* by hand: F_n = k_n delta = 1e4 N/m x 1e-4 m; delta rounding 1e-12 */
     /* force on i: -F_n n (pushed away from j), on j: +F_n n */
-    tu_assert_close(s.c.px[0], -fn * cos(a), 1e-12, 0.0);
-    tu_assert_close(s.c.py[0], -fn * sin(a), 1e-12, 0.0);
+    tu_assert_close(s.c.px[0], -fn * cos(a), 1e-11, 0.0);
+    tu_assert_close(s.c.py[0], -fn * sin(a), 1e-11, 0.0);
     assert_true(s.c.ti[0] == 0.0 && s.c.tj[0] == 0.0);
     assert_true(s.c.ft[0] == 0.0);
     /* gathered onto the grains */
-    tu_assert_close(s.g.fx[0], -fn * cos(a), 1e-12, 0.0);
-    tu_assert_close(s.g.fy[0], -fn * sin(a), 1e-12, 0.0);
-    tu_assert_close(s.g.fx[1], fn * cos(a), 1e-12, 0.0);
-    tu_assert_close(s.g.fy[1], fn * sin(a), 1e-12, 0.0);
+    tu_assert_close(s.g.fx[0], -fn * cos(a), 1e-11, 0.0);
+    tu_assert_close(s.g.fy[0], -fn * sin(a), 1e-11, 0.0);
+    tu_assert_close(s.g.fx[1], fn * cos(a), 1e-11, 0.0);
+    tu_assert_close(s.g.fy[1], fn * sin(a), 1e-11, 0.0);
     assert_true(s.g.tq[0] == 0.0 && s.g.tq[1] == 0.0);
     /* repulsive: the force on i points away from j */
     assert_true(s.g.fx[0] * q.nx + s.g.fy[0] * q.ny < 0.0);
-    tu_assert_close(contact_elastic_energy(&s), 0.5 * s.law.kn * q.delta * q.delta, 1e-12, 0.0);
+    tu_assert_close(contact_elastic_energy(&s), 0.5e-4, 1e-11, 0.0); /* k_n delta^2 / 2 = 1e4 1e-8 / 2 J */
     sim_free(&s);
 }
 
@@ -335,44 +350,164 @@ static double restitution_clamped(double xi)
     return exp(-xi * phi / sq) * ((xi / sq) * sin(phi) - cos(phi));
 }
 
+/* The same contact integrated numerically (RK4 in units w = 1, v0 = 1):
+ * x'' = -x - 2 xi x', from x = 0, x' = 1, until the force x + 2 xi x'
+ * vanishes (clamped) or the overlap x does (unclamped); returns -x' there,
+ * the restitution, end point located by linear interpolation in the step. */
+static double restitution_integrated(double xi, int clamped)
+{
+    const double h = 1e-4;
+    double x = 0.0, v = 1.0;
+    for (int n = 0; n < 100000; n++) {
+        const double k1x = v, k1v = -x - 2.0 * xi * v;
+        const double k2x = v + 0.5 * h * k1v, k2v = -(x + 0.5 * h * k1x) - 2.0 * xi * k2x;
+        const double k3x = v + 0.5 * h * k2v, k3v = -(x + 0.5 * h * k2x) - 2.0 * xi * k3x;
+        const double k4x = v + h * k3v, k4v = -(x + h * k3x) - 2.0 * xi * k4x;
+        const double xn = x + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+        const double vn = v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        const double g0 = clamped ? x + 2.0 * xi * v : x, g1 = clamped ? xn + 2.0 * xi * vn : xn;
+        if (n > 0 && g0 > 0.0 && g1 <= 0.0) {
+            const double f = g0 / (g0 - g1);
+            return -(v + f * (vn - v));
+        }
+        x = xn;
+        v = vn;
+    }
+    return NAN;
+}
+
+/* Two slab grains approaching head-on at v each, from a gap of 1e-5 m, with
+ * damping (and the energy accounting on); stepped until they separate.
+ * Returns the steps in contact. */
+static int collide(double v, double dt)
+{
+    make_pair(2.0 * R + 1e-5, 0.0, 1, 0, dt);
+    s.g.vx[0] = v;
+    s.g.vx[1] = -v;
+    tu_energy_start(&s);
+    int touched = 0, in_contact = 0, steps = 0;
+    for (; steps < 200000; steps++) {
+        step_once(&s);
+        const double L = s.g.x[1] - s.g.x[0];
+        if (L < 2.0 * R) { touched = 1; in_contact++; }
+        if (touched && L > 2.0 * R) break;
+    }
+    assert_true(touched && steps < 200000);
+    return in_contact;
+}
+
 static void test_binary_collision(void **state)
 {
     (void)state;
-    const double v = 0.1, gap = 1e-5, dt = 2.5e-8;
-    make_pair(2.0 * R + gap, 0.0, 1, 0, dt);
-    s.g.vx[0] = v;
-    s.g.vx[1] = -v;
-    const double v_in = s.g.vx[1] - s.g.vx[0]; /* -0.2 m/s */
-    /* w = sqrt(1e4 / 1.5708e-3) = 2523 rad/s: contact ~ 0.9 ms = 37000 steps; w dt = 6.3e-5 */
-    int touched = 0, steps = 0;
-    for (; steps < 100000; steps++) {
-        step_once(&s);
-        const double L = s.g.x[1] - s.g.x[0];
-        if (L < 2.0 * R) touched = 1;
-        if (touched && L > 2.0 * R) break;
-    }
-    assert_true(touched && steps < 100000);
-    const double v_out = s.g.vx[1] - s.g.vx[0];
+    const double v = 0.1, dt = 2.5e-8;
+    const int n_contact = collide(v, dt);
+    const double v_in = -2.0 * v, v_out = s.g.vx[1] - s.g.vx[0];
     const double e_meas = -v_out / v_in;
-    const double e = s.p.contact_restitution, xi = s.law.damp_ratio;
-    const double e_lin = exp(-M_PI * xi / sqrt(1.0 - xi * xi)); /* unclamped dashpot: = e exactly */
-    const double e_cl = restitution_clamped(xi);
-    print_message("    restitution: measured %.9f, clamped-dashpot theory %.9f, parameter e = %.3g "
-                  "(unclamped theory %.9f); %d steps\n", e_meas, e_cl, e, e_lin, steps);
-    tu_assert_close(e_lin, e, 1e-12, 0.0);
+    const double e = s.p.contact_restitution;
+    tu_assert_close(s.g.m[0], M_GRAIN, 1e-12, 0.0);
+    /* contact time: half a damped period, by hand m_eff = m/2 = 1.5708e-3 kg,
+     * w = sqrt(k_n/m_eff) = 2523.13 rad/s, w_d = w sqrt(1 - xi^2) = 2035.0 rad/s,
+     * pi / w_d = 1.5437 ms; the steps resolve touch-down and lift-off to dt each */
+    const double w_d = sqrt(KN_TABLE1 / (0.5 * M_GRAIN)) * sqrt(1.0 - XI_E01 * XI_E01);
+    print_message("    restitution: measured %.9f, parameter e = %.3g; contact %.6g ms (pi/w_d = %.6g ms), %d steps\n",
+                  e_meas, e, 1e3 * n_contact * dt, 1e3 * M_PI / w_d, n_contact);
+    tu_assert_close(n_contact * dt, M_PI / w_d, 0.0, 2.0 * dt);
     /* The normal force is not clamped (contact.h): the contact lasts until the
      * overlap is zero again and the rebound is the linear dashpot's e.  A
-     * clamped F_n >= 0 would end it early and give e_cl = 0.2527 (the engine
-     * did that first; this test found it).  Tolerance 2e-4 from the time grid:
+     * clamped F_n >= 0 would end it early and give 0.2527 (the engine did
+     * that first; this test found it).  Tolerance 2e-4 from the time grid:
      * the dashpot force jumps from 0 to c |v_n| at touch-down, which the steps
      * resolve only to within dt, an impulse error up to c dt / m_eff = 2 xi w dt
      * = 7.5e-5 relative at dt = 2.5e-8 s; the Verlet error of the smooth part
      * is O((w dt)^2) ~ 4e-9. */
     tu_assert_close(e_meas, e, 2e-4, 0.0);
-    tu_assert_close(e_cl, 0.2527293795876888, 1e-12, 0.0);
     /* momentum of the head-on collision is conserved exactly (equal masses) */
     tu_assert_close(s.g.vx[0] + s.g.vx[1], 0.0, 0.0, 1e-15);
     assert_true(s.g.vy[0] == 0.0 && s.g.vy[1] == 0.0 && s.g.om[0] == 0.0 && s.g.om[1] == 0.0);
+    sim_free(&s);
+}
+
+/* The restitution formulas above against the integrated equation of motion
+ * (RK4 at h = 1e-4 / w, end point interpolated linearly in the step: error
+ * ~ h^2 = 1e-8, measured 1.2e-9). */
+static void test_restitution_theory(void **state)
+{
+    (void)state;
+    tu_assert_close(restitution_integrated(XI_E01, 0), 0.1, 1e-8, 0.0);
+    tu_assert_close(restitution_integrated(XI_E01, 1), restitution_clamped(XI_E01), 1e-8, 0.0);
+    print_message("    clamped dashpot, xi = %.10f: e = %.10f (closed form), %.10f (integrated)\n", XI_E01,
+                  restitution_clamped(XI_E01), restitution_integrated(XI_E01, 1));
+    assert_true(restitution_clamped(XI_E01) > 0.25); /* the clamp's e, 2.5 x the parameter */
+}
+
+/* ---- (g) dissipation bookkeeping ------------------------------------------ */
+
+/* The collision dissipates (1 - e^2) of the normal kinetic energy, and the
+ * kernels record that dissipation.  KE_in = 2 (m/2) v^2 = pi 1e-5 J at
+ * v = 0.1 m/s, all of it normal (head-on, centre-of-mass frame), so
+ * D = (1 - 0.01) pi 1e-5 = 3.1102e-5 J.  Two time-grid errors, both of first
+ * order in dt, with eps = c dt / m_eff = 2 xi w dt (3.0e-4 at dt = 1e-7 s):
+ *   - the rebound: e itself is resolved to eps (see test_binary_collision),
+ *     so the energy kept, e^2 KE_in, to 2 e eps KE_in;
+ *   - the record: the dashpot's work is the mean of the kick forces over each
+ *     drift (contact.h), which is what the kicks do to the kinetic energy
+ *     while the pair touches; but the step in which the pair opens records
+ *     nothing, and the last dashpot force c v_out still acted over half of
+ *     that drift: e^2 eps KE_in is missed (docs/MODEL.md section 14).
+ * So |D - (1 - e^2) KE_in| <= (2 e + e^2) eps KE_in, and the recorded D
+ * closes the balance to e^2 eps KE_in (measured: 2.98e-6 KE_in, that term). */
+static void test_collision_dissipation(void **state)
+{
+    (void)state;
+    const double v = 0.1, dt = 1e-7, ke_in = M_PI * 1e-5, e = 0.1;
+    collide(v, dt);
+    const EnergyReport r = energy_report(&s);
+    const double d_theory = (1.0 - e * e) * ke_in;
+    const double eps = 2.0 * XI_E01 * sqrt(KN_TABLE1 / (0.5 * M_GRAIN)) * dt;
+    const double imbalance = r.kinetic + r.elastic - s.energy.e0 + r.dissipated;
+    print_message("    KE in %.8g J, out %.8g J, dissipated %.8g J (theory %.8g J: %+.2e of KE in), imbalance %.2e of KE in "
+                  "(missed at lift-off, e^2 eps: %.2e)\n",
+                  ke_in, r.kinetic, r.diss_contacts, d_theory, (r.diss_contacts - d_theory) / ke_in, imbalance / ke_in,
+                  e * e * eps);
+    tu_assert_close(s.energy.e0, ke_in, 1e-12, 0.0);
+    assert_true(r.elastic == 0.0 && r.diss_bonds == 0.0 && r.broken == 0.0 && r.diss_blade == 0.0);
+    tu_assert_close(r.diss_contacts, d_theory, 0.0, (2.0 * e + e * e) * eps * ke_in);
+    tu_assert_close(imbalance, 0.0, 0.0, 1.5 * e * e * eps * ke_in); /* margin: the last v_n is v_out to ~eps */
+    sim_free(&s);
+}
+
+/* Friction: a contact pressed to F_n = k_n delta = 1 N (delta = 1e-4 m),
+ * both grains spinning at -1 rad/s, so the contact points slide at
+ * v_t = L x 1 rad/s with L = 2R - delta = 0.0199 m.  After 1000 steps of
+ * dt = 1e-5 s the tangential displacement is u = 1000 x 0.0199 x 1e-5 =
+ * 1.99e-4 m, of which the spring holds mu F_n / k_s = 0.5 / 5000 = 1e-4 m:
+ * the slip is 0.99e-4 m, and friction dissipates mu F_n slip = 4.95e-5 J
+ * (the step that reaches the cap is a trapezoid, off by at most
+ * (k_s v_t dt)^2 / 2 k_s = 1e-10 J).  Pulled apart, the contact then releases
+ * its spring's (mu F_n)^2 / 2 k_s = 2.5e-5 J. */
+static void test_friction_dissipation(void **state)
+{
+    (void)state;
+    const double dt = 1e-5;
+    make_pair(2.0 * R - 1e-4, 0.6, 0, 1, dt);
+    tu_energy_start(&s);
+    for (int n = 0; n < 1000; n++) {
+        for (int g = 0; g < 2; g++) tu_prescribe(&s, g, 0.0, 0.0, -1.0); /* prescribed: no drift of the centres */
+        step_once(&s);
+    }
+    tu_assert_close(fabs(s.c.ft[0]), 0.5, 1e-12, 0.0); /* at the Coulomb cap */
+    EnergyReport r = energy_report(&s);
+    print_message("    sliding: dissipated %.10g J (hand 4.95e-5 J)\n", r.diss_contacts);
+    tu_assert_close(r.diss_contacts, 4.95e-5, 0.0, 2e-10);
+    /* pull j away: the pair opens and its tangential spring's energy goes to D */
+    s.g.x[1] += 2e-4 * cos(0.6);
+    s.g.y[1] += 2e-4 * sin(0.6);
+    for (int g = 0; g < 2; g++) tu_prescribe(&s, g, 0.0, 0.0, 0.0);
+    step_once(&s);
+    assert_true(s.c.ft[0] == 0.0);
+    r = energy_report(&s);
+    print_message("    opened: dissipated %.10g J (hand 7.45e-5 J)\n", r.diss_contacts);
+    tu_assert_close(r.diss_contacts, 4.95e-5 + 2.5e-5, 0.0, 2e-10);
     sim_free(&s);
 }
 
@@ -396,6 +531,9 @@ int main(void)
         cmocka_unit_test_teardown(test_friction_cap, teardown),
         cmocka_unit_test_teardown(test_separated_pair, teardown),
         cmocka_unit_test_teardown(test_binary_collision, teardown),
+        cmocka_unit_test_teardown(test_restitution_theory, teardown),
+        cmocka_unit_test_teardown(test_collision_dissipation, teardown),
+        cmocka_unit_test_teardown(test_friction_dissipation, teardown),
     };
     return cmocka_run_group_tests_name("contact", tests, NULL, NULL);
 }

@@ -64,6 +64,7 @@ static inline void tu_assert_contains_(const char *text, const char *needle, con
 #include "bond.h"
 #include "builder.h"
 #include "contact.h"
+#include "energy.h"
 #include "integrate.h"
 #include "neigh.h"
 #include "saw.h"
@@ -114,6 +115,16 @@ static inline void tu_sim_start(Sim *s, double dt)
     s->dt = dt > 0.0 ? dt : 0.5 * s->dt_crit;
     step_assemble(s, 0);
     step_prime(s);
+}
+
+/* Energy accounting from the current state on (after tu_sim_start): the
+ * stages are re-assembled with the kernels that keep the dissipation. */
+static inline void tu_energy_start(Sim *s)
+{
+    s->energy.on = 1;
+    step_assemble(s, 0);
+    step_prime(s);
+    energy_begin(s);
 }
 
 /* Index of the grain whose centre is nearest to (x, y). */
