@@ -335,6 +335,7 @@ static void test_critical_length(void **state)
                   fabs(bis - inrun), r.wall_s);
     assert_true(bis >= 0.0 && bis <= 0.5 * COLUMN_LENGTH);
     assert_true(inrun >= 0.0 && inrun <= COLUMN_LENGTH);
+    /* issue 14: tolerance to be set with the issue-10 weak layer */
     tu_assert_close(inrun, bis, 0.0, 0.07);
     result_free(&r);
 }

@@ -1,14 +1,26 @@
 /* test_lab.c -- acceptance tests of the calibration (src/lab/, SPEC section 3).
  *
  * Verifies, with numbers measured by the virtual laboratory:
- *   - slab: the uniaxial test (src/lab/lab.c, lab_slab_test) on a 20 x 10
- *     grain sample (the size `pst calibrate slab` uses) recovers the
- *     micro->macro relation E = (k_n + kbar_n) / (pi r) (paper Eq. 4) at the
- *     bond stiffnesses kbar_n = 1e3, 1e5 and 1.5e6 N/m (both ends and the
- *     middle of the paper's range), in tension and in compression, within 2 %;
- *     the measured tensile strength at the default E is within 5 % of
- *     slab.tensile_strength; a purely elastic slab (tensile strength inf)
- *     reports an infinite strength and stays linear up to strain 1e-3;
+ *   - slab, through `pst calibrate slab`'s own function (calibrate_slab, on
+ *     its 20 x 10 grain sample, into a temporary directory): at the scene's
+ *     E and across the paper's range kbar_n = 1e3 ... 1.5e6 N/m, the measured
+ *     Young's modulus in tension and in compression equals Eq. 4, E = (k_n +
+ *     kbar_n) / (pi r), within 0.45 % and the tensile strength equals
+ *     slab.tensile_strength within 0.35 %, README's figures (measured: E
+ *     -0.44 % in tension at the default 7.8 MPa, at most -0.38 % across the
+ *     range; sigma_t -0.02 % at the default, -0.31 % at 1.5e6 N/m); the default
+ *     sample did fail (its tension curve ends below half its peak); a purely
+ *     elastic slab reports an infinite strength and stays linear up to strain
+ *     1e-3 (stress there E x strain within 0.45 %);
+ *   - the GSL search of the calibrations (calibrate_root) on functions with a
+ *     known root: the bracket grows up and down to it, Brent lands within the
+ *     relative tolerance asked, and a function without a root is reported;
+ *   - the weak-layer calibration (calibrate_weak_layer) on a rig of one form,
+ *     started from constants 10 % low: it reports convergence, meets the
+ *     compressive target within CALIBRATE_ROOT_REL_TOL and the tensile one
+ *     within twice it (calibrate.h), and the constants it writes give those
+ *     strengths when tested again.  Only the solver's contract is asserted:
+ *     the weak layer's numbers are being redesigned (issue 10);
  *   - weak layer, default (calibrated) constants, 6 Lambda triangles: the
  *     compressive strength (loading angle 0) is within 5 % of 750 Pa and the
  *     tensile strength (angle 180) within 5 % of 0.8 x 750 = 600 Pa; at 30,
@@ -38,18 +50,23 @@
  *
  * Everything runs on one OpenMP thread (as `pst calibrate` does); step_once
  * is called outside a parallel region, where the stages' orphaned
- * work-sharing loops run serially.  Run time about 5.5 s on one core
- * (slab tests 2.4 s, weak-layer tests 0.3 s, two 1 s stability runs 1.8 s
- * each).
+ * work-sharing loops run serially.  Run time about 10 s on one core
+ * (calibrate_slab 2.3 s, the weak-layer calibration 1.5 s, two 1 s
+ * stability runs 2-5 s each).
  */
 #include "testutil.h"
 
 #include <time.h>
 
+#include "calibrate.h"
+#include "json_get.h"
 #include "lab.h"
 #include "micro.h"
 #include "params.h"
 #include "run.h"
+
+#include "fsutil.h"
+#include "child.h"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -60,13 +77,11 @@
 #define WL_TRIANGLES 6   /* weak-layer sample, as pst calibrate weak-layer */
 #define G 9.81           /* m/s^2, as the engine */
 #define ERRLEN 2048
+/* README's figures for `pst calibrate slab` (measured: see the top) */
+#define SLAB_E_TOL 0.0045
+#define SLAB_SIGMA_T_TOL 0.0035
 
-static double wall_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+static char *g_dir; /* mkdtemp directory for the calibrations' outputs */
 
 static int setup_threads(void **state)
 {
@@ -82,43 +97,68 @@ static int setup_threads(void **state)
 /* Eq. 4 written out here (not micro_youngs_modulus): E = (k_n + kbar_n)/(pi r). */
 static double eq4(double kn, double kbar, double r) { return (kn + kbar) / (M_PI * r); }
 
-static void check_slab_modulus(double kbar)
+/* One measured entry of calibration.json (the top level or one of "range"):
+ * E in tension and compression against Eq. 4 at kbar, sigma_t against its target. */
+static void check_slab_entry(const char *obj, const char *e_key, const char *ec_key, const char *st_key, double kbar,
+                             const Params *p)
 {
+    const double E = eq4(p->contact_normal_stiffness, kbar, p->slab_grain_radius);
+    const double et = json_get_number(obj, e_key), ec = json_get_number(obj, ec_key), st = json_get_number(obj, st_key);
+    print_message("slab kbar_n = %-8.3g N/m: E Eq.4 %.6g Pa, tension %+.3f %%, compression %+.3f %%, sigma_t %+.3f %%\n", kbar, E,
+                  100.0 * (et / E - 1.0), 100.0 * (ec / E - 1.0), 100.0 * (st / p->slab_tensile_strength - 1.0));
+    tu_assert_close(et, E, SLAB_E_TOL, 0.0);
+    tu_assert_close(ec, E, SLAB_E_TOL, 0.0);
+    tu_assert_close(st, p->slab_tensile_strength, SLAB_SIGMA_T_TOL, 0.0);
+}
+
+/* calibrate_slab's outputs into g_dir/NAME (its gnuplot warning silenced: the
+ * plot scripts are not next to the test binary); calibration.json, malloc'd. */
+static char *run_calibration(const Params *p, const CalibrateOptions *o, int wl, const char *name)
+{
+    char dir[PATH_LEN], path[PATH_LEN + 32];
+    snprintf(dir, sizeof dir, "%s/%s", g_dir, name);
+    assert_int_equal(mkdir(dir, 0700), 0);
+    const int saved = stderr_to("/dev/null");
+    const int status = wl ? calibrate_weak_layer(p, o, dir) : calibrate_slab(p, o, dir);
+    stderr_restore(saved);
+    assert_int_equal(status, 0);
+    snprintf(path, sizeof path, "%s/calibration.json", dir);
+    char *json = json_read_file(path);
+    assert_non_null(json);
+    return json;
+}
+
+static void test_calibrate_slab(void **state)
+{
+    (void)state;
     Params p;
     params_defaults(&p);
-    p.slab_youngs_modulus = micro_youngs_modulus(p.contact_normal_stiffness, kbar, p.slab_grain_radius);
-    const double E = eq4(p.contact_normal_stiffness, kbar, p.slab_grain_radius);
-    tu_assert_close(p.slab_youngs_modulus, E, 1e-12, 0.0);
-    SlabTest t;
-    assert_int_equal(lab_slab_test(&p, SLAB_NX, SLAB_NY, &t), 0);
-    print_message("slab %dx%d, kbar_n = %.3g N/m (derived back %.6g): E Eq.4 = %.5g Pa, tension %.5g Pa (%+.2f %%), "
-                  "compression %.5g Pa (%+.2f %%), sigma_t %.5g Pa (target %.5g), %ld steps, %.2f s\n",
-                  SLAB_NX, SLAB_NY, kbar, t.kbar_n, E, t.youngs_tension, 100.0 * (t.youngs_tension / E - 1.0),
-                  t.youngs_compression, 100.0 * (t.youngs_compression / E - 1.0), t.tensile_measured, t.tensile_target,
-                  t.steps, t.wall_s);
-    tu_assert_close(t.kbar_n, kbar, 1e-9, 0.0); /* the scene inverts Eq. 4 */
-    tu_assert_close(t.youngs_tension, E, 0.02, 0.0);
-    tu_assert_close(t.youngs_compression, E, 0.02, 0.0);
-    curve_free(&t.tension);
-    curve_free(&t.compression);
-}
-
-static void test_slab_modulus_soft(void **state)
-{
-    (void)state;
-    check_slab_modulus(1e3);
-}
-
-static void test_slab_modulus_mid(void **state)
-{
-    (void)state;
-    check_slab_modulus(1e5);
-}
-
-static void test_slab_modulus_stiff(void **state)
-{
-    (void)state;
-    check_slab_modulus(1.5e6);
+    CalibrateOptions o;
+    calibrate_defaults(&o);
+    assert_int_equal(o.slab_nx, SLAB_NX);
+    assert_int_equal(o.slab_ny, SLAB_NY);
+    char *json = run_calibration(&p, &o, 0, "slab");
+    const double kbar = json_get_number(json, "kbar_n_n_per_m");
+    tu_assert_close(kbar, M_PI * p.slab_grain_radius * p.slab_youngs_modulus - p.contact_normal_stiffness, 1e-7, 0.0);
+    check_slab_entry(json, "youngs_modulus_measured_pa", "youngs_modulus_compression_pa", "tensile_strength_measured_pa", kbar, &p);
+    /* the "range" entries, flat objects in one array */
+    static const double range[] = {1e3, 1e4, 1e5, 1e6, 1.5e6};
+    const char *q = strstr(json, "\"range\": [");
+    assert_non_null(q);
+    for (size_t k = 0; k < sizeof range / sizeof range[0]; k++) {
+        q = strchr(q, '{');
+        assert_non_null(q);
+        const char *end = strchr(q, '}');
+        assert_non_null(end);
+        char entry[1024];
+        assert_true(end - q + 1 < (long)sizeof entry);
+        snprintf(entry, sizeof entry, "%.*s", (int)(end - q + 1), q);
+        tu_assert_close(json_get_number(entry, "kbar_n_n_per_m"), range[k], 1e-6, 0.0);
+        check_slab_entry(entry, "youngs_modulus_measured_pa", "youngs_modulus_compression_pa", "tensile_strength_measured_pa",
+                         range[k], &p);
+        q = end;
+    }
+    free(json);
 }
 
 static void test_slab_tensile_strength(void **state)
@@ -133,7 +173,7 @@ static void test_slab_tensile_strength(void **state)
                   SLAB_NX, SLAB_NY, p.slab_youngs_modulus, t.tensile_measured, p.slab_tensile_strength,
                   100.0 * (t.tensile_measured / p.slab_tensile_strength - 1.0), t.youngs_tension, t.youngs_compression);
     assert_true(isfinite(t.tensile_measured));
-    tu_assert_close(t.tensile_measured, p.slab_tensile_strength, 0.05, 0.0);
+    tu_assert_close(t.tensile_measured, p.slab_tensile_strength, SLAB_SIGMA_T_TOL, 0.0);
     /* the sample did fail: the tension curve ends well below its peak */
     assert_true(t.tension.n > 10);
     assert_true(fabs(t.tension.stress[t.tension.n - 1]) < 0.5 * t.tensile_measured);
@@ -158,12 +198,95 @@ static void test_slab_elastic(void **state)
                   t.youngs_tension, t.youngs_compression, p.slab_youngs_modulus);
     assert_true(isinf(t.tensile_measured) && t.tensile_measured > 0.0);
     assert_true(isinf(t.tensile_target));
-    /* pulled to strain 1e-3 without breaking: still linear at the end */
-    tu_assert_close(eps_end, 1e-3, 0.02, 0.0);
-    tu_assert_close(sig_end, p.slab_youngs_modulus * eps_end, 0.03, 0.0);
-    tu_assert_close(t.youngs_tension, p.slab_youngs_modulus, 0.02, 0.0);
+    /* pulled to strain 1e-3 (the last sample within a step of it) without
+     * breaking: still linear at the end, within the relation's 0.45 % */
+    tu_assert_close(eps_end, 1e-3, 0.005, 0.0);
+    tu_assert_close(sig_end, p.slab_youngs_modulus * eps_end, SLAB_E_TOL, 0.0);
+    tu_assert_close(t.youngs_tension, p.slab_youngs_modulus, SLAB_E_TOL, 0.0);
+    tu_assert_close(t.youngs_compression, p.slab_youngs_modulus, SLAB_E_TOL, 0.0);
     curve_free(&t.tension);
     curve_free(&t.compression);
+}
+
+/* ---- the calibration searches ------------------------------------------------- */
+
+typedef struct { double root; int calls; } Cubic;
+
+/* (x/root)^3 - 1: increasing on x > 0, root known. */
+static double cubic(double x, void *ctx)
+{
+    Cubic *c = ctx;
+    c->calls++;
+    const double u = x / c->root;
+    return u * u * u - 1.0;
+}
+
+static double no_root(double x, void *ctx)
+{
+    (void)ctx;
+    return x * x + 1.0;
+}
+
+/* The bracket grows from the guess toward the root (x 1.6 up, x 0.6 down)
+ * and Brent narrows it to the relative width asked. */
+static void test_calibrate_root(void **state)
+{
+    (void)state;
+    /* at, below and above the root, and near the ends of the reach: 12
+     * growths take the bracket to [0.7 x 0.6^12, 1.4 x 1.6^12] = [1.5e-3, 394]
+     * times the guess */
+    static const double guesses[] = {2.0, 0.05, 40.0, 2.0 / 300.0, 2.0 / 2e-3};
+    for (size_t k = 0; k < sizeof guesses / sizeof guesses[0]; k++) {
+        for (double tol = 1e-3; tol >= 1e-9; tol *= 1e-3) {
+            Cubic c = {2.0, 0};
+            double x = NAN;
+            assert_int_equal(calibrate_root(cubic, &c, guesses[k], tol, &x), 0);
+            print_message("    guess %g, tolerance %g: root %.12g after %d evaluations\n", guesses[k], tol, x, c.calls);
+            tu_assert_close(x, 2.0, tol, 0.0);
+        }
+    }
+    double x = NAN;
+    Cubic beyond = {2.0, 0};
+    assert_int_equal(calibrate_root(cubic, &beyond, 2.0 / 500.0, 1e-6, &x), 1); /* out of reach, both ways */
+    assert_int_equal(calibrate_root(cubic, &beyond, 2.0 / 1e-3, 1e-6, &x), 1);
+    assert_int_equal(calibrate_root(no_root, NULL, 1.0, 1e-6, &x), 1);
+}
+
+/* `pst calibrate weak-layer` on one form, from constants 10 % below the
+ * defaults, meets its targets within its stated tolerance.  (From a shear
+ * constant 30 % low it does not converge on today's layer: the tensile test
+ * then fails in shear and no longer depends on the tension constant.) */
+static void test_calibrate_weak_layer_contract(void **state)
+{
+    (void)state;
+    Params p;
+    params_defaults(&p);
+    p.weak_layer_bond_tension_per_pa *= 0.9;
+    p.weak_layer_bond_shear_per_pa *= 0.9;
+    CalibrateOptions o;
+    calibrate_defaults(&o);
+    o.wl_triangles = 1;
+    char *json = run_calibration(&p, &o, 1, "weak_layer");
+    char conv[16];
+    assert_int_equal(json_get_string(json, "converged", conv, sizeof conv), 1); /* a bare true is no string */
+    assert_non_null(strstr(json, "\"converged\": true"));
+    const double ec = json_get_number(json, "compressive_strength_rel_error");
+    const double et = json_get_number(json, "tensile_strength_rel_error");
+    print_message("    weak layer on 1 form: compressive %+.2e, tensile %+.2e (tolerance %g), %g root evaluations\n", ec, et,
+                  CALIBRATE_ROOT_REL_TOL, json_get_number(json, "root_evaluations"));
+    tu_assert_close(ec, 0.0, 0.0, CALIBRATE_ROOT_REL_TOL);
+    tu_assert_close(et, 0.0, 0.0, 2.0 * CALIBRATE_ROOT_REL_TOL);
+    /* the constants it found, tested again */
+    Params q = p;
+    q.weak_layer_bond_tension_per_pa = json_get_number(json, "bond_tension_per_pa");
+    q.weak_layer_bond_shear_per_pa = json_get_number(json, "bond_shear_per_pa");
+    free(json);
+    EnvelopePoint c, t;
+    assert_int_equal(lab_wl_test(&q, 0.0, 1, &c, NULL), 0);
+    assert_int_equal(lab_wl_test(&q, 180.0, 1, &t, NULL), 0);
+    const double sc = p.weak_layer_compressive_strength, st = p.weak_layer_tension_compression_ratio * sc;
+    tu_assert_close(c.peak_pa, sc, CALIBRATE_ROOT_REL_TOL, 0.0);
+    tu_assert_close(t.peak_pa, st, 2.0 * CALIBRATE_ROOT_REL_TOL, 0.0);
 }
 
 /* ---- weak layer -------------------------------------------------------------- */
@@ -189,6 +312,7 @@ static void test_wl_compressive_tensile(void **state)
     const EnvelopePoint c = wl_point(&p, 0.0), t = wl_point(&p, 180.0);
     print_message("WL compressive strength %.2f Pa (target 750, %+.2f %%), tensile strength %.2f Pa (target 600, %+.2f %%)\n",
                   c.peak_pa, 100.0 * (c.peak_pa / 750.0 - 1.0), t.peak_pa, 100.0 * (t.peak_pa / 600.0 - 1.0));
+    /* issue 14: tolerance to be set with the issue-10 weak layer */
     tu_assert_close(c.peak_pa, 750.0, 0.05, 0.0);
     tu_assert_close(c.normal_pa, 750.0, 0.05, 0.0); /* pure compression: all normal */
     tu_assert_close(t.peak_pa, 600.0, 0.05, 0.0);
@@ -231,6 +355,7 @@ static void test_wl_linearity(void **state)
         print_message("  angle %g: peak %.2f Pa at sigma_c^WL = %g, %.2f Pa at %g: ratio %.4f\n", angles[k], a.peak_pa,
                       p.weak_layer_compressive_strength, b.peak_pa, q.weak_layer_compressive_strength,
                       b.peak_pa / a.peak_pa);
+        /* issue 14: tolerance to be set with the issue-10 weak layer */
         tu_assert_close(b.peak_pa, 2.0 * a.peak_pa, 0.03, 0.0);
     }
 }
@@ -267,7 +392,7 @@ static int wl_breaks_under(double load_pa)
         if (s.g.layer[q] == LAYER_WL) m_wl += s.g.m[q];
     }
     const double load = m_slab * G / (s.column_length * s.depth), load_wl = m_wl * G / (s.column_length * s.depth);
-    const double t0 = wall_now();
+    const double t0 = now_s();
     run_settle(&s);
     const int after_settle = bonds_broken_weak_layer(&s.b);
     const long n = (long)ceil(1.0 / s.dt);
@@ -277,7 +402,7 @@ static int wl_breaks_under(double load_pa)
                   "%d grains, %d bonds): WL+interface bonds broken %d after settling, %d after t = %.3f s "
                   "(slab %d); dt %.3g s, %ld steps, %.2f s wall\n",
                   load_pa, p->slab_density, load, load_wl, s.column_length, s.g.n, s.b.n, after_settle, broken, s.t,
-                  s.b.n_broken[BOND_SLAB], s.dt, n, wall_now() - t0);
+                  s.b.n_broken[BOND_SLAB], s.dt, n, now_s() - t0);
     tu_assert_close(load, load_pa, 1e-6, 0.0);
     assert_true(s.t >= 1.0 - 1e-9);
     assert_int_equal(s.b.n_broken[BOND_SLAB], 0); /* elastic slab */
@@ -287,6 +412,7 @@ static int wl_breaks_under(double load_pa)
 
 static void test_wl_stable_under_650(void **state)
 {
+    /* issue 14: tolerance to be set with the issue-10 weak layer */
     (void)state;
     assert_int_equal(wl_breaks_under(650.0), 0);
 }
@@ -300,16 +426,21 @@ static void test_wl_breaks_under_850(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_slab_modulus_soft),
-        cmocka_unit_test(test_slab_modulus_mid),
-        cmocka_unit_test(test_slab_modulus_stiff),
+        cmocka_unit_test(test_calibrate_slab),
         cmocka_unit_test(test_slab_tensile_strength),
         cmocka_unit_test(test_slab_elastic),
+        cmocka_unit_test(test_calibrate_root),
+        cmocka_unit_test(test_calibrate_weak_layer_contract),
         cmocka_unit_test(test_wl_compressive_tensile),
         cmocka_unit_test(test_wl_shear_envelope),
         cmocka_unit_test(test_wl_linearity),
         cmocka_unit_test(test_wl_stable_under_650),
         cmocka_unit_test(test_wl_breaks_under_850),
     };
-    return cmocka_run_group_tests(tests, setup_threads, NULL);
+    g_dir = make_temp_dir("lab");
+    if (!g_dir) return 1;
+    const int failed = cmocka_run_group_tests(tests, setup_threads, NULL);
+    if (!failed) remove_tree(g_dir);
+    else fprintf(stderr, "test_lab: outputs kept in %s\n", g_dir);
+    return failed;
 }

@@ -14,8 +14,9 @@
 #include "micro.h"
 #include "plot.h"
 
-#define ROOT_REL_TOL 5e-4
+#define ROOT_REL_TOL CALIBRATE_ROOT_REL_TOL
 #define ROOT_MAX_ITER 40
+#define ROOT_MAX_GROW 12
 
 
 void calibrate_defaults(CalibrateOptions *o)
@@ -131,26 +132,31 @@ static double strength_at(double x, void *ctx)
     return e.peak_pa - sp->target;
 }
 
-/* Brent's method on x > 0, bracket grown geometrically from the linear guess. */
-static int solve_strength(StrengthProblem *sp, double x_guess, double *x_out)
+int calibrate_root(double (*f)(double x, void *ctx), void *ctx, double x_guess, double rel_tol, double *x_out)
 {
-    double lo = 0.7 * x_guess, hi = 1.4 * x_guess, flo = strength_at(lo, sp), fhi = strength_at(hi, sp);
-    for (int k = 0; k < 12 && flo * fhi > 0.0; k++) {
-        if (flo > 0.0) { hi = lo; fhi = flo; lo *= 0.6; flo = strength_at(lo, sp); }
-        else { lo = hi; flo = fhi; hi *= 1.6; fhi = strength_at(hi, sp); }
+    double lo = 0.7 * x_guess, hi = 1.4 * x_guess, flo = f(lo, ctx), fhi = f(hi, ctx);
+    for (int k = 0; k < ROOT_MAX_GROW && flo * fhi > 0.0; k++) {
+        if (flo > 0.0) { hi = lo; fhi = flo; lo *= 0.6; flo = f(lo, ctx); }
+        else { lo = hi; flo = fhi; hi *= 1.6; fhi = f(hi, ctx); }
     }
     if (flo * fhi > 0.0) return 1;
-    gsl_function F = {strength_at, sp};
+    gsl_function F = {f, ctx};
     gsl_root_fsolver *slv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     gsl_root_fsolver_set(slv, &F, lo, hi);
     int status = GSL_CONTINUE;
     for (int it = 0; it < ROOT_MAX_ITER && status == GSL_CONTINUE; it++) {
         gsl_root_fsolver_iterate(slv);
-        status = gsl_root_test_interval(gsl_root_fsolver_x_lower(slv), gsl_root_fsolver_x_upper(slv), 0.0, ROOT_REL_TOL);
+        status = gsl_root_test_interval(gsl_root_fsolver_x_lower(slv), gsl_root_fsolver_x_upper(slv), 0.0, rel_tol);
     }
     *x_out = gsl_root_fsolver_root(slv);
     gsl_root_fsolver_free(slv);
     return status != GSL_SUCCESS;
+}
+
+/* The constant whose strength meets the target, from the linear guess. */
+static int solve_strength(StrengthProblem *sp, double x_guess, double *x_out)
+{
+    return calibrate_root(strength_at, sp, x_guess, ROOT_REL_TOL, x_out);
 }
 
 /* Solve the constant in *x so that the strength at `angle` meets `target`,

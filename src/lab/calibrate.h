@@ -25,6 +25,18 @@ typedef struct {
 } CalibrateOptions;
 
 void calibrate_defaults(CalibrateOptions *o);
+
+/* The GSL search of the calibrations: the root of an increasing f(x) on
+ * x > 0.  The bracket [0.7, 1.4] x_guess is grown geometrically (x 0.6 down
+ * or x 1.6 up, at most 12 times) until f changes sign, then Brent's method
+ * narrows it to a relative width rel_tol, so that *x_out lies within rel_tol
+ * of the root.  Returns 0, or 1 when no sign change was found or Brent did
+ * not converge.  The weak-layer constants are solved to
+ * CALIBRATE_ROOT_REL_TOL, one after the other until neither moves by more;
+ * the strength each one sets then lies within that tolerance of its target,
+ * the other one (moved by the last solve) within twice it. */
+#define CALIBRATE_ROOT_REL_TOL 5e-4
+int calibrate_root(double (*f)(double x, void *ctx), void *ctx, double x_guess, double rel_tol, double *x_out);
 int calibrate_slab(const Params *p, const CalibrateOptions *o, const char *dir);
 int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char *dir);
 
