@@ -3,7 +3,10 @@
  * Covers: the speed recovered from synthetic fronts with a known speed (clean,
  * noisy, with a slow saw-driven onset and an arrested end, fast), the plateau
  * choice (thresholds riding a faster precursor, thresholds above the collapse
- * height), the exact tip series of a hand-made example, the CSV reader (column
+ * height), the exact tip series of a hand-made example, the collapse height
+ * h_c and the automatic thresholds on hand-made tracks whose answer is worked
+ * out below (the markers' last values, the quarter rule, the median, no
+ * collapse), the CSV reader (column
  * order, extra columns, comments, each kind of bad input) and the errors for
  * tracks without propagation and for bad thresholds.
  *
@@ -267,6 +270,95 @@ static void test_default_thresholds_evenly_spaced(void **state)
     assert_true(thr[0] == 0.002);
 }
 
+/* ---- collapse height and automatic thresholds ----------------------------- */
+
+/* Tracks of markers 5 cm apart, four samples 1 ms apart, rows added in a
+ * shuffled order: marker j falls to twice final[j] at the third sample and
+ * comes back to final[j] at the last (h_c must use the last value); NAN in
+ * final[j] leaves that marker's last sample out (its third one counts then). */
+static void hand_tracks(MarkerTracks *m, const double *final, int n)
+{
+    tracks_init(m);
+    const int rows = 4 * n;
+    assert_true(n % 7 != 0); /* then 7 r mod 4n visits every row once */
+    for (int r = 0; r < rows; r++) {
+        const int q = (7 * r) % rows;
+        const int j = q % n, k = q / n;
+        const double f = isnan(final[j]) ? 0.01 : final[j];
+        const double dy = k == 0 ? 0.0 : k == 1 ? 0.5 * f : k == 2 ? 2.0 * f : final[j];
+        if (k == 3 && isnan(final[j])) continue;
+        tracks_add(m, 0.05 * j, 1e-3 * k, dy);
+    }
+}
+
+/* Eight markers: two only bent (1, 2 mm), five collapsed (17 to 20 mm) and
+ * one 30 mm spike.  Sorted last values: 1, 2, 17, 18, 18, 19, 20, 30 mm; the
+ * reference is the value at index (3 (n - 1)) / 4 = 5, 19 mm; markers above
+ * a quarter of it (4.75 mm) are the six from 17 mm; their median, of an even
+ * count, is (18 + 19) / 2 = 18.5 mm.  (The largest, 30 mm, or the mean of
+ * all, 15.6 mm, would be wrong.)  The automatic thresholds are then 8 from
+ * 0.1 h_c = 1.85 mm to 0.8 h_c = 14.8 mm, 1.85 mm apart. */
+static void test_collapse_height_hand_made(void **state)
+{
+    (void)state;
+    static const double final[] = {0.018, 0.001, 0.020, 0.017, 0.030, 0.002, 0.019, 0.018};
+    MarkerTracks m;
+    hand_tracks(&m, final, 8);
+    assert_int_equal(m.n, 32);
+    tu_assert_close(tracks_collapse_height(&m), 0.0185, 1e-12, 0.0);
+    double thr[CS_MAX_THRESHOLDS];
+    assert_int_equal(crack_auto_thresholds(&m, thr), CS_AUTO_THRESHOLDS);
+    assert_int_equal(CS_AUTO_THRESHOLDS, 8);
+    for (int k = 0; k < 8; k++) tu_assert_close(thr[k], 0.00185 * (k + 1), 1e-12, 0.0);
+    tracks_free(&m);
+
+    /* odd count, a marker whose last sample is missing (its 2 x 10 mm = 20 mm
+     * at the third sample counts), and the quarter rule's strict edge: last
+     * values 5, 5.1, 19, 20 (missing), 21 mm; reference index (3 x 4) / 4 = 3:
+     * 20 mm, quarter 5 mm: 5 mm is out, 5.1 in; median of 5.1, 19, 20, 21 mm
+     * = (19 + 20) / 2 = 19.5 mm */
+    static const double final2[] = {0.019, 0.005, NAN, 0.0051, 0.021};
+    hand_tracks(&m, final2, 5);
+    assert_int_equal(m.n, 19);
+    tu_assert_close(tracks_collapse_height(&m), 0.0195, 1e-12, 0.0);
+    tracks_free(&m);
+    static const double final3[] = {0.019, 0.0051, 0.021};
+    hand_tracks(&m, final3, 3); /* reference index 1: 19 mm; all three count; median 19 mm */
+    tu_assert_close(tracks_collapse_height(&m), 0.019, 1e-12, 0.0);
+    tracks_free(&m);
+}
+
+/* No collapse: nothing moved (h_c NAN, no thresholds), a slab that rose
+ * (negative displacements: NAN), empty tracks (NAN), and the 1 mm floor
+ * (CS_MIN_COLLAPSE) on both sides. */
+static void test_collapse_height_none(void **state)
+{
+    (void)state;
+    double thr[CS_MAX_THRESHOLDS];
+    MarkerTracks m;
+    static const double still[] = {0.0, 0.0, 0.0}, rose[] = {-0.002, -0.001, -0.003};
+    hand_tracks(&m, still, 3);
+    assert_true(isnan(tracks_collapse_height(&m)));
+    assert_int_equal(crack_auto_thresholds(&m, thr), 0);
+    tracks_free(&m);
+    hand_tracks(&m, rose, 3);
+    assert_true(isnan(tracks_collapse_height(&m)));
+    tracks_free(&m);
+    tracks_init(&m);
+    assert_true(isnan(tracks_collapse_height(&m)));
+    assert_int_equal(crack_auto_thresholds(&m, thr), 0);
+    static const double below[] = {0.00099, 0.00099, 0.00099}, at[] = {0.001, 0.001, 0.001};
+    hand_tracks(&m, below, 3);
+    tu_assert_close(tracks_collapse_height(&m), 0.00099, 1e-12, 0.0);
+    assert_int_equal(crack_auto_thresholds(&m, thr), 0);
+    tracks_free(&m);
+    hand_tracks(&m, at, 3);
+    assert_int_equal(crack_auto_thresholds(&m, thr), CS_AUTO_THRESHOLDS);
+    tu_assert_close(thr[0], 1e-4, 1e-12, 0.0);
+    tu_assert_close(thr[7], 8e-4, 1e-12, 0.0);
+    tracks_free(&m);
+}
+
 /* ---- tip series ------------------------------------------------------------ */
 
 /* Three markers, four times, rows shuffled.  s = 0.5: at t = 0 nothing
@@ -486,6 +578,8 @@ int main(void)
         cmocka_unit_test(test_plateau_skips_thresholds_above_collapse),
         cmocka_unit_test(test_default_thresholds_evenly_spaced),
         cmocka_unit_test(test_tip_series_hand_made_three_markers),
+        cmocka_unit_test(test_collapse_height_hand_made),
+        cmocka_unit_test(test_collapse_height_none),
         cmocka_unit_test(test_csv_permuted_columns_extra_column_comments),
         cmocka_unit_test(test_csv_bom_and_append),
         cmocka_unit_test(test_csv_not_a_number_names_line),

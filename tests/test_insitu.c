@@ -7,10 +7,14 @@
  *     (critical_length_m, crack_speed_mps, crack_speed_by_threshold,
  *     crack_speed_wl_front_mps, outcome, propagation_distance_m,
  *     sigma_xx_max_pa, sigma_xx_max_x_m, collapse_height_m, beam_theory with
- *     l0_m / sigma_xx_max_pa / propagation_distance_m, elastic_wave_speed_mps);
- *     a_c is a number in [0, L], outcome is "SF" or "END", the elastic wave
- *     speed is sqrt(E / rho) of the defaults to 1e-6; stress_0.200.csv exists
- *     with header x_m,y_m,sxx_pa and data rows;
+ *     l0_m / sigma_xx_max_pa / propagation_distance_m, elastic_wave_speed_mps),
+ *     with the values this run's inputs decide: the elastic wave speed
+ *     sqrt(E / rho) = 176.64 m/s, beam theory's l* = sqrt(sigma_t D / (3 rho
+ *     g)) = 0.52138 m, its l_0 from Eq. 8 with the run's own h_c and
+ *     sigma_xx there from Eq. 7, a_c in [0, L]; stress_0.200.csv exists with
+ *     header x_m,y_m,sxx_pa and data rows.  (The values of the weak layer's
+ *     answers are tested on a constructed run in test_summary.c: here they
+ *     are the model's, being redesigned in issue 10);
  *   - the field twin: `pst speed OUT/markers.csv --json` gives exactly the
  *     summary's crack_speed_mps and the same per-threshold speeds (same
  *     printed numbers, equal as doubles);
@@ -20,7 +24,10 @@
  *     critical_length_bisection_m and critical_length_inrun_m, both numbers
  *     agreeing within 0.07 m (one Lambda pitch of 6 cm + bisection tolerance);
  *   - an elastic slab on an unbreakable weak layer does not propagate:
- *     critical_length_m is null and the outcome is "END".
+ *     critical_length_m is null and the outcome is "END";
+ *   - a weak slab on the cut (Fig. 11d's setting) breaks 60 ms before the
+ *     weak-layer front arrives: outcome SF with l* the crack's x (the rule
+ *     itself, with constructed times, is test_summary.c's).
  * JSON is read with a tiny scanner below (member lookup at one object's top
  * level, then strtod), no JSON library.  Every child runs with --threads 1:
  * at 686 grains one thread is as fast as two, and a 2-thread team on a
@@ -245,7 +252,14 @@ static void test_summary_analysis(void **state)
     if (strncmp(outcome, "\"SF\"", 4) && strncmp(outcome, "\"END\"", 5)) print_error("outcome: %.20s\n", outcome);
     assert_true(!strncmp(outcome, "\"SF\"", 4) || !strncmp(outcome, "\"END\"", 5));
 
-    tu_assert_close(need_number(a, "elastic_wave_speed_mps"), sqrt(7.8e6 / 250.0), 1e-6, 0.0);
+    /* closed forms at the defaults (rho 250, E 7.8 MPa, D 0.2 m, sigma_t 10 kPa,
+     * psi 0); the JSON carries 8 significant digits */
+    const double rho = 250.0, E = 7.8e6, D = 0.2, g = 9.81, sig_t = 1e4;
+    tu_assert_close(need_number(a, "elastic_wave_speed_mps"), sqrt(E / rho), 1e-7, 0.0);
+    tu_assert_close(need_number(beam, "propagation_distance_m"), sqrt(sig_t * D / (3.0 * rho * g)), 1e-7, 0.0);
+    const double hc = need_number(a, "collapse_height_m"), l0 = pow(2.0 * E * D * D * hc / (3.0 * rho * g), 0.25);
+    tu_assert_close(need_number(beam, "l0_m"), l0, 1e-6, 0.0);
+    tu_assert_close(need_number(beam, "sigma_xx_max_pa"), 3.0 * rho * g * l0 * l0 / D, 1e-6, 0.0);
     /* the simulated stress is a number here (the slab bends under the cut) */
     need_number(a, "sigma_xx_max_pa");
     need_number(a, "sigma_xx_max_x_m");
@@ -366,20 +380,18 @@ static void test_no_propagation(void **state)
     free(json);
 }
 
-/* The outcome rule (docs/MODEL.md 13): SF iff the slab's tensile crack opened
- * before the WL front reached the far end; then l* is that crack's x.  A crack
- * that opens later (the fallen slab breaking) is END with the crack kept as
- * slab_fracture_x_m.  Two 2 m columns: the default (the slab breaks about when
- * the front arrives) and a weak slab on the cut (Fig. 11d's setting: it breaks
- * 60 ms before the front arrives, so it must be SF). */
-static void check_outcome_rule(const char *name, const char *const *sets, int expect_sf)
+/* A weak slab on the cut (Fig. 11d's setting) on a 2 m column breaks about
+ * 60 ms before the weak-layer front arrives: SF, l* = that crack's x, not a
+ * fallen slab's. */
+static void test_outcome_rule(void **state)
 {
+    (void)state;
     char out[PATH_LEN + 16], path[2 * PATH_LEN];
-    snprintf(out, sizeof out, "%s/%s", g_dir, name);
+    snprintf(out, sizeof out, "%s/outcome_weak", g_dir);
     Result r = run_pst(ARGS("run", g_scene, "--out", out, "--threads", "1", "--quiet", "--set", "run.dt_factor=0.5",
                             "--set", "run.t_end=0.35", "--set", "output.plots=off", "--set", "output.vtk_times=",
-                            "--set", "output.snapshot_times=", "--set", "analysis.stress=off", "--set", sets[0],
-                            "--set", sets[1], "--set", sets[2]));
+                            "--set", "output.snapshot_times=", "--set", "analysis.stress=off", "--set", "saw.mode=cut",
+                            "--set", "slab.tensile_strength=2000", "--set", "slab.youngs_modulus=4e6"));
     if (r.status != 0) print_error("pst run: status %d, stderr: %s\n", r.status, r.err);
     assert_int_equal(r.status, 0);
     result_free(&r);
@@ -387,31 +399,19 @@ static void check_outcome_rule(const char *name, const char *const *sets, int ex
     char *json = slurp_file(path);
     assert_non_null(json);
     const char *a = need_member(json, "analysis");
-    double t_frac, t_end, x_frac, lstar;
-    const int has_frac = json_number(need_member(a, "slab_fracture_time_s"), &t_frac, NULL, 0);
+    double t_end, lstar;
+    const double t_frac = need_number(a, "slab_fracture_time_s"), x_frac = need_number(a, "slab_fracture_x_m");
     const int has_end = json_number(need_member(a, "wl_front_end_time_s"), &t_end, NULL, 0);
-    json_number(need_member(a, "slab_fracture_x_m"), &x_frac, NULL, 0);
     const int has_l = json_number(need_member(a, "propagation_distance_m"), &lstar, NULL, 0);
     const int sf = !strncmp(need_member(a, "outcome"), "\"SF\"", 4);
-    const int after = !strncmp(need_member(a, "slab_fracture_after_collapse"), "true", 4);
-    print_message("%s: outcome %s, slab crack at x = %g m, t = %g s; WL front at the end at %g s\n", name,
-                  sf ? "SF" : "END", x_frac, t_frac, t_end);
-    assert_true(has_frac);                       /* both scenes break the slab */
-    assert_int_equal(sf, !has_end || t_frac < t_end);
-    assert_int_equal(after, !sf);
-    if (sf) tu_assert_close(lstar, x_frac, 0.0, 0.0);
-    else assert_false(has_l);
-    if (expect_sf) assert_true(sf);
+    print_message("outcome %s, slab crack at x = %g m, t = %g s; WL front at the end at %g s\n", sf ? "SF" : "END", x_frac,
+                  t_frac, t_end);
+    assert_true(sf);
+    assert_true(has_l);
+    tu_assert_close(lstar, x_frac, 0.0, 0.0);
+    assert_true(!has_end || t_frac < t_end);
+    assert_int_equal(strncmp(need_member(a, "slab_fracture_after_collapse"), "false", 5), 0);
     free(json);
-}
-
-static void test_outcome_rule(void **state)
-{
-    (void)state;
-    static const char *const dflt[] = {"saw.mode=blade", "slab.tensile_strength=1e4", "slab.youngs_modulus=7.8e6"};
-    static const char *const weak[] = {"saw.mode=cut", "slab.tensile_strength=2000", "slab.youngs_modulus=4e6"};
-    check_outcome_rule("outcome_default", dflt, 0);
-    check_outcome_rule("outcome_weak", weak, 1);
 }
 
 /* ---- main -------------------------------------------------------------------- */
