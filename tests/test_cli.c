@@ -430,6 +430,8 @@ static void test_tiny_run(void **state)
     /* a scene this small runs on one thread whatever the machine has
      * (src/run/run.c, RUN_PARALLEL_MIN_GRAINS), and the record says so */
     tu_assert_contains(json, "\"threads\": 1,");
+    /* docs/MODEL.md section 1: the square packing's porosity is 1 - pi/4 = 0.2146018 */
+    tu_assert_contains(json, "\"porosity\": {\"slab\": 0.214602,");
     assert_int_equal(json[0], '{');
     assert_true(ends_with(json, "}\n"));
     free(json);

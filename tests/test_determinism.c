@@ -18,6 +18,11 @@
  * so breakage, contacts and the stress maps are exercised; both saw modes
  * (blade and cut) are checked.  About 3 s on an idle 2-core machine.
  *
+ * Below 4000 mobile grains the run keeps one thread, settling and energy
+ * sums included (README "Threads"): a small PST run with 2 threads allowed
+ * leaves the process with its one thread (libgomp starts its workers at the
+ * first team of two and keeps them), checked first, before any team forms.
+ *
  * A watchdog (alarm) ends the binary with a message if one test takes longer
  * than $SNOWDEM_TEST_TIMEOUT seconds (default 600, well over 10x the idle
  * time): a team of threads that meets different work-sharing constructs
@@ -322,6 +327,49 @@ static void test_threads_cut(void **state)
     check_mode(SAW_CUT);
 }
 
+/* Threads of this process (entries of /proc/self/task). */
+static int process_threads(void)
+{
+    DIR *d = opendir("/proc/self/task");
+    assert_non_null(d);
+    int n = 0;
+    for (struct dirent *e; (e = readdir(d)) != NULL;) n += e->d_name[0] != '.';
+    closedir(d);
+    return n;
+}
+
+/* The default scene on a 0.6 m column (under 4000 mobile grains), settled
+ * and run with 2 threads allowed: no second thread is ever started. */
+static void test_small_scene_one_thread(void **state)
+{
+    (void)state;
+#ifdef _OPENMP
+    omp_set_num_threads(2);
+#endif
+    assert_int_equal(process_threads(), 1);
+    Sim *s = &g_sims[0];
+    memset(s, 0, sizeof *s);
+    char err[ERRLEN] = "", out[PATH_LEN];
+    params_defaults(&s->p);
+    static const char *const sets[] = {"geometry.column_length=0.6", "run.settle_time=0.01", "run.t_end=0.005",
+                                       "analysis.energy=on", "output.plots=off", "output.vtk_times=",
+                                       "output.snapshot_times=0.004"};
+    for (size_t k = 0; k < sizeof sets / sizeof sets[0]; k++)
+        if (params_set(&s->p, sets[k], err, sizeof err)) fail_msg("%s: %s", sets[k], err);
+    TimestepReport tr;
+    if (run_prepare(s, &tr, err, sizeof err)) fail_msg("%s", err);
+    assert_true(s->g.n_mobile < MIN_PARALLEL_GRAINS);
+    assert_int_equal(run_team_size(s), 1);
+    snprintf(out, sizeof out, "%s/small", g_dir);
+    assert_int_equal(mkdir(out, 0700), 0);
+    RunOptions opt = {"determinism", out, 0};
+    assert_int_equal(run_pst(s, &tr, &opt), 0);
+    print_message("    %d mobile grains, %ld steps: %d thread(s) in the process\n", s->g.n_mobile, s->step, process_threads());
+    assert_int_equal(process_threads(), 1);
+    sim_free(s);
+    memset(s, 0, sizeof *s);
+}
+
 /* Lines of summary.json that measure the run are recognised, and only those. */
 static void test_summary_filter(void **state)
 {
@@ -378,6 +426,7 @@ int main(int argc, char **argv)
     g_dir = make_temp_dir("determinism");
     if (!g_dir) return 1;
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_small_scene_one_thread), /* first: before any team of two */
         cmocka_unit_test(test_summary_filter),
         cmocka_unit_test_prestate_setup_teardown(test_threads_blade, setup, teardown, "test_threads_blade"),
         cmocka_unit_test_prestate_setup_teardown(test_threads_cut, setup, teardown, "test_threads_cut"),
