@@ -15,7 +15,7 @@
  *     tiny, and a relative error of it says nothing).  docs/MODEL.md section 14:
  *     the balance error is of first order in dt, 0.2 % at the default
  *     dt_factor 0.1, hence 1 % at 0.5 (measured: fast_saw -0.89 %, the others
- *     within 0.37 %); fast_saw, the worst, is also run at 0.1 against 0.2 %.
+ *     within 0.36 %); fast_saw, the worst, is also run at 0.1 against 0.2 %.
  * dt_beyond.ini must be refused before the run, with the bound in the
  * message.  `make test-hard` (tools/hard.sh) runs the same scenes in full.
  */

@@ -45,6 +45,21 @@ static inline void tu_assert_contains_(const char *text, const char *needle, con
 }
 
 
+/* An expected failure: a documented figure the model misses today, kept in
+ * the suite with the issue that will fix it.  While `holds` is false the test
+ * is reported SKIPPED with the reason (tests/run_tests.sh counts it apart,
+ * neither passed nor failed); once it holds the test fails, so that the mark
+ * is removed and the figure tested again.  Use after printing the measured
+ * value, e.g.
+ *     tu_expected_failure(fabs(err) < 0.002, "issue 10", "a_c within 35 % of the in-run value"); */
+#define tu_expected_failure(holds, issue, reason)                                                     \
+    do {                                                                                             \
+        if (holds) fail_msg("expected failure (%s: %s) now holds: remove the mark", (issue), (reason)); \
+        print_message("    EXPECTED FAILURE, %s: %s\n", (issue), (reason));                         \
+        skip();                                                                                      \
+    } while (0)
+
+
 /* ---- small simulations --------------------------------------------------------
  *
  * A scene for a unit test, in this order:

@@ -2,7 +2,9 @@
 # hard.sh -- `make test-hard`: the hard cases of params/hard/ in full (t_end of
 # the defaults, 0.6 s), one thread each, two at a time; prints per case the
 # energy-balance error, the grains out of the domain or not finite, and fails
-# if any case breaks the rules of tests/test_hard.c (|error| < 1 %).
+# if any case breaks the rules of tests/test_hard.c with the balance error at
+# the default dt_factor, |error| < 0.2 % (docs/MODEL.md section 14; test_hard.c
+# runs at 0.5, where the first-order error allows 1 %).
 set -u
 cd "$(dirname "$0")/.." || exit 1
 OUT=${HARD_OUT:-runs/hard}
@@ -27,7 +29,7 @@ for f in params/hard/*.ini; do
     fi
     d="$OUT/$name"
     e=$(energy "$d"); nf=$(field "$d" grains_nonfinite); no=$(field "$d" grains_outside_domain)
-    v=$(awk -v e="$e" -v a="$nf" -v b="$no" 'BEGIN { print (e != "" && e+0 < 0.01 && e+0 > -0.01 && a == 0 && b == 0) ? "ok" : "FAIL" }')
+    v=$(awk -v e="$e" -v a="$nf" -v b="$no" 'BEGIN { print (e != "" && e+0 < 0.002 && e+0 > -0.002 && a == 0 && b == 0) ? "ok" : "FAIL" }')
     [ "$v" = ok ] || status=1
     printf '%-16s %8s %9s %12s %9s %9s %8s\n' "$name" "$(field "$d" particles)" "$(field "$d" wall_time_s | cut -c1-7)" \
         "$e" "$nf" "$no" "$v"
