@@ -7,13 +7,13 @@
 #
 # Load: libgomp's idle threads spin for a long time before they sleep, which
 # on a busy machine steals the core a partner thread needs.  Unless a policy
-# was chosen, the suite runs with the short spin bin/pst sets for itself
-# (src/core/ompwait.h); the test binaries that start teams set it too when
+# was chosen, the suite runs with OMP_WAIT_POLICY=passive (src/core/ompwait.h
+# has the measurements); the test binaries that start teams set it too when
 # run on their own, and set their thread counts themselves.
 set -u
 if [ -z "${GOMP_SPINCOUNT:-}" ] && [ -z "${OMP_WAIT_POLICY:-}" ]; then
-    GOMP_SPINCOUNT=10000
-    export GOMP_SPINCOUNT
+    OMP_WAIT_POLICY=passive
+    export OMP_WAIT_POLICY
 fi
 passed=0; failed=0; xfail=0; bad_bins=""
 for t in "$@"; do

@@ -420,7 +420,7 @@ static int teardown(void **state)
 int main(int argc, char **argv)
 {
     (void)argc;
-    ompwait_short_spin(argv); /* 2-thread teams on a machine that may be busy */
+    ompwait_passive(argv); /* 2-thread teams on a machine that may be busy (ompwait.h) */
     const char *t = getenv("SNOWDEM_TEST_TIMEOUT");
     if (t && atoi(t) > 0) g_timeout_s = (unsigned)atoi(t);
     g_dir = make_temp_dir("determinism");

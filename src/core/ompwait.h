@@ -11,12 +11,18 @@
 #ifndef SNOWDEM_OMPWAIT_H
 #define SNOWDEM_OMPWAIT_H
 
-/* The spin count set when the user chose no policy. */
+/* The spin count bin/pst sets when the user chose no policy. */
 #define OMPWAIT_SPINCOUNT "10000"
 
-/* Unless GOMP_SPINCOUNT or OMP_WAIT_POLICY is set, sets GOMP_SPINCOUNT and
+/* Unless GOMP_SPINCOUNT or OMP_WAIT_POLICY is set, sets name=value and
  * re-executes /proc/self/exe with argv (returns only if that fails, or
  * without OpenMP, or when a policy was already chosen). */
+void ompwait_set(char **argv, const char *name, const char *value);
+/* bin/pst's choice: GOMP_SPINCOUNT=OMPWAIT_SPINCOUNT. */
 void ompwait_short_spin(char **argv);
+/* The tests' choice, OMP_WAIT_POLICY=passive: idle threads sleep at once.  A
+ * 2-thread test with a competing process on each core took 28 s so, 100 s
+ * with the short spin (tests/test_determinism.c, load average 10). */
+void ompwait_passive(char **argv);
 
 #endif
