@@ -234,8 +234,9 @@ static void list_files(const char *dir, FileList *l)
     struct dirent *e;
     while ((e = readdir(d)) != NULL) {
         if (e->d_name[0] == '.') continue;
-        assert_true(l->n < 128 && strlen(e->d_name) < 64);
-        snprintf(l->name[l->n++], 64, "%s", e->d_name);
+        const size_t len = strlen(e->d_name);
+        assert_true(l->n < 128 && len < sizeof l->name[0]);
+        memcpy(l->name[l->n++], e->d_name, len + 1);
     }
     closedir(d);
     qsort(l->name, (size_t)l->n, sizeof l->name[0], by_name);
