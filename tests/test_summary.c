@@ -1,29 +1,32 @@
 /* test_summary.c -- summary.json's "analysis" object on a constructed run
  * whose every answer is known (analysis/insitu.c, insitu_finish).
  *
- * The default PST scene on a 0.9 m column (15 Lambda forms of pitch 6 cm,
- * 45 slab columns of pitch 2 cm) is built at rest, unloaded (no settling:
- * every bond at its rest length, so the Love stress is zero).  The run is
- * then written by hand, the way the engine's stages would leave it, and fed
- * to the analyses through their public calls (insitu_sample, insitu_finish):
+ * The default PST scene on a 0.9 m column is built at rest, unloaded (no
+ * settling: every bond at its rest length, so the Love stress is zero).  The
+ * run is then written by hand, the way the engine's stages would leave it,
+ * and fed to the analyses through their public calls (insitu_sample,
+ * insitu_finish).  With P the form pitch and N the forms (6 cm and 15 with
+ * today's weak layer; read from the analysis, so that a new layout keeps
+ * the test):
  *   - the saw tip at 2 m/s, sampled every 5 ms; the weak-layer front (forms
  *     failed from the saw's end, by bond_break on one bond per form) follows
- *     the tip, floor(tip / 6 cm) forms, up to t = 35 ms (tip 7 cm); at 40 ms
- *     it jumps to 4 forms (0.24 m: 16 cm ahead of the tip, more than
- *     analysis.onset_gap = 0.1 m), then runs one form per 2 ms sample, 30
- *     m/s, to the far end at 62 ms.  Known answers: a_c = 0.07 m (the tip at
- *     the last attached sample), onset 0.040 s, WL front speed 30 m/s (one
- *     point per advance, exactly on a line), front within 0.1 m of the end
- *     (0.84 m) at 0.060 s;
+ *     the tip, floor(tip / P) forms, until the tip is 1 cm past the first
+ *     form (7 cm); at the next sample it jumps more than analysis.onset_gap
+ *     = 0.1 m ahead of the tip, then runs one form per 2 ms sample to the far
+ *     end.  Known answers: a_c = the tip at the last attached sample (0.07 m),
+ *     the onset time (40 ms), the WL front speed P / 2 ms (30 m/s; one point
+ *     per advance, exactly on a line), the time the front comes within 0.1 m
+ *     of the end (60 ms);
  *   - marker tracks every 5 cm dropping by h = 20 mm, a smooth step of 1 ms
- *     rise passing at 30 m/s: c = 30 m/s (within the 1 % that
+ *     rise passing at 30 m/s from the onset: c = 30 m/s (within the 1 % that
  *     test_crack_speed.c shows on clean fronts), h_c = 20 mm;
- *   - a slab crack through every row at the column gap 20, l* = x0 + 20.5 x
- *     2 cm = 0.42 m, at a chosen time: 50 ms (before the front's arrival:
- *     SF, l* = 0.42 m), 80 ms (after it: END, the crack reported with
- *     slab_fracture_after_collapse), -10 ms (in settling: flagged), or none
- *     (END, no crack).  These outcomes come from the construction, not from
- *     the times the run reports (docs/MODEL.md section 13's rule);
+ *   - a slab crack through every row at the middle column gap (l* = its x:
+ *     0.46 m) at a chosen time: half-way between onset and the front's
+ *     arrival (SF, l* reported), 20 ms after the arrival (END, the crack
+ *     reported with slab_fracture_after_collapse), -10 ms (in settling:
+ *     flagged), or none (END, no crack).  These outcomes come from the
+ *     construction, not from the times the run reports (docs/MODEL.md
+ *     section 13's rule);
  *   - beam theory from the closed forms at the scene's numbers (rho = 250,
  *     E = 7.8 MPa, D = 0.2 m, sigma_t = 10 kPa, psi = 0) and h_c = 20 mm:
  *     l_0 = (2 E D^2 h_c / (3 rho g))^(1/4) = 1.1412 m, sigma_xx(l_0) =
@@ -43,14 +46,20 @@
 
 #define ERRLEN 2048
 #define COLUMN 0.9
-#define FORM_PITCH 0.06     /* 6 r */
-#define CRACK_GAP 20        /* column gap of the slab crack */
 #define H_C 0.02            /* marker drop (m) */
 #define C_MARKERS 30.0      /* marker front speed (m/s) */
+#define ONSET_GAP 0.1       /* analysis.onset_gap of the defaults (m) */
+
+/* The constructed run's known answers (s, m, m/s). */
+typedef struct {
+    double a_c, t_onset, front_speed, t_front_end, t_last, x_crack;
+    int crack_gap;
+} Expected;
 
 static Sim s;
 static Insitu ana;
 static MarkerTracks tracks;
+static Expected known;
 static char *g_dir;
 
 static void build(void)
@@ -66,26 +75,30 @@ static void build(void)
     if (run_prepare(&s, &tr, err, sizeof err)) fail_msg("%s", err);
     run_settle(&s);
     assert_true(fabs(s.column_length - COLUMN) < 1e-9);
-    assert_int_equal(s.lattice.nx, 45);
+    assert_true(s.p.analysis_onset_gap == ONSET_GAP);
     tracks_init(&tracks);
     insitu_init(&ana, &s, &tracks);
-    assert_int_equal(ana.n_tri, 15);
-    tu_assert_close(ana.pitch, FORM_PITCH, 1e-12, 0.0);
+    assert_true(ana.n_tri >= 8); /* enough forms for a front after the onset */
+    tu_assert_close(ana.n_tri * ana.pitch, s.column_length, 1e-9, 0.0);
 }
 
-/* One weak-layer bond of each form below `forms` broken (form m spans
- * [m, m+1) x 6 cm of the column by its bonds' rest midpoints). */
+/* Form of weak-layer bond k: form m spans [m, m+1) P of the column, by the
+ * bond's rest midpoint (insitu.h); -1 for slab bonds. */
+static int form_of(int k)
+{
+    if (s.b.kind[k] == BOND_SLAB) return -1;
+    return (int)floor(0.5 * (s.g.x_ref[s.b.i[k]] + s.g.x_ref[s.b.j[k]]) / ana.pitch);
+}
+
+/* One weak-layer bond of each form below `forms` broken. */
 static void fail_forms(int forms)
 {
     for (int k = 0; k < s.b.n; k++) {
-        if (s.b.kind[k] == BOND_SLAB || !s.b.intact[k]) continue;
-        const double xm = 0.5 * (s.g.x_ref[s.b.i[k]] + s.g.x_ref[s.b.j[k]]);
-        const int m = (int)floor(xm / FORM_PITCH);
+        const int m = form_of(k);
+        if (m < 0 || m >= forms || !s.b.intact[k]) continue;
         int done = 0;
-        for (int q = 0; q < k && !done; q++) /* this form already has a broken bond */
-            done = s.b.kind[q] != BOND_SLAB && !s.b.intact[q] &&
-                   (int)floor(0.5 * (s.g.x_ref[s.b.i[q]] + s.g.x_ref[s.b.j[q]]) / FORM_PITCH) == m;
-        if (m >= 0 && m < forms && !done) bond_break(&s, k, BREAK_TENSION);
+        for (int q = 0; q < k && !done; q++) done = !s.b.intact[q] && form_of(q) == m;
+        if (!done) bond_break(&s, k, BREAK_TENSION);
     }
 }
 
@@ -99,47 +112,68 @@ static void sample(double t, double tip, int forms)
     insitu_sample(&ana, &s);
 }
 
-/* The timeline at the top; returns the time of the last sample. */
-static double run_timeline(void)
+/* The timeline at the top, its answers into known. */
+static void run_timeline(void)
 {
-    for (int k = 0; k <= 7; k++) sample(0.005 * k, 0.01 * k, (int)floor(0.01 * k / FORM_PITCH + 1e-9));
-    for (int j = 0; j <= 11; j++) sample(0.040 + 0.002 * j, 0.08 + 0.004 * j, 4 + j);
-    for (int k = 1; k <= 19; k++) sample(0.062 + 0.002 * k, 0.124 + 0.004 * k, 15);
-    return 0.1;
+    const double P = ana.pitch, L = s.column_length;
+    int k = 0;
+    for (; 0.01 * k < P + 0.01 - 1e-9; k++) sample(0.005 * k, 0.01 * k, (int)floor(0.01 * k / P + 1e-9));
+    sample(0.005 * k, 0.01 * k, (int)floor(0.01 * k / P + 1e-9)); /* tip 1 cm past the first form */
+    known.a_c = 0.01 * k;
+    known.t_onset = 0.005 * (k + 1);
+    const double tip_on = 0.01 * (k + 1);
+    const int m0 = (int)floor((tip_on + ONSET_GAP) / P) + 1; /* more than the gap ahead */
+    int j = 0;
+    for (; m0 + j <= ana.n_tri; j++) sample(known.t_onset + 0.002 * j, tip_on + 0.004 * j, m0 + j);
+    known.front_speed = P / 0.002;
+    known.t_front_end = known.t_onset + 0.002 * fmax(0.0, ceil((L - ONSET_GAP) / P - 1e-9) - m0);
+    for (int q = 0; q < 20; q++, j++) sample(known.t_onset + 0.002 * j, tip_on + 0.004 * j, ana.n_tri);
+    known.t_last = known.t_onset + 0.002 * (j - 1);
+    known.crack_gap = s.lattice.nx / 2;
+    known.x_crack = s.lattice.x0 + (known.crack_gap + 0.5) * s.lattice.pitch;
+    print_message("    forms of %.3g m, %d; a_c %.3g m, onset %.3g s, front %.3g m/s to the end at %.3g s; crack at %.3g m\n",
+                  P, ana.n_tri, known.a_c, known.t_onset, known.front_speed, known.t_front_end, known.x_crack);
 }
 
-/* Markers every 5 cm, sampled every 0.5 ms to t_end, dropping by H_C when a
- * front at C_MARKERS passes (from x = 0 at 40 ms), rise time 1 ms. */
-static void marker_tracks(double t_end)
+/* Markers every 5 cm, sampled every 0.5 ms to the last sample, dropping by
+ * H_C when a front at C_MARKERS passes (from x = 0 at the onset), rise time 1 ms. */
+static void marker_tracks(void)
 {
-    for (double t = 0.0; t <= t_end + 1e-12; t += 5e-4)
-        for (int j = 0; j < 18; j++) {
-            const double x = 0.025 + 0.05 * j, t_arr = 0.040 + x / C_MARKERS;
+    const int n = (int)floor(s.column_length / 0.05);
+    for (double t = 0.0; t <= known.t_last + 1e-12; t += 5e-4)
+        for (int j = 0; j < n; j++) {
+            const double x = 0.025 + 0.05 * j, t_arr = known.t_onset + x / C_MARKERS;
             tracks_add(&tracks, x, t, 0.5 * H_C * (1.0 + tanh((t - t_arr) / 1e-3)));
         }
 }
 
-/* Every horizontal slab bond of column gap CRACK_GAP broken at time t. */
+/* Every horizontal slab bond of the crack's column gap broken at time t. */
 static void slab_crack(double t)
 {
     const SlabLattice *lt = &s.lattice;
     for (int iy = 0; iy < lt->ny; iy++) {
-        const int k = lt->hbond[iy * (lt->nx - 1) + CRACK_GAP];
+        const int k = lt->hbond[iy * (lt->nx - 1) + known.crack_gap];
         assert_true(k >= 0);
         s.t = t - s.dt;
         bond_break(&s, k, BREAK_TENSION);
     }
 }
 
-/* The analysis object of the constructed run, crack at t_crack (NAN: none);
- * malloc'd. */
-static char *analysis_of(double t_crack)
+/* When the slab cracks in each case (s after the timeline is known). */
+enum { CRACK_BEFORE_ARRIVAL, CRACK_AFTER_ARRIVAL, CRACK_IN_SETTLING, CRACK_NONE };
+
+/* The analysis object of the constructed run with the given crack; malloc'd. */
+static char *analysis_of(int crack, double *t_crack)
 {
     build();
-    const double t_end = run_timeline();
-    marker_tracks(t_end);
-    if (!isnan(t_crack)) slab_crack(t_crack);
-    s.t = t_end;
+    run_timeline();
+    marker_tracks();
+    *t_crack = crack == CRACK_BEFORE_ARRIVAL ? 0.5 * (known.t_onset + known.t_front_end)
+               : crack == CRACK_AFTER_ARRIVAL ? known.t_front_end + 0.02
+               : crack == CRACK_IN_SETTLING  ? -0.01
+                                             : NAN;
+    if (!isnan(*t_crack)) slab_crack(*t_crack);
+    s.t = known.t_last;
     char *buf = NULL;
     size_t len = 0;
     FILE *f = open_memstream(&buf, &len);
@@ -188,12 +222,12 @@ static void want_flag(const char *json, const char *key, int want)
 static void check_common(const char *json)
 {
     const double rho = 250.0, E = 7.8e6, D = 0.2, g = 9.81, sig_t = 1e4;
-    tu_assert_close(number(json, "critical_length_m"), 0.07, 1e-12, 0.0);
-    tu_assert_close(number(json, "onset_time_s"), 0.040, 1e-12, 0.0);
+    tu_assert_close(number(json, "critical_length_m"), known.a_c, 1e-7, 0.0);
+    tu_assert_close(number(json, "onset_time_s"), known.t_onset, 1e-7, 0.0);
     tu_assert_close(number(json, "crack_speed_mps"), C_MARKERS, 0.01, 0.0);
     want_flag(json, "crack_speed_valid", 1);
-    tu_assert_close(number(json, "crack_speed_wl_front_mps"), 30.0, 1e-7, 0.0);
-    tu_assert_close(number(json, "wl_front_end_time_s"), 0.060, 1e-12, 0.0);
+    tu_assert_close(number(json, "crack_speed_wl_front_mps"), known.front_speed, 1e-7, 0.0);
+    tu_assert_close(number(json, "wl_front_end_time_s"), known.t_front_end, 1e-7, 0.0);
     tu_assert_close(number(json, "collapse_height_m"), H_C, 1e-9, 0.0);
     tu_assert_close(number(json, "sigma_xx_max_pa"), 0.0, 0.0, 1e-9); /* at rest: no bond force */
     /* the analysis prints 8 significant digits: 5e-8 relative at most */
@@ -209,12 +243,13 @@ static void check_common(const char *json)
 static void test_arrest_before_arrival(void **state)
 {
     (void)state;
-    char *json = analysis_of(0.050);
+    double tc;
+    char *json = analysis_of(CRACK_BEFORE_ARRIVAL, &tc);
     check_common(json);
     want_string(json, "outcome", "SF");
-    tu_assert_close(number(json, "propagation_distance_m"), 0.42, 1e-12, 0.0);
-    tu_assert_close(number(json, "slab_fracture_x_m"), 0.42, 1e-12, 0.0);
-    tu_assert_close(number(json, "slab_fracture_time_s"), 0.050, 1e-12, 0.0);
+    tu_assert_close(number(json, "propagation_distance_m"), known.x_crack, 1e-7, 0.0);
+    tu_assert_close(number(json, "slab_fracture_x_m"), known.x_crack, 1e-7, 0.0);
+    tu_assert_close(number(json, "slab_fracture_time_s"), tc, 1e-7, 0.0);
     want_flag(json, "slab_fracture_after_collapse", 0);
     want_flag(json, "slab_broke_in_settling", 0);
     tu_assert_close(number(json, "slab_cracks"), 1.0, 0.0, 0.0);
@@ -224,12 +259,13 @@ static void test_arrest_before_arrival(void **state)
 static void test_crack_after_collapse(void **state)
 {
     (void)state;
-    char *json = analysis_of(0.080);
+    double tc;
+    char *json = analysis_of(CRACK_AFTER_ARRIVAL, &tc);
     check_common(json);
     want_string(json, "outcome", "END");
     want_null(json, "propagation_distance_m");
-    tu_assert_close(number(json, "slab_fracture_x_m"), 0.42, 1e-12, 0.0);
-    tu_assert_close(number(json, "slab_fracture_time_s"), 0.080, 1e-12, 0.0);
+    tu_assert_close(number(json, "slab_fracture_x_m"), known.x_crack, 1e-7, 0.0);
+    tu_assert_close(number(json, "slab_fracture_time_s"), tc, 1e-7, 0.0);
     want_flag(json, "slab_fracture_after_collapse", 1);
     want_flag(json, "slab_broke_in_settling", 0);
     free(json);
@@ -238,7 +274,8 @@ static void test_crack_after_collapse(void **state)
 static void test_no_crack(void **state)
 {
     (void)state;
-    char *json = analysis_of(NAN);
+    double tc;
+    char *json = analysis_of(CRACK_NONE, &tc);
     check_common(json);
     want_string(json, "outcome", "END");
     want_null(json, "propagation_distance_m");
@@ -252,10 +289,11 @@ static void test_no_crack(void **state)
 static void test_broke_in_settling(void **state)
 {
     (void)state;
-    char *json = analysis_of(-0.010);
+    double tc;
+    char *json = analysis_of(CRACK_IN_SETTLING, &tc);
     want_string(json, "outcome", "SF");
     want_flag(json, "slab_broke_in_settling", 1);
-    tu_assert_close(number(json, "slab_fracture_time_s"), -0.010, 1e-12, 0.0);
+    tu_assert_close(number(json, "slab_fracture_time_s"), -0.01, 1e-7, 0.0);
     free(json);
 }
 
