@@ -48,8 +48,8 @@ void insitu_init(Insitu *a, const Sim *s)
     a->tri_failed = dem_calloc((size_t)(a->n_tri ? a->n_tri : 1), 1);
     map_bonds_to_lambdas(a, s);
     a->t_attached = a->saw_attached = a->t_onset = a->a_c = NAN;
-    a->rise_max = 0.0;
-    a->rise_x = a->rise_t = NAN;
+    a->rise_max = -INFINITY;
+    a->rise_x = a->rise_t = a->surface_y = NAN;
     if (a->stress) {
         a->sxx = dem_calloc((size_t)s->g.n, sizeof(double));
         a->syy = dem_calloc((size_t)s->g.n, sizeof(double));
@@ -102,16 +102,24 @@ static void track_onset(Insitu *a, double t, double saw, double front)
     }
 }
 
-/* The highest a mobile grain has risen above its rest position (Fig. 7: a
- * grain thrown above the slab's surface). */
+/* Grains thrown above the slab (Fig. 7): the highest any mobile grain's top
+ * has been above the slab's surface at rest (the top of its top row). */
 static void track_rise(Insitu *a, const Sim *s)
 {
     const Grains *g = &s->g;
+    const SlabLattice *lt = &s->lattice;
+    if (isnan(a->surface_y)) {
+        a->surface_y = -INFINITY;
+        for (int ix = 0; ix < lt->nx && lt->ny > 0; ix++) {
+            const int q = lt->grain[(lt->ny - 1) * lt->nx + ix];
+            a->surface_y = fmax(a->surface_y, g->y_ref[q] + g->r[q]);
+        }
+    }
     for (int q = 0; q < g->n_mobile; q++) {
-        const double up = g->y[q] - g->y_ref[q];
+        const double up = g->y[q] + g->r[q] - a->surface_y;
         if (up > a->rise_max) {
             a->rise_max = up;
-            a->rise_x = g->x_ref[q];
+            a->rise_x = g->x[q];
             a->rise_t = s->t;
         }
     }
@@ -287,9 +295,9 @@ void insitu_finish(Insitu *a, const Sim *s, const char *dir, json_t *json)
         jo_num(json, "rebound_over_hc", rb.drop_m / hc);
         jo_num(json, "rebound_x_m", rb.x_m);
         jo_num(json, "rebound_time_s", rb.t_s);
-        jo_num(json, "max_rise_m", a->rise_max);
-        jo_num(json, "max_rise_x_m", a->rise_x);
-        jo_num(json, "max_rise_time_s", a->rise_t);
+        jo_num(json, "max_height_above_surface_m", a->rise_max);
+        jo_num(json, "max_height_above_surface_x_m", a->rise_x);
+        jo_num(json, "max_height_above_surface_time_s", a->rise_t);
     }
     jo_num(json, "collapse_height_m", hc);
     jo_num(json, "elastic_wave_speed_mps", sqrt(s->p.slab_youngs_modulus / s->p.slab_density));

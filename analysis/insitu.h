@@ -44,8 +44,9 @@ typedef struct Insitu {
     double t_attached, saw_attached, t_onset, a_c;
     /* stress */
     double *sxx, *syy, *sxy;
-    /* grains thrown up: the largest upward displacement of a mobile grain (m), where and when */
-    double rise_max, rise_x, rise_t;
+    /* grains thrown up: the greatest height of a mobile grain's top above the
+     * slab's surface at rest (m), where and when */
+    double rise_max, rise_x, rise_t, surface_y;
     Series ser;             /* analysis.csv, streamed, and what the results need of it */
 } Insitu;
 

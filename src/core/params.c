@@ -629,6 +629,9 @@ int params_check(const Params *p, char *err, size_t errlen)
     if (!(p->geometry_column_length >= 20 * r))
         return check_failed(&m, "geometry.column_length = %g m must be >= 20 * slab.grain_radius = "
                             "%g m (at least ten slab grains)", p->geometry_column_length, 20 * r);
+    if (p->analysis_energy && p->run_damping > 0.0)
+        return check_failed(&m, "analysis.energy = on needs run.damping = 0 (the energy accounting books the dashpots, "
+                            "friction and breakage, not local damping; run.damping = %g)", p->run_damping);
     if (!(p->saw_thickness < 2.0 * rw))
         return check_failed(&m, "saw.thickness = %g m must be < 2 * r_wl = %g m "
                             "(the weak-layer grain diameter)", p->saw_thickness, 2.0 * rw);

@@ -134,6 +134,7 @@ typedef struct {
     int mode;               /* SAW_BLADE or SAW_CUT */
     double x_tip;           /* current tip position (m) */
     double x_stop;          /* the tip stops here (m) */
+    int withdrawn;          /* the saw was pulled out at the onset (saw.stop_at_onset) */
     double speed;           /* m/s */
     double y_lo, y_hi;      /* kerf band (m) */
     double length;          /* blade length behind the tip (m) */
@@ -209,7 +210,7 @@ struct Sim {
     double skin;            /* neighbour skin (m) */
     double wl_pitch, wl_x0; /* weak-layer form spacing (m); form m spans [x0 + m pitch, x0 + (m+1) pitch) */
     int wl_n_forms;
-    double local_damping;   /* local non-viscous damping coefficient (settling only) */
+    double local_damping;   /* local non-viscous damping coefficient (settling; the PST's run.damping) */
     int need_rebuild;       /* a bond broke with contact history to hand over */
     long n_rebuilds;
     int threads;

@@ -171,9 +171,13 @@ int lab_wl_run(const Params *p, double angle_deg, int n_tri, int to_failure, Env
     s.rig[0].vx = speed * ux;
     s.rig[0].vy = speed * uy;
     /* the strength is the first peak: the largest resistance before it first
-     * falls to half of it (softening forms may load up again at large
-     * travel); to failure: on to 1 % of it, or a plate travel of D_wl */
-    const double d_max = (to_failure ? 1.0 : 0.25) * p->weak_layer_thickness, stop = to_failure ? 0.01 : 0.5;
+     * falls to half of it.  To failure: on until the resistance falls below
+     * 5 % of the peak (complete failure), or until it rises again past half
+     * the peak after having fallen below a quarter of it (the debris of the
+     * failed forms compacting: no longer the layer's failure), or a plate
+     * travel of D_wl */
+    const double d_max = (to_failure ? 1.0 : 0.25) * p->weak_layer_thickness, stop = to_failure ? 0.05 : 0.5;
+    int low = 0;
     const long n_max = (long)ceil(d_max / speed / s.dt);
     const long every = 20;
     double peak = -INFINITY;
@@ -199,14 +203,17 @@ int lab_wl_run(const Params *p, double angle_deg, int n_tri, int to_failure, Env
             out->disp_at_peak_m = disp;
         }
         out->steps = k;
-        out->end_disp_m = disp;
         past_peak |= peak > 0.0 && resist < 0.5 * peak;
+        low |= past_peak && resist < 0.25 * peak;
+        if (low && resist > 0.5 * peak) break; /* compaction, not failure: the previous sample ends the test */
+        out->end_disp_m = disp;
         if (past_peak && resist < stop * peak) {
             out->complete = 1;
             break;
         }
     }
     out->stiffness_pa_per_m = fit_slope_first(c, i_peak, 0.1 * peak, 0.5 * peak);
+    if (low && c->n > 0 && c->strain[c->n - 1] > out->end_disp_m) c->n--; /* drop the compaction sample */
     out->fracture_energy_j_per_m2 = curve_work(c);
     if (!curve) curve_free(&own);
     sim_free(&s);

@@ -160,7 +160,7 @@ static const CkField CONTACTS_F[] = {
 static const CkTable CONTACTS_T = CK_TABLE(Contacts, CONTACTS_F);
 
 static const CkField SAW_F[] = {
-    CK_SAME(Saw, mode), CK_VAL(Saw, x_tip), CK_VAL(Saw, x_stop), CK_VAL(Saw, speed), CK_VAL(Saw, y_lo),
+    CK_SAME(Saw, mode), CK_VAL(Saw, x_tip), CK_VAL(Saw, x_stop), CK_VAL(Saw, withdrawn), CK_VAL(Saw, speed), CK_VAL(Saw, y_lo),
     CK_VAL(Saw, y_hi), CK_VAL(Saw, length), CK_ARR(Saw, ft, n_blade), CK_VAL(Saw, fx_total),
     CK_VAL(Saw, fx_grains), CK_VAL(Saw, work), CK_VAL(Saw, diss), CK_VAL(Saw, elastic), CK_ARR(Saw, fdp, n_blade),
     CK_SAME(Saw, n_cut), CK_VAL(Saw, next_cut), CK_ARR(Saw, cut_bond, n_cuts), CK_ARR(Saw, cut_x, n_cuts),
@@ -204,7 +204,7 @@ static const CkField INSITU_F[] = {
     CK_ARR(Insitu, tri_failed, n_forms), CK_VAL(Insitu, n_contig), CK_VAL(Insitu, log_seen),
     CK_VAL(Insitu, onset_found), CK_VAL(Insitu, t_attached), CK_VAL(Insitu, saw_attached), CK_VAL(Insitu, t_onset),
     CK_VAL(Insitu, a_c), CK_ARR(Insitu, sxx, n_stress), CK_ARR(Insitu, syy, n_stress), CK_ARR(Insitu, sxy, n_stress),
-    CK_VAL(Insitu, rise_max), CK_VAL(Insitu, rise_x), CK_VAL(Insitu, rise_t),
+    CK_VAL(Insitu, rise_max), CK_VAL(Insitu, rise_x), CK_VAL(Insitu, rise_t), CK_VAL(Insitu, surface_y),
     CK_SUB(Insitu, ser, SERIES_T),
 };
 static const CkTable INSITU_T = CK_TABLE(Insitu, INSITU_F);

@@ -284,8 +284,8 @@ static int pst_after_step(Sim *s, void *ctx)
     PstHook *h = ctx;
     RunStreams *st = h->st;
     double t0 = wall_clock();
-    /* the crack runs on its own: the observer stops sawing where the tip is */
-    if (s->p.saw_stop_at_onset && st->ana.onset_found && s->saw.x_stop > s->saw.x_tip) s->saw.x_stop = s->saw.x_tip;
+    /* the crack runs on its own: the observer stops sawing and pulls the saw out */
+    if (s->p.saw_stop_at_onset && st->ana.onset_found && !s->saw.withdrawn) saw_withdraw(s);
     write_outputs_due(s, st, h->dir);
     if (st->checkpoint_every > 0.0 && s->t + 0.5 * s->dt >= st->next_checkpoint) {
         /* the next one first: a run resumed from this checkpoint goes on from there */

@@ -139,6 +139,7 @@ static inline void blade_stage(Sim *s, const int FRICTION)
     Saw *w = &s->saw;
     const Cells *c = &s->cells;
     const Grains *g = &s->g;
+    if (w->withdrawn) return;
     const double tip = saw_tip(s, s->t + s->dt), tip_old = w->x_tip;
     const double v_wall = tip < w->x_stop ? w->speed : 0.0;
     w->x_tip = tip;
@@ -161,6 +162,19 @@ static inline void blade_stage(Sim *s, const int FRICTION)
     w->work += 0.5 * (w->fx_grains + fx) * (tip - tip_old);
     w->fx_grains = fx;
     w->fx_total = -fx;
+}
+
+void saw_withdraw(Sim *s)
+{
+    Saw *w = &s->saw;
+    if (w->withdrawn) return;
+    w->x_stop = w->x_tip;
+    w->withdrawn = 1;
+    if (w->mode != SAW_BLADE || !w->ft) return;
+    /* the blade leaves the kerf: its contact springs let go of the grains */
+    w->diss += w->elastic;
+    w->elastic = w->fx_grains = w->fx_total = 0.0;
+    for (int q = 0; q < s->g.n; q++) w->ft[q] = w->fdp[q] = 0.0;
 }
 
 /* Stages run by every thread of the team; the blade and the cut are serial. */

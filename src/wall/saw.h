@@ -17,6 +17,10 @@
 #include "sim.h"
 
 void saw_init(Sim *s);
+/* The observer stops sawing and withdraws the saw (saw.stop_at_onset): the
+ * tip stays where it is, a blade no longer touches any grain (its contact
+ * springs' energy counts as dissipated), a cut removes no more bonds. */
+void saw_withdraw(Sim *s);
 void saw_free(Saw *w);
 /* Stages. */
 void saw_blade(Sim *s);
