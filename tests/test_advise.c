@@ -36,18 +36,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-/* The number at a dotted path of a JSON text (element k of an array there when
- * k >= 0); NAN for null, a missing member or text that is not JSON. */
-static double json_number_at(const char *text, const char *path, int k)
-{
-    char err[256];
-    json_t *doc = ji_loads(text, "output", err, sizeof err), *v = doc ? ji_path(doc, path) : NULL;
-    if (v && k >= 0) v = json_array_get(v, (size_t)k);
-    const double x = json_is_number(v) ? json_number_value(v) : NAN;
-    json_decref(doc);
-    return x;
-}
-#define json_get_number(text, path) json_number_at(text, path, -1)
+#include "jsontest.h"
 
 #define PATH_LEN 4096
 #include "fsutil.h"

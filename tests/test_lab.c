@@ -59,7 +59,7 @@
 #include <time.h>
 
 #include "calibrate.h"
-#include "json_get.h"
+#include "jsontest.h"
 #include "lab.h"
 #include "micro.h"
 #include "params.h"
@@ -123,7 +123,7 @@ static char *run_calibration(const Params *p, const CalibrateOptions *o, int wl,
     stderr_restore(saved);
     assert_int_equal(status, 0);
     snprintf(path, sizeof path, "%s/calibration.json", dir);
-    char *json = json_read_file(path);
+    char *json = slurp_file(path);
     assert_non_null(json);
     return json;
 }
@@ -267,9 +267,7 @@ static void test_calibrate_weak_layer_contract(void **state)
     calibrate_defaults(&o);
     o.wl_triangles = 1;
     char *json = run_calibration(&p, &o, 1, "weak_layer");
-    char conv[16];
-    assert_int_equal(json_get_string(json, "converged", conv, sizeof conv), 1); /* a bare true is no string */
-    assert_non_null(strstr(json, "\"converged\": true"));
+    assert_true(json_true_at(json, "converged"));
     const double ec = json_get_number(json, "compressive_strength_rel_error");
     const double et = json_get_number(json, "tensile_strength_rel_error");
     print_message("    weak layer on 1 form: compressive %+.2e, tensile %+.2e (tolerance %g), %g root evaluations\n", ec, et,

@@ -37,7 +37,7 @@
 
 #include "fsutil.h"
 #include "insitu.h"
-#include "json_get.h"
+#include "jsontest.h"
 #include "run.h"
 
 #ifdef _OPENMP
@@ -77,7 +77,7 @@ static void build(void)
     assert_true(fabs(s.column_length - COLUMN) < 1e-9);
     assert_true(s.p.analysis_onset_gap == ONSET_GAP);
     tracks_init(&tracks);
-    insitu_init(&ana, &s, &tracks);
+    insitu_init(&ana, &s);
     assert_true(ana.n_tri >= 8); /* enough forms for a front after the onset */
     tu_assert_close(ana.n_tri * ana.pitch, s.column_length, 1e-9, 0.0);
 }
@@ -87,7 +87,7 @@ static void build(void)
 static int form_of(int k)
 {
     if (s.b.kind[k] == BOND_SLAB) return -1;
-    return (int)floor(0.5 * (s.g.x_ref[s.b.i[k]] + s.g.x_ref[s.b.j[k]]) / ana.pitch);
+    return (int)floor((0.5 * (s.g.x_ref[s.b.i[k]] + s.g.x_ref[s.b.j[k]]) - s.wl_x0) / ana.pitch);
 }
 
 /* One weak-layer bond of each form below `forms` broken. */
@@ -162,6 +162,18 @@ static void slab_crack(double t)
 /* When the slab cracks in each case (s after the timeline is known). */
 enum { CRACK_BEFORE_ARRIVAL, CRACK_AFTER_ARRIVAL, CRACK_IN_SETTLING, CRACK_NONE };
 
+/* The tracks as a run's markers.csv in g_dir (insitu_finish reads it back). */
+static void write_markers(void)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/markers.csv", g_dir);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fprintf(f, "x_m,t_s,dy_m,dx_m\n");
+    for (int k = 0; k < tracks.n; k++) fprintf(f, "%.6f,%.6f,%.17g,0\n", tracks.x[k], tracks.t[k], tracks.dy[k]);
+    assert_int_equal(fclose(f), 0);
+}
+
 /* The analysis object of the constructed run with the given crack; malloc'd. */
 static char *analysis_of(int crack, double *t_crack)
 {
@@ -174,12 +186,11 @@ static char *analysis_of(int crack, double *t_crack)
                                              : NAN;
     if (!isnan(*t_crack)) slab_crack(*t_crack);
     s.t = known.t_last;
-    char *buf = NULL;
-    size_t len = 0;
-    FILE *f = open_memstream(&buf, &len);
-    assert_non_null(f);
-    insitu_finish(&ana, &s, g_dir, f);
-    fclose(f);
+    write_markers();
+    json_t *obj = jo_object();
+    insitu_finish(&ana, &s, g_dir, obj);
+    char *buf = jo_dumps(obj);
+    json_decref(obj);
     insitu_free(&ana);
     tracks_free(&tracks);
     sim_free(&s);
@@ -196,26 +207,20 @@ static double number(const char *json, const char *key)
 
 static void want_null(const char *json, const char *key)
 {
-    char tok[8];
-    assert_true(isnan(json_get_number(json, key)));
-    assert_int_not_equal(json_get_string(json, key, tok, sizeof tok), 0); /* not a string either */
-    char pat[128];
-    snprintf(pat, sizeof pat, "\"%s\": null", key);
-    tu_assert_contains(json, pat);
+    assert_true(json_null_at(json, key));
 }
 
 static void want_string(const char *json, const char *key, const char *want)
 {
     char got[64];
-    assert_int_equal(json_get_string(json, key, got, sizeof got), 0);
+    assert_int_equal(json_string_at(json, key, got, sizeof got), 0);
     assert_string_equal(got, want);
 }
 
 static void want_flag(const char *json, const char *key, int want)
 {
-    char pat[128];
-    snprintf(pat, sizeof pat, "\"%s\": %s", key, want ? "true" : "false");
-    tu_assert_contains(json, pat);
+    assert_int_equal(json_true_at(json, key), want != 0);
+    assert_false(json_null_at(json, key));
 }
 
 /* The answers that do not depend on the slab crack. */

@@ -128,11 +128,8 @@ static inline void bond_pair(Sim *s, int k, const int CHECK, const int DAMPING, 
         const double us = (fn / kp->area + fabs(mom) * kp->rb / kp->inertia) / kp->sig_t;
         const double ut = fabs(fs) / kp->area / kp->sig_s;
         const double u_old = b->umax[k], u_max = fmax(u_old, fmax(us, ut));
-        if (u_max >= kp->u_fail) {
-            b->flag[k] = us >= ut ? (fn > 0.0 ? BREAK_TENSION : BREAK_BENDING) : BREAK_SHEAR;
-        } else if (u_max > 1.0) {
-            keep = bond_keep(u_max, kp->u_fail);
-        }
+        if (u_max >= kp->u_fail) b->flag[k] = us >= ut ? (fn > 0.0 ? BREAK_TENSION : BREAK_BENDING) : BREAK_SHEAR;
+        keep = bond_keep(u_max, kp->u_fail);
         if (ENERGY && u_max > u_old) /* the glue's share of the stored energy let go */
             b->diss[k] += (bond_keep(u_old, kp->u_fail) - keep) * glue_energy(kp, fn, fs, mom, b->cfs[k], stretch);
         b->umax[k] = u_max;

@@ -25,7 +25,8 @@
  * it breaks there.  u_f = 1 is PFC's elastic-brittle bond. */
 static inline double bond_keep(double u_max, double u_fail)
 {
-    return u_max <= 1.0 ? 1.0 : (u_fail - u_max) / (u_max * (u_fail - 1.0));
+    if (u_max <= 1.0 || u_fail <= 1.0) return 1.0; /* elastic; a brittle bond holds in full until it breaks */
+    return u_max >= u_fail ? 0.0 : (u_fail - u_max) / (u_max * (u_fail - 1.0));
 }
 
 void bonds_alloc(Bonds *b, int cap);

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "atomic.h"
+#include "jsonio.h"
 #include "clock.h"
 #include "lab.h"
 #include "micro.h"
@@ -32,11 +33,6 @@ void calibrate_defaults(CalibrateOptions *o)
 static double rel_err(double measured, double target) { return measured / target - 1.0; }
 
 
-static void json_num(FILE *f, const char *key, double v, const char *tail)
-{
-    if (isfinite(v)) fprintf(f, "  \"%s\": %.8g%s\n", key, v, tail);
-    else fprintf(f, "  \"%s\": %s%s\n", key, isinf(v) ? "\"inf\"" : "null", tail);
-}
 
 /* ---- slab ------------------------------------------------------------- */
 
@@ -65,30 +61,39 @@ int calibrate_slab(const Params *p, const CalibrateOptions *o, const char *dir)
         bad |= lab_slab_test(&q, o->slab_nx, o->slab_ny, &rt[k]);
     }
     const double wall = wall_clock() - t0;
-    AtomicFile jf;
-    f = atomic_open(&jf, dir, "calibration.json");
-    fprintf(f, "{\n  \"test\": \"slab uniaxial tension and compression along x\",\n  \"scene\": \"%s\",\n", o->scene_path);
-    fprintf(f, "  \"sample_grains\": [%d, %d],\n", o->slab_nx, o->slab_ny);
-    fprintf(f, "  \"relation\": \"E = (k_n + kbar_n) / (pi r); sigma_t^b = sigma_t kbar_n / (k_n + kbar_n)\",\n");
-    json_num(f, "kbar_n_n_per_m", main_test.kbar_n, ",");
-    json_num(f, "youngs_modulus_target_pa", main_test.youngs_target, ",");
-    json_num(f, "youngs_modulus_measured_pa", main_test.youngs_tension, ",");
-    json_num(f, "youngs_modulus_compression_pa", main_test.youngs_compression, ",");
-    json_num(f, "youngs_modulus_rel_error", rel_err(main_test.youngs_tension, main_test.youngs_target), ",");
-    json_num(f, "youngs_modulus_compression_rel_error", rel_err(main_test.youngs_compression, main_test.youngs_target), ",");
-    json_num(f, "tensile_strength_target_pa", main_test.tensile_target, ",");
-    json_num(f, "tensile_strength_measured_pa", main_test.tensile_measured, ",");
-    json_num(f, "tensile_strength_rel_error",
-             isinf(main_test.tensile_target) ? 0.0 : rel_err(main_test.tensile_measured, main_test.tensile_target), ",");
-    fprintf(f, "  \"range\": [");
-    for (int k = 0; k < n_range; k++)
-        fprintf(f, "%s\n    {\"kbar_n_n_per_m\": %.6g, \"youngs_modulus_target_pa\": %.8g, \"youngs_modulus_measured_pa\": %.8g, "
-                   "\"youngs_modulus_compression_pa\": %.8g, \"rel_error\": %.3e, \"tensile_strength_measured_pa\": %.8g}",
-                k ? "," : "", range_kbar[k], rt[k].youngs_target, rt[k].youngs_tension, rt[k].youngs_compression,
-                rel_err(rt[k].youngs_tension, rt[k].youngs_target), rt[k].tensile_measured);
-    fprintf(f, "\n  ],\n");
-    json_num(f, "wall_time_s", wall, "\n}");
-    bad |= atomic_commit(&jf);
+    json_t *doc = jo_object();
+    jo_str(doc, "test", "slab uniaxial tension and compression along x");
+    jo_str(doc, "scene", o->scene_path);
+    json_t *grains = jo_array();
+    jo_append(grains, json_integer(o->slab_nx));
+    jo_append(grains, json_integer(o->slab_ny));
+    jo_set(doc, "sample_grains", grains);
+    jo_str(doc, "relation", "E = (k_n + kbar_n) / (pi r); sigma_t^b = sigma_t kbar_n / (k_n + kbar_n)");
+    jo_num(doc, "kbar_n_n_per_m", main_test.kbar_n);
+    jo_num(doc, "youngs_modulus_target_pa", main_test.youngs_target);
+    jo_num(doc, "youngs_modulus_measured_pa", main_test.youngs_tension);
+    jo_num(doc, "youngs_modulus_compression_pa", main_test.youngs_compression);
+    jo_num(doc, "youngs_modulus_rel_error", rel_err(main_test.youngs_tension, main_test.youngs_target));
+    jo_num(doc, "youngs_modulus_compression_rel_error", rel_err(main_test.youngs_compression, main_test.youngs_target));
+    jo_num_inf(doc, "tensile_strength_target_pa", main_test.tensile_target);
+    jo_num_inf(doc, "tensile_strength_measured_pa", main_test.tensile_measured);
+    jo_num(doc, "tensile_strength_rel_error",
+           isinf(main_test.tensile_target) ? 0.0 : rel_err(main_test.tensile_measured, main_test.tensile_target));
+    json_t *range = jo_array();
+    for (int k = 0; k < n_range; k++) {
+        json_t *e = jo_object();
+        jo_num(e, "kbar_n_n_per_m", range_kbar[k]);
+        jo_num(e, "youngs_modulus_target_pa", rt[k].youngs_target);
+        jo_num(e, "youngs_modulus_measured_pa", rt[k].youngs_tension);
+        jo_num(e, "youngs_modulus_compression_pa", rt[k].youngs_compression);
+        jo_num(e, "rel_error", rel_err(rt[k].youngs_tension, rt[k].youngs_target));
+        jo_num_inf(e, "tensile_strength_measured_pa", rt[k].tensile_measured);
+        jo_append(range, e);
+    }
+    jo_set(doc, "range", range);
+    jo_num(doc, "wall_time_s", wall);
+    bad |= jo_write(doc, dir, "calibration.json") != 0;
+    json_decref(doc);
     printf("slab calibration (%d x %d grains, %.1f s)\n", o->slab_nx, o->slab_ny, wall);
     printf("  E target %.4g Pa   tension %.4g Pa (%+.2f %%)   compression %.4g Pa (%+.2f %%)\n", main_test.youngs_target,
            main_test.youngs_tension, 100 * rel_err(main_test.youngs_tension, main_test.youngs_target), main_test.youngs_compression,
@@ -186,15 +191,23 @@ static int envelope(const Params *p, int n_tri, double step, EnvelopePoint *pts,
     return n;
 }
 
-static void write_envelope_json(FILE *f, const EnvelopePoint *e, int n)
+static json_t *envelope_json(const EnvelopePoint *e, int n)
 {
-    fprintf(f, "  \"envelope\": [");
-    for (int k = 0; k < n; k++)
-        fprintf(f, "%s\n    {\"angle_deg\": %g, \"normal_pa\": %.6g, \"shear_pa\": %.6g, \"peak_pa\": %.6g, \"displacement_at_peak_m\": %.4g, "
-                   "\"stiffness_pa_per_m\": %.5g, \"fracture_energy_j_per_m2\": %.5g, \"end_displacement_m\": %.4g, \"complete\": %s}",
-                k ? "," : "", e[k].angle_deg, e[k].normal_pa, e[k].shear_pa, e[k].peak_pa, e[k].disp_at_peak_m, e[k].stiffness_pa_per_m,
-                e[k].fracture_energy_j_per_m2, e[k].end_disp_m, e[k].complete ? "true" : "false");
-    fprintf(f, "\n  ],\n");
+    json_t *arr = jo_array();
+    for (int k = 0; k < n; k++) {
+        json_t *o = jo_object();
+        jo_num(o, "angle_deg", e[k].angle_deg);
+        jo_num(o, "normal_pa", e[k].normal_pa);
+        jo_num(o, "shear_pa", e[k].shear_pa);
+        jo_num(o, "peak_pa", e[k].peak_pa);
+        jo_num(o, "displacement_at_peak_m", e[k].disp_at_peak_m);
+        jo_num(o, "stiffness_pa_per_m", e[k].stiffness_pa_per_m);
+        jo_num(o, "fracture_energy_j_per_m2", e[k].fracture_energy_j_per_m2);
+        jo_num(o, "end_displacement_m", e[k].end_disp_m);
+        jo_bool(o, "complete", e[k].complete);
+        jo_append(arr, o);
+    }
+    return arr;
 }
 
 /* The envelope point at `angle` (the envelope is sampled every `step`). */
@@ -209,23 +222,32 @@ static const EnvelopePoint *at_angle(const EnvelopePoint *e, int n, double angle
  * energy in compression (0), shear (90) and tension (180 degrees), and what
  * one bond does: its spring per unit of its section and the opening at which
  * it breaks (or starts to soften). */
-static void write_layer_numbers(FILE *f, const Params *q, const EnvelopePoint *e, int n)
+static void layer_numbers(json_t *doc, const Params *q, const EnvelopePoint *e, int n)
 {
     static const struct { double angle; const char *name; } modes[] = {{0.0, "compression"}, {90.0, "shear"}, {180.0, "tension"}};
     for (size_t m = 0; m < sizeof modes / sizeof modes[0]; m++) {
         const EnvelopePoint *pt = at_angle(e, n, modes[m].angle);
         if (!pt) continue;
-        fprintf(f, "  \"%s\": {\"strength_pa\": %.6g, \"stiffness_pa_per_m\": %.5g, \"displacement_at_peak_m\": %.4g, "
-                   "\"fracture_energy_j_per_m2\": %.5g, \"complete\": %s},\n",
-                modes[m].name, pt->peak_pa, pt->stiffness_pa_per_m, pt->disp_at_peak_m, pt->fracture_energy_j_per_m2,
-                pt->complete ? "true" : "false");
+        json_t *o = jo_object();
+        jo_num(o, "strength_pa", pt->peak_pa);
+        jo_num(o, "stiffness_pa_per_m", pt->stiffness_pa_per_m);
+        jo_num(o, "displacement_at_peak_m", pt->disp_at_peak_m);
+        jo_num(o, "fracture_energy_j_per_m2", pt->fracture_energy_j_per_m2);
+        jo_bool(o, "complete", pt->complete);
+        jo_set(doc, modes[m].name, o);
     }
     const BondKindParams b = micro_wl_bond(q);
     const double per_area = b.kn / b.area;
-    fprintf(f, "  \"bond\": {\"spring_n_per_m\": %.6g, \"section_m2\": %.6g, \"stiffness_per_area_pa_per_m\": %.6g, "
-               "\"tensile_strength_pa\": %.6g, \"shear_strength_pa\": %.6g, \"opening_at_peak_m\": %.4g, \"slip_at_peak_m\": %.4g, "
-               "\"softening\": %.6g},\n",
-            b.kn, b.area, per_area, b.sig_t, b.sig_s, b.sig_t / per_area, b.sig_s / (b.ks / b.area), b.u_fail);
+    json_t *o = jo_object();
+    jo_num(o, "spring_n_per_m", b.kn);
+    jo_num(o, "section_m2", b.area);
+    jo_num(o, "stiffness_per_area_pa_per_m", per_area);
+    jo_num(o, "tensile_strength_pa", b.sig_t);
+    jo_num(o, "shear_strength_pa", b.sig_s);
+    jo_num(o, "opening_at_peak_m", b.sig_t / per_area);
+    jo_num(o, "slip_at_peak_m", b.sig_s / (b.ks / b.area));
+    jo_num(o, "softening", b.u_fail);
+    jo_set(doc, "bond", o);
 }
 
 int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char *dir)
@@ -269,28 +291,30 @@ int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char 
         fprintf(f, "%g,%.6g,%.6g,%.6g,%.4g,%.5g,%.5g\n", env[k].angle_deg, env[k].normal_pa, env[k].shear_pa, env[k].peak_pa,
                 env[k].disp_at_peak_m, env[k].stiffness_pa_per_m, env[k].fracture_energy_j_per_m2);
     fail |= atomic_commit(&ef);
-    AtomicFile jf;
-    f = atomic_open(&jf, dir, "calibration.json");
-    fprintf(f, "{\n  \"test\": \"weak layer mixed-mode loading, rigid top plate, angles 0 (compression) .. 180 (tension)\",\n");
-    fprintf(f, "  \"scene\": \"%s\",\n  \"triangles\": %d,\n", o->scene_path, o->wl_triangles);
-    json_num(f, "compressive_strength_target_pa", sc_target, ",");
-    json_num(f, "compressive_strength_pa", sig_c, ",");
-    json_num(f, "compressive_strength_rel_error", rel_err(sig_c, sc_target), ",");
-    json_num(f, "tensile_strength_target_pa", st_target, ",");
-    json_num(f, "tensile_strength_pa", sig_t, ",");
-    json_num(f, "tensile_strength_rel_error", rel_err(sig_t, st_target), ",");
-    json_num(f, "bond_tension_per_pa", bt, ",");
-    json_num(f, "bond_shear_per_pa", bs, ",");
-    json_num(f, "bond_tensile_strength_pa", micro_wl_bond(&q).sig_t, ",");
-    json_num(f, "bond_shear_strength_pa", micro_wl_bond(&q).sig_s, ",");
-    json_num(f, "bond_strength_ratio", micro_wl_bond(&q).sig_t / micro_wl_bond(&q).sig_s, ",");
-    json_num(f, "porosity", env[0].porosity, ",");
-    json_num(f, "linearity_max_rel_deviation", lin_max, ",");
-    fprintf(f, "  \"root_evaluations\": %d,\n  \"converged\": %s,\n", sp.evaluations, fail ? "false" : "true");
-    write_layer_numbers(f, &q, env, n);
-    write_envelope_json(f, env, n);
-    json_num(f, "wall_time_s", wall, "\n}");
-    fail |= atomic_commit(&jf);
+    json_t *doc = jo_object();
+    jo_str(doc, "test", "weak layer mixed-mode loading, rigid top plate, angles 0 (compression) .. 180 (tension)");
+    jo_str(doc, "scene", o->scene_path);
+    jo_int(doc, "forms", o->wl_triangles);
+    jo_num(doc, "compressive_strength_target_pa", sc_target);
+    jo_num(doc, "compressive_strength_pa", sig_c);
+    jo_num(doc, "compressive_strength_rel_error", rel_err(sig_c, sc_target));
+    jo_num(doc, "tensile_strength_target_pa", st_target);
+    jo_num(doc, "tensile_strength_pa", sig_t);
+    jo_num(doc, "tensile_strength_rel_error", rel_err(sig_t, st_target));
+    jo_num(doc, "bond_tension_per_pa", bt);
+    jo_num(doc, "bond_shear_per_pa", bs);
+    jo_num(doc, "bond_tensile_strength_pa", micro_wl_bond(&q).sig_t);
+    jo_num(doc, "bond_shear_strength_pa", micro_wl_bond(&q).sig_s);
+    jo_num(doc, "bond_strength_ratio", micro_wl_bond(&q).sig_t / micro_wl_bond(&q).sig_s);
+    jo_num(doc, "porosity", env[0].porosity);
+    jo_num(doc, "linearity_max_rel_deviation", lin_max);
+    jo_int(doc, "root_evaluations", sp.evaluations);
+    jo_bool(doc, "converged", !fail);
+    layer_numbers(doc, &q, env, n);
+    jo_set(doc, "envelope", envelope_json(env, n));
+    jo_num(doc, "wall_time_s", wall);
+    fail |= jo_write(doc, dir, "calibration.json") != 0;
+    json_decref(doc);
     printf("weak-layer calibration (%d triangles, %d test runs, %.1f s)%s\n", o->wl_triangles, sp.evaluations + n + 5, wall,
            fail ? "  -- NOT CONVERGED" : "");
     printf("  compressive strength %.1f Pa (target %.0f, %+.2f %%)   tensile strength %.1f Pa (target %.0f, %+.2f %%)\n", sig_c,
