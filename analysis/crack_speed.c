@@ -835,24 +835,28 @@ Rebound rows_rebound(MarkerRows *g, double hc)
     return out;
 }
 
-double rows_suspended_length(MarkerRows *g, double hc, double (*front_at)(double t, void *ctx), void *ctx,
-                             double x_lo, double x_hi, int *n_rows)
+Suspension rows_suspension(MarkerRows *g, double hc, double (*front_at)(double t, void *ctx), void *ctx, double x_end)
 {
+    Suspension out = {NAN, NAN, NAN, 0};
     double sum = 0.0;
-    int n = 0;
     for (rows_rewind(g); hc > 0.0 && rows_next(g);) {
         const double front = front_at(g->t, ctx);
-        if (!(front >= x_lo && front <= x_hi)) continue;
+        if (!(front > 0.0)) continue;
         /* touchdown: the furthest marker behind the front lying on the layer */
         double x_td = NAN;
         for (int j = 0; j < g->nx && g->x[j] < front; j++)
             if (isfinite(g->row[j]) && g->row[j] >= 0.9 * hc) x_td = g->x[j];
         if (isnan(x_td)) continue;
+        if (isnan(out.t_touchdown_s)) {
+            out.t_touchdown_s = g->t;
+            out.crack_at_touchdown_m = front;
+        }
+        if (front >= x_end) break; /* the front has reached the far end: no longer a running crack */
         sum += front - x_td;
-        n++;
+        out.n_rows++;
     }
-    *n_rows = n;
-    return n ? sum / n : NAN;
+    out.suspended_mean_m = out.n_rows ? sum / out.n_rows : NAN;
+    return out;
 }
 
 double tracks_collapse_height(const MarkerTracks *m)

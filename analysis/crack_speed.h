@@ -78,13 +78,15 @@ double rows_collapse_height(MarkerRows *r);
  * the highest dy it reached since it first reached 0.9 h_c, with its x and t. */
 typedef struct { double drop_m, x_m, t_s; } Rebound;
 Rebound rows_rebound(MarkerRows *r, double hc);
-/* Suspended length behind the crack (paper Fig. 15a): for each marker row
- * whose WL front (front_at(t)) lies in [x_lo, x_hi], the front minus the
- * touchdown x (the furthest marker behind it whose dy reached 0.9 h_c: the
- * slab lies on the collapsed layer there); the mean over those rows, n_rows
- * of them (NAN if none). */
-double rows_suspended_length(MarkerRows *r, double hc, double (*front_at)(double t, void *ctx), void *ctx,
-                             double x_lo, double x_hi, int *n_rows);
+/* The slab behind the running crack (paper Fig. 15a).  Touchdown at a row:
+ * the furthest marker behind the WL front (front_at(t)) whose dy reached
+ * 0.9 h_c (the slab lies on the collapsed layer there).  The crack length at
+ * the first touchdown (Eq. 8's l_0 in the simulation), its time, and the mean
+ * suspended length front - touchdown over the rows after it while the front
+ * is short of x_end (NAN, 0 rows: the slab touched down only after the front
+ * had run through the column). */
+typedef struct { double crack_at_touchdown_m, t_touchdown_s, suspended_mean_m; int n_rows; } Suspension;
+Suspension rows_suspension(MarkerRows *r, double hc, double (*front_at)(double t, void *ctx), void *ctx, double x_end);
 int rows_auto_thresholds(MarkerRows *r, double *thr);
 int rows_crack_speed(MarkerRows *r, const double *thr, int n_thr, CrackSpeed *out, char *err, size_t errlen);
 /* crack_tip.csv's rows "t,threshold,x" for every threshold, then every time (finite x only). */

@@ -246,16 +246,18 @@ static void finish_stress(const Insitu *a, json_t *json)
 
 static double series_front(double t, void *ctx) { return series_front_at(ctx, t); }
 
-/* The slab behind the running crack against Eq. 8: the suspended length
- * (front to touchdown) while the front crosses the middle half of the column. */
+/* The slab behind the running crack against Eq. 8 (SPEC section 9): the
+ * crack length when the slab first touches the collapsed layer, and the
+ * suspended length behind the front after that. */
 static void finish_suspended(Insitu *a, const Sim *s, MarkerRows *m, double hc, double l0, json_t *json)
 {
-    int n = 0;
-    const double L = s->column_length;
-    const double len = rows_suspended_length(m, hc, series_front, &a->ser, 0.25 * L, 0.75 * L, &n);
-    jo_num(json, "suspended_length_m", len);
-    jo_num(json, "suspended_length_over_l0", len / l0);
-    jo_int(json, "suspended_length_samples", n);
+    const Suspension sp = rows_suspension(m, hc, series_front, &a->ser, s->column_length - a->onset_gap_m);
+    jo_num(json, "touchdown_time_s", sp.t_touchdown_s);
+    jo_num(json, "crack_length_at_touchdown_m", sp.crack_at_touchdown_m);
+    jo_num(json, "crack_length_at_touchdown_over_l0", sp.crack_at_touchdown_m / l0);
+    jo_num(json, "suspended_length_m", sp.suspended_mean_m);
+    jo_num(json, "suspended_length_over_l0", sp.suspended_mean_m / l0);
+    jo_int(json, "suspended_length_samples", sp.n_rows);
 }
 
 static void finish_beam(const Sim *s, double hc, json_t *json)
