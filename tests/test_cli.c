@@ -22,6 +22,8 @@
  */
 #include "testutil.h"
 
+#include "jsontest.h"
+
 #include <dirent.h>
 #include <errno.h>
 #include <signal.h>
@@ -240,7 +242,7 @@ static void test_contradiction_wl_thickness(void **state)
     case_init(&c, "contradiction_wl");
     case_scene(&c, "[slab]\ngrain_radius = 0.01\n[weak_layer]\nthickness = 0.015\n");
     expect_contradiction(&c, FRAGS("weak_layer.thickness = 0.015 m",
-                                   "must be >= 2 * slab.grain_radius = 0.02 m"));
+                                   "must be >= (2 + sqrt 3) * r_wl = 0.0186603 m"));
 }
 
 static void test_contradiction_youngs_modulus(void **state)
@@ -250,7 +252,7 @@ static void test_contradiction_youngs_modulus(void **state)
     case_init(&c, "contradiction_e");
     case_scene(&c, "[slab]\nyoungs_modulus = 2e5\n");
     expect_contradiction(&c, FRAGS("slab.youngs_modulus = 200000 Pa",
-                                   "must be > contact.normal_stiffness / (pi * slab.grain_radius) = 318310 Pa"));
+                                   "must be > contact.normal_stiffness / (pi * 0.01 m) = 318310 Pa"));
 }
 
 static void test_contradiction_blade_without_contacts(void **state)
@@ -431,9 +433,9 @@ static void test_tiny_run(void **state)
     tu_assert_contains(json, "\"interrupted\": false");
     /* a scene this small runs on one thread whatever the machine has
      * (src/run/run.c, RUN_PARALLEL_MIN_GRAINS), and the record says so */
-    tu_assert_contains(json, "\"threads\": 1,");
-    /* docs/MODEL.md section 1: the square packing's porosity is 1 - pi/4 = 0.2146018 */
-    tu_assert_contains(json, "\"porosity\": {\"slab\": 0.214602,");
+    tu_assert_close(json_get_number(json, "threads"), 1.0, 0.0, 0.0);
+    /* docs/MODEL.md section 1: the square packing's porosity is 1 - pi/4 */
+    tu_assert_close(json_get_number(json, "porosity.slab"), 1.0 - M_PI / 4.0, 1e-12, 0.0);
     assert_int_equal(json[0], '{');
     assert_true(ends_with(json, "}\n"));
     free(json);

@@ -30,6 +30,8 @@
  */
 #include "testutil.h"
 
+#include "jsonio.h"
+
 #include "fsutil.h"
 #include "ompwait.h"
 #include "params.h"
@@ -87,7 +89,7 @@ static void build_and_run(Sim *s, int threads, int saw_mode, const char *name, c
 #endif
     snprintf(out, out_len, "%s/%s", g_dir, name);
     assert_int_equal(mkdir(out, 0700), 0);
-    RunOptions opt = {"determinism", out, 0};
+    RunOptions opt = {"determinism", out, 0, 0.0};
     assert_int_equal(run_pst(s, &tr, &opt), 0);
 }
 
@@ -188,34 +190,22 @@ static void compare_states(const Sim *a, const Sim *b)
 
 /* ---- the output files --------------------------------------------------------- */
 
-/* Top-level summary.json members that measure the run, not the model (one
- * line each, indented by two spaces; parameters.run.threads, deeper, stays). */
-static int measures_the_run(const char *line)
-{
-    static const char *const keys[] = {"  \"wall_time_s\"", "  \"settle_wall_time_s\"",
-                                       "  \"particle_steps_per_second\"", "  \"threads\"", "  \"timers_s\""};
-    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
-        if (!strncmp(line, keys[k], strlen(keys[k]))) return 1;
-    return 0;
-}
+/* Top-level summary.json members that measure the run, not the model
+ * (parameters.run.threads, deeper, stays). */
+static const char *const RUN_MEASURES[] = {"wall_time_s", "settle_wall_time_s", "particle_steps_per_second", "threads",
+                                           "timers_s"};
 
-/* text without the lines measures_the_run() names, in place; returns how many went. */
-static int drop_run_measures(char *text)
+/* The summary as a JSON document without the members that measure the run;
+ * how many it had goes to *dropped. */
+static json_t *summary_model(const char *text, int *dropped)
 {
-    char *w = text;
-    int dropped = 0;
-    for (char *r = text; *r;) {
-        char *nl = strchr(r, '\n');
-        const size_t n = nl ? (size_t)(nl - r + 1) : strlen(r);
-        if (measures_the_run(r)) dropped++;
-        else {
-            memmove(w, r, n);
-            w += n;
-        }
-        r += n;
-    }
-    *w = '\0';
-    return dropped;
+    char err[256];
+    json_t *doc = ji_loads(text, "summary.json", err, sizeof err);
+    if (!doc) fail_msg("%s", err);
+    *dropped = 0;
+    for (size_t k = 0; k < sizeof RUN_MEASURES / sizeof RUN_MEASURES[0]; k++)
+        *dropped += json_object_del(doc, RUN_MEASURES[k]) == 0;
+    return doc;
 }
 
 /* Sorted names of the files in dir. */
@@ -270,11 +260,19 @@ static void compare_outputs(const char *dir_a, const char *dir_b)
         assert_non_null(a);
         assert_non_null(b);
         if (!strcmp(la.name[k], "summary.json")) {
-            assert_int_equal(drop_run_measures(a), 5);
-            assert_int_equal(drop_run_measures(b), 5);
+            /* every value but the run's measures, exactly (jansson compares the numbers as doubles) */
+            int da, db;
+            json_t *ja = summary_model(a, &da), *jb = summary_model(b, &db);
+            assert_int_equal(da, 5);
+            assert_int_equal(db, 5);
+            if (!json_equal(ja, jb)) print_error("summary.json differs between 1 and 2 threads\n%s\n%s\n", a, b);
+            assert_true(json_equal(ja, jb));
+            json_decref(ja);
+            json_decref(jb);
+        } else {
+            if (strcmp(a, b)) print_error("%s differs between 1 and 2 threads\n", la.name[k]);
+            assert_string_equal(a, b);
         }
-        if (strcmp(a, b)) print_error("%s differs between 1 and 2 threads\n", la.name[k]);
-        assert_string_equal(a, b);
         free(a);
         free(b);
     }
@@ -363,7 +361,7 @@ static void test_small_scene_one_thread(void **state)
     assert_int_equal(run_team_size(s), 1);
     snprintf(out, sizeof out, "%s/small", g_dir);
     assert_int_equal(mkdir(out, 0700), 0);
-    RunOptions opt = {"determinism", out, 0};
+    RunOptions opt = {"determinism", out, 0, 0.0};
     assert_int_equal(run_pst(s, &tr, &opt), 0);
     print_message("    %d mobile grains, %ld steps: %d thread(s) in the process\n", s->g.n_mobile, s->step, process_threads());
     assert_int_equal(process_threads(), 1);
@@ -371,15 +369,18 @@ static void test_small_scene_one_thread(void **state)
     memset(s, 0, sizeof *s);
 }
 
-/* Lines of summary.json that measure the run are recognised, and only those. */
+/* The members of summary.json that measure the run are dropped, and only those. */
 static void test_summary_filter(void **state)
 {
     (void)state;
-    char text[] = "{\n  \"steps\": 12,\n  \"wall_time_s\": 1.5,\n  \"threads\": 2,\n  \"timers_s\": {\"a\": 1},\n"
-                  "  \"parameters\": {\n    \"threads\": 0\n  },\n  \"settle_wall_time_s\": 0.1,\n"
-                  "  \"particle_steps_per_second\": 3\n}\n";
-    assert_int_equal(drop_run_measures(text), 5);
-    assert_string_equal(text, "{\n  \"steps\": 12,\n  \"parameters\": {\n    \"threads\": 0\n  },\n}\n");
+    const char *text = "{\"steps\": 12, \"wall_time_s\": 1.5, \"threads\": 2, \"timers_s\": {\"a\": 1},"
+                       " \"parameters\": {\"threads\": 0}, \"settle_wall_time_s\": 0.1, \"particle_steps_per_second\": 3}";
+    int dropped;
+    json_t *doc = summary_model(text, &dropped), *want = json_loads("{\"steps\": 12, \"parameters\": {\"threads\": 0}}", 0, NULL);
+    assert_int_equal(dropped, 5);
+    assert_true(json_equal(doc, want));
+    json_decref(doc);
+    json_decref(want);
 }
 
 /* ---- watchdog --------------------------------------------------------------- */

@@ -484,16 +484,21 @@ static void test_check_relations(void **state)
     char err[ERRLEN];
 
     params_defaults(&p);
-    p.weak_layer_thickness = 0.015;
-    expect_check_error(&p, "weak_layer.thickness = 0.015 m", ">= 2 * slab.grain_radius = 0.02 m",
-                       "diameters");
-    p.weak_layer_thickness = 0.02; /* the bound itself is allowed */
+    p.weak_layer_thickness = 0.015; /* (2 + sqrt 3) r_wl = 0.018660 m for r_wl = 5 mm */
+    expect_check_error(&p, "weak_layer.thickness = 0.015 m", ">= (2 + sqrt 3) * r_wl = 0.0186603 m",
+                       "two lattice rows");
+    p.weak_layer_thickness = (2.0 + sqrt(3.0)) * 0.005; /* the bound itself is allowed */
     assert_int_equal(params_check(&p, err, sizeof err), 0);
 
     params_defaults(&p);
-    p.slab_youngs_modulus = 2e5; /* k_n / (pi r) = 1e4 / (pi 0.01) = 318310 Pa */
-    expect_check_error(&p, "slab.youngs_modulus = 200000 Pa",
-                       "contact.normal_stiffness / (pi * slab.grain_radius)", "= 318310 Pa");
+    p.weak_layer_form_width = 0.008;
+    expect_check_error(&p, "weak_layer.form_width = 0.008 m", ">= 2 * r_wl = 0.01 m", "one grain");
+
+    params_defaults(&p);
+    p.slab_youngs_modulus = 2e5; /* k_n / (pi 0.01 m) = 1e4 / (pi 0.01) = 318310 Pa, whatever r */
+    expect_check_error(&p, "slab.youngs_modulus = 200000 Pa", "contact.normal_stiffness / (pi * 0.01 m)", "= 318310 Pa");
+    p.slab_grain_radius = 0.005; /* the contact spring scales with the depth: the same bound */
+    expect_check_error(&p, "slab.youngs_modulus = 200000 Pa", "contact.normal_stiffness / (pi * 0.01 m)", "= 318310 Pa");
 
     params_defaults(&p);
     p.slab_thickness = 0.03;
@@ -506,12 +511,18 @@ static void test_check_relations(void **state)
 
     params_defaults(&p);
     p.saw_thickness = 0.01;
-    expect_check_error(&p, "saw.thickness = 0.01 m", "< slab.grain_radius = 0.01 m",
-                       "weak-layer grain diameter");
+    expect_check_error(&p, "saw.thickness = 0.01 m", "< 2 * r_wl = 0.01 m", "weak-layer grain diameter");
+
+    params_defaults(&p);
+    p.analysis_energy = 1;
+    p.run_damping = 0.3;
+    expect_check_error(&p, "analysis.energy = on needs run.damping = 0", "local damping", "0.3");
 
     /* the first violated relation is the one reported */
+    params_defaults(&p);
+    p.saw_thickness = 0.01;
     p.weak_layer_thickness = 0.015;
-    expect_check_error(&p, "weak_layer.thickness", "slab.grain_radius", "0.015");
+    expect_check_error(&p, "weak_layer.thickness", "r_wl", "0.015");
 }
 
 /* ---- writers -------------------------------------------------------------- */
