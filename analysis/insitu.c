@@ -12,6 +12,7 @@
 #include "error.h"
 #include "jsonio.h"
 #include "love.h"
+#include "outcome.h"
 
 /* ---- set-up ------------------------------------------------------------- */
 
@@ -219,20 +220,49 @@ static Arrest finish_arrest(const Sim *s)
     return r;
 }
 
-/* Outcome in the paper's sense: SF (arrest) only when the slab's tensile crack
- * opened before the WL front reached the far end; a slab that breaks after the
- * whole layer collapsed (blocks of a fallen slab) did not stop the crack: END. */
+/* What outcome.h decides from: the onset, the front's end, farthest position
+ * and last advance (analysis.csv's series), the slab crack r, and now. */
+static OutcomeInput outcome_input(const Insitu *a, const Sim *s, const Arrest *r)
+{
+    const Points *adv = &a->ser.advances;
+    const OutcomeInput in = {a->onset_found, a->ser.t_front_end, a->ser.front_last,
+                             adv->n > 0 ? adv->t[adv->n - 1] : NAN, s->t, r->outcome == ARREST_SF, r->t_fracture,
+                             r->l_star, s->p.analysis_arrest_wait};
+    return in;
+}
+
+int insitu_settled(const Insitu *a, const Sim *s)
+{
+    if (!a->crack || !a->arrest) return 0;
+    const Arrest r = finish_arrest(s);
+    const OutcomeInput in = outcome_input(a, s, &r);
+    const Outcome o = outcome_decide(&in);
+    return outcome_settled(&in, &o);
+}
+
+/* END, SF or ARR (docs/MODEL.md section 13, analysis/outcome.h), with where
+ * and when; the slab crack is reported whether or not it stopped the crack. */
 static void finish_outcome(const Insitu *a, const Sim *s, json_t *json)
 {
     const Arrest r = finish_arrest(s);
-    const double t_end = a->ser.t_front_end; /* the front within onset_gap of the far end */
-    const int arrested = r.outcome == ARREST_SF && !(r.t_fracture >= t_end);
-    jo_str(json, "outcome", arrested ? "SF" : "END");
-    jo_num(json, "propagation_distance_m", arrested ? r.l_star : NAN);
-    jo_num(json, "wl_front_end_time_s", t_end);
+    const OutcomeInput in = outcome_input(a, s, &r);
+    const Outcome o = outcome_decide(&in);
+    jo_str(json, "outcome", outcome_name(o.outcome));
+    jo_str(json, "outcome_reason", o.why);
+    jo_num(json, "propagation_distance_m", o.l_star_m);
+    jo_num(json, "arrest_distance_m", o.arrest_x_m);
+    jo_num(json, "arrest_time_s", o.arrest_time_s);
+    jo_num(json, "wl_front_end_time_s", in.t_front_end);
+    jo_num(json, "wl_front_max_m", in.front_x);
+    jo_num(json, "wl_front_stop_time_s", in.t_front_stop);
     jo_num(json, "slab_fracture_x_m", r.l_star);
     jo_num(json, "slab_fracture_time_s", r.t_fracture);
-    jo_bool(json, "slab_fracture_after_collapse", r.outcome == ARREST_SF && !arrested);
+    /* where the front was when the slab broke: in a column shorter than that
+     * the crack would have reached the end first (pst advise --column-length) */
+    jo_num(json, "wl_front_at_slab_fracture_m", isfinite(r.t_fracture) ? series_front_at(&a->ser, r.t_fracture) : NAN);
+    jo_bool(json, "slab_fracture_after_collapse", o.slab_after_end);
+    jo_bool(json, "slab_fracture_after_arrest", o.slab_after_arrest);
+    jo_bool(json, "slab_fracture_before_onset", r.outcome == ARREST_SF && a->onset_found && r.t_fracture < a->t_onset);
     jo_bool(json, "slab_broke_in_settling", r.outcome == ARREST_SF && r.t_fracture < 0.0);
     jo_int(json, "slab_cracks", r.n_cracks);
 }

@@ -11,8 +11,10 @@
  *    slab's top row ahead of the WL front, and sigma_xx maps at the snapshot
  *    times (analysis/love.c);
  *  - arrest: at the end, the slab tensile crack from the break times of the
- *    slab's horizontal bonds (analysis/arrest.c); outcome SF (arrest, l*) only
- *    when that crack opened before the WL front reached the far end, else END;
+ *    slab's horizontal bonds (analysis/arrest.c), and the outcome
+ *    (analysis/outcome.h): END (the WL front reached the far end), SF (a slab
+ *    crack opened first: l*), ARR (the front stopped in the weak layer, slab
+ *    intact: where and when), NONE (no self-propagation);
  *  - beam: Eqs. 7, 8 with the measured collapse height (analysis/beam.c).
  * Critical length: self-propagation starts when the WL front first leads the
  * saw tip by more than analysis.onset_gap; a_c is the saw travel (tip x) at
@@ -64,5 +66,9 @@ void insitu_stress_map(Insitu *a, const Sim *s, const char *dir, double t_snap);
  * which must be complete), and the members of summary.json's "analysis"
  * object added to json (jsonio.h: one jo_num(json, "key", value) per key). */
 void insitu_finish(Insitu *a, const Sim *s, const char *dir, json_t *json);
+/* 1 once the run's outcome (END, SF, ARR) is settled (outcome.h): what
+ * run.stop_at_outcome stops on.  Needs the crack and arrest analyses (else 0);
+ * reads the bond table, so call it at analysis samples only. */
+int insitu_settled(const Insitu *a, const Sim *s);
 
 #endif

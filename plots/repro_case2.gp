@@ -42,6 +42,8 @@ set arrow 1 from 200, graph 0 to 200, graph 1 nohead dt 3 lc rgb "black"
 g = "< paste -d, '" . dir . "/case2.csv' '" . dir . "/case2_front.csv'"
 plot f using (col("slab.density")):(@lstar) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "l*, DEM (this work)", \
      f using (col("slab.density")):(strcol("outcome") eq "END" ? L : NaN) w p pt 8 ps 2.5 lw 2 lc rgb "black" t "END (no arrest), drawn at L = 2 m", \
+     f using (col("slab.density")):(strcol("outcome") eq "ARR" ? col("arrest_distance_m") : NaN) w p pt 6 ps 2.5 lw 2 lc rgb "#7030a0" t "ARR: the crack stopped in the weak layer (at its arrest distance)", \
+     f using (col("slab.density")):(strcol("outcome") eq "NONE" ? 0 : NaN) w p pt 3 ps 2 lw 2 lc rgb "#7030a0" t "NONE: no self-propagation (no PST result)", \
      g using (col("slab.density")):(col("wl_front_max_m")) w lp pt 2 ps 1.2 lw 1 lc rgb "#008000" t "farthest weak-layer front (analysis.csv)", \
      g using (col("slab.density")):(col("sf_after_front_end") == 1 ? @lstar : NaN) w p pt 12 ps 3 lw 2 lc rgb "#008000" t "END: slab broke after the WL front reached the end", \
      f using (col("slab.density")):(col("critical_length_m")) w lp pt 4 ps 1.2 lw 2 dt 2 lc rgb "#0050c0" t "a_c, DEM (paper: 0.15 m)", \

@@ -29,6 +29,8 @@ set xlabel "slab tensile strength {/Symbol s}_t (kPa)"
 V = uvals(f, "geometry.slope_deg")
 plot for [v in V] f using (col("slab.tensile_strength")*1e-3):(abs(col("geometry.slope_deg")-(v+0)) <= 1e-9*abs(v+0) ? @lstar : NaN) w lp pt 7 ps 1.3 lw 2 t sprintf("{/Symbol y} = %g degrees", (v+0)*1), \
      for [v in V] f using (col("slab.tensile_strength")*1e-3):(abs(col("geometry.slope_deg")-(v+0)) <= 1e-9*abs(v+0) && strcol("outcome") eq "END" ? L : NaN) w p pt 8 ps 2.5 lc rgb "black" notitle, \
+     f using (col("slab.tensile_strength")*1e-3):(strcol("outcome") eq "ARR" ? col("arrest_distance_m") : NaN) w p pt 6 ps 2.5 lw 2 lc rgb "#7030a0" t "ARR: the crack stopped in the weak layer (at its arrest distance)", \
+     f using (col("slab.tensile_strength")*1e-3):(strcol("outcome") eq "NONE" ? 0 : NaN) w p pt 3 ps 2 lw 2 lc rgb "#7030a0" t "NONE: no self-propagation (no PST result)", \
      g using (col("slab.tensile_strength")*1e-3):(col("sf_after_front_end") == 1 ? @lstar : NaN) w p pt 12 ps 3 lw 2 lc rgb "#008000" t "END: slab broke after the WL front reached the end", \
      g using (col("slab.tensile_strength")*1e-3):(col("slab_fracture_time_s") < 0 ? @lstar : NaN) w p pt 2 ps 3 lw 2 lc rgb "#e07000" t "slab broke in settling (t < 0)", \
      g using (col("slab.tensile_strength")*1e-3):(col("critical_length_m") == 0 ? @lstar : NaN) w p pt 3 ps 3 lw 2 lc rgb "black" t "WL collapsed in settling (a_c = 0)"
@@ -37,6 +39,8 @@ set xlabel "{/Symbol y} (degrees)"
 S = uvals(f, "slab.tensile_strength")
 plot for [s in S] f using (col("geometry.slope_deg")*1):(abs(col("slab.tensile_strength")-(s+0)) <= 1e-9*abs(s+0) ? @lstar : NaN) w lp pt 7 ps 1.3 lw 2 t sprintf("{/Symbol s}_t = %g kPa", (s+0)*1e-3), \
      for [s in S] f using (col("geometry.slope_deg")*1):(abs(col("slab.tensile_strength")-(s+0)) <= 1e-9*abs(s+0) && strcol("outcome") eq "END" ? L : NaN) w p pt 8 ps 2.5 lc rgb "black" notitle, \
+     f using (col("geometry.slope_deg")*1):(strcol("outcome") eq "ARR" ? col("arrest_distance_m") : NaN) w p pt 6 ps 2.5 lw 2 lc rgb "#7030a0" t "ARR: the crack stopped in the weak layer (at its arrest distance)", \
+     f using (col("geometry.slope_deg")*1):(strcol("outcome") eq "NONE" ? 0 : NaN) w p pt 3 ps 2 lw 2 lc rgb "#7030a0" t "NONE: no self-propagation (no PST result)", \
      g using (col("geometry.slope_deg")*1):(col("sf_after_front_end") == 1 ? @lstar : NaN) w p pt 12 ps 3 lw 2 lc rgb "#008000" t "END: slab broke after the WL front reached the end", \
      g using (col("geometry.slope_deg")*1):(col("slab_fracture_time_s") < 0 ? @lstar : NaN) w p pt 2 ps 3 lw 2 lc rgb "#e07000" t "slab broke in settling (t < 0)", \
      g using (col("geometry.slope_deg")*1):(col("critical_length_m") == 0 ? @lstar : NaN) w p pt 3 ps 3 lw 2 lc rgb "black" t "WL collapsed in settling (a_c = 0)"

@@ -44,6 +44,8 @@ EOD
 g = "< paste -d, '" . dir . "/case1.csv' '" . dir . "/case1_front.csv'"
 plot f using (col("slab.density")):(@lstar) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "l*, DEM", \
      f using (col("slab.density")):(strcol("outcome") eq "END" ? L : NaN) w p pt 8 ps 2.5 lw 2 lc rgb "black" t "END (no arrest), drawn at L = 2 m", \
+     f using (col("slab.density")):(strcol("outcome") eq "ARR" ? col("arrest_distance_m") : NaN) w p pt 6 ps 2.5 lw 2 lc rgb "#7030a0" t "ARR: the crack stopped in the weak layer (at its arrest distance)", \
+     f using (col("slab.density")):(strcol("outcome") eq "NONE" ? 0 : NaN) w p pt 3 ps 2 lw 2 lc rgb "#7030a0" t "NONE: no self-propagation (no PST result)", \
      g using (col("slab.density")):(col("wl_front_max_m")) w lp pt 2 ps 1.2 lw 1 lc rgb "#008000" t "farthest weak-layer front (analysis.csv)", \
      g using (col("slab.density")):(col("sf_after_front_end") == 1 ? @lstar : NaN) w p pt 12 ps 3 lw 2 lc rgb "#008000" t "END: slab broke after the WL front reached the end", \
      f using (col("slab.density")):(col("beam_theory.propagation_distance_m")) w lp pt 4 dt 2 lw 2 lc rgb "#0050c0" t "l*_{bt}, beam theory", \

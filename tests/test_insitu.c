@@ -24,10 +24,13 @@
  *     critical_length_bisection_m and critical_length_inrun_m, both numbers
  *     agreeing within 0.07 m (one Lambda pitch of 6 cm + bisection tolerance);
  *   - an elastic slab on an unbreakable weak layer does not propagate:
- *     critical_length_m is null and the outcome is "END";
- *   - a weak slab on the cut (Fig. 11d's setting) breaks 60 ms before the
- *     weak-layer front arrives: outcome SF with l* the crack's x (the rule
- *     itself, with constructed times, is test_summary.c's).
+ *     critical_length_m is null and the outcome is "NONE" (no result);
+ *   - the default scene with a weaker slab (sigma_t = 6 kPa) breaks at 0.9 m
+ *     as the crack starts, the front stopping there: outcome SF with l* the
+ *     crack's x (the rule
+ *     itself, with constructed times, is test_summary.c's); the same run with
+ *     run.stop_at_outcome ends analysis.arrest_wait after that crack opened
+ *     (to one analysis interval), with the same outcome, l* and a_c.
  * JSON is read with a tiny scanner below (member lookup at one object's top
  * level, then strtod), no JSON library.  Every child runs with --threads 1:
  * at 686 grains one thread is as fast as two, and a 2-thread team on a
@@ -375,29 +378,41 @@ static void test_no_propagation(void **state)
         print_error("critical_length_m = %g, expected null (no propagation)\n", ac);
     assert_true(isnan(ac));
     const char *outcome = need_member(a, "outcome");
-    if (strncmp(outcome, "\"END\"", 5)) print_error("outcome: %.20s, expected \"END\"\n", outcome);
-    assert_int_equal(strncmp(outcome, "\"END\"", 5), 0);
+    if (strncmp(outcome, "\"NONE\"", 6)) print_error("outcome: %.20s, expected \"NONE\"\n", outcome);
+    assert_int_equal(strncmp(outcome, "\"NONE\"", 6), 0); /* no self-propagation: no PST result */
     free(json);
 }
 
-/* A weak slab on the cut (Fig. 11d's setting) on a 2 m column breaks about
- * 60 ms before the weak-layer front arrives: SF, l* = that crack's x, not a
- * fallen slab's. */
-static void test_outcome_rule(void **state)
+/* The default scene with a weaker slab (sigma_t = 6 kPa): the slab breaks at
+ * 0.9 m as the crack starts to run, and the weak-layer front stops there: SF,
+ * l* = that crack's x, not a fallen slab's. */
+#define WEAK_SLAB_SETS                                                                                          \
+    "--set", "run.dt_factor=0.5", "--set", "run.t_end=0.35", "--set", "output.plots=off", "--set",          \
+        "output.vtk_times=", "--set", "output.snapshot_times=", "--set", "analysis.stress=off", "--set",      \
+        "slab.tensile_strength=6000"
+
+/* summary.json of `pst run` of the default scene into g_dir/NAME with the
+ * weak slab's settings and `extra` (one --set value, or NULL); malloc'd. */
+static char *weak_slab_run(const char *name, const char *extra)
 {
-    (void)state;
     char out[PATH_LEN + 16], path[2 * PATH_LEN];
-    snprintf(out, sizeof out, "%s/outcome_weak", g_dir);
-    Result r = run_pst(ARGS("run", g_scene, "--out", out, "--threads", "1", "--quiet", "--set", "run.dt_factor=0.5",
-                            "--set", "run.t_end=0.35", "--set", "output.plots=off", "--set", "output.vtk_times=",
-                            "--set", "output.snapshot_times=", "--set", "analysis.stress=off", "--set", "saw.mode=cut",
-                            "--set", "slab.tensile_strength=2000", "--set", "slab.youngs_modulus=4e6"));
+    snprintf(out, sizeof out, "%s/%s", g_dir, name);
+    Result r = extra ? run_pst(ARGS("run", g_scene, "--out", out, "--threads", "1", "--quiet", WEAK_SLAB_SETS,
+                                    "--set", extra))
+                     : run_pst(ARGS("run", g_scene, "--out", out, "--threads", "1", "--quiet", WEAK_SLAB_SETS));
     if (r.status != 0) print_error("pst run: status %d, stderr: %s\n", r.status, r.err);
     assert_int_equal(r.status, 0);
     result_free(&r);
     snprintf(path, sizeof path, "%s/summary.json", out);
     char *json = slurp_file(path);
     assert_non_null(json);
+    return json;
+}
+
+static void test_outcome_rule(void **state)
+{
+    (void)state;
+    char *json = weak_slab_run("outcome_weak", NULL);
     const char *a = need_member(json, "analysis");
     double t_end, lstar;
     const double t_frac = need_number(a, "slab_fracture_time_s"), x_frac = need_number(a, "slab_fracture_x_m");
@@ -411,6 +426,16 @@ static void test_outcome_rule(void **state)
     tu_assert_close(lstar, x_frac, 0.0, 0.0);
     assert_true(!has_end || t_frac < t_end);
     assert_int_equal(strncmp(need_member(a, "slab_fracture_after_collapse"), "false", 5), 0);
+    /* run.stop_at_outcome: the same answers, the run ended once SF was settled */
+    char *early = weak_slab_run("outcome_weak_early", "run.stop_at_outcome=on");
+    const char *b = need_member(early, "analysis");
+    assert_int_equal(strncmp(need_member(b, "outcome"), "\"SF\"", 4), 0);
+    tu_assert_close(need_number(b, "propagation_distance_m"), lstar, 0.0, 0.0);
+    tu_assert_close(need_number(b, "critical_length_m"), need_number(a, "critical_length_m"), 0.0, 0.0);
+    const double t_stop = need_number(early, "t_end_s"), wait = 0.05, dt = need_number(early, "dt_s");
+    print_message("stop_at_outcome: ended at %g s, the crack at %g s (full run to 0.35 s)\n", t_stop, t_frac);
+    assert_true(t_stop >= t_frac + wait - 1e-9 && t_stop <= t_frac + wait + 10 * dt + 1e-9);
+    free(early);
     free(json);
 }
 

@@ -128,8 +128,8 @@ static void test_record_read_summary(void **state)
         { "{\"analysis\": {}}", "no \"program\": \"snowdem pst\"" },
         { "{\"program\": \"other\", \"analysis\": {}}", "not a run record of pst" },
         { "{\"program\": \"snowdem pst\", \"analysis\": 3}", "\"analysis\" is not an object" },
-        { "{\"program\": \"snowdem pst\", \"analysis\": {\"outcome\": \"MAYBE\"}}", "neither \"SF\" nor \"END\"" },
-        { "{\"program\": \"snowdem pst\", \"analysis\": {\"outcome\": 1}}", "neither \"SF\" nor \"END\"" },
+        { "{\"program\": \"snowdem pst\", \"analysis\": {\"outcome\": \"MAYBE\"}}", "none of \"END\", \"SF\", \"ARR\", \"NONE\"" },
+        { "{\"program\": \"snowdem pst\", \"analysis\": {\"outcome\": 1}}", "none of \"END\", \"SF\", \"ARR\", \"NONE\"" },
         { "{\"program\": \"snowdem pst\", \"analysis\": {\"outc", "line 1, column" },
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {

@@ -27,6 +27,14 @@
  *     flagged), or none (END, no crack).  These outcomes come from the
  *     construction, not from the times the run reports (docs/MODEL.md
  *     section 13's rule);
+ *   - the three outcomes' third, ARR (analysis/outcome.h): the same front
+ *     stopping after 8 forms (0.48 m) with the slab intact, 30 samples of 2 ms
+ *     following (60 ms, more than analysis.arrest_wait = 50 ms): ARR at the
+ *     stop, where and when; a slab crack 25 ms after the stop makes it SF (the
+ *     crack stopped as the slab broke), one 55 ms after it stays ARR with
+ *     slab_fracture_after_arrest; only 20 samples after the stop (40 ms): no
+ *     result yet (NONE); a front that never leaves the saw tip (no onset):
+ *     NONE, even with a slab crack;
  *   - beam theory from the closed forms at the scene's numbers (rho = 250,
  *     E = 7.8 MPa, D = 0.2 m, sigma_t = 10 kPa, psi = 0) and h_c = 20 mm:
  *     l_0 = (2 E D^2 h_c / (3 rho g))^(1/4) = 1.1412 m, sigma_xx(l_0) =
@@ -53,11 +61,22 @@
 /* The constructed run's known answers (s, m, m/s). */
 typedef struct {
     double a_c, t_onset, front_speed, t_front_end, t_last, x_crack;
+    double x_stop, t_stop;  /* where and when the front took its last value */
     int crack_gap;
 } Expected;
 
+/* How the constructed front ends: it runs to the far end (the default), stops
+ * after `stop_forms` forms (ARR cases), or never leaves the saw (no onset);
+ * `tail` samples of 2 ms follow its last advance. */
+typedef struct {
+    int stop_forms;         /* 0: to the far end */
+    int no_onset;
+    int tail;
+} Scenario;
+
 static Sim s;
 static Insitu ana;
+static Scenario g_case = {0, 0, 30};
 static MarkerTracks tracks;
 static Expected known;
 static char *g_dir;
@@ -112,22 +131,45 @@ static void sample(double t, double tip, int forms)
     insitu_sample(&ana, &s);
 }
 
+/* No onset: the front follows the saw tip (floor(tip / P) forms) to the far
+ * end, as a cut that never runs away. */
+static void run_attached(void)
+{
+    const double P = ana.pitch, L = s.column_length;
+    int k = 0;
+    for (; 0.01 * k <= L + 1e-9; k++) sample(0.005 * k, 0.01 * k, (int)floor(0.01 * k / P + 1e-9));
+    known.a_c = known.t_onset = known.front_speed = known.t_front_end = NAN;
+    known.t_last = 0.005 * (k - 1);
+    known.x_stop = s.wl_x0 + ana.n_tri * P;
+    known.t_stop = NAN;
+}
+
 /* The timeline at the top, its answers into known. */
 static void run_timeline(void)
 {
     const double P = ana.pitch, L = s.column_length;
     int k = 0;
+    if (g_case.no_onset) {
+        run_attached();
+        known.crack_gap = s.lattice.nx / 2;
+        known.x_crack = s.lattice.x0 + (known.crack_gap + 0.5) * s.lattice.pitch;
+        return;
+    }
     for (; 0.01 * k < P + 0.01 - 1e-9; k++) sample(0.005 * k, 0.01 * k, (int)floor(0.01 * k / P + 1e-9));
     sample(0.005 * k, 0.01 * k, (int)floor(0.01 * k / P + 1e-9)); /* tip 1 cm past the first form */
     known.a_c = 0.01 * k;
     known.t_onset = 0.005 * (k + 1);
     const double tip_on = 0.01 * (k + 1);
     const int m0 = (int)floor((tip_on + ONSET_GAP) / P) + 1; /* more than the gap ahead */
+    const int m_end = g_case.stop_forms > 0 ? g_case.stop_forms : ana.n_tri;
     int j = 0;
-    for (; m0 + j <= ana.n_tri; j++) sample(known.t_onset + 0.002 * j, tip_on + 0.004 * j, m0 + j);
+    for (; m0 + j <= m_end; j++) sample(known.t_onset + 0.002 * j, tip_on + 0.004 * j, m0 + j);
     known.front_speed = P / 0.002;
-    known.t_front_end = known.t_onset + 0.002 * fmax(0.0, ceil((L - ONSET_GAP) / P - 1e-9) - m0);
-    for (int q = 0; q < 20; q++, j++) sample(known.t_onset + 0.002 * j, tip_on + 0.004 * j, ana.n_tri);
+    known.t_front_end = g_case.stop_forms > 0 ? NAN
+                        : known.t_onset + 0.002 * fmax(0.0, ceil((L - ONSET_GAP) / P - 1e-9) - m0);
+    known.x_stop = s.wl_x0 + m_end * P;
+    known.t_stop = known.t_onset + 0.002 * (j - 1);
+    for (int q = 0; q < g_case.tail; q++, j++) sample(known.t_onset + 0.002 * j, tip_on + 0.004 * j, m_end);
     known.t_last = known.t_onset + 0.002 * (j - 1);
     known.crack_gap = s.lattice.nx / 2;
     known.x_crack = s.lattice.x0 + (known.crack_gap + 0.5) * s.lattice.pitch;
@@ -140,6 +182,11 @@ static void run_timeline(void)
 static void marker_tracks(void)
 {
     const int n = (int)floor(s.column_length / 0.05);
+    if (g_case.no_onset) { /* nothing ran away: the markers stay put */
+        for (double t = 0.0; t <= known.t_last + 1e-12; t += 5e-4)
+            for (int j = 0; j < n; j++) tracks_add(&tracks, 0.025 + 0.05 * j, t, 0.0);
+        return;
+    }
     for (double t = 0.0; t <= known.t_last + 1e-12; t += 5e-4)
         for (int j = 0; j < n; j++) {
             const double x = 0.025 + 0.05 * j, t_arr = known.t_onset + x / C_MARKERS;
@@ -159,8 +206,13 @@ static void slab_crack(double t)
     }
 }
 
-/* When the slab cracks in each case (s after the timeline is known). */
-enum { CRACK_BEFORE_ARRIVAL, CRACK_AFTER_ARRIVAL, CRACK_IN_SETTLING, CRACK_NONE };
+/* When the slab cracks in each case (s after the timeline is known):
+ * while the front runs (half-way from the onset to its end, or to its stop),
+ * 20 ms after it reached the far end, in settling, none, and, for a front
+ * that stops, half the arrest wait after its stop (it broke as the crack
+ * stopped) or 5 ms more than the wait (after the arrest). */
+enum { CRACK_BEFORE_ARRIVAL, CRACK_AFTER_ARRIVAL, CRACK_IN_SETTLING, CRACK_NONE, CRACK_AS_IT_STOPS, CRACK_AFTER_ARREST };
+#define ARREST_WAIT 0.05 /* analysis.arrest_wait of the defaults (s) */
 
 /* The tracks as a run's markers.csv in g_dir (insitu_finish reads it back). */
 static void write_markers(void)
@@ -180,10 +232,15 @@ static char *analysis_of(int crack, double *t_crack)
     build();
     run_timeline();
     marker_tracks();
-    *t_crack = crack == CRACK_BEFORE_ARRIVAL ? 0.5 * (known.t_onset + known.t_front_end)
+    const double t_end = !isnan(known.t_front_end) ? known.t_front_end : !isnan(known.t_stop) ? known.t_stop : known.t_last;
+    const double t_start = isnan(known.t_onset) ? 0.0 : known.t_onset;
+    *t_crack = crack == CRACK_BEFORE_ARRIVAL ? 0.5 * (t_start + t_end)
                : crack == CRACK_AFTER_ARRIVAL ? known.t_front_end + 0.02
                : crack == CRACK_IN_SETTLING  ? -0.01
+               : crack == CRACK_AS_IT_STOPS  ? known.t_stop + 0.5 * ARREST_WAIT
+               : crack == CRACK_AFTER_ARREST ? known.t_stop + ARREST_WAIT + 0.005
                                              : NAN;
+    assert_true(isnan(*t_crack) || *t_crack <= known.t_last);
     if (!isnan(*t_crack)) slab_crack(*t_crack);
     s.t = known.t_last;
     write_markers();
@@ -302,9 +359,93 @@ static void test_broke_in_settling(void **state)
     free(json);
 }
 
+/* ---- ARR and no result (docs/MODEL.md section 13, analysis/outcome.h) -------- */
+
+/* The front stops after half the forms, the slab intact: ARR at the stop. */
+static void test_arrest_in_weak_layer(void **state)
+{
+    (void)state;
+    double tc;
+    g_case.stop_forms = 8; /* 0.48 m of 0.9: more than the onset gap short of the far end */
+    char *json = analysis_of(CRACK_NONE, &tc);
+    want_string(json, "outcome", "ARR");
+    tu_assert_close(number(json, "arrest_distance_m"), known.x_stop, 1e-7, 0.0);
+    tu_assert_close(number(json, "arrest_time_s"), known.t_stop, 1e-7, 0.0);
+    tu_assert_close(number(json, "wl_front_max_m"), known.x_stop, 1e-7, 0.0);
+    tu_assert_close(number(json, "critical_length_m"), known.a_c, 1e-7, 0.0);
+    want_null(json, "propagation_distance_m");
+    want_null(json, "wl_front_end_time_s");
+    want_null(json, "slab_fracture_x_m");
+    want_flag(json, "slab_fracture_after_arrest", 0);
+    free(json);
+}
+
+/* The slab breaks 25 ms after the front stopped (within the wait): SF, the
+ * slab crack ended the propagation. */
+static void test_slab_breaks_as_crack_stops(void **state)
+{
+    (void)state;
+    double tc;
+    g_case.stop_forms = 8;
+    char *json = analysis_of(CRACK_AS_IT_STOPS, &tc);
+    want_string(json, "outcome", "SF");
+    tu_assert_close(number(json, "propagation_distance_m"), known.x_crack, 1e-7, 0.0);
+    want_null(json, "arrest_distance_m");
+    tu_assert_close(number(json, "wl_front_at_slab_fracture_m"), known.x_stop, 1e-7, 0.0);
+    free(json);
+}
+
+/* The slab breaks 55 ms after the front stopped: the crack had arrested in
+ * the weak layer first (ARR), the later slab crack is flagged. */
+static void test_slab_breaks_after_arrest(void **state)
+{
+    (void)state;
+    double tc;
+    g_case.stop_forms = 8;
+    char *json = analysis_of(CRACK_AFTER_ARREST, &tc);
+    want_string(json, "outcome", "ARR");
+    tu_assert_close(number(json, "arrest_distance_m"), known.x_stop, 1e-7, 0.0);
+    tu_assert_close(number(json, "slab_fracture_time_s"), tc, 1e-7, 0.0);
+    want_flag(json, "slab_fracture_after_arrest", 1);
+    want_null(json, "propagation_distance_m");
+    free(json);
+}
+
+/* The run ends 40 ms after the front's last advance, short of the wait: no
+ * result yet (NONE), however far the front got. */
+static void test_front_still_moving(void **state)
+{
+    (void)state;
+    double tc;
+    g_case.stop_forms = 8;
+    g_case.tail = 20;
+    char *json = analysis_of(CRACK_NONE, &tc);
+    want_string(json, "outcome", "NONE");
+    want_null(json, "arrest_distance_m");
+    want_null(json, "propagation_distance_m");
+    free(json);
+}
+
+/* The saw cuts the whole column and the front never leaves it: no
+ * self-propagation, no result, even with a slab crack (NONE, not SF or END). */
+static void test_no_onset(void **state)
+{
+    (void)state;
+    double tc;
+    g_case.no_onset = 1;
+    char *json = analysis_of(CRACK_BEFORE_ARRIVAL, &tc);
+    want_string(json, "outcome", "NONE");
+    want_null(json, "critical_length_m");
+    want_null(json, "propagation_distance_m");
+    want_null(json, "arrest_distance_m");
+    tu_assert_close(number(json, "slab_fracture_x_m"), known.x_crack, 1e-7, 0.0);
+    free(json);
+}
+
 static int teardown(void **state)
 {
     (void)state;
+    g_case = (Scenario){0, 0, 30};
     insitu_free(&ana);
     tracks_free(&tracks);
     sim_free(&s);
@@ -323,6 +464,11 @@ int main(void)
         cmocka_unit_test_teardown(test_crack_after_collapse, teardown),
         cmocka_unit_test_teardown(test_no_crack, teardown),
         cmocka_unit_test_teardown(test_broke_in_settling, teardown),
+        cmocka_unit_test_teardown(test_arrest_in_weak_layer, teardown),
+        cmocka_unit_test_teardown(test_slab_breaks_as_crack_stops, teardown),
+        cmocka_unit_test_teardown(test_slab_breaks_after_arrest, teardown),
+        cmocka_unit_test_teardown(test_front_still_moving, teardown),
+        cmocka_unit_test_teardown(test_no_onset, teardown),
     };
     const int failed = cmocka_run_group_tests_name("summary", tests, NULL, NULL);
     remove_tree(g_dir);

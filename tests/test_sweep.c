@@ -759,14 +759,16 @@ static void test_runner_skips_and_reruns(void **state)
                         "id,slab.density,critical_length_m,crack_speed_mps,crack_speed_wl_front_mps,outcome,"
                         "propagation_distance_m,sigma_xx_max_pa,beam_theory.sigma_xx_max_pa,"
                         "beam_theory.propagation_distance_m,collapse_height_m,elastic_wave_speed_mps,wl_front_end_time_s,"
-                        "slab_fracture_x_m,slab_fracture_time_s,status,"
+                        "slab_fracture_x_m,slab_fracture_time_s,arrest_distance_m,arrest_time_s,wl_front_max_m,"
+                        "wl_front_at_slab_fracture_m,status,"
                         "wl_compressive_strength_pa,message");
     csv_cell(csv, 2, 0, cell, sizeof cell);
     assert_string_equal(cell, "tiny-001");
     csv_cell(csv, 2, 1, cell, sizeof cell);
     assert_string_equal(cell, "250");
     csv_cell(csv, 2, 5, cell, sizeof cell);
-    assert_true(!strcmp(cell, "END") || !strcmp(cell, "SF") || !strcmp(cell, "nan"));
+    assert_true(!strcmp(cell, "END") || !strcmp(cell, "SF") || !strcmp(cell, "ARR") || !strcmp(cell, "NONE") ||
+                !strcmp(cell, "nan"));
     /* elastic wave speed sqrt(E / rho) with the scene's E = 7.8 MPa */
     csv_cell(csv, 2, 11, cell, sizeof cell);
     tu_assert_close(strtod(cell, NULL), sqrt(7.8e6 / 250.0), 1e-6, 0.0);

@@ -40,13 +40,13 @@ series() {
     }' "$1"
 }
 
-# lstar FILE XCOL: l* per x with END written as END (outcome column)
+# lstar FILE XCOL: l* per x, other outcomes by name (END, NONE; ARR with its arrest distance)
 lstar() {
   [ -f "$1" ] || { printf 'not run'; return; }
   awk -F, -v xc="$2" '
-    NR == 1 { for (i = 1; i <= NF; i++) { if ($i == xc) X = i; if ($i == "outcome") O = i; if ($i == "propagation_distance_m") P = i }; next }
+    NR == 1 { for (i = 1; i <= NF; i++) { if ($i == xc) X = i; if ($i == "outcome") O = i; if ($i == "propagation_distance_m") P = i; if ($i == "arrest_distance_m") R = i }; next }
     {
-      v = ($O == "SF") ? sprintf("%.2f m", $P) : "END"
+      v = ($O == "SF") ? sprintf("%.2f m", $P) : ($O == "ARR" && R) ? sprintf("ARR %.2f m", $R) : $O
       out = out (out == "" ? "" : ", ") sprintf("%g: %s", $X, v)
       if ($O == "END" && fe == "") fe = $X
     }
@@ -57,9 +57,9 @@ lstar() {
 grid() {
   [ -f "$1" ] || { printf 'not run'; return; }
   awk -F, -v a="$2" -v b="$3" '
-    NR == 1 { for (i = 1; i <= NF; i++) { if ($i == a) A = i; if ($i == b) B = i; if ($i == "outcome") O = i; if ($i == "propagation_distance_m") P = i }; next }
+    NR == 1 { for (i = 1; i <= NF; i++) { if ($i == a) A = i; if ($i == b) B = i; if ($i == "outcome") O = i; if ($i == "propagation_distance_m") P = i; if ($i == "arrest_distance_m") R = i }; next }
     {
-      v = ($O == "SF") ? sprintf("%.2f", $P) : "END"
+      v = ($O == "SF") ? sprintf("%.2f", $P) : ($O == "ARR" && R) ? sprintf("ARR %.2f", $R) : $O
       if ($A != last) { out = out (out == "" ? "" : "; ") sprintf("%s = %g: ", a, $A); sep = ""; last = $A }
       out = out sep sprintf("%g → %s", $B, v); sep = ", "
     }

@@ -632,6 +632,9 @@ int params_check(const Params *p, char *err, size_t errlen)
     if (p->analysis_energy && p->run_damping > 0.0)
         return check_failed(&m, "analysis.energy = on needs run.damping = 0 (the energy accounting books the dashpots, "
                             "friction and breakage, not local damping; run.damping = %g)", p->run_damping);
+    if (p->run_stop_at_outcome && !(p->analysis_crack && p->analysis_arrest))
+        return check_failed(&m, "run.stop_at_outcome = on needs analysis.crack and analysis.arrest on (they decide the "
+                            "outcome: the weak-layer front and the slab fracture)");
     if (!(p->saw_thickness < 2.0 * rw))
         return check_failed(&m, "saw.thickness = %g m must be < 2 * r_wl = %g m "
                             "(the weak-layer grain diameter)", p->saw_thickness, 2.0 * rw);

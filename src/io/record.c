@@ -1,6 +1,8 @@
 /* record.c -- see record.h. */
 #include "record.h"
 
+#include "outcome.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -199,9 +201,8 @@ json_t *record_read_summary(const char *path, char *err, size_t len)
     else if (!json_is_string(program) || strcmp(json_string_value(program), "snowdem pst"))
         why = "no \"program\": \"snowdem pst\" (not a run record of pst)";
     else if (!json_is_object(analysis)) why = "\"analysis\" is not an object";
-    else if (outcome && !(json_is_string(outcome) && (!strcmp(json_string_value(outcome), "SF") ||
-                                                      !strcmp(json_string_value(outcome), "END"))))
-        why = "analysis.outcome is neither \"SF\" nor \"END\"";
+    else if (outcome && !(json_is_string(outcome) && outcome_from_name(json_string_value(outcome)) >= 0))
+        why = "analysis.outcome is none of \"END\", \"SF\", \"ARR\", \"NONE\" (docs/MODEL.md section 13)";
     if (!why) return doc;
     snprintf(err, len, "%s: %s", path, why);
     json_decref(doc);

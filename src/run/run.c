@@ -287,6 +287,8 @@ static int pst_after_step(Sim *s, void *ctx)
     /* the crack runs on its own: the observer stops sawing and pulls the saw out */
     if (s->p.saw_stop_at_onset && st->ana.onset_found && !s->saw.withdrawn) saw_withdraw(s);
     write_outputs_due(s, st, h->dir);
+    /* a map of many runs needs the outcome, not the time after it */
+    const int settled = s->p.run_stop_at_outcome && s->step % st->ana.interval == 0 && insitu_settled(&st->ana, s);
     if (st->checkpoint_every > 0.0 && s->t + 0.5 * s->dt >= st->next_checkpoint) {
         /* the next one first: a run resumed from this checkpoint goes on from there */
         while (st->next_checkpoint <= s->t + 0.5 * s->dt) st->next_checkpoint += st->checkpoint_every;
@@ -299,7 +301,7 @@ static int pst_after_step(Sim *s, void *ctx)
         progress_bar(s, h->t_end, h->wall0, 0);
         h->last_bar = wall_clock();
     }
-    return 0;
+    return settled;
 }
 
 void run_streams_init(Sim *s, RunStreams *st)

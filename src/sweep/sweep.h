@@ -26,12 +26,19 @@
  *                                            ; slab.density (linear in between)
  *             wl_strength_over_load = K      ; weak_layer.compressive_strength =
  *                                            ; K rho g D cos(psi), g = 9.81 m/s^2
+ *             wl_strength_for_cut = a1, a2, ...  ; one run per value (an innermost
+ *                                            ; axis): sigma_c^WL = q (1 + a / l)^2, the
+ *                                            ; Winkler stress criterion's strength for a
+ *                                            ; critical cut a (analysis/foundation.h),
+ *                                            ; q = rho g D cos(psi), l = (4 E D^3/12 / k)^(1/4)
+ *             wl_foundation_stiffness = k    ; its k (Pa/m, pst calibrate weak-layer)
  *
  * Every [set] and [vary] value is checked against the parameter table when the
  * file is read (unknown key, value out of range: file, line and key named);
  * cross-key checks are left to bin/pst, whose failure is then a failed run.
  *
- * Expansion: run k (0-based, in the order of the full grid) has the id
+ * Expansion: run k (0-based, in the order of the full grid; a
+ * wl_strength_for_cut list is the innermost axis: k = (i0 n1 + i1) n_cut + i_cut) has the id
  * "<name>-<kkk>" (three digits at least) and the --set list
  *     [set] entries, the varied values, the derived values, quick's run.t_end,
  *     pst sweep's own --set options,
@@ -111,6 +118,9 @@ typedef struct {
     int n_table;                            /* thickness_table, ascending in rho */
     double table_rho[SWEEP_MAX_TABLE], table_d[SWEEP_MAX_TABLE];
     double wl_strength_over_load;           /* K of [derive] wl_strength_over_load; NaN: none */
+    int n_cut;                              /* [derive] wl_strength_for_cut: 0 (none) or its values */
+    double cut[SWEEP_MAX_VALUES];           /* m */
+    double wl_foundation_stiffness;         /* Pa/m; NaN: not given */
     int n_extra;                            /* pst sweep --set, see sweep_add_set() */
     char extra[SWEEP_MAX_EXTRA][SWEEP_TEXT];
 } Sweep;
@@ -174,6 +184,11 @@ void sweep_plan_free(SweepPlan *plan);
  * strength as K times the slab's normal load (rho kg/m^3, D m, psi deg). */
 #define SWEEP_G 9.81
 double sweep_wl_strength_over_load(double k, double rho, double d, double psi_deg);
+/* [derive] wl_strength_for_cut: the strength (Pa) at which the Winkler stress
+ * criterion puts the critical cut at a (m), q (1 + a / l)^2 with q = rho g D
+ * cos(psi) and l the beam-on-foundation length of a slab of modulus E (Pa) on
+ * a foundation of stiffness k (Pa/m). */
+double sweep_wl_strength_for_cut(double a, double E, double k, double rho, double d, double psi_deg);
 
 /* The derived values of SPEC 5: E = 1.873e5 exp(0.0149 rho) Pa and
  * sigma_t = 2.4e5 (rho / 917)^2.44 Pa. */

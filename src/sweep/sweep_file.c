@@ -6,6 +6,7 @@
 #include "sweep_internal.h"
 
 #include "error.h"
+#include "foundation.h"
 #include "inifile.h"
 #include "text.h"
 
@@ -26,6 +27,7 @@ const char *const SW_QUANTITIES[] = {
     "propagation_distance_m", "sigma_xx_max_pa", "beam_theory.sigma_xx_max_pa",
     "beam_theory.propagation_distance_m", "collapse_height_m", "elastic_wave_speed_mps",
     "wl_front_end_time_s", "slab_fracture_x_m", "slab_fracture_time_s",
+    "arrest_distance_m", "arrest_time_s", "wl_front_max_m", "wl_front_at_slab_fracture_m",
 };
 const size_t SW_N_QUANTITIES = sizeof SW_QUANTITIES / sizeof SW_QUANTITIES[0];
 
@@ -41,6 +43,12 @@ double sweep_wl_strength_over_load(double k, double rho, double d, double psi_de
     return k * rho * SWEEP_G * d * cos(psi_deg * 3.14159265358979323846 / 180.0);
 }
 
+double sweep_wl_strength_for_cut(double a, double E, double k, double rho, double d, double psi_deg)
+{
+    const double q = sweep_wl_strength_over_load(1.0, rho, d, psi_deg);
+    return winkler_tip_stress(q, slab_rigidity(E, d), k, a);
+}
+
 /* ---- the reader ----------------------------------------------------------- */
 
 static const char *const SECTIONS[] = { "sweep", "set", "vary", "derive" };
@@ -54,7 +62,8 @@ static const char *const SWEEP_KEYS[] = { "name", "base", "title", "figure", "me
                                           "calibrate_ignore" };
 #define N_SWEEP_KEYS (sizeof SWEEP_KEYS / sizeof SWEEP_KEYS[0])
 enum { SK_CALIBRATE = 7 }; /* index of calibrate_critical_length in SWEEP_KEYS */
-static const char KNOWN_DERIVE_KEYS[] = "from_density, thickness_table, wl_strength_over_load";
+static const char KNOWN_DERIVE_KEYS[] =
+    "from_density, thickness_table, wl_strength_over_load, wl_strength_for_cut, wl_foundation_stiffness";
 
 typedef struct {
     IniLines in;            /* the lines, counted (inifile.h) */
@@ -63,7 +72,7 @@ typedef struct {
     Msg *m;
     int failed, fail_line;
     /* lines where things were given, for later messages (0: not given) */
-    int line_name, line_base, line_measure, line_from_density, line_table, line_over_load;
+    int line_name, line_base, line_measure, line_from_density, line_table, line_over_load, line_cut, line_stiffness;
     int line_set[SWEEP_MAX_SETS], line_axis[SWEEP_MAX_AXES];
     int line_sweep_key[N_SWEEP_KEYS];
     Params scratch; /* for checking [set] and [vary] values */
@@ -338,6 +347,32 @@ static int parse_table(Reader *r, const char *value)
     return 1;
 }
 
+/* "a1, a2, ...": critical cuts (m), positive and ascending, at most SWEEP_MAX_VALUES. */
+static int parse_cuts(Reader *r, const char *value)
+{
+    Sweep *s = r->s;
+    char copy[1024];
+    snprintf(copy, sizeof copy, "%s", value);
+    char *p = copy;
+    for (int index = 1;; index++) {
+        char *comma = strchr(p, ','), *end;
+        if (comma) *comma = '\0';
+        char *e = text_trim(p);
+        const double a = strtod(e, &end);
+        if (end == e || *end != '\0' || !(a > 0.0 && a < 100.0))
+            return fail_here(r, "derive.wl_strength_for_cut: entry %d '%s' is not a cut length in (0, 100) m", index, e);
+        if (s->n_cut == SWEEP_MAX_VALUES)
+            return fail_here(r, "derive.wl_strength_for_cut has more than %d values", SWEEP_MAX_VALUES);
+        if (s->n_cut > 0 && !(a > s->cut[s->n_cut - 1]))
+            return fail_here(r, "derive.wl_strength_for_cut: entry %d: %g does not follow %g (allowed ascending cuts)",
+                             index, a, s->cut[s->n_cut - 1]);
+        s->cut[s->n_cut++] = a;
+        if (!comma) break;
+        p = comma + 1;
+    }
+    return 1;
+}
+
 static int on_derive_key(Reader *r, const char *name, const char *value)
 {
     Sweep *s = r->s;
@@ -369,6 +404,23 @@ static int on_derive_key(Reader *r, const char *name, const char *value)
         if (end == value || *end != '\0' || !(s->wl_strength_over_load >= 1e-3 && s->wl_strength_over_load <= 1e3))
             return fail_here(r, "derive.wl_strength_over_load = %s is not a number in 0.001 .. 1000 (the ratio "
                              "sigma_c^WL / (rho g D cos psi))", value[0] ? value : "(empty)");
+        return 1;
+    }
+    if (!strcmp(name, "wl_strength_for_cut")) {
+        if (r->line_cut)
+            return fail_here(r, "derive.wl_strength_for_cut is given twice (first at line %d)", r->line_cut);
+        r->line_cut = r->in.line;
+        return parse_cuts(r, value);
+    }
+    if (!strcmp(name, "wl_foundation_stiffness")) {
+        if (r->line_stiffness)
+            return fail_here(r, "derive.wl_foundation_stiffness is given twice (first at line %d)", r->line_stiffness);
+        r->line_stiffness = r->in.line;
+        char *end;
+        s->wl_foundation_stiffness = strtod(value, &end);
+        if (end == value || *end != '\0' || !(s->wl_foundation_stiffness > 0.0) || isinf(s->wl_foundation_stiffness))
+            return fail_here(r, "derive.wl_foundation_stiffness = %s is not a positive number (Pa/m, the weak layer's "
+                             "compressive stiffness of pst calibrate weak-layer)", value[0] ? value : "(empty)");
         return 1;
     }
     return fail_here(r, "unknown key '%s' in section [derive]; known keys: %s", name, KNOWN_DERIVE_KEYS);
@@ -411,7 +463,8 @@ static int axis_index(const Sweep *s, const char *key)
     return -1;
 }
 
-enum { DERIVE_BY_RULE, DERIVE_BY_TABLE, DERIVE_BY_LOAD }; /* from_density, thickness_table, wl_strength_over_load */
+/* from_density, thickness_table, wl_strength_over_load, wl_strength_for_cut */
+enum { DERIVE_BY_RULE, DERIVE_BY_TABLE, DERIVE_BY_LOAD, DERIVE_BY_CUT };
 
 /* The keys [derive] adds to every run, in the order they are added, and the
  * [derive] entry adding each; returns their number. */
@@ -422,6 +475,7 @@ static int derived_keys(const Sweep *s, const char *key[SWEEP_MAX_DERIVED], int 
     if (s->from_density == SWEEP_DERIVE_E_SIGMA_T) { key[n] = "slab.tensile_strength"; rule[n++] = DERIVE_BY_RULE; }
     if (s->n_table > 0) { key[n] = "slab.thickness"; rule[n++] = DERIVE_BY_TABLE; }
     if (isfinite(s->wl_strength_over_load)) { key[n] = WL_STRENGTH; rule[n++] = DERIVE_BY_LOAD; }
+    if (s->n_cut > 0) { key[n] = WL_STRENGTH; rule[n++] = DERIVE_BY_CUT; }
     return n;
 }
 
@@ -429,6 +483,27 @@ static void resolve_base(const Sweep *s, const char *root, char *out, size_t n)
 {
     if (s->base[0] == '/' || !root || !root[0]) sw_copy_text(out, n, s->base);
     else sw_path_join(out, n, root, s->base);
+}
+
+/* wl_strength_for_cut needs its stiffness, and gives the strength alone. */
+static int check_cut_rule(Reader *r)
+{
+    const Sweep *s = r->s;
+    if (!r->line_cut && !r->line_stiffness) return 0;
+    if (!r->line_cut || !r->line_stiffness) {
+        sw_msg_add(r->m, "%s:%d: derive.wl_strength_for_cut and derive.wl_foundation_stiffness go together (the "
+                   "cuts need the foundation's stiffness k, Pa/m)", r->path, r->line_cut ? r->line_cut : r->line_stiffness);
+        return 1;
+    }
+    const int other = r->line_over_load ? r->line_over_load : isfinite(s->calibrate_critical_length)
+                                                                  ? r->line_sweep_key[SK_CALIBRATE] : 0;
+    if (other) {
+        sw_msg_add(r->m, "%s:%d: derive.wl_strength_for_cut and %s (line %d) both give %s", r->path, r->line_cut,
+                   r->line_over_load ? "derive.wl_strength_over_load" : "sweep.calibrate_critical_length", other,
+                   WL_STRENGTH);
+        return 1;
+    }
+    return 0;
 }
 
 /* Checks that need the whole file. */
@@ -450,10 +525,12 @@ static int finish_checks(Reader *r, const char *root)
     const char *derived[SWEEP_MAX_DERIVED];
     int rule[SWEEP_MAX_DERIVED], lines[SWEEP_MAX_DERIVED];
     const int nd = derived_keys(s, derived, rule);
-    const int line_of_rule[] = { r->line_from_density, r->line_table, r->line_over_load };
+    const int line_of_rule[] = { r->line_from_density, r->line_table, r->line_over_load, r->line_cut };
     for (int d = 0; d < nd; d++) lines[d] = line_of_rule[rule[d]];
     /* the density rules need a density of the sweep's own; the load's may come from the scene */
-    if (nd > 0 && rule[0] != DERIVE_BY_LOAD && axis_index(s, "slab.density") < 0 && set_index(s, "slab.density") < 0) {
+    if (check_cut_rule(r)) return 1;
+    if (nd > 0 && rule[0] != DERIVE_BY_LOAD && rule[0] != DERIVE_BY_CUT && axis_index(s, "slab.density") < 0 &&
+        set_index(s, "slab.density") < 0) {
         sw_msg_add(m, "%s:%d: [derive] needs slab.density in [vary] or [set]", r->path, lines[0]);
         return 1;
     }
@@ -499,6 +576,7 @@ int sweep_parse(Sweep *s, const char *path, const char *root, char *err, size_t 
     s->quick_t_end = 0.4;
     s->calibrate_critical_length = NAN;
     s->wl_strength_over_load = NAN;
+    s->wl_foundation_stiffness = NAN;
     s->calibrate_tolerance = 0.02; /* looser than pst calibrate's 0.01: a sweep calibrates many times */
     snprintf(s->path, sizeof s->path, "%s", path);
     FILE *f = fopen(path, "r");
@@ -581,9 +659,10 @@ int sweep_add_set(Sweep *s, const char *assignment, char *err, size_t errlen)
 
 /* ---- expansion ------------------------------------------------------------ */
 
-static int selected(const SweepAxis *ax, int i, int quick, int stride)
+/* --quick keeps indices 0, stride, 2 stride, ... and the last of n. */
+static int selected(int n, int i, int quick, int stride)
 {
-    return !quick || i % stride == 0 || i == ax->n - 1;
+    return !quick || i % stride == 0 || i == n - 1;
 }
 
 /* The value text of key in assignment "key=value", or NULL. */
@@ -665,6 +744,17 @@ static double run_wl_strength(const Sweep *s, const SweepRun *run, const Params 
     return sweep_wl_strength_over_load(s->wl_strength_over_load, rho, d, psi);
 }
 
+/* [derive] wl_strength_for_cut, value i_cut, for this run (Pa): E is the
+ * run's own (derived from density, set, varied) or the scene's. */
+static double run_wl_strength_for_cut(const Sweep *s, const SweepRun *run, const Params *scene, int i_cut)
+{
+    const double rho = run_number(s, run, "slab.density", scene->slab_density);
+    const double d = run_number(s, run, "slab.thickness", scene->slab_thickness);
+    const double psi = run_number(s, run, "geometry.slope_deg", scene->geometry_slope_deg);
+    const double E = run_number(s, run, "slab.youngs_modulus", scene->slab_youngs_modulus);
+    return sweep_wl_strength_for_cut(s->cut[i_cut], E, s->wl_foundation_stiffness, rho, d, psi);
+}
+
 /* The base scene (defaults, then the file), for the values no run gives;
  * NULL with a message if it cannot be read. */
 Params *sw_read_scene(const Sweep *s, Msg *m)
@@ -678,52 +768,68 @@ Params *sw_read_scene(const Sweep *s, Msg *m)
     return NULL;
 }
 
+/* Run (i0, i1, i_cut)'s list: [set], the varied values, the derived ones,
+ * quick's t_end, the --set options; nonzero with a message (a density
+ * outside the thickness table). */
+static int expand_run(const Sweep *s, const int idx[2], int i_cut, int quick, const Params *scene, SweepRun *run,
+                      Msg *m)
+{
+    for (int k = 0; k < s->n_set; k++) snprintf(run->arg[run->n_args++], SWEEP_TEXT, "%s", s->set[k]);
+    for (int a = 0; a < s->n_axes; a++) {
+        snprintf(run->varied[a], sizeof run->varied[0], "%s", s->axis[a].value[idx[a]]);
+        sw_add_arg(run, s->axis[a].key, s->axis[a].value[idx[a]]);
+    }
+    double rho = run_density(s, run);
+    if (s->from_density != SWEEP_DERIVE_NONE) add_derived(run, "slab.youngs_modulus", sweep_youngs_from_density(rho));
+    if (s->from_density == SWEEP_DERIVE_E_SIGMA_T)
+        add_derived(run, "slab.tensile_strength", sweep_tensile_from_density(rho));
+    if (s->n_table > 0) {
+        double d;
+        if (table_thickness(s, rho, &d)) {
+            sw_msg_add(m, "%s: run %s: slab.density = %g is outside derive.thickness_table (%g .. %g kg/m^3)", s->path,
+                       run->id, rho, s->table_rho[0], s->table_rho[s->n_table - 1]);
+            return 1;
+        }
+        add_derived(run, "slab.thickness", d);
+    }
+    if (isfinite(s->wl_strength_over_load)) add_derived(run, WL_STRENGTH, run_wl_strength(s, run, scene));
+    if (s->n_cut > 0) add_derived(run, WL_STRENGTH, run_wl_strength_for_cut(s, run, scene, i_cut));
+    if (quick) {
+        char v[32];
+        format_exact(v, sizeof v, s->quick_t_end);
+        sw_add_arg(run, "run.t_end", v);
+    }
+    for (int k = 0; k < s->n_extra; k++) snprintf(run->arg[run->n_args++], SWEEP_TEXT, "%s", s->extra[k]);
+    return 0;
+}
+
 int sweep_expand(const Sweep *s, int quick, SweepPlan *plan, char *err, size_t errlen)
 {
     Msg m = sw_msg_begin(err, errlen);
     plan->n = 0;
     plan->run = NULL;
-    int n0 = s->n_axes > 0 ? s->axis[0].n : 1;
-    int n1 = s->n_axes > 1 ? s->axis[1].n : 1;
+    const int n0 = s->n_axes > 0 ? s->axis[0].n : 1, n1 = s->n_axes > 1 ? s->axis[1].n : 1;
+    const int n2 = s->n_cut > 0 ? s->n_cut : 1; /* wl_strength_for_cut: the innermost axis */
     Params *scene = NULL;
-    if (isfinite(s->wl_strength_over_load) && !(scene = sw_read_scene(s, &m))) return 1;
-    plan->run = dem_calloc((size_t)(n0 * n1), sizeof *plan->run);
-    int stride = s->quick_stride > 0 ? s->quick_stride : 1;
+    if ((isfinite(s->wl_strength_over_load) || s->n_cut > 0) && !(scene = sw_read_scene(s, &m))) return 1;
+    plan->run = dem_calloc((size_t)(n0 * n1 * n2), sizeof *plan->run);
+    const int stride = s->quick_stride > 0 ? s->quick_stride : 1;
     for (int i0 = 0; i0 < n0; i0++) {
-        if (s->n_axes > 0 && !selected(&s->axis[0], i0, quick, stride)) continue;
+        if (s->n_axes > 0 && !selected(s->axis[0].n, i0, quick, stride)) continue;
         for (int i1 = 0; i1 < n1; i1++) {
-            if (s->n_axes > 1 && !selected(&s->axis[1], i1, quick, stride)) continue;
-            SweepRun *run = &plan->run[plan->n++];
-            run->index = i0 * n1 + i1;
-            snprintf(run->id, sizeof run->id, "%s-%03d", s->name, run->index);
-            for (int k = 0; k < s->n_set; k++) snprintf(run->arg[run->n_args++], SWEEP_TEXT, "%s", s->set[k]);
-            const int idx[2] = { i0, i1 };
-            for (int a = 0; a < s->n_axes; a++) {
-                snprintf(run->varied[a], sizeof run->varied[0], "%s", s->axis[a].value[idx[a]]);
-                sw_add_arg(run, s->axis[a].key, s->axis[a].value[idx[a]]);
-            }
-            double rho = run_density(s, run);
-            if (s->from_density != SWEEP_DERIVE_NONE) add_derived(run, "slab.youngs_modulus", sweep_youngs_from_density(rho));
-            if (s->from_density == SWEEP_DERIVE_E_SIGMA_T)
-                add_derived(run, "slab.tensile_strength", sweep_tensile_from_density(rho));
-            if (s->n_table > 0) {
-                double d;
-                if (table_thickness(s, rho, &d)) {
-                    sw_msg_add(&m, "%s: run %s: slab.density = %g is outside derive.thickness_table (%g .. %g kg/m^3)",
-                            s->path, run->id, rho, s->table_rho[0], s->table_rho[s->n_table - 1]);
+            if (s->n_axes > 1 && !selected(s->axis[1].n, i1, quick, stride)) continue;
+            for (int i2 = 0; i2 < n2; i2++) {
+                if (!selected(n2, i2, quick, stride)) continue;
+                SweepRun *run = &plan->run[plan->n++];
+                run->index = (i0 * n1 + i1) * n2 + i2;
+                snprintf(run->id, sizeof run->id, "%s-%03d", s->name, run->index);
+                const int idx[2] = { i0, i1 };
+                if (expand_run(s, idx, i2, quick, scene, run, &m)) {
                     sweep_plan_free(plan);
                     free(scene);
                     return 1;
                 }
-                add_derived(run, "slab.thickness", d);
             }
-            if (scene) add_derived(run, WL_STRENGTH, run_wl_strength(s, run, scene));
-            if (quick) {
-                char v[32];
-                format_exact(v, sizeof v, s->quick_t_end);
-                sw_add_arg(run, "run.t_end", v);
-            }
-            for (int k = 0; k < s->n_extra; k++) snprintf(run->arg[run->n_args++], SWEEP_TEXT, "%s", s->extra[k]);
         }
     }
     free(scene);
