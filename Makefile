@@ -7,8 +7,10 @@ GSL_LIBS ?= -lgsl -lgslcblas
 # ------------------------------------------------------------------------------
 CSTD     = -std=c11 -D_POSIX_C_SOURCE=200809L
 WARN     = -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter
-CFLAGS  += $(CSTD) $(WARN) $(OPT) -g -ffp-contract=off -fno-math-errno -Isrc $(addprefix -I,$(wildcard src/*/)) -Ianalysis -MMD -MP
-LDLIBS  += -linih -ljansson $(GSL_LIBS) -lm
+XML_CFLAGS ?= $(shell pkg-config --cflags libxml-2.0 2>/dev/null || echo -I/usr/include/libxml2)
+XML_LIBS   ?= -lxml2
+CFLAGS  += $(CSTD) $(WARN) $(OPT) -g -ffp-contract=off -fno-math-errno -Isrc $(addprefix -I,$(wildcard src/*/)) -Ianalysis $(XML_CFLAGS) -MMD -MP
+LDLIBS  += -linih -ljansson $(XML_LIBS) $(GSL_LIBS) -lm
 ifeq ($(OPENMP),1)
 CFLAGS  += -fopenmp
 LDFLAGS += -fopenmp

@@ -220,14 +220,24 @@ static Arrest finish_arrest(const Sim *s)
     return r;
 }
 
+/* When the saw reached its stop or the column's end (NaN before; the saw
+ * runs at constant speed from saw.start_x, src/wall/saw.c). */
+static double saw_done_time(const Sim *s)
+{
+    const Params *p = &s->p;
+    if (!p->effects_saw) return -INFINITY;
+    const double t = (fmin(p->saw_stop_x, s->column_length) - p->saw_start_x) / p->saw_speed;
+    return s->t >= t ? t : NAN;
+}
+
 /* What outcome.h decides from: the onset, the front's end, farthest position
- * and last advance (analysis.csv's series), the slab crack r, and now. */
+ * and last advance (analysis.csv's series), the slab crack r, the saw, and now. */
 static OutcomeInput outcome_input(const Insitu *a, const Sim *s, const Arrest *r)
 {
     const Points *adv = &a->ser.advances;
     const OutcomeInput in = {a->onset_found, a->ser.t_front_end, a->ser.front_last,
                              adv->n > 0 ? adv->t[adv->n - 1] : NAN, s->t, r->outcome == ARREST_SF, r->t_fracture,
-                             r->l_star, s->p.analysis_arrest_wait};
+                             r->l_star, saw_done_time(s), s->p.analysis_arrest_wait};
     return in;
 }
 

@@ -67,5 +67,6 @@ int outcome_settled(const OutcomeInput *in, const Outcome *o)
     if (o->outcome == OUTCOME_SF) t_event = in->t_slab;
     else if (o->outcome == OUTCOME_END) t_event = in->t_front_end;
     else if (o->outcome == OUTCOME_ARR) t_event = in->t_front_stop;
+    else if (!in->onset) return in->t_now - in->t_saw_done >= OUTCOME_NONE_WAITS * in->wait;
     return isfinite(t_event) && in->t_now - t_event >= in->wait;
 }

@@ -16,6 +16,7 @@
  *                (the time of its last advance)
  *   t_now        the end of the observation (the run's last sample)
  *   slab_crack   1 when a slab fracture (analysis/arrest.h) formed, at t_slab, x_slab
+ *   t_saw_done   when the saw stood at its stop (or past the column), NaN before
  *   wait         analysis.arrest_wait: how long a front must stand still to
  *                have stopped
  * Rules, in order:
@@ -42,6 +43,7 @@ typedef struct {
     double t_now;
     int slab_crack;
     double t_slab, x_slab;
+    double t_saw_done;
     double wait;
 } OutcomeInput;
 
@@ -62,8 +64,12 @@ const char *outcome_name(int outcome);
 int outcome_from_name(const char *name);
 /* 1 when the answer is settled: SF, END or ARR, and `wait` has passed since
  * the event that decided it (t_slab, t_front_end, t_front_stop), so that a
- * slab crack still deepening or a front about to move would have shown.
- * run.stop_at_outcome ends a run there. */
+ * slab crack still deepening or a front about to move would have shown; or
+ * NONE without an onset, the saw done for OUTCOME_NONE_WAITS waits (a crack
+ * starts within the slab's response time after the saw stops: 0.06 to
+ * 0.12 s measured, docs/MODEL.md section 13).  run.stop_at_outcome ends a
+ * run there. */
+#define OUTCOME_NONE_WAITS 4
 int outcome_settled(const OutcomeInput *in, const Outcome *o);
 
 #endif

@@ -34,6 +34,9 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: pst run SCENE.ini [--out DIR] [--threads N] [--set section.key=value]... [--quiet]\n"
             "               [--checkpoint-every T]   a checkpoint every T s of simulated time, and on Ctrl-C\n"
+            "       pst run [SCENE.ini] --caaml PROFILE.xml [--test N] [--density RHO] [--set ...]...\n"
+            "                            the slab, slope, column and weak layer of PST N of a CAAML v6 profile\n"
+            "                            (SCENE default " ADVISE_DEFAULT_BASE "; README, field book)\n"
             "       pst resume DIR [--threads N] [--quiet] [--checkpoint-every T]   continue an interrupted run\n"
             "       pst calibrate slab SCENE.ini [--out DIR] [--set ...]...\n"
             "       pst calibrate weak-layer SCENE.ini [--out DIR] [--triangles N] [--set ...]...\n"
@@ -44,8 +47,11 @@ static void usage(FILE *f)
             "                            bracket width REL on sigma_c (default 0.01, allowed (0, 0.5])\n"
             "       pst sweep FILE.ini... [--jobs N] [--out DIR] [--quick] [--set section.key=value]...\n"
             "                            parametric sweeps (params/sweeps/README.md)\n"
-            "       pst advise --density RHO --thickness D [--slope PSI] [--table FILE] [--json] [--simulate ...]\n"
-            "                            arrest (SF, l*) or END and the column length a PST needs (params/advise/README.md)\n"
+            "       pst advise --density RHO --thickness D [--slope PSI] --cut-length RC --column-length L\n"
+            "                  [--table FILE] [--json] [--simulate ...]   or   pst advise --caaml PROFILE.xml [--test N]\n"
+            "                            END, SF (l*) or ARR for your measured cut length and column (params/advise/README.md)\n"
+            "       pst validate FIELD.csv [--table FILE] [--png FILE] [--json]\n"
+            "                            the table's predictions against field PSTs: confusion matrix, agreement\n"
             "       pst --list-keys      all scene keys with defaults, ranges and units (Markdown)\n"
             "       pst --help\n\n"
             "Runs a numerical propagation saw test (2D DEM after Gaume et al. 2015) described by\n"
@@ -68,10 +74,13 @@ typedef struct {
     double checkpoint_every; /* s of simulated time between checkpoints; 0: none */
     const char *sets[256];
     int n_sets;
+    const char *caaml;       /* pst run --caaml PROFILE.xml */
+    int test;                /* --test N (0: the profile's only PST) */
+    double fill_density;     /* --density: layers without one (NaN: none given) */
 } Cli;
 
 enum { OPT_OUT = 256, OPT_THREADS, OPT_SET, OPT_TRIANGLES, OPT_TARGET, OPT_TOLERANCE, OPT_QUIET, OPT_CHECKPOINT,
-       OPT_JSON, OPT_THRESHOLDS };
+       OPT_JSON, OPT_THRESHOLDS, OPT_CAAML, OPT_TEST, OPT_DENSITY };
 
 static const struct option RUN_OPTIONS[] = {
     {"out", required_argument, NULL, OPT_OUT},
@@ -82,6 +91,9 @@ static const struct option RUN_OPTIONS[] = {
     {"tolerance", required_argument, NULL, OPT_TOLERANCE},
     {"quiet", no_argument, NULL, OPT_QUIET},
     {"checkpoint-every", required_argument, NULL, OPT_CHECKPOINT},
+    {"caaml", required_argument, NULL, OPT_CAAML},
+    {"test", required_argument, NULL, OPT_TEST},
+    {"density", required_argument, NULL, OPT_DENSITY},
     {"help", no_argument, NULL, CLI_HELP},
     {NULL, 0, NULL, 0}};
 
@@ -112,6 +124,15 @@ static int cli_option(Cli *cli, int id, const char *v, char *err, size_t len)
         if (cli_double(v, 0.0, 0.5, &cli->tolerance) || !(cli->tolerance > 0.0))
             return cli_fail(err, len, "--tolerance %s: allowed a relative width in (0, 0.5], e.g. 0.01", v);
         return 0;
+    case OPT_CAAML: cli->caaml = v; return 0;
+    case OPT_TEST:
+        if (cli_long(v, 1, 1000, &n)) return cli_fail(err, len, "--test %s: allowed 1 .. 1000 (the PST's number in the profile)", v);
+        cli->test = (int)n;
+        return 0;
+    case OPT_DENSITY:
+        if (cli_double(v, 1.0, 917.0, &cli->fill_density))
+            return cli_fail(err, len, "--density %s: allowed 1 .. 917 kg/m^3", v);
+        return 0;
     case OPT_CHECKPOINT:
         if (cli_double(v, 1e-6, 1e3, &cli->checkpoint_every))
             return cli_fail(err, len, "--checkpoint-every %s: allowed 1e-6 .. 1000 s of simulated time", v);
@@ -126,6 +147,7 @@ static int parse_cli(int argc, char **argv, int first, Cli *cli, char *err, size
     memset(cli, 0, sizeof *cli);
     cli->threads = -1;
     cli->triangles = 6;
+    cli->fill_density = NAN;
     CliParser cp;
     cli_begin(&cp, argc, argv, first, RUN_OPTIONS, "pst --help");
     for (int id; (id = cli_next(&cp, err, len)) != CLI_END;) {
@@ -143,7 +165,10 @@ static int parse_cli(int argc, char **argv, int first, Cli *cli, char *err, size
             return 1;
         }
     }
+    if (!cli->scene && cli->caaml) cli->scene = ADVISE_DEFAULT_BASE; /* the table's field PST */
     if (!cli->scene) { snprintf(err, len, "pst run needs a scene file (see pst --help)"); return 1; }
+    if (!cli->caaml && (cli->test || !isnan(cli->fill_density)))
+        return cli_fail(err, len, "--test and --density belong to --caaml (a PST of a snow profile)");
     return 0;
 }
 
@@ -165,11 +190,34 @@ static int scene_error(const Cli *cli, char *err, size_t len)
     return 1;
 }
 
-/* Defaults, then the scene file, then the overrides, then the cross checks. */
+/* A --set of the command line gives the weak layer's strength. */
+static int sets_strength(const Cli *cli)
+{
+    for (int k = 0; k < cli->n_sets; k++)
+        if (!strncmp(cli->sets[k], "weak_layer.compressive_strength=", 32)) return 1;
+    return 0;
+}
+
+/* --caaml: the profile's test as overrides, before the command line's own. */
+static int apply_caaml(const Cli *cli, Params *p, char *err, size_t len)
+{
+    char set[ADVISE_RUN_SETS][96];
+    const int n = advise_caaml_run_sets(cli->caaml, cli->test, cli->fill_density, sets_strength(cli), set, err, len);
+    if (n < 0) return 1;
+    for (int k = 0; k < n; k++) {
+        fprintf(stderr, "pst: --caaml %s: --set %s\n", cli->caaml, set[k]);
+        if (params_set(p, set[k], err, len)) return 1;
+    }
+    return 0;
+}
+
+/* Defaults, then the scene file, then a profile's test, then the overrides,
+ * then the cross checks. */
 static int load_params(const Cli *cli, Params *p, char *err, size_t len)
 {
     params_defaults(p);
     if (params_read_file(p, cli->scene, err, len)) return 1;
+    if (cli->caaml && apply_caaml(cli, p, err, len)) return 1;
     for (int k = 0; k < cli->n_sets; k++)
         if (params_set(p, cli->sets[k], err, len)) return 1;
     if (params_check(p, err, len)) return scene_error(cli, err, len);
@@ -386,6 +434,7 @@ int main(int argc, char **argv)
     if (!strcmp(argv[1], "speed")) return cmd_speed(argc, argv);
     if (!strcmp(argv[1], "sweep")) return sweep_main(argc, argv);
     if (!strcmp(argv[1], "advise")) return advise_main(argc, argv);
+    if (!strcmp(argv[1], "validate")) return validate_main(argc, argv);
     if (!strcmp(argv[1], "critical-length")) return cmd_critical(argc, argv, 0);
     fprintf(stderr, "pst: error: unknown command '%s' (see pst --help)\n", argv[1]);
     return DEM_EXIT_BADINPUT;

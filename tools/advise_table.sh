@@ -1,24 +1,25 @@
 #!/bin/sh
-# advise_table.sh -- the fracture-arrest regime map behind `pst advise`.
+# advise_table.sh -- the outcome table behind `pst advise` and its regime map.
 #
 # Runs the two regime sweeps (params/sweeps/regime_psi0.ini, regime_psi23.ini:
-# slab density x thickness at psi = 0 and 23 deg) with `bin/pst sweep` (both
-# cores, up-to-date runs skipped), then writes
-#   params/advise/arrest_table.csv   the table `pst advise` interpolates
-#   plots/advise/regime_map.png      SF / END over density and thickness
+# slab density x thickness x five weak-layer strengths at psi = 0 and 23 deg)
+# with `bin/pst sweep` (up-to-date runs skipped), then writes
+#   params/advise/arrest_table.csv   the table `pst advise` reads
+#   plots/advise/regime_map.png      END / SF / ARR over r_c and slab, per density
 # (with --quick: RUNDIR/arrest_table_quick.csv and plots/advise/regime_map_quick.png)
-# Usage: tools/advise_table.sh [--quick] [--out RUNDIR]
+# Usage: tools/advise_table.sh [--quick] [--out RUNDIR] [--jobs N]
 #   (default runs/reproduce, with --quick runs/reproduce-quick: the run directories
-#   of make reproduce, so that its runs are reused)
+#   of make reproduce, so that its runs are reused; --jobs default 2)
 set -eu
 cd "$(dirname "$0")/.."
 PST=bin/pst
-quick="" out=""
+quick="" out="" jobs=2
 while [ $# -gt 0 ]; do
   case $1 in
     --quick) quick=--quick; shift ;;
     --out) out=$2; shift 2 ;;
-    *) echo "advise_table.sh: unknown option '$1' (allowed: --quick, --out DIR)" >&2; exit 2 ;;
+    --jobs) jobs=$2; shift 2 ;;
+    *) echo "advise_table.sh: unknown option '$1' (allowed: --quick, --out DIR, --jobs N)" >&2; exit 2 ;;
   esac
 done
 [ -n "$out" ] || { [ -n "$quick" ] && out=runs/reproduce-quick || out=runs/reproduce; }
@@ -26,45 +27,43 @@ done
 mkdir -p "$out" params/advise plots/advise
 t0=$(date +%s)
 status=0
-"$PST" sweep params/sweeps/regime_psi0.ini params/sweeps/regime_psi23.ini --jobs 2 --out "$out" $quick || status=$?
+"$PST" sweep params/sweeps/regime_psi0.ini params/sweeps/regime_psi23.ini --jobs "$jobs" --out "$out" $quick || status=$?
 
-# summary_num FILE KEY: the first number (or null -> nan) of "KEY": in a summary.json
-summary_num() {
-  sed -n "s/.*\"$2\": *\([^,}]*\).*/\1/p" "$1" | head -n 1 | sed 's/null/nan/; s/"//g'
-}
-# front_max DIR: the farthest WL front of a run (analysis.csv column wl_front_x_m)
-front_max() {
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "wl_front_x_m") c = i; next }
-           c && $c + 0 > m { m = $c + 0 } END { printf "%g", c ? m : "nan" }' "$1/analysis.csv" 2>/dev/null || printf nan
-}
+# base_num KEY: a key of the base scene (INI "key = value ; comment")
+base_num() { sed -n "s/^$1 *= *\([0-9.eE+-]*\).*/\1/p" params/advise/base.ini | head -n 1; }
 
-# --quick (a 3 x 3 grid) must not replace the shipped table: it writes beside its runs
+# --quick (a coarser grid) must not replace the shipped table: it writes beside its runs
 if [ -n "$quick" ]; then table=$out/arrest_table_quick.csv png=plots/advise/regime_map_quick.png
 else table=params/advise/arrest_table.csv png=plots/advise/regime_map.png; fi
 {
-  echo "# Fracture-arrest table for 'pst advise', written by tools/advise_table.sh ${quick:+(--quick)}"
+  echo "# Outcome table for 'pst advise', written by tools/advise_table.sh ${quick:+(--quick)}"
   echo "# from runs in $out/ by $PST ($(stat -c '%s bytes, built %y' "$PST" | cut -c1-45)), $(date -u +%Y-%m-%dT%H:%MZ)"
-  echo "# SF: the slab's tensile crack opened before the weak-layer front reached the far end (l* from the left end);"
-  echo "# END: no arrest within column_length_m. crack_speed_mps is the weak-layer front's speed (the robust one,"
-  echo "# docs/ACCURACY.md). E, sigma_t from density (SPEC 5); D_wl = 4 cm;"
-  echo "# sigma_c^WL = wl_strength_over_load * rho g D cos(psi) (params/sweeps/regime_psi*.ini)."
+  echo "# One simulated field PST per row (params/advise/base.ini): the saw at $(base_num speed) m/s pulled out at the onset;"
+  echo "# critical_length_m is that run's a_c (nan: no crack ran on its own within the $(base_num stop_x) m cut);"
+  echo "# outcome END / SF (propagation_distance_m = l*) / ARR (arrest_distance_m) / NONE (docs/MODEL.md section 13)."
+  echo "# E, sigma_t from density (SPEC 5); D_wl = 4 cm; wl_strength_over_load = sigma_c^WL / (rho g D cos psi);"
+  echo "# crack_speed_mps is the weak-layer front's speed (docs/ACCURACY.md)."
   echo "# meta: base = params/advise/base.ini"
-  echo "# meta: wl_strength_over_load = $(sed -n 's/^wl_strength_over_load *= *\([0-9.eE+-]*\).*/\1/p' params/sweeps/regime_psi0.ini)"
-  echo "# meta: column_length_m = $(sed -n 's/^column_length *= *\([0-9.]*\).*/\1/p' params/advise/base.ini)"
-  echo "slope_deg,density_kg_m3,thickness_m,outcome,propagation_distance_m,wl_front_max_m,crack_speed_mps,critical_length_m,column_length_m,wl_compressive_strength_pa,slab_fracture_after_collapse,status"
+  echo "# meta: column_length_m = $(base_num column_length)"
+  echo "# meta: max_cut_m = $(base_num stop_x)"
+  echo "# meta: onset_gap_m = 0.1"
+  echo "# meta: saw_speed_mps = $(base_num speed)"
+  echo "slope_deg,density_kg_m3,thickness_m,wl_strength_over_load,outcome,critical_length_m,propagation_distance_m,arrest_distance_m,wl_front_at_slab_fracture_m,wl_front_max_m,crack_speed_mps,column_length_m,wl_compressive_strength_pa,status"
   for psi in 0 23; do
     d=$out/regime_psi$psi
     [ -f "$d/results.csv" ] || { echo "advise_table.sh: $d/results.csv missing" >&2; exit 3; }
-    for id in $(awk -F, 'NR > 1 { print $1 }' "$d/results.csv"); do
-      s=$d/$id/summary.json
-      if [ ! -f "$s" ]; then echo "advise_table.sh: $s missing (failed run?)" >&2; status=3; continue; fi
-      printf '%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n' "$psi" \
-        "$(summary_num "$s" density)" "$(summary_num "$s" slab_thickness_m)" \
-        "$(summary_num "$s" outcome)" "$(summary_num "$s" propagation_distance_m)" "$(front_max "$d/$id")" \
-        "$(summary_num "$s" crack_speed_wl_front_mps)" "$(summary_num "$s" critical_length_m)" \
-        "$(summary_num "$s" column_length_m)" "$(summary_num "$s" compressive_strength)" \
-        "$(summary_num "$s" slab_fracture_after_collapse)" "$id"
-    done
+    # results.csv columns by name (params/sweeps/README.md); K from the strength and the load
+    awk -F, -v psi="$psi" -v L="$(base_num column_length)" '
+      NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+      $c["status"] == "failed" || $c["status"] == "missing" { bad = 1; print "advise_table.sh: run " $1 " " $c["status"] > "/dev/stderr"; next }
+      {
+        rho = $c["slab.density"]; D = $c["slab.thickness"]; sc = $c["wl_compressive_strength_pa"]
+        K = sc / (rho * 9.81 * D * cos(psi * 3.14159265358979 / 180))
+        printf "%s,%s,%s,%.6g,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", psi, rho, D, K, $c["outcome"], $c["critical_length_m"],
+               $c["propagation_distance_m"], $c["arrest_distance_m"], $c["wl_front_at_slab_fracture_m"],
+               $c["wl_front_max_m"], $c["crack_speed_wl_front_mps"], L, sc, $1
+      }
+      END { exit bad }' "$d/results.csv" || status=3
   done
 } > "$table.tmp"
 mv "$table.tmp" "$table"

@@ -3,10 +3,11 @@
 # Installs them with apt-get when run as root (or through sudo without a
 # password); otherwise prints the exact command to run and fails.
 #   deps.sh        what `make` and `make test` need (libjansson-dev: JSON;
-#                  parallel: the GNU parallel test of emitted sweeps)
+#                  libxml2-dev: CAAML snow profiles; parallel: the GNU parallel
+#                  test of emitted sweeps)
 #   deps.sh slurm  those, and slurm-wlm and munge for `make test-slurm`
 set -u
-PKGS="build-essential libgsl-dev libinih-dev libcmocka-dev gnuplot-nox libjansson-dev parallel"
+PKGS="build-essential libgsl-dev libinih-dev libcmocka-dev gnuplot-nox libjansson-dev libxml2-dev pkg-config parallel"
 [ "${1:-}" = slurm ] && PKGS="$PKGS slurm-wlm munge"
 missing=""
 for p in $PKGS; do

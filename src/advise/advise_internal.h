@@ -4,7 +4,9 @@
  *   advise_table.c  the table reader and its grid
  *   advise_query.c  the query: bracketing, corners, multilinear weights, regime
  *   advise_print.c  the answer as text and as JSON
- *   advise_cli.c    the command line, the table answer and --simulate
+ *   advise_cli.c    the command line and the table answer
+ *   advise_sim.c    --simulate: the weak layer found for r_c by trial runs, the answer of the best
+ *   validate.c      pst validate: the table against a field data set
  */
 #ifndef SNOWDEM_ADVISE_INTERNAL_H
 #define SNOWDEM_ADVISE_INTERNAL_H
@@ -14,9 +16,9 @@
 
 #include <stddef.h>
 
-/* Index of grid point (slope s, density i, thickness j) in AdviseTable.point. */
-static inline size_t adv_slot(const AdviseTable *t, int s, int i, int j) { return ((size_t)s * t->n_rho + i) * t->n_d + j; }
-/* "SF", "END" or "BOUNDARY". */
-const char *adv_regime_name(int regime);
+/* Index of slab (slope s, density i, thickness j) among the table's slabs;
+ * its strengths are AdviseTable.point[cell * n_level + 0 .. n_level - 1]. */
+static inline size_t adv_cell(const AdviseTable *t, int s, int i, int j) { return ((size_t)s * t->n_rho + i) * t->n_d + j; }
+static inline const AdvisePoint *adv_strengths(const AdviseTable *t, size_t cell) { return &t->point[cell * (size_t)t->n_level]; }
 
 #endif

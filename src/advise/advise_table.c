@@ -1,7 +1,7 @@
 /* advise_table.c -- owns the arrest table: the CSV reader (lines, meta, header,
  * rows; one "FILE:LINE: column NAME: ..." message per error) and the grid it
- * fills (unique axis values, one slot per point, completeness); advise.h
- * documents the format. */
+ * fills (unique slab values, the strengths of each slab in ascending K, one
+ * slot per point, completeness); advise.h documents the format. */
 #include "advise_internal.h"
 
 #include "cli.h"
@@ -45,17 +45,20 @@ static int fail_at(const Where *w, const char *fmt, ...)
 
 /* ---- the table reader ----------------------------------------------------- */
 
-enum { C_SLOPE, C_RHO, C_D, C_OUTCOME, C_LSTAR, C_FRONT, C_SPEED, C_AC, C_L, C_SIGC, N_COLS };
+enum { C_SLOPE, C_RHO, C_D, C_K, C_OUTCOME, C_AC, C_LSTAR, C_ARREST, C_SPEED, C_FRONT_SF, C_FRONT, C_L, C_SIGC, N_COLS };
 
 static const struct {
     const char *name;
     int required;
 } COLUMN[N_COLS] = {
-    { "slope_deg", 1 },          { "density_kg_m3", 1 },   { "thickness_m", 1 },
-    { "outcome", 1 },            { "propagation_distance_m", 1 },
-    { "wl_front_max_m", 0 },     { "crack_speed_mps", 1 }, { "critical_length_m", 1 },
-    { "column_length_m", 1 },    { "wl_compressive_strength_pa", 0 },
+    { "slope_deg", 1 },          { "density_kg_m3", 1 },     { "thickness_m", 1 },
+    { "wl_strength_over_load", 1 }, { "outcome", 1 },        { "critical_length_m", 1 },
+    { "propagation_distance_m", 1 }, { "arrest_distance_m", 1 }, { "crack_speed_mps", 1 },
+    { "wl_front_at_slab_fracture_m", 0 }, { "wl_front_max_m", 0 }, { "column_length_m", 0 },
+    { "wl_compressive_strength_pa", 0 },
 };
+static const char REQUIRED[] = "slope_deg, density_kg_m3, thickness_m, wl_strength_over_load, outcome, "
+                               "critical_length_m, propagation_distance_m, arrest_distance_m, crack_speed_mps";
 
 typedef struct {
     Where w;
@@ -117,8 +120,9 @@ static int read_meta(Reader *r, char *comment)
         memcpy(t->base, value, strlen(value) + 1);
         return 0;
     }
-    if (!strcmp(key, "wl_strength_over_load")) return parse_positive(&r->w, key, value, &t->wl_strength_over_load);
     if (!strcmp(key, "column_length_m")) return parse_positive(&r->w, key, value, &t->column_length_m);
+    if (!strcmp(key, "max_cut_m")) return parse_positive(&r->w, key, value, &t->max_cut_m);
+    if (!strcmp(key, "onset_gap_m")) return parse_positive(&r->w, key, value, &t->onset_gap_m);
     return 0; /* a generator's own record (date, sweep): not ours to judge */
 }
 
@@ -133,9 +137,7 @@ static int read_header(Reader *r, char **field, int n)
         }
     for (int c = 0; c < N_COLS; c++)
         if (COLUMN[c].required && r->col[c] < 0)
-            return fail_at(&r->w, "column %s: missing from the header (required: slope_deg, density_kg_m3, "
-                           "thickness_m, outcome, propagation_distance_m, crack_speed_mps, critical_length_m, "
-                           "column_length_m)", COLUMN[c].name);
+            return fail_at(&r->w, "column %s: missing from the header (required: %s)", COLUMN[c].name, REQUIRED);
     r->have_header = 1;
     r->n_fields = n;
     return 0;
@@ -143,19 +145,28 @@ static int read_header(Reader *r, char **field, int n)
 
 static int parse_outcome(const Where *w, const char *text, int *outcome)
 {
-    if (!strcmp(text, "SF")) *outcome = ADVISE_SF;
-    else if (!strcmp(text, "END")) *outcome = ADVISE_END;
-    else return fail_at(w, "column outcome: '%s' is not an outcome (allowed SF, END)", text);
+    *outcome = outcome_from_name(text);
+    if (*outcome < 0) return fail_at(w, "column outcome: '%s' is not an outcome (allowed END, SF, ARR, NONE)", text);
     return 0;
 }
 
-/* l* must agree with the outcome: the arrest has a place, a run to the end none. */
-static int check_l_star(const Where *w, const AdvisePoint *p)
+/* The distances must agree with the outcome: SF has its l*, ARR its arrest
+ * distance, and neither has the other's. */
+static int check_distances(const Where *w, const AdvisePoint *p)
 {
-    if (p->outcome == ADVISE_SF && !(p->l_star_m > 0.0))
+    if (p->outcome == OUTCOME_SF && !(p->l_star_m > 0.0))
         return fail_at(w, "column propagation_distance_m: outcome SF needs a positive l* (m), not %g", p->l_star_m);
-    if (p->outcome == ADVISE_END && !isnan(p->l_star_m))
-        return fail_at(w, "column propagation_distance_m: outcome END has no l*: expected nan, not %g", p->l_star_m);
+    if (p->outcome != OUTCOME_SF && !isnan(p->l_star_m))
+        return fail_at(w, "column propagation_distance_m: outcome %s has no l*: expected nan, not %g",
+                       outcome_name(p->outcome), p->l_star_m);
+    if (p->outcome == OUTCOME_ARR && !(p->arrest_m > 0.0))
+        return fail_at(w, "column arrest_distance_m: outcome ARR needs a positive arrest distance (m), not %g",
+                       p->arrest_m);
+    if (p->outcome != OUTCOME_ARR && !isnan(p->arrest_m))
+        return fail_at(w, "column arrest_distance_m: outcome %s has no arrest distance: expected nan, not %g",
+                       outcome_name(p->outcome), p->arrest_m);
+    if (!(p->strength_over_load > 0.0))
+        return fail_at(w, "column wl_strength_over_load: %g is not a positive ratio", p->strength_over_load);
     return 0;
 }
 
@@ -165,10 +176,13 @@ static double *point_field(AdvisePoint *p, int col)
     case C_SLOPE: return &p->slope_deg;
     case C_RHO: return &p->density_kg_m3;
     case C_D: return &p->thickness_m;
-    case C_LSTAR: return &p->l_star_m;
-    case C_FRONT: return &p->wl_front_max_m;
-    case C_SPEED: return &p->crack_speed_mps;
+    case C_K: return &p->strength_over_load;
     case C_AC: return &p->critical_length_m;
+    case C_LSTAR: return &p->l_star_m;
+    case C_ARREST: return &p->arrest_m;
+    case C_SPEED: return &p->crack_speed_mps;
+    case C_FRONT_SF: return &p->front_at_fracture_m;
+    case C_FRONT: return &p->front_max_m;
     case C_L: return &p->column_length_m;
     case C_SIGC: return &p->wl_compressive_strength_pa;
     default: return NULL;
@@ -186,11 +200,11 @@ static int read_row(Reader *r, char **field, int n)
         if (x) *x = NAN;
         if (r->col[c] < 0) continue;
         const char *text = field[r->col[c]];
-        int coordinate = c == C_SLOPE || c == C_RHO || c == C_D;
+        int coordinate = c == C_SLOPE || c == C_RHO || c == C_D || c == C_K;
         if (c == C_OUTCOME ? parse_outcome(&r->w, text, &p.outcome) : parse_number(&r->w, c, text, coordinate, x))
             return 1;
     }
-    if (check_l_star(&r->w, &p)) return 1;
+    if (check_distances(&r->w, &p)) return 1;
     if (r->n_row == r->cap_row) {
         r->cap_row = r->cap_row ? 2 * r->cap_row : 64;
         r->row = dem_realloc(r->row, (size_t)r->cap_row * sizeof *r->row);
@@ -239,34 +253,57 @@ static double *axis_values(const AdvisePoint *row, int n_row, size_t offset, int
 
 
 
-/* Every row into its grid slot; a duplicate names both lines. */
-static int fill_grid(const Reader *r, AdviseTable *t)
+/* Slab cell of each row (advise_internal.h's adv_cell). */
+static size_t row_cell(const AdviseTable *t, const AdvisePoint *p)
 {
-    Where w = r->w;
-    for (int k = 0; k < r->n_row; k++) {
-        const AdvisePoint *p = &r->row[k];
-        size_t q = adv_slot(t, sorted_index(t->slope_deg, t->n_slope, p->slope_deg),
-                        sorted_index(t->density_kg_m3, t->n_rho, p->density_kg_m3),
-                        sorted_index(t->thickness_m, t->n_d, p->thickness_m));
-        w.line = p->line;
-        if (t->point[q].line)
-            return fail_at(&w, "duplicate point slope_deg = %g, density_kg_m3 = %g, thickness_m = %g "
-                           "(first at line %d)", p->slope_deg, p->density_kg_m3, p->thickness_m, t->point[q].line);
-        t->point[q] = *p;
-    }
+    return adv_cell(t, sorted_index(t->slope_deg, t->n_slope, p->slope_deg),
+                    sorted_index(t->density_kg_m3, t->n_rho, p->density_kg_m3),
+                    sorted_index(t->thickness_m, t->n_d, p->thickness_m));
+}
+
+/* Every slab needs the same number (>= 2) of strengths; an empty cell is
+ * named by its coordinates (it has no line). */
+static int count_levels(const Reader *r, AdviseTable *t, int *count, char *err, size_t len)
+{
+    for (int k = 0; k < r->n_row; k++) count[row_cell(t, &r->row[k])]++;
+    t->n_level = count[0];
+    for (int s = 0; s < t->n_slope; s++)
+        for (int i = 0; i < t->n_rho; i++)
+            for (int j = 0; j < t->n_d; j++) {
+                const int c = count[adv_cell(t, s, i, j)];
+                if (c == 0)
+                    return cli_fail(err, len, "%s: grid incomplete: no row for slope_deg = %g, density_kg_m3 = %g, "
+                                    "thickness_m = %g (every slope needs all %d densities x %d thicknesses)",
+                                    t->path, t->slope_deg[s], t->density_kg_m3[i], t->thickness_m[j], t->n_rho, t->n_d);
+                if (c != t->n_level || c < 2)
+                    return cli_fail(err, len, "%s: slope_deg = %g, density_kg_m3 = %g, thickness_m = %g has %d "
+                                    "strengths (wl_strength_over_load values), the first slab %d: every slab needs the "
+                                    "same number, at least 2", t->path, t->slope_deg[s], t->density_kg_m3[i],
+                                    t->thickness_m[j], c, t->n_level);
+            }
     return 0;
 }
 
-/* The first empty slot, named by its coordinates (it has no line). */
-static int check_complete(const AdviseTable *t, char *err, size_t len)
+/* Rows into their slots, each slab's strengths in ascending K (insertion: a
+ * handful per slab); a strength given twice names both lines. */
+static int fill_grid(const Reader *r, AdviseTable *t, int *count)
 {
-    for (int s = 0; s < t->n_slope; s++)
-        for (int i = 0; i < t->n_rho; i++)
-            for (int j = 0; j < t->n_d; j++)
-                if (!t->point[adv_slot(t, s, i, j)].line)
-                    return cli_fail(err, len, "%s: grid incomplete: no row for slope_deg = %g, density_kg_m3 = %g, "
-                                "thickness_m = %g (every slope needs all %d densities x %d thicknesses)",
-                                t->path, t->slope_deg[s], t->density_kg_m3[i], t->thickness_m[j], t->n_rho, t->n_d);
+    Where w = r->w;
+    memset(count, 0, (size_t)t->n_slope * t->n_rho * t->n_d * sizeof *count);
+    for (int k = 0; k < r->n_row; k++) {
+        const AdvisePoint *p = &r->row[k];
+        const size_t cell = row_cell(t, p);
+        AdvisePoint *col = &t->point[cell * (size_t)t->n_level];
+        int m = count[cell]++;
+        w.line = p->line;
+        for (int q = 0; q < m; q++)
+            if (col[q].strength_over_load == p->strength_over_load)
+                return fail_at(&w, "duplicate point slope_deg = %g, density_kg_m3 = %g, thickness_m = %g, "
+                               "wl_strength_over_load = %g (first at line %d)", p->slope_deg, p->density_kg_m3,
+                               p->thickness_m, p->strength_over_load, col[q].line);
+        for (; m > 0 && col[m - 1].strength_over_load > p->strength_over_load; m--) col[m] = col[m - 1];
+        col[m] = *p;
+    }
     return 0;
 }
 
@@ -276,8 +313,15 @@ static int build_grid(const Reader *r, AdviseTable *t, char *err, size_t len)
     t->slope_deg = axis_values(r->row, r->n_row, offsetof(AdvisePoint, slope_deg), &t->n_slope);
     t->density_kg_m3 = axis_values(r->row, r->n_row, offsetof(AdvisePoint, density_kg_m3), &t->n_rho);
     t->thickness_m = axis_values(r->row, r->n_row, offsetof(AdvisePoint, thickness_m), &t->n_d);
-    t->point = dem_calloc((size_t)t->n_slope * t->n_rho * t->n_d, sizeof *t->point);
-    return fill_grid(r, t) || check_complete(t, err, len);
+    const size_t n_cell = (size_t)t->n_slope * t->n_rho * t->n_d;
+    int *count = dem_calloc(n_cell, sizeof *count);
+    int bad = count_levels(r, t, count, err, len);
+    if (!bad) {
+        t->point = dem_calloc(n_cell * (size_t)t->n_level, sizeof *t->point);
+        bad = fill_grid(r, t, count);
+    }
+    free(count);
+    return bad;
 }
 
 void advise_table_free(AdviseTable *t)
@@ -293,7 +337,8 @@ void advise_table_free(AdviseTable *t)
 int advise_table_read(const char *path, AdviseTable *t, char *err, size_t errlen)
 {
     memset(t, 0, sizeof *t);
-    t->wl_strength_over_load = t->column_length_m = NAN;
+    t->column_length_m = t->max_cut_m = NAN;
+    t->onset_gap_m = 0.1; /* analysis.onset_gap's default */
     snprintf(t->path, sizeof t->path, "%s", path);
     FILE *f = fopen(path, "r");
     if (!f) return cli_fail(err, errlen, "%s: cannot open the advise table: %s", path, strerror(errno));

@@ -32,6 +32,10 @@
  *                                            ; critical cut a (analysis/foundation.h),
  *                                            ; q = rho g D cos(psi), l = (4 E D^3/12 / k)^(1/4)
  *             wl_foundation_stiffness = k    ; its k (Pa/m, pst calibrate weak-layer)
+ *             wl_collapse_over_load = K0     ; optional (default 1): sigma_c^WL / q at a
+ *                                            ; = 0, the layer's collapse under the slab (on
+ *                                            ; a slope the shear lowers it: K0 > 1);
+ *                                            ; sigma_c^WL = q (K0 - 1 + (1 + a / l)^2)
  *
  * Every [set] and [vary] value is checked against the parameter table when the
  * file is read (unknown key, value out of range: file, line and key named);
@@ -121,6 +125,7 @@ typedef struct {
     int n_cut;                              /* [derive] wl_strength_for_cut: 0 (none) or its values */
     double cut[SWEEP_MAX_VALUES];           /* m */
     double wl_foundation_stiffness;         /* Pa/m; NaN: not given */
+    double wl_collapse_over_load;           /* K0 of wl_strength_for_cut (default 1) */
     int n_extra;                            /* pst sweep --set, see sweep_add_set() */
     char extra[SWEEP_MAX_EXTRA][SWEEP_TEXT];
 } Sweep;
@@ -185,10 +190,11 @@ void sweep_plan_free(SweepPlan *plan);
 #define SWEEP_G 9.81
 double sweep_wl_strength_over_load(double k, double rho, double d, double psi_deg);
 /* [derive] wl_strength_for_cut: the strength (Pa) at which the Winkler stress
- * criterion puts the critical cut at a (m), q (1 + a / l)^2 with q = rho g D
- * cos(psi) and l the beam-on-foundation length of a slab of modulus E (Pa) on
- * a foundation of stiffness k (Pa/m). */
-double sweep_wl_strength_for_cut(double a, double E, double k, double rho, double d, double psi_deg);
+ * criterion puts the critical cut at a (m), q (K0 - 1 + (1 + a / l)^2) with q =
+ * rho g D cos(psi), l the beam-on-foundation length of a slab of modulus E
+ * (Pa) on a foundation of stiffness k (Pa/m), K0 the collapse ratio (1 on
+ * the flat). */
+double sweep_wl_strength_for_cut(double a, double E, double k, double k0, double rho, double d, double psi_deg);
 
 /* The derived values of SPEC 5: E = 1.873e5 exp(0.0149 rho) Pa and
  * sigma_t = 2.4e5 (rho / 917)^2.44 Pa. */

@@ -43,10 +43,10 @@ double sweep_wl_strength_over_load(double k, double rho, double d, double psi_de
     return k * rho * SWEEP_G * d * cos(psi_deg * 3.14159265358979323846 / 180.0);
 }
 
-double sweep_wl_strength_for_cut(double a, double E, double k, double rho, double d, double psi_deg)
+double sweep_wl_strength_for_cut(double a, double E, double k, double k0, double rho, double d, double psi_deg)
 {
     const double q = sweep_wl_strength_over_load(1.0, rho, d, psi_deg);
-    return winkler_tip_stress(q, slab_rigidity(E, d), k, a);
+    return (k0 - 1.0) * q + winkler_tip_stress(q, slab_rigidity(E, d), k, a);
 }
 
 /* ---- the reader ----------------------------------------------------------- */
@@ -63,7 +63,8 @@ static const char *const SWEEP_KEYS[] = { "name", "base", "title", "figure", "me
 #define N_SWEEP_KEYS (sizeof SWEEP_KEYS / sizeof SWEEP_KEYS[0])
 enum { SK_CALIBRATE = 7 }; /* index of calibrate_critical_length in SWEEP_KEYS */
 static const char KNOWN_DERIVE_KEYS[] =
-    "from_density, thickness_table, wl_strength_over_load, wl_strength_for_cut, wl_foundation_stiffness";
+    "from_density, thickness_table, wl_strength_over_load, wl_strength_for_cut, wl_foundation_stiffness, "
+    "wl_collapse_over_load";
 
 typedef struct {
     IniLines in;            /* the lines, counted (inifile.h) */
@@ -73,6 +74,7 @@ typedef struct {
     int failed, fail_line;
     /* lines where things were given, for later messages (0: not given) */
     int line_name, line_base, line_measure, line_from_density, line_table, line_over_load, line_cut, line_stiffness;
+    int line_collapse;
     int line_set[SWEEP_MAX_SETS], line_axis[SWEEP_MAX_AXES];
     int line_sweep_key[N_SWEEP_KEYS];
     Params scratch; /* for checking [set] and [vary] values */
@@ -423,6 +425,17 @@ static int on_derive_key(Reader *r, const char *name, const char *value)
                              "compressive stiffness of pst calibrate weak-layer)", value[0] ? value : "(empty)");
         return 1;
     }
+    if (!strcmp(name, "wl_collapse_over_load")) {
+        if (r->line_collapse)
+            return fail_here(r, "derive.wl_collapse_over_load is given twice (first at line %d)", r->line_collapse);
+        r->line_collapse = r->in.line;
+        char *end;
+        s->wl_collapse_over_load = strtod(value, &end);
+        if (end == value || *end != '\0' || !(s->wl_collapse_over_load >= 0.1 && s->wl_collapse_over_load <= 100))
+            return fail_here(r, "derive.wl_collapse_over_load = %s is not a number in 0.1 .. 100 (sigma_c^WL / "
+                             "(rho g D cos psi) at which the layer collapses)", value[0] ? value : "(empty)");
+        return 1;
+    }
     return fail_here(r, "unknown key '%s' in section [derive]; known keys: %s", name, KNOWN_DERIVE_KEYS);
 }
 
@@ -489,10 +502,11 @@ static void resolve_base(const Sweep *s, const char *root, char *out, size_t n)
 static int check_cut_rule(Reader *r)
 {
     const Sweep *s = r->s;
-    if (!r->line_cut && !r->line_stiffness) return 0;
+    if (!r->line_cut && !r->line_stiffness && !r->line_collapse) return 0;
     if (!r->line_cut || !r->line_stiffness) {
         sw_msg_add(r->m, "%s:%d: derive.wl_strength_for_cut and derive.wl_foundation_stiffness go together (the "
-                   "cuts need the foundation's stiffness k, Pa/m)", r->path, r->line_cut ? r->line_cut : r->line_stiffness);
+                   "cuts need the foundation's stiffness k, Pa/m; wl_collapse_over_load belongs to them)", r->path,
+                   r->line_cut ? r->line_cut : r->line_stiffness ? r->line_stiffness : r->line_collapse);
         return 1;
     }
     const int other = r->line_over_load ? r->line_over_load : isfinite(s->calibrate_critical_length)
@@ -577,6 +591,7 @@ int sweep_parse(Sweep *s, const char *path, const char *root, char *err, size_t 
     s->calibrate_critical_length = NAN;
     s->wl_strength_over_load = NAN;
     s->wl_foundation_stiffness = NAN;
+    s->wl_collapse_over_load = 1.0;
     s->calibrate_tolerance = 0.02; /* looser than pst calibrate's 0.01: a sweep calibrates many times */
     snprintf(s->path, sizeof s->path, "%s", path);
     FILE *f = fopen(path, "r");
@@ -752,7 +767,8 @@ static double run_wl_strength_for_cut(const Sweep *s, const SweepRun *run, const
     const double d = run_number(s, run, "slab.thickness", scene->slab_thickness);
     const double psi = run_number(s, run, "geometry.slope_deg", scene->geometry_slope_deg);
     const double E = run_number(s, run, "slab.youngs_modulus", scene->slab_youngs_modulus);
-    return sweep_wl_strength_for_cut(s->cut[i_cut], E, s->wl_foundation_stiffness, rho, d, psi);
+    return sweep_wl_strength_for_cut(s->cut[i_cut], E, s->wl_foundation_stiffness, s->wl_collapse_over_load, rho, d,
+                                     psi);
 }
 
 /* The base scene (defaults, then the file), for the values no run gives;
