@@ -552,6 +552,51 @@ static void test_parse_errors(void **state)
 }
 
 /* A long line is refused, not split by inih into bogus lines. */
+/* [derive] wl_strength_for_cut: an innermost axis of strengths from the Winkler
+ * stress criterion, sigma_c = q (K0 - 1 + (1 + a / l)^2), l = (4 E D^3 / 12 / k)^(1/4). */
+static void test_derive_strength_for_cut(void **state)
+{
+    (void)state;
+    static Sweep s;
+    SweepPlan plan;
+    parse_expand("cut.ini",
+                 "[sweep]\nname = rc\nbase = params/pst_default.ini\n"
+                 "[set]\ngeometry.slope_deg = 20\n"
+                 "[vary]\nslab.density = 100, 200\nslab.thickness = 0.2, 0.5\n"
+                 "[derive]\nfrom_density = scapozza_sigrist\nwl_strength_for_cut = 0.05, 0.1, 0.2\n"
+                 "wl_foundation_stiffness = 2e6\nwl_collapse_over_load = 1.5\n",
+                 0, &s, &plan);
+    assert_int_equal(plan.n, 12);
+    const SweepRun *run = &plan.run[7]; /* (i0 1, i1 0, i_cut 1): density 200, D 0.2, a = 0.1 */
+    assert_string_equal(run->id, "rc-007");
+    assert_int_equal(run->index, 7);
+    assert_string_equal(run->varied[0], "200");
+    assert_string_equal(run->varied[1], "0.2");
+    assert_string_equal(run->derived_key[2], "weak_layer.compressive_strength");
+    const double E = 1.873e5 * exp(0.0149 * 200.0), q = 200 * 9.81 * 0.2 * cos(20 * M_PI / 180);
+    const double l = pow(4.0 * E * 0.2 * 0.2 * 0.2 / 12.0 / 2e6, 0.25);
+    tu_assert_close(strtod(run->derived[2], NULL), q * (0.5 + (1 + 0.1 / l) * (1 + 0.1 / l)), 1e-12, 0.0);
+    sweep_plan_free(&plan);
+    /* --quick keeps the first and last cut (stride 2 of 3 values: 0, 2) */
+    parse_expand("cut_quick.ini",
+                 "[sweep]\nname = rq\nbase = params/pst_default.ini\nquick_stride = 2\n"
+                 "[vary]\nslab.density = 100\n[derive]\nwl_strength_for_cut = 0.05, 0.1, 0.2\nwl_foundation_stiffness = 2e6\n",
+                 1, &s, &plan);
+    assert_int_equal(plan.n, 2);
+    assert_string_equal(plan.run[1].id, "rq-002");
+    sweep_plan_free(&plan);
+    expect_error("cut_e1.ini", HEAD "[vary]\nslab.density = 100\n[derive]\nwl_strength_for_cut = 0.1\n", 7,
+                 "derive.wl_strength_for_cut and derive.wl_foundation_stiffness go together", NULL);
+    expect_error("cut_e2.ini", HEAD "[vary]\nslab.density = 100\n[derive]\nwl_strength_for_cut = 0.2, 0.1\n", 7,
+                 "entry 2: 0.1 does not follow 0.2", NULL);
+    expect_error("cut_e3.ini",
+                 HEAD "[vary]\nslab.density = 100\n[derive]\nwl_strength_for_cut = 0.1\nwl_foundation_stiffness = 1e6\n"
+                 "wl_strength_over_load = 2\n", 7, "derive.wl_strength_for_cut and derive.wl_strength_over_load (line 9)",
+                 NULL);
+    expect_error("cut_e4.ini", HEAD "[vary]\nslab.density = 100\n[derive]\nwl_foundation_stiffness = -1\n", 7,
+                 "wl_foundation_stiffness = -1 is not a positive number", NULL);
+}
+
 static void test_parse_long_line(void **state)
 {
     (void)state;
@@ -1248,6 +1293,7 @@ int main(void)
         cmocka_unit_test(test_derive_from_density),
         cmocka_unit_test(test_derive_thickness_table),
         cmocka_unit_test(test_derive_wl_strength),
+        cmocka_unit_test(test_derive_strength_for_cut),
         cmocka_unit_test(test_extra_sets),
         cmocka_unit_test(test_calibration_keys),
         cmocka_unit_test(test_parse_errors),
