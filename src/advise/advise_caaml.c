@@ -60,11 +60,23 @@ int advise_cases_from_caaml(const char *path, int test, double fill_density, dou
     return bad;
 }
 
-static void set_num(char *buf, const char *key, double x)
+void adv_set_num(char *buf, const char *key, double x)
 {
     char v[40];
     format_exact(v, sizeof v, x);
     snprintf(buf, 96, "%s=%s", key, v);
+}
+
+int adv_question_sets(const AdviseQuestion *q, char set[][96])
+{
+    int n = 0;
+    adv_set_num(set[n++], "slab.density", q->density_kg_m3);
+    adv_set_num(set[n++], "slab.thickness", q->thickness_m);
+    adv_set_num(set[n++], "geometry.slope_deg", q->slope_deg);
+    adv_set_num(set[n++], "slab.youngs_modulus", sweep_youngs_from_density(q->density_kg_m3));
+    adv_set_num(set[n++], "slab.tensile_strength", sweep_tensile_from_density(q->density_kg_m3));
+    adv_set_num(set[n++], "geometry.column_length", q->column_length_m);
+    return n;
 }
 
 int advise_caaml_run_sets(const char *path, int test, double fill_density, int have_strength,
@@ -79,20 +91,14 @@ int advise_caaml_run_sets(const char *path, int test, double fill_density, int h
         return -1;
     }
     const AdviseQuestion *q = &cases[0].q;
-    int n = 0;
-    set_num(set[n++], "slab.density", q->density_kg_m3);
-    set_num(set[n++], "slab.thickness", q->thickness_m);
-    set_num(set[n++], "geometry.slope_deg", q->slope_deg);
-    set_num(set[n++], "slab.youngs_modulus", sweep_youngs_from_density(q->density_kg_m3));
-    set_num(set[n++], "slab.tensile_strength", sweep_tensile_from_density(q->density_kg_m3));
-    set_num(set[n++], "geometry.column_length", q->column_length_m);
-    if (!isnan(cases[0].wl_thickness_m)) set_num(set[n++], "weak_layer.thickness", cases[0].wl_thickness_m);
+    int n = adv_question_sets(q, set);
+    if (!isnan(cases[0].wl_thickness_m)) adv_set_num(set[n++], "weak_layer.thickness", cases[0].wl_thickness_m);
     if (!have_strength) {
         AdviseTable t;
         Advice a;
         memset(&t, 0, sizeof t);
         const int bad = advise_read_default_table(NULL, &t, err, len) || advise_query(&t, q, &a, err, len);
-        if (!bad) set_num(set[n++], "weak_layer.compressive_strength", a.wl_compressive_strength_pa);
+        if (!bad) adv_set_num(set[n++], "weak_layer.compressive_strength", a.wl_compressive_strength_pa);
         if (t.point) advise_table_free(&t);
         if (bad) {
             free(cases);

@@ -21,4 +21,14 @@
 static inline size_t adv_cell(const AdviseTable *t, int s, int i, int j) { return ((size_t)s * t->n_rho + i) * t->n_d + j; }
 static inline const AdvisePoint *adv_strengths(const AdviseTable *t, size_t cell) { return &t->point[cell * (size_t)t->n_level]; }
 
+/* "key=value" into buf[96], the value as the shortest exact text. */
+void adv_set_num(char *buf, const char *key, double x);
+/* The --set entries of a question's slab, slope and column (density,
+ * thickness, slope, E and sigma_t from density by SPEC 5, column length);
+ * returns their number, ADV_QUESTION_SETS. */
+#define ADV_QUESTION_SETS 6
+int adv_question_sets(const AdviseQuestion *q, char set[][96]);
+/* Splits line at commas into at most max trimmed fields; -1 if more. */
+int adv_split_fields(char *line, char **field, int max);
+
 #endif

@@ -24,7 +24,6 @@
 #include "params.h"
 #include "record.h"
 #include "sweep.h"
-#include "text.h"
 
 #include <errno.h>
 #include <math.h>
@@ -100,29 +99,16 @@ static int run_child(const char *pst, const char *base, const char *dir, int thr
     return decode_status(w);
 }
 
-static void set_num(char *buf, const char *key, double x)
-{
-    char v[40];
-    format_exact(v, sizeof v, x);
-    snprintf(buf, 96, "%s=%s", key, v);
-}
-
 /* The --set list of a trial at strength K: the slab from density (SPEC 5),
  * the column, the saw's stop and the end of the run. */
 static int trial_sets(const AdviseQuestion *q, const Params *base, double K, char set[][96])
 {
     const double q_n = q->density_kg_m3 * SWEEP_G * q->thickness_m * cos(q->slope_deg * DEG);
     const double stop = fmin(q->cut_length_m + SIM_PAST_CUT, q->column_length_m - base->analysis_onset_gap);
-    int n = 0;
-    set_num(set[n++], "slab.density", q->density_kg_m3);
-    set_num(set[n++], "slab.thickness", q->thickness_m);
-    set_num(set[n++], "geometry.slope_deg", q->slope_deg);
-    set_num(set[n++], "slab.youngs_modulus", sweep_youngs_from_density(q->density_kg_m3));
-    set_num(set[n++], "slab.tensile_strength", sweep_tensile_from_density(q->density_kg_m3));
-    set_num(set[n++], "geometry.column_length", q->column_length_m);
-    set_num(set[n++], "weak_layer.compressive_strength", K * q_n);
-    set_num(set[n++], "saw.stop_x", stop);
-    set_num(set[n++], "run.t_end", (stop - base->saw_start_x) / base->saw_speed + SIM_NONE_WAIT);
+    int n = adv_question_sets(q, set);
+    adv_set_num(set[n++], "weak_layer.compressive_strength", K * q_n);
+    adv_set_num(set[n++], "saw.stop_x", stop);
+    adv_set_num(set[n++], "run.t_end", (stop - base->saw_start_x) / base->saw_speed + SIM_NONE_WAIT);
     return n;
 }
 

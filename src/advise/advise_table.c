@@ -69,12 +69,11 @@ typedef struct {
     int n_row, cap_row;
 } Reader;
 
-/* Splits line at commas into at most MAX_FIELDS trimmed fields; -1 if more. */
-static int split_fields(char *line, char *field[MAX_FIELDS])
+int adv_split_fields(char *line, char **field, int max)
 {
     int n = 0;
     for (char *p = line;; n++) {
-        if (n == MAX_FIELDS) return -1;
+        if (n == max) return -1;
         char *comma = strchr(p, ',');
         if (comma) *comma = '\0';
         field[n] = text_trim(p);
@@ -219,7 +218,7 @@ static int read_line(Reader *r, char *line)
     if (!*s) return 0;
     if (*s == '#') return read_meta(r, s + 1);
     char *field[MAX_FIELDS];
-    int n = split_fields(s, field);
+    int n = adv_split_fields(s, field, MAX_FIELDS);
     if (n < 0) return fail_at(&r->w, "more than %d fields", MAX_FIELDS);
     return r->have_header ? read_row(r, field, n) : read_header(r, field, n);
 }

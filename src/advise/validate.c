@@ -63,19 +63,6 @@ typedef struct {
 
 /* ---- reading FIELD.csv ----------------------------------------------------- */
 
-static int split(char *line, char *field[V_FIELDS])
-{
-    int n = 0;
-    for (char *p = line;; n++) {
-        if (n == V_FIELDS) return -1;
-        char *comma = strchr(p, ',');
-        if (comma) *comma = '\0';
-        field[n] = text_trim(p);
-        if (!comma) return n + 1;
-        p = comma + 1;
-    }
-}
-
 static int observed_of(const char *s)
 {
     if (!strcmp(s, "END") || !strcmp(s, "End")) return OUTCOME_END;
@@ -140,7 +127,7 @@ static int read_field(const char *path, Rows *rows, char *err, size_t len)
     for (int ln = 1; !bad && getline(&line, &cap, f) >= 0; ln++) {
         char *s = text_trim(line);
         if (!*s || *s == '#') continue;
-        const int n = split(s, field);
+        const int n = adv_split_fields(s, field, V_FIELDS);
         if (n < 0) bad = cli_fail(err, len, "%s:%d: more than %d fields", path, ln, V_FIELDS);
         else if (!have_header) {
             bad = read_header(path, ln, field, n, col, err, len);

@@ -397,43 +397,33 @@ static int on_derive_key(Reader *r, const char *name, const char *value)
         if (!value[0]) return fail_here(r, "derive.thickness_table = (empty): allowed density:thickness list");
         return parse_table(r, value);
     }
-    if (!strcmp(name, "wl_strength_over_load")) {
-        if (r->line_over_load)
-            return fail_here(r, "derive.wl_strength_over_load is given twice (first at line %d)", r->line_over_load);
-        r->line_over_load = r->in.line;
-        char *end;
-        s->wl_strength_over_load = strtod(value, &end);
-        if (end == value || *end != '\0' || !(s->wl_strength_over_load >= 1e-3 && s->wl_strength_over_load <= 1e3))
-            return fail_here(r, "derive.wl_strength_over_load = %s is not a number in 0.001 .. 1000 (the ratio "
-                             "sigma_c^WL / (rho g D cos psi))", value[0] ? value : "(empty)");
-        return 1;
-    }
     if (!strcmp(name, "wl_strength_for_cut")) {
         if (r->line_cut)
             return fail_here(r, "derive.wl_strength_for_cut is given twice (first at line %d)", r->line_cut);
         r->line_cut = r->in.line;
         return parse_cuts(r, value);
     }
-    if (!strcmp(name, "wl_foundation_stiffness")) {
-        if (r->line_stiffness)
-            return fail_here(r, "derive.wl_foundation_stiffness is given twice (first at line %d)", r->line_stiffness);
-        r->line_stiffness = r->in.line;
+    static const struct {
+        const char *name;
+        double lo, hi;
+        const char *what;
+    } NUMBERS[] = {
+        { "wl_strength_over_load", 1e-3, 1e3, "a number in 0.001 .. 1000 (the ratio sigma_c^WL / (rho g D cos psi))" },
+        { "wl_foundation_stiffness", 1e-300, 1e300, "a positive number (Pa/m, the weak layer's compressive stiffness of "
+                                                    "pst calibrate weak-layer)" },
+        { "wl_collapse_over_load", 0.1, 100, "a number in 0.1 .. 100 (sigma_c^WL / (rho g D cos psi) at which the layer "
+                                             "collapses)" },
+    };
+    double *field[] = { &s->wl_strength_over_load, &s->wl_foundation_stiffness, &s->wl_collapse_over_load };
+    int *line[] = { &r->line_over_load, &r->line_stiffness, &r->line_collapse };
+    for (size_t k = 0; k < sizeof NUMBERS / sizeof NUMBERS[0]; k++) {
+        if (strcmp(name, NUMBERS[k].name)) continue;
+        if (*line[k]) return fail_here(r, "derive.%s is given twice (first at line %d)", name, *line[k]);
+        *line[k] = r->in.line;
         char *end;
-        s->wl_foundation_stiffness = strtod(value, &end);
-        if (end == value || *end != '\0' || !(s->wl_foundation_stiffness > 0.0) || isinf(s->wl_foundation_stiffness))
-            return fail_here(r, "derive.wl_foundation_stiffness = %s is not a positive number (Pa/m, the weak layer's "
-                             "compressive stiffness of pst calibrate weak-layer)", value[0] ? value : "(empty)");
-        return 1;
-    }
-    if (!strcmp(name, "wl_collapse_over_load")) {
-        if (r->line_collapse)
-            return fail_here(r, "derive.wl_collapse_over_load is given twice (first at line %d)", r->line_collapse);
-        r->line_collapse = r->in.line;
-        char *end;
-        s->wl_collapse_over_load = strtod(value, &end);
-        if (end == value || *end != '\0' || !(s->wl_collapse_over_load >= 0.1 && s->wl_collapse_over_load <= 100))
-            return fail_here(r, "derive.wl_collapse_over_load = %s is not a number in 0.1 .. 100 (sigma_c^WL / "
-                             "(rho g D cos psi) at which the layer collapses)", value[0] ? value : "(empty)");
+        *field[k] = strtod(value, &end);
+        if (end == value || *end != '\0' || !(*field[k] >= NUMBERS[k].lo && *field[k] <= NUMBERS[k].hi))
+            return fail_here(r, "derive.%s = %s is not %s", name, value[0] ? value : "(empty)", NUMBERS[k].what);
         return 1;
     }
     return fail_here(r, "unknown key '%s' in section [derive]; known keys: %s", name, KNOWN_DERIVE_KEYS);
