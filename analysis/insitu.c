@@ -221,11 +221,11 @@ static Arrest finish_arrest(const Sim *s)
 }
 
 /* When the saw reached its stop or the column's end (NaN before; the saw
- * runs at constant speed from saw.start_x, src/wall/saw.c). */
+ * runs at constant speed from saw.start_x, src/wall/saw.c); t = 0 without a saw. */
 static double saw_done_time(const Sim *s)
 {
     const Params *p = &s->p;
-    if (!p->effects_saw) return -INFINITY;
+    if (!p->effects_saw) return 0.0;
     const double t = (fmin(p->saw_stop_x, s->column_length) - p->saw_start_x) / p->saw_speed;
     return s->t >= t ? t : NAN;
 }
