@@ -24,7 +24,8 @@
  *     critical_length_bisection_m and critical_length_inrun_m, both numbers
  *     agreeing within 0.07 m (one Lambda pitch of 6 cm + bisection tolerance);
  *   - an elastic slab on an unbreakable weak layer does not propagate:
- *     critical_length_m is null and the outcome is "NONE" (no result);
+ *     critical_length_m is null and the outcome is "NONE" (no result); with
+ *     run.stop_at_outcome the run ends 0.2 s after the saw stopped;
  *   - the default scene with a weaker slab (sigma_t = 6 kPa) breaks at 0.9 m
  *     as the crack starts, the front stopping there: outcome SF with l* the
  *     crack's x (the rule
@@ -380,6 +381,22 @@ static void test_no_propagation(void **state)
     const char *outcome = need_member(a, "outcome");
     if (strncmp(outcome, "\"NONE\"", 6)) print_error("outcome: %.20s, expected \"NONE\"\n", outcome);
     assert_int_equal(strncmp(outcome, "\"NONE\"", 6), 0); /* no self-propagation: no PST result */
+    free(json);
+    /* run.stop_at_outcome: NONE settles 4 analysis.arrest_wait after the saw stopped
+     * (at 0.02 m, from -0.2 m at 2 m/s: 0.11 s), so at 0.31 s of the 0.35 */
+    snprintf(out, sizeof out, "%s/elastic_early", g_dir);
+    r = run_pst(ARGS("run", g_scene, "--out", out, "--threads", "1", "--quiet", SHORT_SETS, "--set",
+                     "weak_layer.compressive_strength=inf", "--set", "slab.tensile_strength=inf", "--set",
+                     "run.stop_at_outcome=on", "--set", "saw.stop_x=0.02"));
+    assert_int_equal(r.status, 0);
+    result_free(&r);
+    snprintf(path, sizeof path, "%s/summary.json", out);
+    json = slurp_file(path);
+    assert_non_null(json);
+    const double t_end = need_number(json, "t_end_s"), dt = need_number(json, "dt_s");
+    print_message("stop_at_outcome without an onset: ended at %g s\n", t_end);
+    assert_true(t_end >= 0.31 - 1e-9 && t_end <= 0.31 + 10 * dt + 1e-9);
+    assert_int_equal(strncmp(need_member(need_member(json, "analysis"), "outcome"), "\"NONE\"", 6), 0);
     free(json);
 }
 
