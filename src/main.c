@@ -50,7 +50,7 @@ static void usage(FILE *f)
             "       pst advise --density RHO --thickness D [--slope PSI] --cut-length RC --column-length L\n"
             "                  [--table FILE] [--json] [--simulate ...]   or   pst advise --caaml PROFILE.xml [--test N]\n"
             "                            END, SF (l*) or ARR for your measured cut length and column (params/advise/README.md)\n"
-            "       pst validate FIELD.csv [--table FILE] [--png FILE] [--json]\n"
+            "       pst validate FIELD.csv [--table FILE] [--out DIR] [--json]\n"
             "                            the table's predictions against field PSTs: confusion matrix, agreement\n"
             "       pst --list-keys      all scene keys with defaults, ranges and units (Markdown)\n"
             "       pst --help\n\n"
