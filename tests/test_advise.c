@@ -11,7 +11,8 @@
  *     certainty 0.5), between two slopes; an ARR at 3/4 of the weight
  *     (certainty 0.75); the user's column: an ARR beyond L - gap is END there
  *     (and the column that would show it), an SF whose front was within the
- *     gap of L's end is END, one short of it stays SF;
+ *     gap of L's end is END, one short of it stays SF, and one whose front ran
+ *     on to the far end of the simulated column is END in any column;
  *   - every refusal (exit 2 and why): density, thickness, slope outside the
  *     table; r_c below every tabulated a_c ("no tabulated strength reaches
  *     it"), r_c between a strength and one that ran no crack; r_c leaving
@@ -225,6 +226,18 @@ static void test_sf_and_column(void **state)
     Advice b = query_ok(100, 0.4, 0, 0.1, 0.8);
     assert_int_equal(b.outcome, OUTCOME_END);
     tu_assert_close(b.longer_column_m, 0.8, 0, 1e-12); /* max(front + gap, l*) */
+}
+
+/* Density 200, D 0.4, r_c 0.1: the tabulated SF (l* 1.0 m) whose front ran on to
+ * the far end of the 3 m column is END in any column, with no longer column to show it. */
+static void test_sf_ran_to_end(void **state)
+{
+    (void)state;
+    Advice a = query_ok(200, 0.4, 0, 0.1, 2.5);
+    assert_int_equal(a.outcome, OUTCOME_END);
+    tu_assert_close(a.certainty, 1.0, 0, 1e-12);
+    assert_true(isnan(a.longer_column_m));
+    assert_int_equal(a.node[0].p.outcome, OUTCOME_SF);
 }
 
 /* Density 150 between SF (100) and ARR (200) at r_c 0.2: a tie, answered SF. */
@@ -575,6 +588,7 @@ int main(void)
         cmocka_unit_test(test_tabulated_ac),
         cmocka_unit_test(test_arrest_and_column),
         cmocka_unit_test(test_sf_and_column),
+        cmocka_unit_test(test_sf_ran_to_end),
         cmocka_unit_test(test_cell_centre_tie),
         cmocka_unit_test(test_between_slopes),
         cmocka_unit_test(test_refusals),

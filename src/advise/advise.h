@@ -122,8 +122,9 @@ int advise_query(const AdviseTable *t, const AdviseQuestion *q, Advice *out, cha
 
 /* A tabulated outcome as seen in a column of length L (m) with the onset
  * gap (m): an SF whose slab broke while the front was within the gap of L's
- * end, or beyond L, is END there; so is an ARR beyond L - gap.  *distance:
- * l* or the arrest distance, else NaN. */
+ * end, or beyond L, is END there; so is an ARR beyond L - gap; and so is an
+ * SF whose front ran on to the far end of the simulated column (the model
+ * calls it SF, the field End).  *distance: l* or the arrest distance, else NaN. */
 int advise_outcome_in_column(const AdvisePoint *p, double L, double gap, double *distance);
 
 /* Where an answer came from, for printing. */

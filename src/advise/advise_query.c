@@ -110,9 +110,18 @@ static int bracket_strength(const AdviseTable *t, const AdvisePoint *col, double
                     col[0].strength_over_load, col[n - 1].strength_over_load, lo, hi);
 }
 
+/* The model's SF counts a slab that broke while the crack ran on to the far
+ * end (docs/MODEL.md section 13); the field records End once the crack
+ * reached the end, and it reaches the end of any shorter column too. */
+static int sf_ran_to_end(const AdvisePoint *p, double gap)
+{
+    return p->outcome == OUTCOME_SF && p->front_max_m >= p->column_length_m - gap;
+}
+
 int advise_outcome_in_column(const AdvisePoint *p, double L, double gap, double *distance)
 {
     *distance = NAN;
+    if (sf_ran_to_end(p, gap)) return OUTCOME_END;
     if (p->outcome == OUTCOME_SF) {
         /* the front within the gap of this column's end when the slab broke: END here */
         const double front = isnan(p->front_at_fracture_m) ? p->l_star_m : p->front_at_fracture_m;
@@ -171,7 +180,7 @@ static void tally(Advice *a, double gap)
             sw += nd->weight;
             sv += nd->weight * nd->p.crack_speed_mps;
         }
-        if (nd->weight > 0.0 && nd->outcome_in_column == OUTCOME_END &&
+        if (nd->weight > 0.0 && nd->outcome_in_column == OUTCOME_END && !sf_ran_to_end(&nd->p, gap) &&
             (nd->p.outcome == OUTCOME_SF || nd->p.outcome == OUTCOME_ARR)) {
             const double need = column_needed(&nd->p, gap);
             a->longer_column_m = isnan(a->longer_column_m) ? need : fmax(a->longer_column_m, need);
