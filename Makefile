@@ -7,7 +7,7 @@ GSL_LIBS ?= -lgsl -lgslcblas
 # ------------------------------------------------------------------------------
 CSTD     = -std=c11 -D_POSIX_C_SOURCE=200809L
 WARN     = -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter
-CFLAGS  += $(CSTD) $(WARN) $(OPT) -g -ffp-contract=off -fno-math-errno -Isrc $(addprefix -I,$(wildcard src/*/)) -Ianalysis -MMD -MP
+CFLAGS  += $(CSTD) $(WARN) $(OPT) -g -ffp-contract=off -fno-math-errno -fno-trapping-math -fopenmp-simd -Isrc $(addprefix -I,$(wildcard src/*/)) -Ianalysis -MMD -MP
 LDLIBS  += -linih -ljansson $(GSL_LIBS) -lm
 ifeq ($(OPENMP),1)
 CFLAGS  += -fopenmp
@@ -26,6 +26,11 @@ all: bin/pst
 
 deps:
 	@tools/deps.sh
+
+# The pair kernels: GCC's sinking pass would put a broken pair's arithmetic
+# under a branch that the vectoriser cannot turn back into selects (simd.h).
+KERNEL_OBJ = build/src/bond/bond.o build/src/contact/contact.o
+$(KERNEL_OBJ): CFLAGS += -fno-tree-sink
 
 build/%.o: %.c
 	@mkdir -p $(dir $@)

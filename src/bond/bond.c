@@ -7,6 +7,8 @@
 
 #include "error.h"
 #include "grains.h"
+#include "simd.h"
+#include "team.h"
 #include "variants.h"
 
 void bonds_alloc(Bonds *b, int cap)
@@ -18,7 +20,6 @@ void bonds_alloc(Bonds *b, int cap)
     b->kind = dem_calloc(n, 1);
     b->intact = dem_calloc(n, 1);
     b->mode = dem_calloc(n, 1);
-    b->flag = dem_calloc(n, 1);
     b->handover = dem_calloc(n, 1);
     double **dbl[] = {&b->L0, &b->fn, &b->fs, &b->mom, &b->cfs, &b->umax, &b->t_break, &b->px, &b->py, &b->ti, &b->tj, &b->diss, &b->fdp};
     for (size_t k = 0; k < sizeof dbl / sizeof dbl[0]; k++) *dbl[k] = dem_calloc(n, sizeof(double));
@@ -26,8 +27,8 @@ void bonds_alloc(Bonds *b, int cap)
 
 void bonds_free(Bonds *b)
 {
-    void *all[] = {b->i, b->j, b->kind, b->intact, b->mode, b->flag, b->handover, b->L0, b->fn, b->fs,
-                   b->mom, b->cfs, b->umax, b->t_break, b->px, b->py, b->ti, b->tj, b->log, b->diss, b->fdp};
+    void *all[] = {b->i, b->j, b->kind, b->intact, b->mode, b->handover, b->L0, b->fn, b->fs,
+                   b->mom, b->cfs, b->umax, b->t_break, b->px, b->py, b->ti, b->tj, b->log, b->diss, b->fdp, b->lane, b->ri, b->rsum, b->cdamp};
     for (size_t k = 0; k < sizeof all / sizeof all[0]; k++) free(all[k]);
     incidence_free(&b->inc);
     memset(b, 0, sizeof *b);
@@ -90,88 +91,185 @@ void bonds_finalize(Bonds *b, int n_grains, const int breakable[N_BOND_KINDS])
 
 /* Energy (J) of the springs the glue holds, undamaged: the bond's own springs
  * and the contact springs in tension and shear. */
-static inline double glue_energy(const BondKindParams *kp, double fn, double fs, double mom, double cfs, double stretch)
+SIMD_INLINE double glue_energy(const BondKindParams *kp, double fn, double fs, double mom, double cfs, double stretch)
 {
     double e = fn * fn / kp->kn + fs * fs / kp->ks + mom * mom / kp->km;
     e += (stretch > 0.0 ? kp->kcn * stretch * stretch : 0.0) + cfs * cfs / kp->kcs;
     return 0.5 * e;
 }
 
-/* One bonded pair: updates the history, writes the pair force and torques,
- * and with CHECK raises the failure flag.  CHECK and DAMPING are literal at
- * each call site (STYLE 12). */
-static inline void bond_pair(Sim *s, int k, const int CHECK, const int DAMPING, const int ENERGY)
+/* Rim utilisations of the undamaged springs: normal us = sigma / sigma_t^b,
+ * shear ut = tau / sigma_s^b.  One expression for the kernel and the break
+ * pass, so that both see the same bits. */
+SIMD_INLINE void bond_utilisation(const BondKindParams *kp, double fn, double fs, double mom, double *us, double *ut)
 {
-    Bonds *b = &s->b;
-    const Grains *g = &s->g;
-    if (!b->intact[k]) {
-        b->px[k] = b->py[k] = b->ti[k] = b->tj[k] = 0.0;
-        return;
+    *us = (fn / kp->area + fabs(mom) * kp->rb / kp->inertia) / kp->sig_t;
+    *ut = fabs(fs) / kp->area / kp->sig_s;
+}
+
+/* fmax(a, b) as compares and selects: the larger, or the number if one is
+ * NaN (a == a is false only for NaN).  Signed zeros never reach it: the
+ * utilisations are >= +0 or negative.  GCC 12 vectorises this form only. */
+SIMD_INLINE double max_num(double a, double b) { return a < b ? b : (a == a ? a : b); }
+
+/* The bond kinds' constants as one array per field, so that a vector lane
+ * takes its kind's value by compares and selects: no gather, no table in
+ * memory the compiler must reload.  Copied from b->kp at every stage call. */
+typedef struct {
+    double kn[N_BOND_KINDS], ks[N_BOND_KINDS], km[N_BOND_KINDS], kcn[N_BOND_KINDS], kcs[N_BOND_KINDS];
+    double rb[N_BOND_KINDS], area[N_BOND_KINDS], inertia[N_BOND_KINDS];
+    double sig_t[N_BOND_KINDS], sig_s[N_BOND_KINDS], u_fail[N_BOND_KINDS];
+} KindTable;
+
+static void kind_table(const Bonds *b, KindTable *t)
+{
+    for (int m = 0; m < N_BOND_KINDS; m++) {
+        const BondKindParams *k = &b->kp[m];
+        t->kn[m] = k->kn, t->ks[m] = k->ks, t->km[m] = k->km, t->kcn[m] = k->kcn, t->kcs[m] = k->kcs;
+        t->rb[m] = k->rb, t->area[m] = k->area, t->inertia[m] = k->inertia;
+        t->sig_t[m] = k->sig_t, t->sig_s[m] = k->sig_s, t->u_fail[m] = k->u_fail;
     }
-    const BondKindParams *kp = &b->kp[b->kind[k]];
-    const int i = b->i[k], j = b->j[k];
-    const double dt = s->dt;
-    const double dx = g->x[j] - g->x[i], dy = g->y[j] - g->y[i];
+}
+
+SIMD_INLINE double kind_pick(const double *v, int kind)
+{
+    double x = v[0];
+    for (int m = 1; m < N_BOND_KINDS; m++) x = kind == m ? v[m] : x;
+    return x;
+}
+
+SIMD_INLINE BondKindParams kind_params(const KindTable *t, int kind)
+{
+    BondKindParams p;
+    p.kn = kind_pick(t->kn, kind), p.ks = kind_pick(t->ks, kind), p.km = kind_pick(t->km, kind);
+    p.kcn = kind_pick(t->kcn, kind), p.kcs = kind_pick(t->kcs, kind);
+    p.rb = kind_pick(t->rb, kind), p.area = kind_pick(t->area, kind), p.inertia = kind_pick(t->inertia, kind);
+    p.sig_t = kind_pick(t->sig_t, kind), p.sig_s = kind_pick(t->sig_s, kind), p.u_fail = kind_pick(t->u_fail, kind);
+    return p;
+}
+
+void bonds_prepare(Bonds *b, const Grains *g, const ContactLaw *law)
+{
+    if (b->cap_prep < b->n) {
+        b->cap_prep = b->n;
+        b->lane = dem_realloc(b->lane, (size_t)b->n * sizeof(int));
+        double **dbl[] = {&b->ri, &b->rsum, &b->cdamp};
+        for (size_t m = 0; m < sizeof dbl / sizeof dbl[0]; m++) *dbl[m] = dem_realloc(*dbl[m], (size_t)b->n * sizeof(double));
+    }
+    for (int k = 0; k < b->n; k++) {
+        const int i = b->i[k], j = b->j[k];
+        b->lane[k] = b->intact[k] ? b->kind[k] : -1;
+        b->ri[k] = g->r[i];
+        b->rsum[k] = g->r[i] + g->r[j];
+        /* the kernel's 2 xi sqrt(m_eff kcn) vn, with its factors in the same order */
+        const double m_eff = 1.0 / (g->inv_m[i] + g->inv_m[j]);
+        b->cdamp[k] = 2.0 * law->damp_ratio * sqrt(m_eff * b->kp[b->kind[k]].kcn);
+    }
+}
+
+/* The arrays one bond lane reads and writes. */
+typedef struct {
+    const int *restrict bi, *restrict bj, *restrict lane;
+    const double *restrict x, *restrict y, *restrict vx, *restrict vy, *restrict om;
+    const double *restrict L0, *restrict ri, *restrict rsum, *restrict cdamp;
+    double *restrict fn, *restrict fs, *restrict mom, *restrict cfs, *restrict umax, *restrict diss, *restrict fdp;
+    double *restrict px, *restrict py, *restrict ti, *restrict tj;
+} BondArrays;
+
+/* One bonded pair: updates the history, writes the pair force and torques;
+ * returns 1 if the bond has reached its failure point (it breaks in the
+ * serial pass after the step).  Straight-line code with selects in place of
+ * branches, so that the loop vectorises: a broken bond computes garbage and
+ * stores none of it (its history stays as bond_break left it, its force is
+ * 0).  Every formula and its order of evaluation is the one of the
+ * branch-wise version (git history of this file), so the bits are the same.
+ * CHECK, DAMPING and ENERGY are literal at each call site (STYLE 12). */
+SIMD_INLINE int bond_lane(const BondArrays *a, const KindTable *kt, double dt, int k, const int CHECK,
+                          const int DAMPING, const int ENERGY)
+{
+    const int code = a->lane[k], on = code >= 0;
+    const BondKindParams kp = kind_params(kt, on ? code : 0);
+    const int i = a->bi[k], j = a->bj[k];
+    const double dx = a->x[j] - a->x[i], dy = a->y[j] - a->y[i];
     const double L = sqrt(dx * dx + dy * dy), nx = dx / L, ny = dy / L, tx = -ny, ty = nx;
     /* contact point splits the centre distance by the radii, so a_i + a_j = L
      * and angular momentum is conserved */
-    const double ai = L * g->r[i] / (g->r[i] + g->r[j]), aj = L - ai;
-    const double dvx = g->vx[j] - g->vx[i], dvy = g->vy[j] - g->vy[i];
-    const double vt = dvx * tx + dvy * ty - g->om[j] * aj - g->om[i] * ai;
-    const double stretch = L - b->L0[k];
-    const double fn = kp->kn * stretch;
-    const double fs = b->fs[k] + kp->ks * vt * dt;
-    const double mom = b->mom[k] + kp->km * (g->om[j] - g->om[i]) * dt;
+    const double ai = L * a->ri[k] / a->rsum[k], aj = L - ai;
+    const double dvx = a->vx[j] - a->vx[i], dvy = a->vy[j] - a->vy[i];
+    const double vt = dvx * tx + dvy * ty - a->om[j] * aj - a->om[i] * ai;
+    const double stretch = L - a->L0[k];
+    const double fs_old = a->fs[k], mom_old = a->mom[k], cfs_old = a->cfs[k];
+    const double fn = kp.kn * stretch;
+    const double fs = fs_old + kp.ks * vt * dt;
+    const double mom = mom_old + kp.km * (a->om[j] - a->om[i]) * dt;
+    double diss = ENERGY ? a->diss[k] : 0.0;
     /* failure and softening from the undamaged springs' rim stresses */
     double keep = 1.0;
+    int fail = 0;
     if (CHECK) {
-        const double us = (fn / kp->area + fabs(mom) * kp->rb / kp->inertia) / kp->sig_t;
-        const double ut = fabs(fs) / kp->area / kp->sig_s;
-        const double u_old = b->umax[k], u_max = fmax(u_old, fmax(us, ut));
-        if (u_max >= kp->u_fail) {
-            b->flag[k] = us >= ut ? (fn > 0.0 ? BREAK_TENSION : BREAK_BENDING) : BREAK_SHEAR;
-        } else if (u_max > 1.0) {
-            keep = bond_keep(u_max, kp->u_fail);
-        }
-        if (ENERGY && u_max > u_old) /* the glue's share of the stored energy let go */
-            b->diss[k] += (bond_keep(u_old, kp->u_fail) - keep) * glue_energy(kp, fn, fs, mom, b->cfs[k], stretch);
-        b->umax[k] = u_max;
+        double us, ut;
+        bond_utilisation(&kp, fn, fs, mom, &us, &ut);
+        const double u_old = a->umax[k], u_max = max_num(u_old, max_num(us, ut));
+        fail = u_max >= kp.u_fail ? 1 : 0;
+        keep = fail ? 1.0 : (u_max > 1.0 ? bond_keep(u_max, kp.u_fail) : 1.0);
+        if (ENERGY) /* the glue's share of the stored energy let go */
+            diss = u_max > u_old ? diss + (bond_keep(u_old, kp.u_fail) - keep) * glue_energy(&kp, fn, fs, mom, cfs_old, stretch)
+                                 : diss;
+        a->umax[k] = on ? u_max : u_old;
     }
     /* the contact springs in parallel, glued: they hold in tension and shear
      * too, and soften with the bond; in compression the contact presses */
-    const double cfs = b->cfs[k] + kp->kcs * vt * dt;
-    double f_normal = keep * fn + kp->kcn * (stretch > 0.0 ? keep * stretch : stretch);
+    const double cfs = cfs_old + kp.kcs * vt * dt;
+    double f_normal = keep * fn + kp.kcn * (stretch > 0.0 ? keep * stretch : stretch);
     if (DAMPING) {
         const double vn = dvx * nx + dvy * ny;
-        const double m_eff = 1.0 / (g->inv_m[i] + g->inv_m[j]);
-        const double fd = 2.0 * s->law.damp_ratio * sqrt(m_eff * kp->kcn) * vn;
+        const double fd = a->cdamp[k] * vn;
         f_normal += fd;
         if (ENERGY) { /* mean of the two kicks' forces over the drift (contact.h) */
-            b->diss[k] += 0.5 * (b->fdp[k] + fd) * vn * dt;
-            b->fdp[k] = fd;
+            const double fdp = a->fdp[k];
+            diss = diss + 0.5 * (fdp + fd) * vn * dt;
+            a->fdp[k] = on ? fd : fdp;
         }
     }
+    if (ENERGY) a->diss[k] = on ? diss : a->diss[k];
     const double f_shear = keep * (fs + cfs);
-    b->fn[k] = fn;
-    b->fs[k] = fs;
-    b->mom[k] = mom;
-    b->cfs[k] = cfs;
-    b->px[k] = f_normal * nx + f_shear * tx;
-    b->py[k] = f_normal * ny + f_shear * ty;
-    b->ti[k] = ai * f_shear + keep * mom;
-    b->tj[k] = aj * f_shear - keep * mom;
+    a->fn[k] = on ? fn : a->fn[k];
+    a->fs[k] = on ? fs : fs_old;
+    a->mom[k] = on ? mom : mom_old;
+    a->cfs[k] = on ? cfs : cfs_old;
+    a->px[k] = on ? f_normal * nx + f_shear * tx : 0.0;
+    a->py[k] = on ? f_normal * ny + f_shear * ty : 0.0;
+    a->ti[k] = on ? ai * f_shear + keep * mom : 0.0;
+    a->tj[k] = on ? aj * f_shear - keep * mom : 0.0;
+    return on ? fail : 0;
 }
 
 /* CHECK selects the range: the breakable bonds [n_stable, n) with failure
- * checks, or the unbreakable ones [0, n_stable) without. */
-static inline void bond_range(Sim *s, const int CHECK, const int DAMPING, const int ENERGY)
+ * checks, or the unbreakable ones [0, n_stable) without.  Each thread runs
+ * its static share (team.h) as one vector loop; SIMD = 0 is the scalar path
+ * (simd.h).  The count of failing bonds goes to the thread's cell. */
+SIMD_INLINE void bond_range(Sim *s, const int SIMD, const int CHECK, const int DAMPING, const int ENERGY)
 {
-    const int lo = CHECK ? s->b.n_stable : 0, hi = CHECK ? s->b.n : s->b.n_stable;
-#pragma omp for schedule(static)
-    for (int k = lo; k < hi; k++) bond_pair(s, k, CHECK, DAMPING, ENERGY);
+    Bonds *b = &s->b;
+    const Grains *g = &s->g;
+    int lo, hi, failing = 0;
+    team_share(CHECK ? b->n_stable : 0, CHECK ? b->n : b->n_stable, &lo, &hi);
+    KindTable kt;
+    kind_table(b, &kt);
+    const BondArrays a = {b->i, b->j, b->lane, g->x, g->y, g->vx, g->vy, g->om, b->L0, b->ri, b->rsum, b->cdamp,
+                          b->fn, b->fs, b->mom, b->cfs, b->umax, b->diss, b->fdp, b->px, b->py, b->ti, b->tj};
+    const double dt = s->dt;
+    if (SIMD) {
+#pragma omp simd reduction(+ : failing)
+        for (int k = lo; k < hi; k++) failing += bond_lane(&a, &kt, dt, k, CHECK, DAMPING, ENERGY);
+    } else {
+#pragma omp simd safelen(1) reduction(+ : failing)
+        for (int k = lo; k < hi; k++) failing += bond_lane(&a, &kt, dt, k, CHECK, DAMPING, ENERGY);
+    }
+    if (CHECK) team_put(CELL_FAILING, failing);
 }
 
-STAGE_VARIANTS3(bond_stage, bond_range)
+STAGE_VARIANTS3_SIMD(bond_stage, bond_range)
 
 static void bond_log(Bonds *b, const Grains *g, int k, double t)
 {
@@ -217,6 +315,7 @@ void bond_break(Sim *s, int k, int mode)
     if (!b->intact[k]) return;
     const double e_before = s->energy.on ? bonded_pair_energy(b, k) : 0.0;
     b->intact[k] = 0;
+    if (b->lane) b->lane[k] = -1;
     b->mode[k] = (uint8_t)mode;
     /* forces are evaluated in the state of time t + dt (step_once advances t after) */
     const double t_state = s->t + s->dt;
@@ -239,19 +338,26 @@ void bond_break(Sim *s, int k, int mode)
     bond_log(b, g, k, t_state);
 }
 
-/* Serial, in bond-id order (run by one thread of the team). */
+/* Serial, in bond-id order: the bonds the kernel found at their failure
+ * point (umax >= u_fail; an intact bond gets there only in the step that
+ * breaks it), with the mode from the same rim stresses. */
+void bond_apply_breaks_serial(Sim *s)
+{
+    Bonds *b = &s->b;
+    for (int k = b->n_stable; k < b->n; k++) {
+        const BondKindParams *kp = &b->kp[b->kind[k]];
+        if (!b->intact[k] || !(b->umax[k] >= kp->u_fail)) continue;
+        double us, ut;
+        bond_utilisation(kp, b->fn[k], b->fs[k], b->mom[k], &us, &ut);
+        bond_break(s, k, us >= ut ? (b->fn[k] > 0.0 ? BREAK_TENSION : BREAK_BENDING) : BREAK_SHEAR);
+    }
+}
+
+/* Run by one thread of the team. */
 void bond_apply_breaks(Sim *s)
 {
 #pragma omp single
-    {
-        Bonds *b = &s->b;
-        for (int k = b->n_stable; k < b->n; k++) {
-            if (!b->flag[k]) continue;
-            int mode = b->flag[k];
-            b->flag[k] = 0;
-            bond_break(s, k, mode);
-        }
-    }
+    bond_apply_breaks_serial(s);
 }
 
 typedef struct { const Sim *s; } BondCtx;

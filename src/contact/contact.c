@@ -7,48 +7,74 @@
  */
 #include "contact.h"
 
+#include "simd.h"
+#include "team.h"
 #include "variants.h"
 
-static inline void contact_pairs(Sim *s, const int FRICTION, const int DAMPING, const int ENERGY)
+/* The arrays one contact lane reads and writes. */
+typedef struct {
+    const int *restrict ci, *restrict cj;
+    const double *restrict x, *restrict y, *restrict vx, *restrict vy, *restrict om, *restrict r, *restrict inv_m;
+    double *restrict ft, *restrict diss, *restrict fdp;
+    double *restrict px, *restrict py, *restrict ti, *restrict tj;
+} ContactArrays;
+
+/* One potential contact: straight-line code with selects, so that the loop
+ * vectorises; an open pair (no overlap) computes the touching case too and
+ * keeps none of it.  Formulas and their order are those of the branch-wise
+ * version (git history), so the bits are the same. */
+SIMD_INLINE void contact_lane(const ContactArrays *a, const ContactLaw *law, double dt, int k, const int FRICTION,
+                              const int DAMPING, const int ENERGY)
+{
+    const int i = a->ci[k], j = a->cj[k];
+    const double dx = a->x[j] - a->x[i], dy = a->y[j] - a->y[i];
+    const double rs = a->r[i] + a->r[j];
+    const double L2 = dx * dx + dy * dy;
+    const int open = L2 >= rs * rs;
+    const double L = sqrt(L2), nx = dx / L, ny = dy / L, tx = -ny, ty = nx;
+    const double overlap = rs - L;
+    const double ai = a->r[i] - 0.5 * overlap, aj = a->r[j] - 0.5 * overlap;
+    const double dvx = a->vx[j] - a->vx[i], dvy = a->vy[j] - a->vy[i];
+    const double vn = dvx * nx + dvy * ny;
+    const double vt = dvx * tx + dvy * ty - a->om[j] * aj - a->om[i] * ai;
+    const double m_eff = 1.0 / (a->inv_m[i] + a->inv_m[j]);
+    const double ft_old = a->ft[k], diss_old = ENERGY ? a->diss[k] : 0.0, fdp_old = ENERGY ? a->fdp[k] : 0.0;
+    double ft = ft_old, diss = diss_old, fdp = fdp_old;
+    const double fn = contact_force(law, overlap, vn, vt, m_eff, dt, &ft, &diss, &fdp, FRICTION, DAMPING, ENERGY);
+    if (ENERGY) {
+        /* an opening pair releases its tangential spring energy */
+        a->diss[k] = open ? diss_old + 0.5 * ft_old * ft_old / law->ks : diss;
+        a->fdp[k] = open ? 0.0 : fdp;
+    }
+    a->ft[k] = open ? 0.0 : ft;
+    a->px[k] = open ? 0.0 : -fn * nx + ft * tx;
+    a->py[k] = open ? 0.0 : -fn * ny + ft * ty;
+    a->ti[k] = open ? 0.0 : ai * ft;
+    a->tj[k] = open ? 0.0 : aj * ft;
+}
+
+/* Each thread runs its static share (team.h) as one vector loop; SIMD = 0
+ * is the scalar path (simd.h).  No barrier at the end. */
+SIMD_INLINE void contact_pairs(Sim *s, const int SIMD, const int FRICTION, const int DAMPING, const int ENERGY)
 {
     const Grains *g = &s->g;
     Contacts *c = &s->c;
-    const ContactLaw *law = &s->law;
+    const ContactLaw law = s->law;
     const double dt = s->dt;
-#pragma omp for schedule(static)
-    for (int k = 0; k < c->n; k++) {
-        const int i = c->i[k], j = c->j[k];
-        const double dx = g->x[j] - g->x[i], dy = g->y[j] - g->y[i];
-        const double rs = g->r[i] + g->r[j];
-        const double L2 = dx * dx + dy * dy;
-        if (L2 >= rs * rs) {
-            /* the pair opened: its tangential spring energy is released */
-            if (ENERGY) {
-                c->diss[k] += 0.5 * c->ft[k] * c->ft[k] / law->ks;
-                c->fdp[k] = 0.0;
-            }
-            c->ft[k] = 0.0;
-            c->px[k] = c->py[k] = c->ti[k] = c->tj[k] = 0.0;
-            continue;
-        }
-        const double L = sqrt(L2), nx = dx / L, ny = dy / L, tx = -ny, ty = nx;
-        const double overlap = rs - L;
-        const double ai = g->r[i] - 0.5 * overlap, aj = g->r[j] - 0.5 * overlap;
-        const double dvx = g->vx[j] - g->vx[i], dvy = g->vy[j] - g->vy[i];
-        const double vn = dvx * nx + dvy * ny;
-        const double vt = dvx * tx + dvy * ty - g->om[j] * aj - g->om[i] * ai;
-        const double m_eff = 1.0 / (g->inv_m[i] + g->inv_m[j]);
-        const double fn = contact_force(law, overlap, vn, vt, m_eff, dt, &c->ft[k], ENERGY ? &c->diss[k] : NULL,
-                                        ENERGY ? &c->fdp[k] : NULL, FRICTION, DAMPING, ENERGY);
-        const double ft = c->ft[k];
-        c->px[k] = -fn * nx + ft * tx;
-        c->py[k] = -fn * ny + ft * ty;
-        c->ti[k] = ai * ft;
-        c->tj[k] = aj * ft;
+    const ContactArrays a = {c->i, c->j, g->x, g->y, g->vx, g->vy, g->om, g->r, g->inv_m,
+                             c->ft, c->diss, c->fdp, c->px, c->py, c->ti, c->tj};
+    int lo, hi;
+    team_share(0, c->n, &lo, &hi);
+    if (SIMD) {
+#pragma omp simd
+        for (int k = lo; k < hi; k++) contact_lane(&a, &law, dt, k, FRICTION, DAMPING, ENERGY);
+    } else {
+#pragma omp simd safelen(1)
+        for (int k = lo; k < hi; k++) contact_lane(&a, &law, dt, k, FRICTION, DAMPING, ENERGY);
     }
 }
 
-STAGE_VARIANTS3(contact_stage, contact_pairs)
+STAGE_VARIANTS3_SIMD(contact_stage, contact_pairs)
 
 typedef struct { const Sim *s; } EnergyCtx;
 

@@ -41,7 +41,7 @@ static inline double contact_damping_ratio(double e)
  * slip (f_trial - f)/k_s.  With this pairing the balance error is of second
  * order in dt; the first version, with c v_n^2 dt and the spring energy above
  * the cap, was of first order (1.4 % at dt_factor 0.5 on the default PST). */
-static inline double contact_force(const ContactLaw *law, double overlap, double vn, double vt,
+static inline __attribute__((always_inline)) double contact_force(const ContactLaw *law, double overlap, double vn, double vt,
                                    double m_eff, double dt, double *ft, double *diss, double *fd_prev,
                                    const int FRICTION, const int DAMPING, const int ENERGY)
 {
@@ -68,7 +68,9 @@ static inline double contact_force(const ContactLaw *law, double overlap, double
 }
 
 /* The grain-grain contact stage for the named effects (friction, damping,
- * energy accounting): one of eight compiled variants of one kernel. */
+ * energy accounting): one of eight compiled variants of one kernel, for the
+ * kernel path of this process (simd.h).  Each thread of the team computes
+ * its share of the pairs; no barrier at the end. */
 StageFn contact_stage(int friction, int damping, int energy);
 
 /* Elastic energy stored in the contact springs (J). */

@@ -18,6 +18,7 @@
 #include <stdint.h>
 
 #include "params.h"
+#include "team.h"
 
 #define G_ACCEL 9.81 /* m/s^2 */
 #ifndef M_SQRT2
@@ -81,7 +82,6 @@ typedef struct {
     uint8_t *kind;          /* enum BondKind */
     uint8_t *intact;        /* 1 while the bond holds */
     uint8_t *mode;          /* enum BreakMode once broken */
-    uint8_t *flag;          /* phase-1 break request (enum BreakMode), applied serially */
     uint8_t *handover;      /* broken bond whose contact history awaits the contact list */
     double *L0;             /* rest length (m) */
     double *fn, *fs, *mom;  /* bond history: normal (tension > 0, N), shear (N), moment (N m) */
@@ -91,6 +91,14 @@ typedef struct {
     double *diss;           /* energy accounting: dashpot dissipation of each bond (J) */
     double *fdp;            /* energy accounting: dashpot force of the last step (N) */
     double *px, *py, *ti, *tj; /* this step: force on i (N), torque on i and on j (N m) */
+    /* kernel constants of each bond (bonds_prepare, at every step_assemble):
+     * lane = kind while intact, -1 once broken (32-bit, so the vector loop
+     * runs at the width of its doubles); ri = r_i and rsum = r_i + r_j split
+     * the centre distance at the contact point; cdamp = 2 xi sqrt(m_eff k_n),
+     * the contact dashpot's coefficient */
+    int *lane;
+    double *ri, *rsum, *cdamp;
+    int cap_prep;           /* bonds the kernel constants have room for */
     Incidence inc;          /* per-grain incident bonds */
     BondKindParams kp[N_BOND_KINDS];
     int n_broken[N_BOND_KINDS]; /* broken bonds by kind */
@@ -144,6 +152,10 @@ typedef struct {
     double diss;            /* energy dissipated in the blade contacts (J) */
     double elastic;         /* energy in the blade contact springs now (J) */
     double *fdp;            /* per grain: dashpot force against the blade, last step (N) */
+    /* per grain: the blade's force and torque this step, for the gather
+     * (bhit = 1 where the blade touches; the gather clears it) */
+    double *bfx, *bfy, *btq;
+    uint8_t *bhit;
     /* idealised cut: WL bonds that cross the kerf, sorted by crossing x */
     int n_cut, next_cut;
     int *cut_bond;
@@ -184,13 +196,19 @@ typedef struct {
 typedef struct Sim Sim;
 typedef void (*StageFn)(Sim *s);
 
+/* The time step a scene needs (step_assemble, src/run/step.h): the kernel
+ * variants for the effects it names, and which optional parts it has. */
 typedef struct {
-    const char *name;
-    StageFn fn;
-    int timer;
-} Stage;
-
-#define MAX_STAGES 16
+    StageFn contacts;       /* contact kernel, NULL without contacts */
+    StageFn bonds_stable, bonds_breakable; /* bond kernels of the two ranges, NULL if a range is empty */
+    int neighbours;         /* potential-contact list kept (contacts named) */
+    int blade, cut;         /* the saw as a blade (forces) or a cut (bond removal) */
+    int rigs;               /* plates of the virtual laboratory */
+    int gravity;            /* gravity acts (effects.gravity) */
+    int damped;             /* local non-viscous damping (settling, or run.damping > 0) */
+    int settling;           /* gravity ramps up from ramp_t0 over ramp_time */
+    double ramp_t0, ramp_time;
+} StepPlan;
 
 struct Sim {
     Params p;
@@ -220,9 +238,8 @@ struct Sim {
     Rig rig[MAX_RIGS];
     int n_rigs;
     Energy energy;
-    /* the assembled step: stages named by the scene's effects */
-    Stage stage[MAX_STAGES];
-    int n_stages;
+    StepPlan plan;          /* the assembled step */
+    TeamPlan team;          /* team sizes tried and their cost per step (team.h) */
     double timer[N_TIMERS];
 };
 

@@ -4,32 +4,32 @@
 #include <math.h>
 
 #include "grains.h"
+#include "team.h"
 
-/* Sum of the pair results incident to grain q, in incidence order. */
+/* Sum of the pair results incident to grain q, in incidence order.  The
+ * side bit of an entry picks the sign and the torque: f - p is f + (-p) in
+ * IEEE arithmetic, so this is the branch-wise sum bit for bit, without its
+ * unpredictable branch. */
 static inline void gather_set(const Incidence *inc, const double *px, const double *py, const double *ti,
                               const double *tj, int q, double *fx, double *fy, double *tq)
 {
     for (int e = inc->off[q]; e < inc->off[q + 1]; e++) {
-        const int k = inc->ent[e] >> 1;
-        if (inc->ent[e] & 1) { /* grain is pair.j: reaction */
-            *fx -= px[k];
-            *fy -= py[k];
-            *tq += tj[k];
-        } else {
-            *fx += px[k];
-            *fy += py[k];
-            *tq += ti[k];
-        }
+        const int k = inc->ent[e] >> 1, side = inc->ent[e] & 1; /* side 1: the grain is pair.j, reaction */
+        const double sign = side ? -1.0 : 1.0;
+        *fx += sign * px[k];
+        *fy += sign * py[k];
+        *tq += side ? tj[k] : ti[k];
     }
 }
 
-static inline void gather(Sim *s, const int BONDS, const int CONTACTS)
+static void gather_range(Sim *s, const int BONDS, const int CONTACTS)
 {
     Grains *g = &s->g;
     const Bonds *b = &s->b;
     const Contacts *c = &s->c;
-#pragma omp for schedule(static)
-    for (int q = 0; q < g->n_mobile; q++) {
+    int lo, hi;
+    team_share(0, g->n_mobile, &lo, &hi);
+    for (int q = lo; q < hi; q++) {
         double fx = 0.0, fy = 0.0, tq = 0.0;
         if (BONDS) gather_set(&b->inc, b->px, b->py, b->ti, b->tj, q, &fx, &fy, &tq);
         if (CONTACTS) gather_set(&c->inc, c->px, c->py, c->ti, c->tj, q, &fx, &fy, &tq);
@@ -37,31 +37,11 @@ static inline void gather(Sim *s, const int BONDS, const int CONTACTS)
         g->fy[q] = fy;
         g->tq[q] = tq;
     }
+#pragma omp barrier
 }
 
-void gather_forces(Sim *s) { gather(s, 1, 1); }
-void gather_forces_bonds_only(Sim *s) { gather(s, 1, 0); }
-void gather_forces_contacts_only(Sim *s) { gather(s, 0, 1); }
-void gather_forces_none(Sim *s) { gather(s, 0, 0); }
-
-void integrate_kick_drift(Sim *s)
-{
-    Grains *g = &s->g;
-    const double h = 0.5 * s->dt, dt = s->dt;
-    const double gx = s->gx, gy = s->gy;
-#pragma omp for schedule(static)
-    for (int q = 0; q < g->n_mobile; q++) {
-        /* forces of the previous step are still in fx, fy, tq (gravity and
-         * damping were folded in by the last integrate_kick*) */
-        g->vx[q] += h * g->fx[q] * g->inv_m[q];
-        g->vy[q] += h * g->fy[q] * g->inv_m[q];
-        g->om[q] += h * g->tq[q] * g->inv_moi[q];
-        g->x[q] += dt * g->vx[q];
-        g->y[q] += dt * g->vy[q];
-        g->th[q] += dt * g->om[q];
-    }
-    (void)gx; (void)gy;
-}
+void gather_forces(Sim *s) { gather_range(s, s->b.inc.off != NULL, s->c.inc.off != NULL); }
+void gather_forces_bonds_only(Sim *s) { gather_range(s, 1, 0); }
 
 /* Local damping of one force component against the velocity it drives. */
 static inline double damp_local(double f, double v, double alpha)
@@ -69,35 +49,66 @@ static inline double damp_local(double f, double v, double alpha)
     return v > 0.0 ? f - alpha * fabs(f) : (v < 0.0 ? f + alpha * fabs(f) : f);
 }
 
-static inline void kick(Sim *s, const int GRAVITY, const int LOCAL_DAMPING)
+void integrate_pass(Sim *s, unsigned what)
 {
     Grains *g = &s->g;
-    const double h = 0.5 * s->dt, alpha = s->local_damping;
-#pragma omp for schedule(static)
-    for (int q = 0; q < g->n_mobile; q++) {
-        double fx = g->fx[q], fy = g->fy[q], tq = g->tq[q];
-        if (GRAVITY) {
-            fx += g->m[q] * s->gx;
-            fy += g->m[q] * s->gy;
+    const Bonds *b = &s->b;
+    const Contacts *c = &s->c;
+    const Saw *w = &s->saw;
+    const StepPlan *pl = &s->plan;
+    const int bonds = b->n > 0 && b->inc.off, contacts = pl->neighbours && c->inc.off;
+    const uint8_t *hit = pl->blade ? w->bhit : NULL;
+    const double h = 0.5 * s->dt, dt = s->dt, alpha = s->local_damping, gx = s->gx, gy = s->gy;
+    const int kicks = ((what & PASS_KICK2) != 0) + ((what & PASS_KICK1) != 0);
+    int lo, hi;
+    team_share(0, g->n_mobile, &lo, &hi);
+    double move2 = 0.0;
+    for (int q = lo; q < hi; q++) {
+        double fx, fy, tq;
+        if (what & PASS_GATHER) {
+            fx = fy = tq = 0.0;
+            if (bonds) gather_set(&b->inc, b->px, b->py, b->ti, b->tj, q, &fx, &fy, &tq);
+            if (contacts) gather_set(&c->inc, c->px, c->py, c->ti, c->tj, q, &fx, &fy, &tq);
+            if (hit && hit[q]) { /* the blade acts after the pairs, as it did as a stage of its own */
+                fx += w->bfx[q];
+                fy += w->bfy[q];
+                tq += w->btq[q];
+                w->bhit[q] = 0;
+            }
+            if (pl->gravity) {
+                fx += g->m[q] * gx;
+                fy += g->m[q] * gy;
+            }
+            if (pl->damped) {
+                fx = damp_local(fx, g->vx[q], alpha);
+                fy = damp_local(fy, g->vy[q], alpha);
+                tq = damp_local(tq, g->om[q], alpha);
+            }
+            g->fx[q] = fx; /* kept for a first half kick in a later pass */
+            g->fy[q] = fy;
+            g->tq[q] = tq;
+        } else {
+            fx = g->fx[q];
+            fy = g->fy[q];
+            tq = g->tq[q];
         }
-        if (LOCAL_DAMPING) {
-            fx = damp_local(fx, g->vx[q], alpha);
-            fy = damp_local(fy, g->vy[q], alpha);
-            tq = damp_local(tq, g->om[q], alpha);
+        for (int m = 0; m < kicks; m++) { /* the same kick twice: the end of a step and the start of the next */
+            g->vx[q] += h * fx * g->inv_m[q];
+            g->vy[q] += h * fy * g->inv_m[q];
+            g->om[q] += h * tq * g->inv_moi[q];
         }
-        g->fx[q] = fx; /* kept for the next first half kick */
-        g->fy[q] = fy;
-        g->tq[q] = tq;
-        g->vx[q] += h * fx * g->inv_m[q];
-        g->vy[q] += h * fy * g->inv_m[q];
-        g->om[q] += h * tq * g->inv_moi[q];
+        if (what & PASS_DRIFT) {
+            g->x[q] += dt * g->vx[q];
+            g->y[q] += dt * g->vy[q];
+            g->th[q] += dt * g->om[q];
+        }
+        if (what & PASS_MEASURE) {
+            const double dx = g->x[q] - g->x_build[q], dy = g->y[q] - g->y_build[q], d2 = dx * dx + dy * dy;
+            move2 = d2 > move2 ? d2 : move2;
+        }
     }
+    if (what & PASS_MEASURE) team_put(CELL_MAX_MOVE2, move2);
 }
-
-void integrate_kick(Sim *s) { kick(s, 0, 0); }
-void integrate_kick_gravity(Sim *s) { kick(s, 1, 0); }
-void integrate_kick_gravity_damped(Sim *s) { kick(s, 1, 1); }
-void integrate_kick_damped(Sim *s) { kick(s, 0, 1); }
 
 static double ke_term(const void *ctx, int q)
 {

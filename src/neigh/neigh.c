@@ -245,6 +245,12 @@ void neigh_rebuild(Sim *s)
     }
 }
 
+int neigh_rebuild_due(const Sim *s, int need_rebuild, double max_move2)
+{
+    const double half = 0.5 * s->skin;
+    return need_rebuild || max_move2 > half * half;
+}
+
 void neigh_update(Sim *s)
 {
     const Grains *g = &s->g;
@@ -257,11 +263,10 @@ void neigh_update(Sim *s)
         double d2 = dx * dx + dy * dy;
         if (d2 > max2_shared) max2_shared = d2;
     }
-    const double half = 0.5 * s->skin;
     /* one decision for the team, taken before any thread moves on: a later
      * stage (the saw's cut) may set need_rebuild while others still read it */
 #pragma omp single
-    rebuild_shared = s->need_rebuild || max2_shared > half * half;
+    rebuild_shared = neigh_rebuild_due(s, s->need_rebuild, max2_shared);
     if (rebuild_shared) neigh_rebuild(s);
 }
 

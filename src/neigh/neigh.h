@@ -24,7 +24,11 @@ void contacts_free(Contacts *c);
 void contacts_reserve(Contacts *c, int n_pairs, int n_grains);
 /* Rebuild the potential-contact list (cells binned first). */
 void neigh_rebuild(Sim *s);
-/* Stage: rebuild if needed (displacement > skin/2 or a bond broke). */
+/* A rebuild is due: a bond broke (need_rebuild) or some grain moved more
+ * than skin/2 (max_move2: the largest squared displacement since the last build). */
+int neigh_rebuild_due(const Sim *s, int need_rebuild, double max_move2);
+/* Measure the displacements and rebuild if due (the step loop measures
+ * them in its drift pass instead, src/run/step.c). */
 void neigh_update(Sim *s);
 /* Brute-force list of the same pairs, for tests: returns count, fills pairs (2 ints each). */
 int neigh_brute_force(const Sim *s, int *pairs, int cap);

@@ -131,11 +131,16 @@ static const CkTable BREAK_T = CK_TABLE(BreakEvent, BREAK_F);
 static const CkField BONDS_F[] = {
     CK_SAME(Bonds, n), CK_SAME(Bonds, n_stable),
     CK_ARR(Bonds, i, n_bonds), CK_ARR(Bonds, j, n_bonds), CK_ARR(Bonds, kind, n_bonds),
-    CK_ARR(Bonds, intact, n_bonds), CK_ARR(Bonds, mode, n_bonds), CK_ARR(Bonds, flag, n_bonds),
+    CK_ARR(Bonds, intact, n_bonds), CK_ARR(Bonds, mode, n_bonds),
     CK_ARR(Bonds, handover, n_bonds), CK_ARR(Bonds, L0, n_bonds), CK_ARR(Bonds, fn, n_bonds),
     CK_ARR(Bonds, fs, n_bonds), CK_ARR(Bonds, mom, n_bonds), CK_ARR(Bonds, cfs, n_bonds), CK_ARR(Bonds, umax, n_bonds),
     CK_ARR(Bonds, t_break, n_bonds), CK_ARR(Bonds, diss, n_bonds), CK_ARR(Bonds, fdp, n_bonds),
     CK_ARR(Bonds, px, n_bonds), CK_ARR(Bonds, py, n_bonds), CK_ARR(Bonds, ti, n_bonds), CK_ARR(Bonds, tj, n_bonds),
+    CK_NOT(Bonds, lane, "bonds_prepare (step_assemble), from intact and kind"),
+    CK_NOT(Bonds, ri, "bonds_prepare (step_assemble), from the radii"),
+    CK_NOT(Bonds, rsum, "bonds_prepare (step_assemble), from the radii"),
+    CK_NOT(Bonds, cdamp, "bonds_prepare (step_assemble), from the masses and the contact law"),
+    CK_NOT(Bonds, cap_prep, "bonds_prepare: this process's allocation"),
     CK_NOT(Bonds, inc, "bonds_finalize at the scene build (the bond topology never changes)"),
     CK_VAL(Bonds, kp), CK_VAL(Bonds, n_broken), CK_VAL(Bonds, n_log), CK_CALL(reserve_breaks),
     CK_ARRS(Bonds, log, n_breaks, BREAK_T), CK_NOT(Bonds, cap_log, "reserve_breaks: this process's allocation"),
@@ -163,6 +168,8 @@ static const CkField SAW_F[] = {
     CK_SAME(Saw, mode), CK_VAL(Saw, x_tip), CK_VAL(Saw, x_stop), CK_VAL(Saw, speed), CK_VAL(Saw, y_lo),
     CK_VAL(Saw, y_hi), CK_VAL(Saw, length), CK_ARR(Saw, ft, n_blade), CK_VAL(Saw, fx_total),
     CK_VAL(Saw, fx_grains), CK_VAL(Saw, work), CK_VAL(Saw, diss), CK_VAL(Saw, elastic), CK_ARR(Saw, fdp, n_blade),
+    CK_NOT(Saw, bfx, "the blade's force of one step, used in that step"), CK_NOT(Saw, bfy, "likewise"),
+    CK_NOT(Saw, btq, "likewise"), CK_NOT(Saw, bhit, "likewise (cleared by the gather)"),
     CK_SAME(Saw, n_cut), CK_VAL(Saw, next_cut), CK_ARR(Saw, cut_bond, n_cuts), CK_ARR(Saw, cut_x, n_cuts),
 };
 static const CkTable SAW_T = CK_TABLE(Saw, SAW_F);
@@ -179,8 +186,9 @@ static const CkField SIM_F[] = {
     CK_VAL(Sim, porosity_wl), CK_VAL(Sim, wl_pitch), CK_VAL(Sim, wl_x0), CK_VAL(Sim, wl_n_forms),
     CK_NOT(Sim, lattice, "the scene builder"),
     CK_NOT(Sim, rig, "the virtual laboratory (a PST has no rigs)"), CK_NOT(Sim, n_rigs, "the virtual laboratory"),
-    CK_VAL(Sim, energy), CK_NOT(Sim, stage, "step_assemble (function pointers of this process)"),
-    CK_NOT(Sim, n_stages, "step_assemble"), CK_VAL(Sim, timer),
+    CK_VAL(Sim, energy), CK_NOT(Sim, plan, "step_assemble (function pointers of this process)"),
+    CK_NOT(Sim, team, "measured by this process as it runs"),
+    CK_VAL(Sim, timer),
 };
 static const CkTable SIM_T = CK_TABLE(Sim, SIM_F);
 

@@ -30,6 +30,15 @@ static int trial_after_step(Sim *s, void *ctx)
     return front > h->cut + h->lead || front >= h->L - 1e-9;
 }
 
+/* The answer changes only with the analysis samples, after which
+ * trial_after_step runs anyway. */
+static int trial_due(const Sim *s, void *ctx)
+{
+    (void)s;
+    (void)ctx;
+    return 0;
+}
+
 int critical_trial(const Params *p, double cut, double *front, double *ac_inrun)
 {
     static Sim s;
@@ -49,7 +58,7 @@ int critical_trial(const Params *p, double cut, double *front, double *ac_inrun)
     static Insitu ana;
     insitu_init(&ana, &s);
     TrialHook h = {&ana, cut, 3.0 * p->analysis_onset_gap, s.column_length};
-    RunHooks hooks = {NULL, trial_after_step, &h};
+    RunHooks hooks = {NULL, trial_after_step, &h, trial_due};
     const double t_saw = (cut - p->saw_start_x) / p->saw_speed;
     run_until(&s, t_saw + s.column_length / CRIT_SPEED_MIN + 0.05, &ana, &hooks);
     *front = ana.ser.front_last;

@@ -33,12 +33,10 @@
 
 volatile int run_interrupted = 0;
 
-/* Below this many mobile grains a step is ~30 us and its ten barriers cost a
- * good part of what a second thread saves (default PST, idle machine: 2.75 s
- * on 1 thread, 2.2 s on 2); on a busy machine 2 threads there took 109 s
- * against 2.8 s, so small scenes run on one thread. */
-#define RUN_PARALLEL_MIN_GRAINS 4000
-
+/* Below this many mobile grains a second thread is not even tried: the team
+ * plan (team.h) would find it slower, after a trial that costs more than the
+ * run itself in the tests' tiny scenes. */
+#define RUN_PARALLEL_MIN_GRAINS 256
 
 int run_team_size(const Sim *s)
 {
@@ -48,20 +46,6 @@ int run_team_size(const Sim *s)
     (void)s;
     return 1;
 #endif
-}
-
-/* A second thread only helps when a core is free for it. */
-static void warn_if_busy(int threads)
-{
-    FILE *f = fopen("/proc/loadavg", "r");
-    double load = 0.0;
-    if (!f) return;
-    int ok = fscanf(f, "%lf", &load) == 1;
-    fclose(f);
-    const long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    if (ok && threads > 1 && load > (double)(cores - threads) + 1.0)
-        fprintf(stderr, "pst: warning: load average %.1f on %ld cores: %d threads may run far slower than 1 "
-                        "(barriers wait for descheduled threads); consider --threads 1\n", load, cores, threads);
 }
 
 int run_prepare(Sim *s, TimestepReport *tr, char *err, size_t errlen)
@@ -89,47 +73,26 @@ int run_prepare(Sim *s, TimestepReport *tr, char *err, size_t errlen)
     s->dt_crit = tr->dt_crit;
     s->dt = p->run_dt_factor * tr->dt_crit;
     s->threads = run_team_size(s);
-    warn_if_busy(s->threads);
     return 0;
 }
 
-/* Settling stage: gravity rises linearly over the first SETTLE_RAMP of the
+/* Settling: gravity rises linearly over the first SETTLE_RAMP of the
  * settling time, then holds; a load applied at once would overshoot its
  * static value by up to 2x and could break the weak layer before the saw. */
 #define SETTLE_RAMP 0.6
-static double settle_t0;
-
-static void gravity_ramp(Sim *s)
-{
-#pragma omp single
-    {
-        const double ramp = SETTLE_RAMP * s->p.run_settle_time;
-        const double f = ramp > 0.0 ? fmin(1.0, (s->t + s->dt - settle_t0) / ramp) : 1.0;
-        s->gx = f * s->gx_full;
-        s->gy = f * s->gy_full;
-    }
-}
 
 void run_settle(Sim *s)
 {
     const long n = (long)ceil(s->p.run_settle_time / s->dt);
     s->local_damping = s->p.run_settle_damping;
     s->t = -(double)n * s->dt;
-    settle_t0 = s->t;
     step_assemble(s, 1);
     if (n > 0) {
-        step_prepend(s, "gravity_ramp", gravity_ramp, T_INTEGRATE); /* before any force */
+        step_set_ramp(s, s->t, SETTLE_RAMP * s->p.run_settle_time); /* before any force */
         s->gx = s->gy = 0.0;
     }
     step_prime(s);
-    int stop = 0;
-#pragma omp parallel shared(stop)
-    for (long k = 0;; k++) {
-#pragma omp single
-        stop = k >= n || run_interrupted; /* one decision for the whole team */
-        if (stop) break;
-        step_once(s);
-    }
+    step_run(s, INFINITY, n, NULL, &run_interrupted);
     Grains *g = &s->g;
     for (int q = 0; q < g->n_mobile; q++) g->vx[q] = g->vy[q] = g->om[q] = 0.0;
     grains_set_reference(g);
@@ -184,10 +147,11 @@ static void write_outputs_due(Sim *s, RunStreams *st, const char *dir)
     }
 }
 
-static int snapshot_due(const Sim *s, const RunStreams *st)
+/* A snapshot falls on the step that ends at t. */
+static int snapshot_due(const Sim *s, const RunStreams *st, double t)
 {
     const TimeList *sn = &s->p.output_snapshot_times;
-    return st->next_snap < sn->n && s->t + 0.5 * s->dt >= sn->t[st->next_snap];
+    return st->next_snap < sn->n && t + 0.5 * s->dt >= sn->t[st->next_snap];
 }
 
 /* The analyses' results: summary.json's "analysis" object. */
@@ -246,24 +210,37 @@ static void draw_plots(const Sim *s, const RunStreams *st, const char *dir)
     }
 }
 
+/* The step loop's observer for run_until: the analyses at their interval
+ * and when the hooks ask, then after_step. */
+typedef struct {
+    Insitu *ana;
+    const RunHooks *h;
+} UntilCtx;
+
+static int until_due(const Sim *s, void *ctx)
+{
+    const UntilCtx *u = ctx;
+    const RunHooks *h = u->h;
+    int due = 0;
+    if (u->ana && u->ana->any && ((s->step + 1) % u->ana->interval == 0 || (h->sample_now && h->sample_now(s, h->ctx))))
+        due |= OBSERVE_SAMPLE;
+    if (!h->due || h->due(s, h->ctx)) due |= OBSERVE_SERIAL;
+    return due;
+}
+
+static void until_sample(Sim *s, void *ctx) { insitu_sample(((UntilCtx *)ctx)->ana, s); }
+
+static int until_serial(Sim *s, void *ctx)
+{
+    const RunHooks *h = ((UntilCtx *)ctx)->h;
+    return h->after_step ? h->after_step(s, h->ctx) : 0;
+}
+
 void run_until(Sim *s, double t_end, Insitu *ana, const RunHooks *h)
 {
-    int stop = 0, hook_stop = 0;
-    /* one parallel region around the whole loop (STYLE 10): no fork/join per
-     * stage; small scenes run on one thread (RUN_PARALLEL_MIN_GRAINS) */
-#pragma omp parallel shared(stop, hook_stop) if (s->g.n_mobile >= RUN_PARALLEL_MIN_GRAINS)
-    for (;;) {
-#pragma omp single
-        stop = !(s->t < t_end - 0.5 * s->dt) || run_interrupted || hook_stop;
-        if (stop) break;
-        step_once(s);
-        /* analyses at their interval and when the hook asks (all threads
-         * decide alike: step, t and the hook's state are shared and settled) */
-        if (ana && ana->any && (s->step % ana->interval == 0 || (h->sample_now && h->sample_now(s, h->ctx))))
-            insitu_sample(ana, s);
-#pragma omp single
-        hook_stop = h->after_step ? h->after_step(s, h->ctx) : 0;
-    }
+    UntilCtx u = {ana, h};
+    const StepObserver obs = {until_due, until_sample, until_serial, &u};
+    step_run(s, t_end, -1, &obs, &run_interrupted);
 }
 
 /* The PST run's hooks: outputs, snapshots, checkpoints, progress. */
@@ -276,7 +253,18 @@ typedef struct {
     int checkpoint_failed;
 } PstHook;
 
-static int pst_sample_now(const Sim *s, void *ctx) { return snapshot_due(s, ((PstHook *)ctx)->st); }
+static int pst_sample_now(const Sim *s, void *ctx) { return snapshot_due(s, ((PstHook *)ctx)->st, s->t + s->dt); }
+
+/* Whether pst_after_step writes anything after the step that ends at
+ * s->t + s->dt (the conditions of write_outputs_due and of the checkpoint).
+ * The progress bar is drawn at the steps that write. */
+static int pst_due(const Sim *s, void *ctx)
+{
+    RunStreams *st = ((PstHook *)ctx)->st;
+    const double t = s->t + s->dt, eps = 0.5 * s->dt;
+    return t + eps >= st->next_out || t + eps >= vtk_schedule_next(&st->vtk, &s->p, eps, 0) || snapshot_due(s, st, t)
+           || (st->checkpoint_every > 0.0 && t + eps >= st->next_checkpoint);
+}
 
 static int pst_after_step(Sim *s, void *ctx)
 {
@@ -319,7 +307,7 @@ static int run_to_end(Sim *s, const TimestepReport *tr, const RunOptions *opt, R
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     PstHook hk = {st, dir, opt, wall_clock(), 0.0, t_end, wall_clock(), 0};
-    RunHooks hooks = {pst_sample_now, pst_after_step, &hk};
+    RunHooks hooks = {pst_sample_now, pst_after_step, &hk, pst_due};
     run_until(s, t_end, &st->ana, &hooks);
     if (opt->progress) progress_bar(s, t_end, hk.wall0, 1);
     const double wall = st->wall_before + wall_clock() - hk.seg0;

@@ -48,7 +48,8 @@ void run_streams_free(RunStreams *st);
 /* Build the scene and compute the time step; returns 0 or writes a message
  * to err and returns nonzero (bad input: nothing is written). */
 int run_prepare(Sim *s, TimestepReport *tr, char *err, size_t errlen);
-/* Threads the run loop will use: all for large scenes, 1 for small ones. */
+/* Most threads the run loop will use: all, but 1 for tiny scenes; the loop
+ * runs 1 or this many, whichever is faster as it goes (team.h). */
 int run_team_size(const Sim *s);
 /* Settle the scene under gravity (t goes from -settle_time to 0). */
 void run_settle(Sim *s);
@@ -58,14 +59,20 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt);
  * and st); opt->checkpoint_every > 0 replaces the saved interval. */
 int run_resume(Sim *s, const TimestepReport *tr, const RunOptions *opt, RunStreams *st);
 
-/* Hooks of run_until: sample_now (read-only, evaluated by every thread on
- * shared state, so all decide alike) asks for an analysis sample at this
- * step; after_step runs in one thread after each step and returns 1 to stop. */
+/* Hooks of run_until.  sample_now and due are read-only and evaluated by
+ * every thread before a step ends, on shared state, so that all decide
+ * alike: s->t and s->step are the step's start, the step ends at s->t +
+ * s->dt.  sample_now asks for an analysis sample of the step's end state
+ * (besides every analysis.interval steps); due says whether after_step has
+ * anything to do after it (NULL: after every step).  after_step runs in one
+ * thread after the steps it is due for, after every step that breaks a bond,
+ * after every analysis sample and after the last step; returns 1 to stop. */
 struct Insitu;
 typedef struct {
     int (*sample_now)(const Sim *s, void *ctx);
     int (*after_step)(Sim *s, void *ctx);
     void *ctx;
+    int (*due)(const Sim *s, void *ctx);
 } RunHooks;
 
 /* Step from the current time to t_end inside one parallel region, sampling

@@ -1,6 +1,21 @@
-/* step.c -- stage list of one time step.  See step.h. */
+/* step.c -- the phases of one time step, the loop of steps and its team.  See step.h.
+ *
+ * Sharing rules that make the barriers of step.h sufficient:
+ *  - A thread's share of the grains is the same in every pass (team_share),
+ *    so D of a step and A of the next need no barrier between them.
+ *  - Anything the whole team decides on is either computed by every thread
+ *    from state nobody writes at that moment (the plan, s->t and s->step
+ *    during C, the observer's due()), or combined from per-thread cells after
+ *    a barrier (failing bonds, largest displacement, the primary thread's
+ *    stop request): no thread can take a different branch.
+ *  - Shared scalars are written by the primary thread only where no other
+ *    thread reads them: s->gx/gy (gravity ramp) in C, read in D; s->t and
+ *    s->step at the end of a fused D+A pass, read after barrier 1.  Between
+ *    barrier 2 and barrier 1 threads use a private copy of the time (tl).
+ */
 #include "step.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -13,93 +28,298 @@
 #include "neigh.h"
 #include "rig.h"
 #include "saw.h"
-
-void step_add(Sim *s, const char *name, StageFn fn, int timer)
-{
-    DEM_CHECK(s->n_stages < MAX_STAGES, "too many stages");
-    s->stage[s->n_stages++] = (Stage){name, fn, timer};
-}
-
-void step_prepend(Sim *s, const char *name, StageFn fn, int timer)
-{
-    DEM_CHECK(s->n_stages < MAX_STAGES, "too many stages");
-    memmove(s->stage + 1, s->stage, (size_t)s->n_stages * sizeof(Stage));
-    s->stage[0] = (Stage){name, fn, timer};
-    s->n_stages++;
-}
-
-static StageFn pick_gather(int bonds, int contacts)
-{
-    if (bonds) return contacts ? gather_forces : gather_forces_bonds_only;
-    return contacts ? gather_forces_contacts_only : gather_forces_none;
-}
-
-static StageFn pick_kick(int gravity, int settling)
-{
-    if (gravity) return settling ? integrate_kick_gravity_damped : integrate_kick_gravity;
-    return settling ? integrate_kick_damped : integrate_kick;
-}
+#include "team.h"
 
 void step_assemble(Sim *s, int settling)
 {
     const Params *p = &s->p;
-    const int contacts = p->effects_contacts, bonds = s->b.n > 0;
-    const int saw = p->effects_saw && !settling, damp = p->effects_damping;
-    s->n_stages = 0;
-    if (s->n_rigs > 0) step_add(s, "rig", rig_move, T_SAW);
-    if (contacts) step_add(s, "neighbours", neigh_update, T_NEIGH);
-    if (saw && s->saw.mode == SAW_CUT) step_add(s, "saw_cut", saw_cut, T_SAW);
-    const int energy = s->energy.on && !settling;
-    if (contacts) step_add(s, "contacts", contact_stage(p->effects_friction, damp, energy), T_CONTACT);
-    if (s->b.n_stable > 0) step_add(s, "bonds", bond_stage(0, damp, energy), T_BOND);
-    if (s->b.n_stable < s->b.n) step_add(s, "bonds_breakable", bond_stage(1, damp, energy), T_BOND);
-    step_add(s, "gather", pick_gather(bonds, contacts), T_GATHER);
-    if (saw && s->saw.mode == SAW_BLADE)
-        step_add(s, "saw_blade", p->effects_friction ? saw_blade : saw_blade_frictionless, T_SAW);
-    step_add(s, "kick", pick_kick(p->effects_gravity, settling || s->local_damping > 0.0), T_INTEGRATE);
-    if (s->b.n_stable < s->b.n) step_add(s, "breaks", bond_apply_breaks, T_BREAK);
+    StepPlan *pl = &s->plan;
+    const int damp = p->effects_damping, energy = s->energy.on && !settling;
+    const int saw = p->effects_saw && !settling;
+    memset(pl, 0, sizeof *pl);
+    bonds_prepare(&s->b, &s->g, &s->law);
+    pl->neighbours = p->effects_contacts;
+    pl->contacts = p->effects_contacts ? contact_stage(p->effects_friction, damp, energy) : NULL;
+    pl->bonds_stable = s->b.n_stable > 0 ? bond_stage(0, damp, energy) : NULL;
+    pl->bonds_breakable = s->b.n_stable < s->b.n ? bond_stage(1, damp, energy) : NULL;
+    pl->blade = saw && s->saw.mode == SAW_BLADE;
+    pl->cut = saw && s->saw.mode == SAW_CUT;
+    pl->rigs = s->n_rigs > 0;
+    pl->gravity = p->effects_gravity;
+    pl->damped = settling || s->local_damping > 0.0;
 }
 
-/* Every thread of the team runs every stage; stages share out their loops
- * (orphaned `omp for`, implicit barrier at the end) and run serial parts in
- * `omp single`.  Timers are kept by the primary thread. */
-static void run_stages(Sim *s)
+void step_set_ramp(Sim *s, double t0, double ramp)
 {
-    for (int k = 0; k < s->n_stages; k++) {
-        double t0 = wall_clock();
-        s->stage[k].fn(s);
-#pragma omp master
-        s->timer[s->stage[k].timer] += wall_clock() - t0;
+    s->plan.settling = 1;
+    s->plan.ramp_t0 = t0;
+    s->plan.ramp_time = ramp;
+}
+
+void step_describe(const Sim *s, char *buf, size_t len)
+{
+    const StepPlan *pl = &s->plan;
+    const char *part[] = {pl->rigs ? "rig" : NULL, pl->settling ? "gravity_ramp" : NULL,
+                          pl->neighbours ? "neighbours" : NULL, pl->cut ? "saw_cut" : NULL,
+                          pl->blade ? "saw_blade" : NULL, pl->contacts ? "contacts" : NULL,
+                          pl->bonds_stable ? "bonds" : NULL, pl->bonds_breakable ? "bonds_breakable" : NULL,
+                          "gather+kick+drift", pl->bonds_breakable ? "breaks" : NULL};
+    size_t used = 0;
+    buf[0] = '\0';
+    for (size_t k = 0; k < sizeof part / sizeof part[0] && used < len; k++)
+        if (part[k]) used += (size_t)snprintf(buf + used, len - used, "%s%s", used ? "," : "", part[k]);
+}
+
+/* ---- the phases ------------------------------------------------------------------ */
+
+#ifdef _OPENMP
+#define ON_PRIMARY (omp_get_thread_num() == 0)
+#else
+#define ON_PRIMARY 1
+#endif
+
+/* Decisions each thread takes privately before barrier 1, from state that
+ * nobody writes between the last barrier and barrier 1. */
+typedef struct {
+    int need_rebuild;       /* a bond broke with contact history to hand over */
+    int cut_due;            /* the saw cut reaches a bond in this step */
+    double t;               /* time at the start of this step */
+    double clock;           /* primary thread: wall clock at the last timer mark */
+} Private;
+
+static void timer_mark(Sim *s, Private *pv, int timer)
+{
+    if (!ON_PRIMARY) return;
+    const double now = wall_clock();
+    s->timer[timer] += now - pv->clock;
+    pv->clock = now;
+}
+
+/* End of A (each thread): what the step needs to know before barrier 1.  The
+ * primary thread also moves the plates, whose grains no pass touches. */
+static void close_positions(Sim *s, Private *pv)
+{
+    const StepPlan *pl = &s->plan;
+    pv->need_rebuild = s->need_rebuild;
+    pv->cut_due = pl->cut && saw_cut_due(s, pv->t);
+    if (pl->rigs && ON_PRIMARY) {
+        rig_move(s);
+        /* the plates' displacement counts for the neighbour list too */
+        const Grains *g = &s->g;
+        double move2 = team_get0(CELL_MAX_MOVE2);
+        for (int k = 0; k < s->n_rigs; k++)
+            for (int m = 0; m < s->rig[k].n; m++) {
+                const int q = s->rig[k].grain[m];
+                const double dx = g->x[q] - g->x_build[q], dy = g->y[q] - g->y_build[q], d2 = dx * dx + dy * dy;
+                move2 = d2 > move2 ? d2 : move2;
+            }
+        team_put(CELL_MAX_MOVE2, move2);
     }
 }
 
-void step_prime(Sim *s)
+/* After barrier 1: the neighbour list and the saw cut, before any pair force. */
+static void before_forces(Sim *s, Private *pv)
 {
-    double dt = s->dt;
-    s->dt = 0.0; /* no history increments, no velocity change: forces only */
-    run_stages(s);
-    s->dt = dt;
+    const StepPlan *pl = &s->plan;
+    if (pl->neighbours) {
+        if (neigh_rebuild_due(s, pv->need_rebuild, team_max(CELL_MAX_MOVE2))) neigh_rebuild(s);
+        timer_mark(s, pv, T_NEIGH);
+    }
+    if (pv->cut_due) {
+#pragma omp single
+        saw_cut(s);
+        timer_mark(s, pv, T_SAW);
+    } else if (pl->cut && ON_PRIMARY) {
+        s->saw.x_tip = saw_tip(s, pv->t + s->dt); /* read only after the step */
+    }
 }
 
-/* Call from every thread of a parallel region (or serially). */
-void step_once(Sim *s)
+/* C: the serial parts on the primary thread, then every thread's share of
+ * the pair kernels.  No barrier at the end (the caller has it). */
+static void pair_forces(Sim *s, Private *pv)
 {
-    double t0 = wall_clock();
-    integrate_kick_drift(s);
-#pragma omp master
-    s->timer[T_INTEGRATE] += wall_clock() - t0;
-    run_stages(s);
-#pragma omp single
-    {
+    const StepPlan *pl = &s->plan;
+    if (ON_PRIMARY) {
+        if (pl->settling) { /* gravity in force at t + dt; read in D only */
+            const double ramp = pl->ramp_time;
+            const double f = ramp > 0.0 ? fmin(1.0, (s->t + s->dt - pl->ramp_t0) / ramp) : 1.0;
+            s->gx = f * s->gx_full;
+            s->gy = f * s->gy_full;
+        }
+        if (pl->blade) {
+            saw_blade(s);
+            timer_mark(s, pv, T_SAW);
+        }
+    }
+    if (pl->contacts) {
+        pl->contacts(s);
+        timer_mark(s, pv, T_CONTACT);
+    }
+    if (pl->bonds_stable) pl->bonds_stable(s);
+    if (pl->bonds_breakable) pl->bonds_breakable(s);
+    timer_mark(s, pv, T_BOND);
+}
+
+/* S: the serial end of a step (one thread): breaks, then the clock. */
+static void close_step(Sim *s, int failing, int advance)
+{
+    if (failing) {
+        bond_apply_breaks_serial(s);
+    }
+    if (advance) {
         s->step++;
         s->t += s->dt;
     }
 }
 
-void step_describe(const Sim *s, char *buf, size_t len)
+static void private_init(Sim *s, Private *pv)
 {
-    size_t used = 0;
-    buf[0] = '\0';
-    for (int k = 0; k < s->n_stages && used < len; k++)
-        used += (size_t)snprintf(buf + used, len - used, "%s%s", k ? "," : "", s->stage[k].name);
+    pv->t = s->t;
+    pv->clock = wall_clock();
+    (void)s;
+}
+
+/* After barrier 2: bonds at their failure point, over the team. */
+static int failing_bonds(const Sim *s) { return s->plan.bonds_breakable ? team_sum(CELL_FAILING) > 0.0 : 0; }
+
+void step_prime(Sim *s)
+{
+    double dt = s->dt;
+    s->dt = 0.0; /* no history increments, no velocity change: forces only */
+    Private pv;
+    private_init(s, &pv);
+    integrate_pass(s, PASS_MEASURE);
+    close_positions(s, &pv);
+#pragma omp barrier
+    before_forces(s, &pv);
+    pair_forces(s, &pv);
+#pragma omp barrier
+    const int failing = failing_bonds(s);
+    integrate_pass(s, PASS_GATHER | PASS_KICK2);
+    timer_mark(s, &pv, T_GATHER);
+#pragma omp barrier
+#pragma omp single
+    close_step(s, failing, 0);
+    s->dt = dt;
+}
+
+void step_once(Sim *s)
+{
+    Private pv;
+    private_init(s, &pv);
+    integrate_pass(s, PASS_KICK1 | PASS_DRIFT | PASS_MEASURE);
+    close_positions(s, &pv);
+    timer_mark(s, &pv, T_INTEGRATE);
+#pragma omp barrier
+    before_forces(s, &pv);
+    pair_forces(s, &pv);
+#pragma omp barrier
+    const int failing = failing_bonds(s);
+    integrate_pass(s, PASS_GATHER | PASS_KICK2);
+    timer_mark(s, &pv, T_GATHER);
+#pragma omp barrier
+#pragma omp single
+    close_step(s, failing, 1);
+    timer_mark(s, &pv, T_BREAK);
+}
+
+/* ---- the loop ----------------------------------------------------------------- */
+
+typedef struct {
+    double t_end;
+    long max_steps;         /* steps of this segment */
+    const StepObserver *obs;
+    volatile int *interrupt;
+    int stopped;            /* shared: the observer or the interrupt stopped the run */
+} Segment;
+
+/* One segment: every thread of the team runs this; returns the steps done. */
+static long segment_steps(Sim *s, Segment *sg)
+{
+    const StepObserver *obs = sg->obs;
+    Private pv;
+    private_init(s, &pv);
+    long k = 0;
+    int opened = 0; /* the last pass already did this step's A */
+    for (;;) {
+        if (!opened) {
+            integrate_pass(s, PASS_KICK1 | PASS_DRIFT | PASS_MEASURE);
+            close_positions(s, &pv);
+            timer_mark(s, &pv, T_INTEGRATE);
+        }
+#pragma omp barrier
+        before_forces(s, &pv);
+        /* what the end of this step needs, decided on settled state: every
+         * thread the same (step.h) */
+        const double t_next = pv.t + s->dt;
+        const int last = k + 1 >= sg->max_steps || !(t_next < sg->t_end - 0.5 * s->dt);
+        const int due = obs ? (obs->due ? obs->due(s, obs->ctx) : OBSERVE_SAMPLE | OBSERVE_SERIAL) : 0;
+        if (ON_PRIMARY) team_put(CELL_STOP, sg->interrupt && *sg->interrupt);
+        pair_forces(s, &pv);
+#pragma omp barrier
+        const int failing = failing_bonds(s), stop = last || team_get0(CELL_STOP) != 0.0;
+        k++;
+        if (!failing && !stop && !due) {
+            /* nobody looks at the end of this step: close it and open the next in one pass */
+            integrate_pass(s, PASS_GATHER | PASS_KICK2 | PASS_KICK1 | PASS_DRIFT | PASS_MEASURE);
+            pv.t = t_next;
+            if (ON_PRIMARY) { /* nobody reads them before barrier 1 */
+                s->step++;
+                s->t = t_next;
+            }
+            close_positions(s, &pv);
+            timer_mark(s, &pv, T_GATHER);
+            opened = 1;
+            continue;
+        }
+        integrate_pass(s, PASS_GATHER | PASS_KICK2);
+        timer_mark(s, &pv, T_GATHER);
+#pragma omp barrier
+        int halt = stop;
+        if (due & OBSERVE_SAMPLE) {
+#pragma omp single
+            close_step(s, failing, 1);
+            timer_mark(s, &pv, T_BREAK);
+            obs->sample(s, obs->ctx);
+#pragma omp single
+            sg->stopped |= obs->serial(s, obs->ctx);
+        } else {
+#pragma omp single
+            {
+                close_step(s, failing, 1);
+                if (obs) sg->stopped |= obs->serial(s, obs->ctx);
+            }
+        }
+        timer_mark(s, &pv, T_BREAK);
+        pv.t = t_next;
+        halt |= sg->stopped;
+        if (halt) break;
+        opened = 0;
+    }
+    return k;
+}
+
+long step_run(Sim *s, double t_end, long max_steps, const StepObserver *obs, volatile int *interrupt)
+{
+    TeamPlan *tp = &s->team;
+    if (tp->max_threads != (s->threads > 1 ? s->threads : 1)) team_plan_init(tp, s->threads);
+    long done = 0;
+    Segment sg = {t_end, 0, obs, interrupt, 0};
+    while ((max_steps < 0 || done < max_steps) && s->t < t_end - 0.5 * s->dt && !(interrupt && *interrupt) && !sg.stopped) {
+        long n;
+        const int threads = team_plan_next(tp, &n);
+        if (max_steps >= 0 && n > max_steps - done) n = max_steps - done;
+        sg.max_steps = n;
+        long steps = 0;
+        const double w0 = wall_clock();
+#pragma omp parallel num_threads(threads) if (threads > 1) shared(sg, steps)
+        {
+            const long k = segment_steps(s, &sg);
+#pragma omp master
+            steps = k;
+        }
+        team_plan_record(tp, threads, steps, wall_clock() - w0);
+        done += steps;
+    }
+    return done;
 }

@@ -28,7 +28,6 @@ void rig_free(Sim *s)
 
 void rig_move(Sim *s)
 {
-#pragma omp single
     for (int k = 0; k < s->n_rigs; k++) {
         const Rig *r = &s->rig[k];
         for (int m = 0; m < r->n; m++) {

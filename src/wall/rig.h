@@ -1,7 +1,7 @@
 /* rig.h -- rigid plates of the virtual laboratory (src/lab/).
  *
  * A plate is a set of fixed grains moved together at a prescribed velocity;
- * the stage rig_move advances them from x_n to x_{n+1} at the start of the
+ * rig_move advances them from x_n to x_{n+1} at the start of the
  * force evaluation (the mobile grains drift in the same step), and
  * rig_force() sums the pair forces the sample exerts on a plate.
  */
@@ -13,7 +13,7 @@
 /* Add a plate made of the given grains (they must be fixed); returns its index. */
 int rig_add(Sim *s, const int *grains, int n, double vx, double vy);
 void rig_free(Sim *s);
-/* Stage: move every plate by v dt (serial: plates are small). */
+/* Move every plate by v dt (one thread: plates are small). */
 void rig_move(Sim *s);
 /* Force (N) the bonds and contacts exert on plate k, from the last step. */
 void rig_force(const Sim *s, int k, double *fx, double *fy);

@@ -69,16 +69,17 @@ void saw_init(Sim *s)
     w->x_tip = saw_tip(s, 0.0);
     if (!p->effects_saw) return;
     if (w->mode == SAW_BLADE) {
-        w->ft = dem_calloc((size_t)s->g.n, sizeof(double));
-        w->fdp = dem_calloc((size_t)s->g.n, sizeof(double));
+        double **dbl[] = {&w->ft, &w->fdp, &w->bfx, &w->bfy, &w->btq};
+        for (size_t k = 0; k < sizeof dbl / sizeof dbl[0]; k++) *dbl[k] = dem_calloc((size_t)s->g.n, sizeof(double));
+        w->bhit = dem_calloc((size_t)s->g.n, 1);
     }
     else saw_collect_cut_bonds(s);
 }
 
 void saw_free(Saw *w)
 {
-    free(w->ft);
-    free(w->fdp);
+    void *all[] = {w->ft, w->fdp, w->bfx, w->bfy, w->btq, w->bhit};
+    for (size_t k = 0; k < sizeof all / sizeof all[0]; k++) free(all[k]);
     free(w->cut_bond);
     free(w->cut_x);
     memset(w, 0, sizeof *w);
@@ -106,11 +107,12 @@ static double blade_overlap(const Saw *w, double x, double y, double r, double *
     return r + pen[best];
 }
 
-/* Blade contact on grain q, force added to the grain; returns the force on
- * the grain along x (N). */
+/* Blade contact on grain q, force and torque left for the gather (which adds
+ * them after the pair forces, as a kick would); returns the force on the
+ * grain along x (N). */
 static inline double blade_grain(Sim *s, int q, double v_wall, const int FRICTION, const int DAMPING)
 {
-    Grains *g = &s->g;
+    const Grains *g = &s->g;
     Saw *w = &s->saw;
     double nx, ny;
     const double overlap = blade_overlap(w, g->x[q], g->y[q], g->r[q], &nx, &ny);
@@ -127,9 +129,10 @@ static inline double blade_grain(Sim *s, int q, double v_wall, const int FRICTIO
                                     DAMPING, 1);
     const double fx = -fn * nx + w->ft[q] * tx;
     w->elastic += 0.5 * s->law.kn * overlap * overlap + 0.5 * w->ft[q] * w->ft[q] / s->law.ks;
-    g->fx[q] += fx;
-    g->fy[q] += -fn * ny + w->ft[q] * ty;
-    g->tq[q] += ai * w->ft[q];
+    w->bfx[q] = fx;
+    w->bfy[q] = -fn * ny + w->ft[q] * ty;
+    w->btq[q] = ai * w->ft[q];
+    w->bhit[q] = 1;
     return fx;
 }
 
@@ -163,28 +166,25 @@ static inline void blade_stage(Sim *s, const int FRICTION)
     w->fx_total = -fx;
 }
 
-/* Stages run by every thread of the team; the blade and the cut are serial. */
+/* The blade's contacts of this step (before the gather). */
 void saw_blade(Sim *s)
 {
-#pragma omp single
-    blade_stage(s, 1);
+    if (s->p.effects_friction) blade_stage(s, 1);
+    else blade_stage(s, 0);
 }
 
-void saw_blade_frictionless(Sim *s)
+int saw_cut_due(const Sim *s, double t)
 {
-#pragma omp single
-    blade_stage(s, 0);
+    const Saw *w = &s->saw;
+    return w->next_cut < w->n_cut && w->cut_x[w->next_cut] <= saw_tip(s, t + s->dt);
 }
 
 void saw_cut(Sim *s)
 {
-#pragma omp single
-    {
-        Saw *w = &s->saw;
-        w->x_tip = saw_tip(s, s->t + s->dt);
-        while (w->next_cut < w->n_cut && w->cut_x[w->next_cut] <= w->x_tip) {
-            const int k = w->cut_bond[w->next_cut++];
-            bond_break(s, k, BREAK_SAW);
-        }
+    Saw *w = &s->saw;
+    w->x_tip = saw_tip(s, s->t + s->dt);
+    while (w->next_cut < w->n_cut && w->cut_x[w->next_cut] <= w->x_tip) {
+        const int k = w->cut_bond[w->next_cut++];
+        bond_break(s, k, BREAK_SAW);
     }
 }

@@ -18,10 +18,13 @@
 
 void saw_init(Sim *s);
 void saw_free(Saw *w);
-/* Stages. */
+/* Serial parts of the step (one thread, src/run/step.c): the blade's
+ * contacts of this step, left in bfx/bfy/btq/bhit for the gather; the cut up
+ * to the tip's position at t + dt (bonds it passes break); whether the cut
+ * reaches a bond in the step that starts at t. */
 void saw_blade(Sim *s);
-void saw_blade_frictionless(Sim *s);
 void saw_cut(Sim *s);
+int saw_cut_due(const Sim *s, double t);
 /* Tip position at time t (s), m. */
 double saw_tip(const Sim *s, double t);
 

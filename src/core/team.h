@@ -1,0 +1,96 @@
+/* team.h -- the thread team of the time step: static shares of index ranges,
+ * per-thread result cells, and the choice of the team's size at run time.
+ *
+ * Shares.  team_share() splits [lo, hi) into one contiguous piece per thread,
+ * in thread order, with piece boundaries on multiples of 8 indices (a cache
+ * line of doubles, a zmm register): two threads never write the same line, and
+ * the same range always splits the same way, so consecutive loops over the
+ * grains can run without a barrier between them (each thread touches only the
+ * grains it owns in both).  Results never depend on the split: every pair and
+ * every grain is computed by itself.
+ *
+ * Cells.  A thread writes its partial result (a count, a maximum) into its own
+ * cache-line-sized cell; after the next barrier every thread reads all cells
+ * and combines them in thread order.  Integer sums and maxima are exact, so
+ * every thread takes the same decision whatever the team size, without
+ * atomics, `omp single` or a reduction's extra barrier.
+ *
+ * Team size.  On a busy machine a thread of the team can be descheduled for a
+ * whole time slice while its partner waits at a barrier: two threads then run
+ * far slower than one.  TeamPlan measures the wall time per step of both team
+ * sizes as the run goes and keeps the faster (team.c).
+ */
+#ifndef SNOWDEM_TEAM_H
+#define SNOWDEM_TEAM_H
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#define TEAM_MAX 64        /* threads with a cell of their own */
+#define TEAM_ALIGN 8       /* share boundaries fall on multiples of this */
+
+static inline int team_rank(void)
+{
+#ifdef _OPENMP
+    return omp_get_thread_num();
+#else
+    return 0;
+#endif
+}
+
+static inline int team_size(void)
+{
+#ifdef _OPENMP
+    return omp_get_num_threads();
+#else
+    return 1;
+#endif
+}
+
+/* This thread's share [*a, *b) of [lo, hi). */
+static inline void team_share(int lo, int hi, int *a, int *b)
+{
+    const int n = hi - lo, t = team_size(), r = team_rank();
+    if (t == 1 || n <= 0) {
+        *a = lo;
+        *b = r == 0 && n > 0 ? hi : lo;
+        return;
+    }
+    int chunk = (n + t - 1) / t;
+    chunk = (chunk + TEAM_ALIGN - 1) / TEAM_ALIGN * TEAM_ALIGN;
+    const long s = (long)lo + (long)r * chunk, e = s + chunk;
+    *a = s < hi ? (int)s : hi;
+    *b = e < hi ? (int)e : hi;
+}
+
+/* Result cells: one per thread and kind of result. */
+enum TeamCell { CELL_FAILING, CELL_MAX_MOVE2, CELL_STOP, N_TEAM_CELLS };
+void team_put(int cell, double v);
+/* Combined over the team, in thread order (call after a barrier that follows every put). */
+double team_sum(int cell);
+double team_max(int cell);
+/* Cell of the primary thread only. */
+double team_get0(int cell);
+
+/* ---- team size at run time ---------------------------------------------------- */
+
+/* Cost per step of the team sizes tried so far and the plan for the next segment. */
+typedef struct {
+    int max_threads;        /* the team size asked for (--threads, OMP_NUM_THREADS) */
+    int threads;            /* the size of the current segment */
+    double cost[2];         /* wall time per step (s) last measured with 1 and with max_threads */
+    int measured[2];
+    double seg_wall;        /* target wall time of a segment (s) */
+    int streak;             /* segments in a row that the same size won */
+    long segments, segments_multi; /* segments run, and how many of them with max_threads */
+} TeamPlan;
+
+/* A plan for a run asked to use max_threads (1: no probing, always one thread). */
+void team_plan_init(TeamPlan *tp, int max_threads);
+/* Team size and step budget of the next segment (steps at least 1). */
+int team_plan_next(TeamPlan *tp, long *steps);
+/* Record the segment just run: its size, steps and wall time. */
+void team_plan_record(TeamPlan *tp, int threads, long steps, double wall);
+
+#endif
