@@ -12,6 +12,12 @@
  * under the saw, so breakage and contacts are exercised; both saw modes
  * (blade and cut) are checked.
  *
+ * The same comparison also covers what else must not change the bits: the
+ * kernel path (scalar, AVX2, AVX-512 vector code: src/core/simd.h), and the
+ * step loop of run_until (steps nobody observes fused into one grain pass,
+ * src/run/step.c) with the team switching between 1 and 2 threads every 7
+ * steps (SNOWDEM_TEAM=alternate, src/core/team.c) against step_once on 1 thread.
+ *
  * A watchdog (alarm) ends the binary with a message if one test takes longer
  * than $SNOWDEM_TEST_TIMEOUT seconds (default 120): a team of threads that
  * meets different work-sharing constructs deadlocks instead of failing.
@@ -24,6 +30,7 @@
 #include "run.h"
 #include "scene.h"
 #include "sim.h"
+#include "simd.h"
 #include "step.h"
 
 #include <signal.h>
@@ -34,13 +41,17 @@
 #endif
 
 #define N_STEPS 3000L
+#define N_STEPS_LOOP 1500L /* a step of each segment runs barriers of a new team: short */
 #define ERRLEN 2048
 
 /* Two states compared directly; zeroed before every build. */
 static Sim g_sims[2];
 
+/* How build_and_run steps: step_once in a parallel region, or the run loop. */
+enum { BY_STEP_ONCE, BY_STEP_RUN };
+
 /* The PST scene of main.c with a short column, built into s (zeroed). */
-static void build_and_run(Sim *s, int threads, int saw_mode)
+static void build_and_run_by(Sim *s, int threads, int saw_mode, int how, long n_steps)
 {
     char err[ERRLEN] = "";
     memset(s, 0, sizeof *s);
@@ -70,17 +81,24 @@ static void build_and_run(Sim *s, int threads, int saw_mode)
     if (status) print_error("run_prepare: %s\n", err);
     assert_int_equal(status, 0);
     run_settle(s);
+    if (how == BY_STEP_RUN) {
+        s->threads = threads; /* the scene is below run_team_size's threshold */
+        step_run(s, INFINITY, n_steps, NULL, NULL);
+        return;
+    }
 
     /* the loop of run_pst, without outputs */
     int stop = 0;
 #pragma omp parallel shared(stop)
     for (long k = 0;; k++) {
 #pragma omp single
-        stop = k >= N_STEPS || run_interrupted; /* one decision for the whole team */
+        stop = k >= n_steps || run_interrupted; /* one decision for the whole team */
         if (stop) break;
         step_once(s);
     }
 }
+
+static void build_and_run(Sim *s, int threads, int saw_mode) { build_and_run_by(s, threads, saw_mode, BY_STEP_ONCE, N_STEPS); }
 
 /* Bitwise equality of two arrays, naming the array and the first index that differs. */
 #define SAME_ARRAY(name, a, b, n) same_array_((name), (a), (b), sizeof *(a), (size_t)(n), __FILE__, __LINE__)
@@ -215,6 +233,54 @@ static void test_threads_cut(void **state)
     check_mode(SAW_CUT);
 }
 
+/* Every kernel path this CPU runs against the scalar one (1 thread). */
+static void test_kernel_paths(void **state)
+{
+    (void)state;
+    Sim *ref = &g_sims[0], *other = &g_sims[1];
+    const int path = simd_path();
+    assert_true(simd_set_path(SIMD_SCALAR));
+    build_and_run(ref, 1, SAW_BLADE);
+    for (int p = SIMD_SCALAR + 1; p < N_SIMD_PATHS; p++) {
+        if (!simd_set_path(p)) {
+            print_message("    kernel path %s: not on this CPU, skipped\n", simd_path_name(p));
+            continue;
+        }
+        build_and_run(other, 1, SAW_BLADE);
+        print_message("    kernel path %s (%d lanes) = scalar: %ld steps, %d breaks\n", simd_path_name(p),
+                      simd_lanes(p), other->step, other->b.n_log);
+        report_counts(ref, other);
+        compare_states(ref, other);
+        sim_free(other);
+        memset(other, 0, sizeof *other);
+    }
+    assert_true(simd_set_path(path));
+}
+
+/* The run loop (fused steps) with a team that changes size every 7 steps,
+ * against step_once on 1 thread; energy accounting on, both saw modes. */
+static void test_step_loop_team(void **state)
+{
+    (void)state;
+    Sim *one = &g_sims[0], *loop = &g_sims[1];
+    setenv("SNOWDEM_TEAM", "alternate", 1);
+    for (int mode = SAW_BLADE; mode <= SAW_CUT; mode++) {
+        build_and_run_by(one, 1, mode, BY_STEP_ONCE, N_STEPS_LOOP);
+        build_and_run_by(loop, 2, mode, BY_STEP_RUN, N_STEPS_LOOP);
+        print_message("    saw mode %d: step loop, team of 1/2 threads switched every 7 steps = step_once on 1 "
+                      "thread: %ld steps, %d breaks, %ld team segments\n", mode, loop->step, loop->b.n_log,
+                      loop->team.segments);
+        assert_true(loop->team.segments > N_STEPS_LOOP / 7 && loop->team.segments_multi > 0);
+        report_counts(one, loop);
+        compare_states(one, loop);
+        for (int k = 0; k < 2; k++) {
+            sim_free(&g_sims[k]);
+            memset(&g_sims[k], 0, sizeof g_sims[k]);
+        }
+    }
+    unsetenv("SNOWDEM_TEAM");
+}
+
 /* ---- watchdog --------------------------------------------------------------- */
 
 static char g_timeout_msg[256];
@@ -257,6 +323,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_prestate_setup_teardown(test_threads_blade, setup, teardown, "test_threads_blade"),
         cmocka_unit_test_prestate_setup_teardown(test_threads_cut, setup, teardown, "test_threads_cut"),
+        cmocka_unit_test_prestate_setup_teardown(test_kernel_paths, setup, teardown, "test_kernel_paths"),
+        cmocka_unit_test_prestate_setup_teardown(test_step_loop_team, setup, teardown, "test_step_loop_team"),
     };
     return cmocka_run_group_tests_name("determinism", tests, NULL, NULL);
 }

@@ -16,7 +16,14 @@
 #      analyses every 1/10/100 steps or none) and a long column;
 #   5. flat memory: peak RSS per grain of the default PST at L = 10 m with
 #      t_end = 0.6 s and 6 s (every output row streams to disk; target: within
-#      10 %), at run.dt_factor BENCH_MEM_DT_FACTOR.
+#      10 %), at run.dt_factor BENCH_MEM_DT_FACTOR;
+#   6. issue #13's targets side by side: the bench scene on 1 and 2 threads
+#      (and LAMMPS on 2 MPI ranks, when `lmp` and `mpirun` are installed:
+#      tools/lammps_slab.in), the default PST as shipped on 1 thread (and the
+#      same with BENCH_REF, an older pst, for the ratio), the cost per
+#      particle-step at L = 2, 10, 20 m, and params/hard/long_column.ini with
+#      1 and 2 threads while a competing CPU-bound process (started here, and
+#      ended by its pid on every exit path) keeps a core busy.
 # Scenes under 4000 mobile grains run on one thread whatever --threads says
 # (README "Threads"): the "used" column is the team size the run reports.
 # Timings are distorted by anything else running: the load average is printed
@@ -33,9 +40,15 @@
 #                  the scene's own)
 #   BENCH_SLAB_T   simulated time of the slab_500x20 runs at L = 10 m (0.2 s)
 #   BENCH_REPEAT   runs per row, the fastest kept (1; use 3 on a noisy machine)
-#   BENCH_TABLES   which tables to run, e.g. "1 2 3" (all: "1 2 3 4 5")
+#   BENCH_TABLES   which tables to run, e.g. "1 2 3" (all: "1 2 3 4 5 6")
 #   BENCH_MEM_DT_FACTOR  run.dt_factor of table 5 (0.5: about 2.5 min for the 6 s run)
 #   BENCH_RSS      auto | time (/usr/bin/time -f %M) | proc (poll VmHWM) | off
+#   BENCH_REF      an older bin/pst: table 6 also runs the default PST with it
+#   BENCH_LOAD_T   t_end of the long-column runs under load in table 6 (0.15 s)
+#   BENCH_LAMMPS   auto | off (table 6's LAMMPS run)
+# Two threads are the team pst runs by default, 1 or 2 per segment of the run
+# as measured (src/core/team.h); the summary's team.steps_multi says how many
+# steps the 2-thread team ran ("2-thr share" columns).
 set -u
 cd "$(dirname "$0")/.." || exit 1
 OUT=${BENCH_OUT:-runs/bench}
@@ -43,9 +56,12 @@ T_END=${BENCH_T_END:-0.3}
 DT_FACTOR=${BENCH_DT_FACTOR-0.5}
 SLAB_T=${BENCH_SLAB_T:-0.2}
 REPEAT=${BENCH_REPEAT:-1}
-TABLES=${BENCH_TABLES:-1 2 3 4 5}
+TABLES=${BENCH_TABLES:-1 2 3 4 5 6}
 MEM_DT_FACTOR=${BENCH_MEM_DT_FACTOR:-0.5}
 RSS=${BENCH_RSS:-auto}
+REF=${BENCH_REF:-}
+LOAD_T=${BENCH_LOAD_T:-0.15}
+LAMMPS=${BENCH_LAMMPS:-auto}
 SLAB=params/bench/slab_500x20.ini
 DEFAULT=params/pst_default.ini
 NOOUT="--set output.plots=off --set output.vtk_times= --set output.snapshot_times="
@@ -123,7 +139,7 @@ bench_run() {
         rm -rf "$try"; mkdir -p "$try"
         RSS_FILE="$try.rss"; OTHERS_FILE="$try.others"
         # shellcheck disable=SC2086
-        measure "$PST" run "$scene" --out "$try" --threads "$th" --quiet $NOOUT "$@" </dev/null 2>"$try.err" || {
+        measure "$PST" run "$scene" --out "$try" --threads "$th" --quiet ${RUN_OUTS-$NOOUT} "$@" </dev/null 2>"$try.err" || {
             echo "bench: run $dir failed:" >&2; cat "$try.err" >&2; status=1
             rm -rf "$try" "$try.err" "$RSS_FILE" "$OTHERS_FILE"; return 1; }
         mv "$try.err" "$try/stderr.txt"; mv "$RSS_FILE" "$try/rss_kb"; mv "$OTHERS_FILE" "$try/others"
@@ -211,7 +227,7 @@ nsps() { awk -v p="$(pps "$1")" 'BEGIN { if (p > 0) printf "%.2f", 1e9 / p; else
 if want 2; then
     echo
     echo "== 2. slab_500x20: cost per particle-step against column length (same particle-steps per run: t_end = $SLAB_T s x 10 m / L)"
-    echo "   (under 4000 mobile grains pst runs one thread whatever --threads says: 'used')"
+    echo "   ('used': the team size asked for; under 256 mobile grains pst runs one thread)"
     printf '%6s %8s %7s | %11s %7s | %4s %11s %7s\n' L_m grains steps ns/ps_1thr vs_L10 used ns/ps_2thr vs_L10
     r1=$(nsps "$(Ldir 10 1)"); r2=$(nsps "$(Ldir 10 2)")
     for L in $LS; do
@@ -222,7 +238,7 @@ if want 2; then
             "$a" "$(busy "$d1")" "$(awk -v a="$a" -v r="$r1" 'BEGIN { print (r > 0 ? a / r : 0) }')" \
             "$(field "$d2" threads)" "$b" "$(busy "$d2")" "$(awk -v a="$b" -v r="$r2" 'BEGIN { print (r > 0 ? a / r : 0) }')"
     done
-    echo "   target: flat within 15 % (0.85 .. 1.15 of L = 10 m) from L = 2 to 20 m"
+    echo "   target (issue #6): flat within 15 % (0.85 .. 1.15 of L = 10 m) from L = 2 to 20 m; issue #13: L = 20 m within 10 % of L = 2 m (table 6)"
 fi
 
 # ---- 3. memory per grain --------------------------------------------------------
@@ -311,6 +327,83 @@ if want 5; then
         done
         echo "   target: the 6 s run within 10 % of the 0.6 s run (vs_0.6s <= 1.10)"
     fi
+fi
+
+# ---- 6. issue #13: the targets side by side ---------------------------------------
+COMP_PID=
+stop_competitor() {
+    if [ -n "$COMP_PID" ]; then kill "$COMP_PID" 2>/dev/null; wait "$COMP_PID" 2>/dev/null; COMP_PID=; fi
+}
+trap 'stop_competitor' EXIT
+trap 'stop_competitor; exit 130' INT TERM
+# ratio A B: A / B with 3 decimals (0 if B is not positive)
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN { if (b > 0) printf "%.3f", a / b; else print 0 }'; }
+share() { sed -n '/"team": {/,/}/p' "$1/summary.json" | awk -F': ' '/"steps":/ { s = $2 + 0 } /"steps_multi":/ { m = $2 + 0 }
+          END { if (s > 0) printf "%.2f", m / s; else print "-" }'; }
+lammps_pps() { # steps dt: particle-steps per second of LAMMPS on 2 ranks, or empty
+    [ "$LAMMPS" != off ] && command -v lmp >/dev/null 2>&1 && command -v mpirun >/dev/null 2>&1 || return 0
+    awk -f tools/lammps_slab_data.awk >"$OUT/lammps_slab.data" || return 0
+    OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 mpirun -np 2 lmp -in tools/lammps_slab.in -log none \
+        -var data "$OUT/lammps_slab.data" -var dt "$2" -var steps "$1" >"$OUT/lammps.out" 2>&1 </dev/null || return 0
+    sed -n 's/^Loop time of \([0-9.eE+-]*\) on .* for \([0-9]*\) steps.*/\1 \2/p' "$OUT/lammps.out" |
+        awk '{ if ($1 > 0) printf "%.4g", 10000 * $2 / $1 }'
+}
+if want 6; then
+    for th in 1 2; do ok "$OUT/slab-full-$th" || bench_run "$OUT/slab-full-$th" "$SLAB" "$th" --set run.t_end="$SLAB_T"; done
+    for L in 2 20; do
+        t=$(awk -v L="$L" -v T="$SLAB_T" 'BEGIN { printf "%.6g", T * 10 / L }')
+        for th in 1 2; do ok "$(Ldir "$L" "$th")" || bench_run "$(Ldir "$L" "$th")" "$SLAB" "$th" \
+            --set geometry.column_length="$L" --set run.t_end="$t"; done
+    done
+    # as shipped: every output but the plots (gnuplot runs after the timed part anyway)
+    RUN_OUTS="--set output.plots=off"
+    bench_run "$OUT/pst-default-1" "$DEFAULT" 1
+    [ -n "$REF" ] && [ -x "$REF" ] && { cp "$REF" "$OUT/pst-ref"; PST_SAVE=$PST; PST="$OUT/pst-ref"
+        bench_run "$OUT/pst-default-ref" "$DEFAULT" 1; PST=$PST_SAVE; }
+    unset RUN_OUTS
+    d1="$OUT/slab-full-1"; d2="$OUT/slab-full-2"
+    lp=$(ok "$d1" && lammps_pps "$(field "$d1" steps)" "$(field "$d1" dt_s)")
+    # under load: the competitor runs from before the first run to after the last
+    sh -c 'while :; do :; done' </dev/null >/dev/null 2>&1 &
+    COMP_PID=$!
+    sleep 1
+    for th in 1 2; do bench_run "$OUT/load-long-$th" params/hard/long_column.ini "$th" --set run.t_end="$LOAD_T"; done
+    stop_competitor
+    echo
+    echo "== 6. issue #13 targets, one run ($(field "$d1" particles_mobile) mobile grains in the bench scene; kernel path $(sed -n 's/^  "kernel_path": "\(.*\)",*$/\1/p' "$d1/summary.json"))"
+    printf '%-58s %12s %12s %9s %s\n' "" "1 thread" "2 threads" ratio target
+    if ok "$d1" && ok "$d2"; then
+        printf '%-58s %11.3e%s %11.3e%s %9s %s\n' "bench scene slab_500x20, t_end = $SLAB_T s: particle-steps/s" \
+            "$(pps "$d1")" "$(busy "$d1")" "$(pps "$d2")" "$(busy "$d2")" "$(ratio "$(pps "$d2")" "$(pps "$d1")")" \
+            ">= 1.85 (2-thr share $(share "$d2"))"
+        printf '%-58s %11.2fs %11.2fs\n' "   wall time" "$(field "$d1" wall_time_s)" "$(field "$d2" wall_time_s)"
+        if [ -n "$lp" ]; then
+            printf '%-58s %12s %11.3e  %9s %s\n' "LAMMPS, 2 MPI ranks (harmonic bonds + gran/hooke/history)" "" "$lp" \
+                "$(ratio "$(pps "$d2")" "$lp")" ">= 3 (snowdem 2 threads / LAMMPS)"
+        else
+            echo "LAMMPS: not run (BENCH_LAMMPS=off, or no lmp/mpirun: apt-get install lammps openmpi-bin)"
+        fi
+    fi
+    d="$OUT/pst-default-1"
+    if ok "$d"; then
+        printf '%-58s %11.2fs%s\n' "default PST as shipped ($DEFAULT, $(field "$d" steps) steps): wall" \
+            "$(field "$d" wall_time_s)" "$(busy "$d")"
+        dr="$OUT/pst-default-ref"
+        ok "$dr" && printf '%-58s %11.2fs%s %9s %s\n' "   the same with BENCH_REF ($REF)" "$(field "$dr" wall_time_s)" \
+            "$(busy "$dr")" "$(ratio "$(field "$d" wall_time_s)" "$(field "$dr" wall_time_s)")" "<= 0.60 (new / ref)"
+    fi
+    for th in 1 2; do
+        a=$(nsps "$(Ldir 2 "$th")"); b=$(nsps "$(Ldir 10 "$th")"); c=$(nsps "$(Ldir 20 "$th")")
+        printf '%-58s %s\n' "ns per particle-step, $th thread(s): L = 2 / 10 / 20 m" \
+            "$a / $b / $c   L20/L2 = $(ratio "$c" "$a")   (target 0.90 .. 1.10)"
+    done
+    l1="$OUT/load-long-1"; l2="$OUT/load-long-2"
+    if ok "$l1" && ok "$l2"; then
+        printf '%-58s %11.2fs %11.2fs %9s %s\n' "long_column.ini (t_end $LOAD_T s), one competing process: wall" \
+            "$(field "$l1" wall_time_s)" "$(field "$l2" wall_time_s)" "$(ratio "$(field "$l2" wall_time_s)" "$(field "$l1" wall_time_s)")" \
+            "<= 1.15 (2-thr share $(share "$l2"))"
+    fi
+    echo "   (the busy '*' flag is expected on the loaded rows)"
 fi
 
 echo

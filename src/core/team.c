@@ -1,6 +1,7 @@
 /* team.c -- result cells of the team and the run-time choice of its size.  See team.h. */
 #include "team.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -36,26 +37,30 @@ double team_get0(int cell) { return cells[0].v[cell]; }
 
 /* ---- team size ------------------------------------------------------------------
  *
- * The run is cut into segments of about SEG_WALL seconds, each run by one
- * team (an `omp parallel` region: its start and end cost a few microseconds).
- * After a first short trial of each size, the cheaper one per step runs the
- * segments, and the other is tried again for one short segment (PROBE_WALL)
- * after 1, 2, 4, ... up to MAX_BACKOFF segments in which it kept losing.  On a
- * machine with a competing process a 2-thread step can cost ten times a
- * 1-thread one: a probe then wastes at most about PROBE_WALL, and at most 1 in
- * MAX_BACKOFF segments is a probe once the verdict is settled.  On a quiet
- * machine the 1-thread probe costs (1 - c2/c1) PROBE_WALL.  A change of load
- * is seen at the next probe (at most MAX_BACKOFF * SEG_WALL later) or, when
- * the running size itself slows down, at once, because every segment updates
- * the cost of its own size.
+ * The run is cut into segments, each run by one team (an `omp parallel`
+ * region: starting and ending one costs a few microseconds).  After a first
+ * short trial of each size, segments of about SEG_WALL seconds run the size
+ * that cost less per step, and one short probe of PROBE_WALL seconds runs the
+ * other after `backoff` segments: 1 at first, doubling each time the probe
+ * confirms the verdict, up to MAX_BACKOFF.  Every segment, probe or not,
+ * updates the cost of its size, so a size that slows down (a competing
+ * process appears) loses at the next segment boundary, and a segment that
+ * takes twice its budget ends early (step.c ends it at the next step).
+ *
+ * Cost of being wrong, with one competing CPU-bound process on a 2-core
+ * machine, where a 2-thread step can cost ten times a 1-thread one: a probe
+ * ends after at most 2 PROBE_WALL, and once the verdict holds at most one
+ * segment in MAX_BACKOFF + 1 is a probe: under 1 % of the run.  On a quiet
+ * machine a 1-thread probe costs (1 - c2/c1) PROBE_WALL.
  *
  * SNOWDEM_TEAM=fixed keeps the size asked for (benchmarks of the raw 2-thread
  * speed); SNOWDEM_TEAM=alternate switches size every 7 steps (tests: results
  * must not change when the team does). */
 #define SEG_WALL 0.25
 #define PROBE_WALL 0.02
+#define TRIAL_STEPS 32
 #define MAX_BACKOFF 32
-#define PROBE_STEPS_MIN 8
+#define MIN_STEPS 8
 #define ALTERNATE_STEPS 7
 
 enum { MODE_ADAPTIVE, MODE_FIXED, MODE_ALTERNATE };
@@ -73,57 +78,64 @@ void team_plan_init(TeamPlan *tp, int max_threads)
     memset(tp, 0, sizeof *tp);
     tp->max_threads = max_threads > 1 ? max_threads : 1;
     tp->threads = tp->max_threads;
-    tp->seg_wall = SEG_WALL;
+    tp->best = tp->max_threads > 1;
+    tp->backoff = 1;
 }
 
-/* Steps that take about `wall` seconds at the cost last measured for size slot s. */
+/* Steps that take about `wall` seconds at the cost last measured for size s. */
 static long steps_for(const TeamPlan *tp, int s, double wall)
 {
-    if (!tp->measured[s] || !(tp->cost[s] > 0.0)) return PROBE_STEPS_MIN;
+    if (!tp->measured[s] || !(tp->cost[s] > 0.0)) return TRIAL_STEPS;
     const double n = wall / tp->cost[s];
-    return n < PROBE_STEPS_MIN ? PROBE_STEPS_MIN : (n > 1e9 ? 1000000000L : (long)n);
+    return n < MIN_STEPS ? MIN_STEPS : (n > 1e9 ? 1000000000L : (long)n);
+}
+
+/* Run size s (0 or 1) for `wall` seconds. */
+static int plan(TeamPlan *tp, int s, double wall, long *steps)
+{
+    tp->threads = s ? tp->max_threads : 1;
+    *steps = steps_for(tp, s, wall);
+    tp->wall_cap = 2.0 * wall;
+    return tp->threads;
 }
 
 int team_plan_next(TeamPlan *tp, long *steps)
 {
-    const int multi = tp->max_threads;
-    if (multi == 1 || team_mode() == MODE_FIXED) {
-        tp->threads = multi;
-        *steps = steps_for(tp, multi > 1, tp->seg_wall);
-        return multi;
-    }
-    if (team_mode() == MODE_ALTERNATE) {
-        tp->threads = tp->segments % 2 ? 1 : multi;
+    const int mode = team_mode();
+    if (tp->max_threads == 1 || mode == MODE_FIXED) return plan(tp, tp->max_threads > 1, SEG_WALL, steps);
+    if (mode == MODE_ALTERNATE) {
+        tp->threads = tp->segments % 2 ? 1 : tp->max_threads;
         *steps = ALTERNATE_STEPS;
+        tp->wall_cap = INFINITY;
         return tp->threads;
     }
-    /* first a trial of each size */
-    for (int s = 1; s >= 0; s--)
+    for (int s = 1; s >= 0; s--) /* a first trial of each size */
         if (!tp->measured[s]) {
-            tp->threads = s ? multi : 1;
-            *steps = PROBE_STEPS_MIN * 4;
+            plan(tp, s, SEG_WALL, steps);
+            *steps = TRIAL_STEPS;
             return tp->threads;
         }
-    const int best = tp->cost[1] < tp->cost[0];
-    const long backoff = 1L << (tp->streak < 5 ? tp->streak : 5);
-    const int probe = tp->streak > 0 && tp->segments % (backoff < MAX_BACKOFF ? backoff + 1 : MAX_BACKOFF + 1) == 0;
-    const int s = probe ? !best : best;
-    tp->threads = s ? multi : 1;
-    *steps = steps_for(tp, s, probe ? PROBE_WALL : tp->seg_wall);
-    return tp->threads;
+    if (tp->since >= tp->backoff) { /* probe the other size */
+        tp->since = -1;
+        return plan(tp, !tp->best, PROBE_WALL, steps);
+    }
+    return plan(tp, tp->best, SEG_WALL, steps);
 }
 
 void team_plan_record(TeamPlan *tp, int threads, long steps, double wall)
 {
     if (steps <= 0) return;
-    const int s = threads > 1;
-    const int best_before = tp->measured[0] && tp->measured[1] ? tp->cost[1] < tp->cost[0] : -1;
+    const int s = threads > 1 && tp->max_threads > 1;
     tp->cost[s] = wall / (double)steps;
     tp->measured[s] = 1;
     tp->segments++;
     tp->segments_multi += s;
-    if (tp->measured[0] && tp->measured[1]) {
-        const int best = tp->cost[1] < tp->cost[0];
-        tp->streak = best == best_before ? tp->streak + 1 : 0;
-    }
+    tp->steps += steps;
+    tp->steps_multi += s ? steps : 0;
+    if (!tp->measured[0] || !tp->measured[1]) return;
+    const int best = tp->cost[1] < tp->cost[0];
+    if (tp->since < 0) /* that was a probe: the verdict held, or it changes */
+        tp->backoff = best == tp->best ? (tp->backoff < MAX_BACKOFF ? 2 * tp->backoff : MAX_BACKOFF) : 1;
+    tp->since++;
+    tp->best = best;
 }

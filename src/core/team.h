@@ -75,20 +75,23 @@ double team_get0(int cell);
 
 /* ---- team size at run time ---------------------------------------------------- */
 
-/* Cost per step of the team sizes tried so far and the plan for the next segment. */
+/* Cost per step of the two team sizes and the plan for the next segment. */
 typedef struct {
     int max_threads;        /* the team size asked for (--threads, OMP_NUM_THREADS) */
-    int threads;            /* the size of the current segment */
+    int threads;            /* size of the current segment */
     double cost[2];         /* wall time per step (s) last measured with 1 and with max_threads */
     int measured[2];
-    double seg_wall;        /* target wall time of a segment (s) */
-    int streak;             /* segments in a row that the same size won */
-    long segments, segments_multi; /* segments run, and how many of them with max_threads */
+    int best;               /* 0: one thread, 1: max_threads */
+    int since, backoff;     /* segments since the last probe of the other size, and before the next */
+    double wall_cap;        /* the current segment ends once it has taken this long (s) */
+    long segments, segments_multi; /* segments run, and how many with max_threads */
+    long steps, steps_multi;       /* likewise in steps */
 } TeamPlan;
 
-/* A plan for a run asked to use max_threads (1: no probing, always one thread). */
+/* A plan for a run asked to use max_threads (1: always one thread). */
 void team_plan_init(TeamPlan *tp, int max_threads);
-/* Team size and step budget of the next segment (steps at least 1). */
+/* Team size and step budget of the next segment (steps >= 1); tp->wall_cap
+ * is its wall-time budget. */
 int team_plan_next(TeamPlan *tp, long *steps);
 /* Record the segment just run: its size, steps and wall time. */
 void team_plan_record(TeamPlan *tp, int threads, long steps, double wall);

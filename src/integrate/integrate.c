@@ -3,6 +3,7 @@
 
 #include <math.h>
 
+#include "error.h"
 #include "grains.h"
 #include "team.h"
 
@@ -49,23 +50,33 @@ static inline double damp_local(double f, double v, double alpha)
     return v > 0.0 ? f - alpha * fabs(f) : (v < 0.0 ? f + alpha * fabs(f) : f);
 }
 
-void integrate_pass(Sim *s, unsigned what)
+/* The grain arrays a pass reads and writes. */
+typedef struct {
+    double *restrict x, *restrict y, *restrict th, *restrict vx, *restrict vy, *restrict om;
+    double *restrict fx, *restrict fy, *restrict tq;
+    const double *restrict m, *restrict inv_m, *restrict inv_moi, *restrict x_build, *restrict y_build;
+} GrainArrays;
+
+/* The pass over [lo, hi) for literal WHAT (the combinations the step uses);
+ * the forces' options are loop-invariant tests. */
+static inline __attribute__((always_inline)) double grain_pass(Sim *s, int lo, int hi, const unsigned WHAT)
 {
     Grains *g = &s->g;
     const Bonds *b = &s->b;
     const Contacts *c = &s->c;
-    const Saw *w = &s->saw;
+    Saw *w = &s->saw;
     const StepPlan *pl = &s->plan;
-    const int bonds = b->n > 0 && b->inc.off, contacts = pl->neighbours && c->inc.off;
-    const uint8_t *hit = pl->blade ? w->bhit : NULL;
+    const GrainArrays a = {g->x, g->y, g->th, g->vx, g->vy, g->om, g->fx, g->fy, g->tq,
+                           g->m, g->inv_m, g->inv_moi, g->x_build, g->y_build};
+    const int bonds = b->n > 0 && b->inc.off, contacts = pl->neighbours && c->inc.off, gravity = pl->gravity;
+    const int damped = pl->damped;
+    uint8_t *hit = pl->blade ? w->bhit : NULL;
     const double h = 0.5 * s->dt, dt = s->dt, alpha = s->local_damping, gx = s->gx, gy = s->gy;
-    const int kicks = ((what & PASS_KICK2) != 0) + ((what & PASS_KICK1) != 0);
-    int lo, hi;
-    team_share(0, g->n_mobile, &lo, &hi);
+    const int kicks = ((WHAT & PASS_KICK2) != 0) + ((WHAT & PASS_KICK1) != 0);
     double move2 = 0.0;
     for (int q = lo; q < hi; q++) {
         double fx, fy, tq;
-        if (what & PASS_GATHER) {
+        if (WHAT & PASS_GATHER) {
             fx = fy = tq = 0.0;
             if (bonds) gather_set(&b->inc, b->px, b->py, b->ti, b->tj, q, &fx, &fy, &tq);
             if (contacts) gather_set(&c->inc, c->px, c->py, c->ti, c->tj, q, &fx, &fy, &tq);
@@ -73,39 +84,62 @@ void integrate_pass(Sim *s, unsigned what)
                 fx += w->bfx[q];
                 fy += w->bfy[q];
                 tq += w->btq[q];
-                w->bhit[q] = 0;
+                hit[q] = 0;
             }
-            if (pl->gravity) {
-                fx += g->m[q] * gx;
-                fy += g->m[q] * gy;
+            if (gravity) {
+                fx += a.m[q] * gx;
+                fy += a.m[q] * gy;
             }
-            if (pl->damped) {
-                fx = damp_local(fx, g->vx[q], alpha);
-                fy = damp_local(fy, g->vy[q], alpha);
-                tq = damp_local(tq, g->om[q], alpha);
+            if (damped) {
+                fx = damp_local(fx, a.vx[q], alpha);
+                fy = damp_local(fy, a.vy[q], alpha);
+                tq = damp_local(tq, a.om[q], alpha);
             }
-            g->fx[q] = fx; /* kept for a first half kick in a later pass */
-            g->fy[q] = fy;
-            g->tq[q] = tq;
+            a.fx[q] = fx; /* kept for a first half kick in a later pass */
+            a.fy[q] = fy;
+            a.tq[q] = tq;
         } else {
-            fx = g->fx[q];
-            fy = g->fy[q];
-            tq = g->tq[q];
+            fx = a.fx[q];
+            fy = a.fy[q];
+            tq = a.tq[q];
         }
-        for (int m = 0; m < kicks; m++) { /* the same kick twice: the end of a step and the start of the next */
-            g->vx[q] += h * fx * g->inv_m[q];
-            g->vy[q] += h * fy * g->inv_m[q];
-            g->om[q] += h * tq * g->inv_moi[q];
+        double vx = a.vx[q], vy = a.vy[q], om = a.om[q];
+        for (int k = 0; k < kicks; k++) { /* the same kick twice: the end of a step and the start of the next */
+            vx += h * fx * a.inv_m[q];
+            vy += h * fy * a.inv_m[q];
+            om += h * tq * a.inv_moi[q];
         }
-        if (what & PASS_DRIFT) {
-            g->x[q] += dt * g->vx[q];
-            g->y[q] += dt * g->vy[q];
-            g->th[q] += dt * g->om[q];
+        if (kicks) {
+            a.vx[q] = vx;
+            a.vy[q] = vy;
+            a.om[q] = om;
         }
-        if (what & PASS_MEASURE) {
-            const double dx = g->x[q] - g->x_build[q], dy = g->y[q] - g->y_build[q], d2 = dx * dx + dy * dy;
+        if (WHAT & PASS_DRIFT) {
+            a.x[q] += dt * vx;
+            a.y[q] += dt * vy;
+            a.th[q] += dt * om;
+        }
+        if (WHAT & PASS_MEASURE) {
+            const double dx = a.x[q] - a.x_build[q], dy = a.y[q] - a.y_build[q], d2 = dx * dx + dy * dy;
             move2 = d2 > move2 ? d2 : move2;
         }
+    }
+    return move2;
+}
+
+void integrate_pass(Sim *s, unsigned what)
+{
+    int lo, hi;
+    team_share(0, s->g.n_mobile, &lo, &hi);
+    double move2;
+    switch (what) {
+    case PASS_GATHER | PASS_KICK2 | PASS_KICK1 | PASS_DRIFT | PASS_MEASURE:
+        move2 = grain_pass(s, lo, hi, PASS_GATHER | PASS_KICK2 | PASS_KICK1 | PASS_DRIFT | PASS_MEASURE);
+        break;
+    case PASS_GATHER | PASS_KICK2: move2 = grain_pass(s, lo, hi, PASS_GATHER | PASS_KICK2); break;
+    case PASS_KICK1 | PASS_DRIFT | PASS_MEASURE: move2 = grain_pass(s, lo, hi, PASS_KICK1 | PASS_DRIFT | PASS_MEASURE); break;
+    case PASS_MEASURE: move2 = grain_pass(s, lo, hi, PASS_MEASURE); break;
+    default: DEM_CHECK(0, "integrate_pass: no variant for %#x", what); return;
     }
     if (what & PASS_MEASURE) team_put(CELL_MAX_MOVE2, move2);
 }

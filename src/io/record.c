@@ -1,5 +1,6 @@
 /* record.c -- see record.h. */
 #include "record.h"
+#include "simd.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -140,6 +141,16 @@ static void summary_run(json_t *o, const Sim *s, const TimestepReport *tr, const
     jo_num(o, "particle_steps_per_second",
            rec->wall_time_s > 0 ? (double)s->g.n_mobile * (double)s->step / rec->wall_time_s : 0.0);
     jo_int(o, "threads", s->threads);
+    /* what the team did (team.h): steps run by s->threads threads, the rest by one */
+    const TeamPlan *tp = &s->team;
+    json_t *team = jo_object();
+    jo_int(team, "segments", tp->segments);
+    jo_int(team, "steps", tp->steps);
+    jo_int(team, "steps_multi", tp->steps_multi);
+    jo_num(team, "cost_per_step_1_s", tp->measured[0] ? tp->cost[0] : NAN);
+    jo_num(team, "cost_per_step_multi_s", tp->measured[1] ? tp->cost[1] : NAN);
+    jo_set(o, "team", team);
+    jo_str(o, "kernel_path", simd_path_name(simd_path()));
 }
 
 int record_write_summary(const Sim *s, const TimestepReport *tr, const RunRecord *rec, const char *dir)

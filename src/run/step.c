@@ -228,9 +228,10 @@ void step_once(Sim *s)
 typedef struct {
     double t_end;
     long max_steps;         /* steps of this segment */
+    double wall0, wall_cap; /* the segment started at wall0 and ends once it took wall_cap (s) */
     const StepObserver *obs;
     volatile int *interrupt;
-    int stopped;            /* shared: the observer or the interrupt stopped the run */
+    int stopped;            /* shared: the observer stopped the run */
 } Segment;
 
 /* One segment: every thread of the team runs this; returns the steps done. */
@@ -254,7 +255,8 @@ static long segment_steps(Sim *s, Segment *sg)
         const double t_next = pv.t + s->dt;
         const int last = k + 1 >= sg->max_steps || !(t_next < sg->t_end - 0.5 * s->dt);
         const int due = obs ? (obs->due ? obs->due(s, obs->ctx) : OBSERVE_SAMPLE | OBSERVE_SERIAL) : 0;
-        if (ON_PRIMARY) team_put(CELL_STOP, sg->interrupt && *sg->interrupt);
+        if (ON_PRIMARY) /* an interrupt, or the segment's wall time is up: one decision, after barrier 2 */
+            team_put(CELL_STOP, (sg->interrupt && *sg->interrupt) || pv.clock - sg->wall0 > sg->wall_cap);
         pair_forces(s, &pv);
 #pragma omp barrier
         const int failing = failing_bonds(s), stop = last || team_get0(CELL_STOP) != 0.0;
@@ -304,7 +306,7 @@ long step_run(Sim *s, double t_end, long max_steps, const StepObserver *obs, vol
     TeamPlan *tp = &s->team;
     if (tp->max_threads != (s->threads > 1 ? s->threads : 1)) team_plan_init(tp, s->threads);
     long done = 0;
-    Segment sg = {t_end, 0, obs, interrupt, 0};
+    Segment sg = {t_end, 0, 0.0, 0.0, obs, interrupt, 0};
     while ((max_steps < 0 || done < max_steps) && s->t < t_end - 0.5 * s->dt && !(interrupt && *interrupt) && !sg.stopped) {
         long n;
         const int threads = team_plan_next(tp, &n);
@@ -312,6 +314,8 @@ long step_run(Sim *s, double t_end, long max_steps, const StepObserver *obs, vol
         sg.max_steps = n;
         long steps = 0;
         const double w0 = wall_clock();
+        sg.wall0 = w0;
+        sg.wall_cap = tp->wall_cap;
 #pragma omp parallel num_threads(threads) if (threads > 1) shared(sg, steps)
         {
             const long k = segment_steps(s, &sg);
