@@ -87,11 +87,13 @@ typedef struct {
     double clock;           /* primary thread: wall clock at the last timer mark */
 } Private;
 
+/* The primary thread's time since the last mark goes to `timer` (< 0: to
+ * none, e.g. the observer's, which times its output itself). */
 static void timer_mark(Sim *s, Private *pv, int timer)
 {
     if (!ON_PRIMARY) return;
     const double now = wall_clock();
-    s->timer[timer] += now - pv->clock;
+    if (timer >= 0) s->timer[timer] += now - pv->clock;
     pv->clock = now;
 }
 
@@ -182,6 +184,21 @@ static void private_init(Sim *s, Private *pv)
 /* After barrier 2: bonds at their failure point, over the team. */
 static int failing_bonds(const Sim *s) { return s->plan.bonds_breakable ? team_sum(CELL_FAILING) > 0.0 : 0; }
 
+/* From barrier 1 to the end of D (velocities complete), by every thread;
+ * returns whether bonds failed (S breaks them). */
+static int forces_and_kick(Sim *s, Private *pv)
+{
+#pragma omp barrier
+    before_forces(s, pv);
+    pair_forces(s, pv);
+#pragma omp barrier
+    const int failing = failing_bonds(s);
+    integrate_pass(s, PASS_GATHER | PASS_KICK2);
+    timer_mark(s, pv, T_GATHER);
+#pragma omp barrier
+    return failing;
+}
+
 void step_prime(Sim *s)
 {
     double dt = s->dt;
@@ -190,14 +207,7 @@ void step_prime(Sim *s)
     private_init(s, &pv);
     integrate_pass(s, PASS_MEASURE);
     close_positions(s, &pv);
-#pragma omp barrier
-    before_forces(s, &pv);
-    pair_forces(s, &pv);
-#pragma omp barrier
-    const int failing = failing_bonds(s);
-    integrate_pass(s, PASS_GATHER | PASS_KICK2);
-    timer_mark(s, &pv, T_GATHER);
-#pragma omp barrier
+    const int failing = forces_and_kick(s, &pv);
 #pragma omp single
     close_step(s, failing, 0);
     s->dt = dt;
@@ -210,14 +220,7 @@ void step_once(Sim *s)
     integrate_pass(s, PASS_KICK1 | PASS_DRIFT | PASS_MEASURE);
     close_positions(s, &pv);
     timer_mark(s, &pv, T_INTEGRATE);
-#pragma omp barrier
-    before_forces(s, &pv);
-    pair_forces(s, &pv);
-#pragma omp barrier
-    const int failing = failing_bonds(s);
-    integrate_pass(s, PASS_GATHER | PASS_KICK2);
-    timer_mark(s, &pv, T_GATHER);
-#pragma omp barrier
+    const int failing = forces_and_kick(s, &pv);
 #pragma omp single
     close_step(s, failing, 1);
     timer_mark(s, &pv, T_BREAK);
@@ -231,7 +234,7 @@ typedef struct {
     double wall0, wall_cap; /* the segment started at wall0 and ends once it took wall_cap (s) */
     const StepObserver *obs;
     volatile int *interrupt;
-    int stopped;            /* shared: the observer stopped the run */
+    int stopped;            /* shared: the observer stopped the run (written by the primary thread) */
 } Segment;
 
 /* One segment: every thread of the team runs this; returns the steps done. */
@@ -277,24 +280,23 @@ static long segment_steps(Sim *s, Segment *sg)
         integrate_pass(s, PASS_GATHER | PASS_KICK2);
         timer_mark(s, &pv, T_GATHER);
 #pragma omp barrier
-        int halt = stop;
-        if (due & OBSERVE_SAMPLE) {
-#pragma omp single
+        /* S on the primary thread; the observer's serial part with it unless
+         * an analysis sample (all threads) must come first */
+        const int sample = due & OBSERVE_SAMPLE;
+        if (ON_PRIMARY) {
             close_step(s, failing, 1);
             timer_mark(s, &pv, T_BREAK);
-            obs->sample(s, obs->ctx);
-#pragma omp single
-            sg->stopped |= obs->serial(s, obs->ctx);
-        } else {
-#pragma omp single
-            {
-                close_step(s, failing, 1);
-                if (obs) sg->stopped |= obs->serial(s, obs->ctx);
-            }
+            if (obs && !sample) sg->stopped |= obs->serial(s, obs->ctx);
         }
-        timer_mark(s, &pv, T_BREAK);
+#pragma omp barrier
+        if (sample) {
+            obs->sample(s, obs->ctx);
+            if (ON_PRIMARY) sg->stopped |= obs->serial(s, obs->ctx);
+#pragma omp barrier
+        }
+        timer_mark(s, &pv, -1);
+        const int halt = stop || sg->stopped;
         pv.t = t_next;
-        halt |= sg->stopped;
         if (halt) break;
         opened = 0;
     }
