@@ -5,6 +5,7 @@
 
 #include "error.h"
 #include "grains.h"
+#include "simd.h"
 #include "team.h"
 
 /* Sum of the pair results incident to grain q, in incidence order.  The
@@ -44,10 +45,12 @@ static void gather_range(Sim *s, const int BONDS, const int CONTACTS)
 void gather_forces(Sim *s) { gather_range(s, s->b.inc.off != NULL, s->c.inc.off != NULL); }
 void gather_forces_bonds_only(Sim *s) { gather_range(s, 1, 0); }
 
-/* Local damping of one force component against the velocity it drives. */
-static inline double damp_local(double f, double v, double alpha)
+/* Local damping of one force component against the velocity it drives
+ * (selects, so that the grain loop vectorises). */
+static inline __attribute__((always_inline)) double damp_local(double f, double v, double alpha)
 {
-    return v > 0.0 ? f - alpha * fabs(f) : (v < 0.0 ? f + alpha * fabs(f) : f);
+    const double d = alpha * fabs(f);
+    return v > 0.0 ? f - d : (v < 0.0 ? f + d : f);
 }
 
 /* The grain arrays a pass reads and writes. */
@@ -57,90 +60,158 @@ typedef struct {
     const double *restrict m, *restrict inv_m, *restrict inv_moi, *restrict x_build, *restrict y_build;
 } GrainArrays;
 
-/* The pass over [lo, hi) for literal WHAT (the combinations the step uses);
- * the forces' options are loop-invariant tests. */
-static inline __attribute__((always_inline)) double grain_pass(Sim *s, int lo, int hi, const unsigned WHAT)
+/* Grains per block of a pass: the block's arrays stay in L1 between its
+ * gather loop and its vector loop. */
+#define PASS_BLOCK 256
+
+/* Pair forces (and the blade) of grains [lo, hi) into fx, fy, tq: scalar,
+ * each grain's incidence list in order. */
+static void gather_block(Sim *s, const GrainArrays *a, int lo, int hi)
 {
-    Grains *g = &s->g;
     const Bonds *b = &s->b;
     const Contacts *c = &s->c;
     Saw *w = &s->saw;
-    const StepPlan *pl = &s->plan;
-    const GrainArrays a = {g->x, g->y, g->th, g->vx, g->vy, g->om, g->fx, g->fy, g->tq,
-                           g->m, g->inv_m, g->inv_moi, g->x_build, g->y_build};
-    const int bonds = b->n > 0 && b->inc.off, contacts = pl->neighbours && c->inc.off, gravity = pl->gravity;
-    const int damped = pl->damped;
-    uint8_t *hit = pl->blade ? w->bhit : NULL;
-    const double h = 0.5 * s->dt, dt = s->dt, alpha = s->local_damping, gx = s->gx, gy = s->gy;
+    const int bonds = b->n > 0 && b->inc.off, contacts = s->plan.neighbours && c->inc.off;
+    uint8_t *hit = s->plan.blade ? w->bhit : NULL;
+    for (int q = lo; q < hi; q++) {
+        double fx = 0.0, fy = 0.0, tq = 0.0;
+        if (bonds) gather_set(&b->inc, b->px, b->py, b->ti, b->tj, q, &fx, &fy, &tq);
+        if (contacts) gather_set(&c->inc, c->px, c->py, c->ti, c->tj, q, &fx, &fy, &tq);
+        if (hit && hit[q]) { /* the blade acts after the pairs, as it did as a stage of its own */
+            fx += w->bfx[q];
+            fy += w->bfy[q];
+            tq += w->btq[q];
+            hit[q] = 0;
+        }
+        a->fx[q] = fx;
+        a->fy[q] = fy;
+        a->tq[q] = tq;
+    }
+}
+
+/* The rest of the pass over [lo, hi), for literal WHAT, as one vector loop:
+ * gravity and damping (with PASS_GATHER), kicks, drift, displacement.
+ * GRAVITY and DAMPED are literal (a test inside would keep the loop from
+ * vectorising).  Returns the largest squared displacement. */
+SIMD_INLINE double kick_grain(const GrainArrays *a, int q, double h, double dt, double gx, double gy, double alpha,
+                              const int GRAVITY, const int DAMPED, const unsigned WHAT)
+{
     const int kicks = ((WHAT & PASS_KICK2) != 0) + ((WHAT & PASS_KICK1) != 0);
     double move2 = 0.0;
-    for (int q = lo; q < hi; q++) {
-        double fx, fy, tq;
+    {
+        double fx = a->fx[q], fy = a->fy[q], tq = a->tq[q];
         if (WHAT & PASS_GATHER) {
-            fx = fy = tq = 0.0;
-            if (bonds) gather_set(&b->inc, b->px, b->py, b->ti, b->tj, q, &fx, &fy, &tq);
-            if (contacts) gather_set(&c->inc, c->px, c->py, c->ti, c->tj, q, &fx, &fy, &tq);
-            if (hit && hit[q]) { /* the blade acts after the pairs, as it did as a stage of its own */
-                fx += w->bfx[q];
-                fy += w->bfy[q];
-                tq += w->btq[q];
-                hit[q] = 0;
+            if (GRAVITY) {
+                fx += a->m[q] * gx;
+                fy += a->m[q] * gy;
             }
-            if (gravity) {
-                fx += a.m[q] * gx;
-                fy += a.m[q] * gy;
+            if (DAMPED) {
+                fx = damp_local(fx, a->vx[q], alpha);
+                fy = damp_local(fy, a->vy[q], alpha);
+                tq = damp_local(tq, a->om[q], alpha);
             }
-            if (damped) {
-                fx = damp_local(fx, a.vx[q], alpha);
-                fy = damp_local(fy, a.vy[q], alpha);
-                tq = damp_local(tq, a.om[q], alpha);
-            }
-            a.fx[q] = fx; /* kept for a first half kick in a later pass */
-            a.fy[q] = fy;
-            a.tq[q] = tq;
-        } else {
-            fx = a.fx[q];
-            fy = a.fy[q];
-            tq = a.tq[q];
+            a->fx[q] = fx; /* kept for a first half kick in a later pass */
+            a->fy[q] = fy;
+            a->tq[q] = tq;
         }
-        double vx = a.vx[q], vy = a.vy[q], om = a.om[q];
+        double vx = a->vx[q], vy = a->vy[q], om = a->om[q];
         for (int k = 0; k < kicks; k++) { /* the same kick twice: the end of a step and the start of the next */
-            vx += h * fx * a.inv_m[q];
-            vy += h * fy * a.inv_m[q];
-            om += h * tq * a.inv_moi[q];
+            vx += h * fx * a->inv_m[q];
+            vy += h * fy * a->inv_m[q];
+            om += h * tq * a->inv_moi[q];
         }
         if (kicks) {
-            a.vx[q] = vx;
-            a.vy[q] = vy;
-            a.om[q] = om;
+            a->vx[q] = vx;
+            a->vy[q] = vy;
+            a->om[q] = om;
         }
         if (WHAT & PASS_DRIFT) {
-            a.x[q] += dt * vx;
-            a.y[q] += dt * vy;
-            a.th[q] += dt * om;
+            a->x[q] += dt * vx;
+            a->y[q] += dt * vy;
+            a->th[q] += dt * om;
         }
         if (WHAT & PASS_MEASURE) {
-            const double dx = a.x[q] - a.x_build[q], dy = a.y[q] - a.y_build[q], d2 = dx * dx + dy * dy;
+            const double dx = a->x[q] - a->x_build[q], dy = a->y[q] - a->y_build[q];
+            move2 = dx * dx + dy * dy;
+        }
+    }
+    return move2;
+}
+
+SIMD_INLINE double kick_block(const GrainArrays *a, int lo, int hi, double h, double dt, double gx, double gy,
+                              double alpha, const int SIMD, const int GRAVITY, const int DAMPED, const unsigned WHAT)
+{
+    double move2 = 0.0;
+    if (SIMD) {
+#pragma omp simd reduction(max : move2)
+        for (int q = lo; q < hi; q++) {
+            const double d2 = kick_grain(a, q, h, dt, gx, gy, alpha, GRAVITY, DAMPED, WHAT);
+            move2 = d2 > move2 ? d2 : move2;
+        }
+    } else {
+#pragma omp simd safelen(1) reduction(max : move2)
+        for (int q = lo; q < hi; q++) {
+            const double d2 = kick_grain(a, q, h, dt, gx, gy, alpha, GRAVITY, DAMPED, WHAT);
             move2 = d2 > move2 ? d2 : move2;
         }
     }
     return move2;
 }
 
+/* The pass over [lo, hi) block by block. */
+SIMD_INLINE double grain_pass(Sim *s, int lo, int hi, const int SIMD, const unsigned WHAT)
+{
+    Grains *g = &s->g;
+    const GrainArrays a = {g->x, g->y, g->th, g->vx, g->vy, g->om, g->fx, g->fy, g->tq,
+                           g->m, g->inv_m, g->inv_moi, g->x_build, g->y_build};
+    const double h = 0.5 * s->dt, dt = s->dt, alpha = s->local_damping, gx = s->gx, gy = s->gy;
+    const int gravity = s->plan.gravity, damped = s->plan.damped;
+    double move2 = 0.0;
+    for (int b0 = lo; b0 < hi; b0 += PASS_BLOCK) {
+        const int b1 = b0 + PASS_BLOCK < hi ? b0 + PASS_BLOCK : hi;
+        if (WHAT & PASS_GATHER) gather_block(s, &a, b0, b1);
+        double m2;
+        if (!(WHAT & PASS_GATHER)) m2 = kick_block(&a, b0, b1, h, dt, gx, gy, alpha, SIMD, 0, 0, WHAT);
+        else if (gravity) m2 = damped ? kick_block(&a, b0, b1, h, dt, gx, gy, alpha, SIMD, 1, 1, WHAT)
+                                      : kick_block(&a, b0, b1, h, dt, gx, gy, alpha, SIMD, 1, 0, WHAT);
+        else m2 = damped ? kick_block(&a, b0, b1, h, dt, gx, gy, alpha, SIMD, 0, 1, WHAT)
+                         : kick_block(&a, b0, b1, h, dt, gx, gy, alpha, SIMD, 0, 0, WHAT);
+        move2 = m2 > move2 ? m2 : move2;
+    }
+    return move2;
+}
+
+/* integrate_pass for one kernel path (simd.h): the combinations of what the
+ * step uses, each compiled with literal flags. */
+#define PASS_PATH(attr, path, simd)                                                                      \
+    attr static double pass_##path(Sim *s, int lo, int hi, unsigned what)                               \
+    {                                                                                                   \
+        switch (what) {                                                                                 \
+        case PASS_GATHER | PASS_KICK2 | PASS_KICK1 | PASS_DRIFT | PASS_MEASURE:                          \
+            return grain_pass(s, lo, hi, simd, PASS_GATHER | PASS_KICK2 | PASS_KICK1 | PASS_DRIFT | PASS_MEASURE); \
+        case PASS_GATHER | PASS_KICK2: return grain_pass(s, lo, hi, simd, PASS_GATHER | PASS_KICK2);            \
+        case PASS_KICK1 | PASS_DRIFT | PASS_MEASURE:                                                    \
+            return grain_pass(s, lo, hi, simd, PASS_KICK1 | PASS_DRIFT | PASS_MEASURE);                 \
+        case PASS_MEASURE: return grain_pass(s, lo, hi, simd, PASS_MEASURE);                            \
+        default: DEM_CHECK(0, "integrate_pass: no variant for %#x", what); return 0.0;                  \
+        }                                                                                               \
+    }
+PASS_PATH(, scalar, 0)
+#if SIMD_HAVE_X86
+PASS_PATH(SIMD_TARGET_AVX2, avx2, 1)
+PASS_PATH(SIMD_TARGET_AVX512, avx512, 1)
+#endif
+
 void integrate_pass(Sim *s, unsigned what)
 {
+#if SIMD_HAVE_X86
+    static double (*const paths[N_SIMD_PATHS])(Sim *, int, int, unsigned) = {pass_scalar, pass_avx2, pass_avx512};
+#else
+    static double (*const paths[N_SIMD_PATHS])(Sim *, int, int, unsigned) = {pass_scalar, pass_scalar, pass_scalar};
+#endif
     int lo, hi;
     team_share(0, s->g.n_mobile, &lo, &hi);
-    double move2;
-    switch (what) {
-    case PASS_GATHER | PASS_KICK2 | PASS_KICK1 | PASS_DRIFT | PASS_MEASURE:
-        move2 = grain_pass(s, lo, hi, PASS_GATHER | PASS_KICK2 | PASS_KICK1 | PASS_DRIFT | PASS_MEASURE);
-        break;
-    case PASS_GATHER | PASS_KICK2: move2 = grain_pass(s, lo, hi, PASS_GATHER | PASS_KICK2); break;
-    case PASS_KICK1 | PASS_DRIFT | PASS_MEASURE: move2 = grain_pass(s, lo, hi, PASS_KICK1 | PASS_DRIFT | PASS_MEASURE); break;
-    case PASS_MEASURE: move2 = grain_pass(s, lo, hi, PASS_MEASURE); break;
-    default: DEM_CHECK(0, "integrate_pass: no variant for %#x", what); return;
-    }
+    const double move2 = paths[simd_path()](s, lo, hi, what);
     if (what & PASS_MEASURE) team_put(CELL_MAX_MOVE2, move2);
 }
 
