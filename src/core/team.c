@@ -2,6 +2,7 @@
 #include "team.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -45,21 +46,26 @@ double team_get0(int cell) { return cells[0].v[cell]; }
  * confirms the verdict, up to MAX_BACKOFF.  Every segment, probe or not,
  * updates the cost of its size, so a size that slows down (a competing
  * process appears) loses at the next segment boundary, and a segment that
- * takes twice its budget ends early (step.c ends it at the next step).
+ * takes WALL_CAP times its budget ends early (step.c ends it at the next
+ * step).  The other size takes over only if it is SWITCH_GAIN cheaper: under
+ * a fluctuating load one lucky probe does not flip the team.
  *
  * Cost of being wrong, with one competing CPU-bound process on a 2-core
  * machine, where a 2-thread step can cost ten times a 1-thread one: a probe
- * ends after at most 2 PROBE_WALL, and once the verdict holds at most one
- * segment in MAX_BACKOFF + 1 is a probe: under 1 % of the run.  On a quiet
- * machine a 1-thread probe costs (1 - c2/c1) PROBE_WALL.
+ * ends after at most WALL_CAP PROBE_WALL, and once the verdict holds at most
+ * one segment in MAX_BACKOFF + 1 is a probe: well under 1 % of the run.  On a
+ * quiet machine a 1-thread probe costs (c1/c2 - 1) PROBE_WALL, as little.
+ * SNOWDEM_TEAM_TRACE=1 prints every segment on stderr.
  *
  * SNOWDEM_TEAM=fixed keeps the size asked for (benchmarks of the raw 2-thread
  * speed); SNOWDEM_TEAM=alternate switches size every 7 steps (tests: results
  * must not change when the team does). */
-#define SEG_WALL 0.25
-#define PROBE_WALL 0.02
+#define SEG_WALL 0.1
+#define PROBE_WALL 0.01
+#define WALL_CAP 1.5
+#define SWITCH_GAIN 0.85
 #define TRIAL_STEPS 32
-#define MAX_BACKOFF 32
+#define MAX_BACKOFF 64
 #define MIN_STEPS 8
 #define ALTERNATE_STEPS 7
 
@@ -95,7 +101,7 @@ static int plan(TeamPlan *tp, int s, double wall, long *steps)
 {
     tp->threads = s ? tp->max_threads : 1;
     *steps = steps_for(tp, s, wall);
-    tp->wall_cap = 2.0 * wall;
+    tp->wall_cap = WALL_CAP * wall;
     return tp->threads;
 }
 
@@ -132,8 +138,15 @@ void team_plan_record(TeamPlan *tp, int threads, long steps, double wall)
     tp->segments_multi += s;
     tp->steps += steps;
     tp->steps_multi += s ? steps : 0;
+    if (getenv("SNOWDEM_TEAM_TRACE"))
+        fprintf(stderr, "team segment %ld: %d thread(s), %ld steps, %.4f s, %.3g s/step (costs: 1 thread %.3g, %d threads %.3g)\n",
+                tp->segments, threads, steps, wall, tp->cost[s], tp->cost[0], tp->max_threads, tp->cost[1]);
     if (!tp->measured[0] || !tp->measured[1]) return;
-    const int best = tp->cost[1] < tp->cost[0];
+    if (tp->segments == 2) { /* the trials: the cheaper one */
+        tp->best = tp->cost[1] < tp->cost[0];
+        return;
+    }
+    const int best = tp->cost[!tp->best] < SWITCH_GAIN * tp->cost[tp->best] ? !tp->best : tp->best;
     if (tp->since < 0) /* that was a probe: the verdict held, or it changes */
         tp->backoff = best == tp->best ? (tp->backoff < MAX_BACKOFF ? 2 * tp->backoff : MAX_BACKOFF) : 1;
     tp->since++;
