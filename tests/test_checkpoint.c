@@ -116,14 +116,15 @@ static int run_and_stop(const char *const *args, const char *out, int sig)
     return status;
 }
 
-/* summary.json of dir without its wall times (they may differ). */
+/* summary.json of dir without its wall times (they may differ), and
+ * without what the team did (team sizes follow the measured wall time). */
 static json_t *summary_less_wall(const char *dir)
 {
     char path[PATH_LEN + 32], err[1024];
     snprintf(path, sizeof path, "%s/summary.json", dir);
     json_t *doc = ji_load(path, err, sizeof err);
     if (!doc) fail_msg("%s", err);
-    static const char *const wall[] = { "wall_time_s", "settle_wall_time_s", "particle_steps_per_second", "timers_s" };
+    static const char *const wall[] = { "wall_time_s", "settle_wall_time_s", "particle_steps_per_second", "timers_s", "team" };
     for (size_t k = 0; k < sizeof wall / sizeof wall[0]; k++) assert_int_equal(json_object_del(doc, wall[k]), 0);
     return doc;
 }
