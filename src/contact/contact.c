@@ -2,7 +2,7 @@
  *
  * Each potential pair (i < j) gets its force and torques written into the
  * pair arrays (computed once per pair: Newton's third law is exact); grains
- * gather them later (src/integrate/gather.c).  Pairs that do not overlap get
+ * gather them later (src/integrate/integrate.c).  Pairs that do not overlap get
  * zero force and lose their tangential history.
  */
 #include "contact.h"
