@@ -28,7 +28,7 @@ void bonds_alloc(Bonds *b, int cap)
 void bonds_free(Bonds *b)
 {
     void *all[] = {b->i, b->j, b->kind, b->intact, b->mode, b->handover, b->L0, b->fn, b->fs,
-                   b->mom, b->cfs, b->umax, b->t_break, b->px, b->py, b->ti, b->tj, b->log, b->diss, b->fdp, b->lane, b->ri, b->rsum, b->cdamp};
+                   b->mom, b->cfs, b->umax, b->t_break, b->px, b->py, b->ti, b->tj, b->log, b->diss, b->fdp, b->lane, b->cdamp};
     for (size_t k = 0; k < sizeof all / sizeof all[0]; k++) free(all[k]);
     incidence_free(&b->inc);
     memset(b, 0, sizeof *b);
@@ -153,14 +153,11 @@ void bonds_prepare(Bonds *b, const Grains *g, const ContactLaw *law)
     if (b->cap_prep < b->n) {
         b->cap_prep = b->n;
         b->lane = dem_realloc(b->lane, (size_t)b->n * sizeof(int));
-        double **dbl[] = {&b->ri, &b->rsum, &b->cdamp};
-        for (size_t m = 0; m < sizeof dbl / sizeof dbl[0]; m++) *dbl[m] = dem_realloc(*dbl[m], (size_t)b->n * sizeof(double));
+        b->cdamp = dem_realloc(b->cdamp, (size_t)b->n * sizeof(double));
     }
     for (int k = 0; k < b->n; k++) {
         const int i = b->i[k], j = b->j[k];
         b->lane[k] = b->intact[k] ? b->kind[k] : -1;
-        b->ri[k] = g->r[i];
-        b->rsum[k] = g->r[i] + g->r[j];
         /* the kernel's 2 xi sqrt(m_eff kcn) vn, with its factors in the same order */
         const double m_eff = 1.0 / (g->inv_m[i] + g->inv_m[j]);
         b->cdamp[k] = 2.0 * law->damp_ratio * sqrt(m_eff * b->kp[b->kind[k]].kcn);
@@ -170,8 +167,8 @@ void bonds_prepare(Bonds *b, const Grains *g, const ContactLaw *law)
 /* The arrays one bond lane reads and writes. */
 typedef struct {
     const int *restrict bi, *restrict bj, *restrict lane;
-    const double *restrict x, *restrict y, *restrict vx, *restrict vy, *restrict om;
-    const double *restrict L0, *restrict ri, *restrict rsum, *restrict cdamp;
+    const double *restrict x, *restrict y, *restrict vx, *restrict vy, *restrict om, *restrict r;
+    const double *restrict L0, *restrict cdamp;
     double *restrict fn, *restrict fs, *restrict mom, *restrict cfs, *restrict umax, *restrict diss, *restrict fdp;
     double *restrict px, *restrict py, *restrict ti, *restrict tj;
 } BondArrays;
@@ -194,7 +191,7 @@ SIMD_INLINE int bond_lane(const BondArrays *a, const KindTable *kt, double dt, i
     const double L = sqrt(dx * dx + dy * dy), nx = dx / L, ny = dy / L, tx = -ny, ty = nx;
     /* contact point splits the centre distance by the radii, so a_i + a_j = L
      * and angular momentum is conserved */
-    const double ai = L * a->ri[k] / a->rsum[k], aj = L - ai;
+    const double ai = L * a->r[i] / (a->r[i] + a->r[j]), aj = L - ai;
     const double dvx = a->vx[j] - a->vx[i], dvy = a->vy[j] - a->vy[i];
     const double vt = dvx * tx + dvy * ty - a->om[j] * aj - a->om[i] * ai;
     const double stretch = L - a->L0[k];
@@ -233,7 +230,7 @@ SIMD_INLINE int bond_lane(const BondArrays *a, const KindTable *kt, double dt, i
     }
     if (ENERGY) a->diss[k] = on ? diss : a->diss[k];
     const double f_shear = keep * (fs + cfs);
-    a->fn[k] = on ? fn : a->fn[k];
+    if (on) a->fn[k] = fn; /* a masked store: the old value is not read */
     a->fs[k] = on ? fs : fs_old;
     a->mom[k] = on ? mom : mom_old;
     a->cfs[k] = on ? cfs : cfs_old;
@@ -256,7 +253,7 @@ SIMD_INLINE void bond_range(Sim *s, const int SIMD, const int CHECK, const int D
     team_share(CHECK ? b->n_stable : 0, CHECK ? b->n : b->n_stable, &lo, &hi);
     KindTable kt;
     kind_table(b, &kt);
-    const BondArrays a = {b->i, b->j, b->lane, g->x, g->y, g->vx, g->vy, g->om, b->L0, b->ri, b->rsum, b->cdamp,
+    const BondArrays a = {b->i, b->j, b->lane, g->x, g->y, g->vx, g->vy, g->om, g->r, b->L0, b->cdamp,
                           b->fn, b->fs, b->mom, b->cfs, b->umax, b->diss, b->fdp, b->px, b->py, b->ti, b->tj};
     const double dt = s->dt;
     if (SIMD) {

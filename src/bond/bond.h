@@ -37,8 +37,8 @@ int bonds_add(Bonds *b, const Grains *g, int a, int c, int kind);
  * then build the per-grain incidence list. */
 void bonds_finalize(Bonds *b, int n_grains, const int breakable[N_BOND_KINDS]);
 
-/* Kernel constants of every bond (Bonds lane, ri, rsum, cdamp) from the bond
- * table, the radii, the masses and the contact law: step_assemble calls it. */
+/* Kernel constants of every bond (Bonds lane, cdamp) from the bond table,
+ * the masses and the contact law: step_assemble calls it. */
 void bonds_prepare(Bonds *b, const Grains *g, const ContactLaw *law);
 /* The bond stage for one range (breakable: [n_stable, n) with failure checks,
  * else [0, n_stable) without), with or without the dashpot and the energy

@@ -93,11 +93,11 @@ typedef struct {
     double *px, *py, *ti, *tj; /* this step: force on i (N), torque on i and on j (N m) */
     /* kernel constants of each bond (bonds_prepare, at every step_assemble):
      * lane = kind while intact, -1 once broken (32-bit, so the vector loop
-     * runs at the width of its doubles); ri = r_i and rsum = r_i + r_j split
-     * the centre distance at the contact point; cdamp = 2 xi sqrt(m_eff k_n),
-     * the contact dashpot's coefficient */
+     * runs at the width of its doubles); cdamp = 2 xi sqrt(m_eff k_n), the
+     * contact dashpot's coefficient (a division and a square root less per
+     * bond and step) */
     int *lane;
-    double *ri, *rsum, *cdamp;
+    double *cdamp;
     int cap_prep;           /* bonds the kernel constants have room for */
     Incidence inc;          /* per-grain incident bonds */
     BondKindParams kp[N_BOND_KINDS];

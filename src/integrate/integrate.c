@@ -64,9 +64,9 @@ typedef struct {
  * gather loop and its vector loop. */
 #define PASS_BLOCK 256
 
-/* Pair forces (and the blade) of grains [lo, hi) into fx, fy, tq: scalar,
- * each grain's incidence list in order. */
-static void gather_block(Sim *s, const GrainArrays *a, int lo, int hi)
+/* Pair forces (and the blade) of grains [lo, hi) into f[0..2][q - lo]:
+ * scalar, each grain's incidence list in order. */
+static void gather_block(Sim *s, double (*f)[PASS_BLOCK], int lo, int hi)
 {
     const Bonds *b = &s->b;
     const Contacts *c = &s->c;
@@ -83,9 +83,9 @@ static void gather_block(Sim *s, const GrainArrays *a, int lo, int hi)
             tq += w->btq[q];
             hit[q] = 0;
         }
-        a->fx[q] = fx;
-        a->fy[q] = fy;
-        a->tq[q] = tq;
+        f[0][q - lo] = fx;
+        f[1][q - lo] = fy;
+        f[2][q - lo] = tq;
     }
 }
 
@@ -93,14 +93,15 @@ static void gather_block(Sim *s, const GrainArrays *a, int lo, int hi)
  * gravity and damping (with PASS_GATHER), kicks, drift, displacement.
  * GRAVITY and DAMPED are literal (a test inside would keep the loop from
  * vectorising).  Returns the largest squared displacement. */
-SIMD_INLINE double kick_grain(const GrainArrays *a, int q, double h, double dt, double gx, double gy, double alpha,
-                              const int GRAVITY, const int DAMPED, const unsigned WHAT)
+SIMD_INLINE double kick_grain(const GrainArrays *a, double (*f)[PASS_BLOCK], int lo, int q, double h, double dt,
+                              double gx, double gy, double alpha, const int GRAVITY, const int DAMPED, const unsigned WHAT)
 {
     const int kicks = ((WHAT & PASS_KICK2) != 0) + ((WHAT & PASS_KICK1) != 0);
     double move2 = 0.0;
     {
-        double fx = a->fx[q], fy = a->fy[q], tq = a->tq[q];
+        double fx, fy, tq;
         if (WHAT & PASS_GATHER) {
+            fx = f[0][q - lo], fy = f[1][q - lo], tq = f[2][q - lo];
             if (GRAVITY) {
                 fx += a->m[q] * gx;
                 fy += a->m[q] * gy;
@@ -110,9 +111,13 @@ SIMD_INLINE double kick_grain(const GrainArrays *a, int q, double h, double dt, 
                 fy = damp_local(fy, a->vy[q], alpha);
                 tq = damp_local(tq, a->om[q], alpha);
             }
-            a->fx[q] = fx; /* kept for a first half kick in a later pass */
-            a->fy[q] = fy;
-            a->tq[q] = tq;
+            if (!(WHAT & PASS_KICK1)) { /* kept for a first half kick in a later pass, and for observers */
+                a->fx[q] = fx;
+                a->fy[q] = fy;
+                a->tq[q] = tq;
+            }
+        } else {
+            fx = a->fx[q], fy = a->fy[q], tq = a->tq[q];
         }
         double vx = a->vx[q], vy = a->vy[q], om = a->om[q];
         for (int k = 0; k < kicks; k++) { /* the same kick twice: the end of a step and the start of the next */
@@ -138,27 +143,31 @@ SIMD_INLINE double kick_grain(const GrainArrays *a, int q, double h, double dt, 
     return move2;
 }
 
-SIMD_INLINE double kick_block(const GrainArrays *a, int lo, int hi, double h, double dt, double gx, double gy,
-                              double alpha, const int SIMD, const int GRAVITY, const int DAMPED, const unsigned WHAT)
+SIMD_INLINE double kick_block(const GrainArrays *a, double (*f)[PASS_BLOCK], int lo, int hi, double h, double dt,
+                              double gx, double gy, double alpha, const int SIMD, const int GRAVITY, const int DAMPED,
+                              const unsigned WHAT)
 {
     double move2 = 0.0;
     if (SIMD) {
 #pragma omp simd reduction(max : move2)
         for (int q = lo; q < hi; q++) {
-            const double d2 = kick_grain(a, q, h, dt, gx, gy, alpha, GRAVITY, DAMPED, WHAT);
+            const double d2 = kick_grain(a, f, lo, q, h, dt, gx, gy, alpha, GRAVITY, DAMPED, WHAT);
             move2 = d2 > move2 ? d2 : move2;
         }
     } else {
 #pragma omp simd safelen(1) reduction(max : move2)
         for (int q = lo; q < hi; q++) {
-            const double d2 = kick_grain(a, q, h, dt, gx, gy, alpha, GRAVITY, DAMPED, WHAT);
+            const double d2 = kick_grain(a, f, lo, q, h, dt, gx, gy, alpha, GRAVITY, DAMPED, WHAT);
             move2 = d2 > move2 ? d2 : move2;
         }
     }
     return move2;
 }
 
-/* The pass over [lo, hi) block by block. */
+/* The pass over [lo, hi) block by block.  The gathered forces of a block
+ * go through a buffer on the stack; a pass that also opens the next step
+ * (PASS_KICK1) does not store them in fx, fy, tq: nobody reads those before
+ * the next gather, and the grain arrays are what limits this pass. */
 SIMD_INLINE double grain_pass(Sim *s, int lo, int hi, const int SIMD, const unsigned WHAT)
 {
     Grains *g = &s->g;
@@ -166,16 +175,16 @@ SIMD_INLINE double grain_pass(Sim *s, int lo, int hi, const int SIMD, const unsi
                            g->m, g->inv_m, g->inv_moi, g->x_build, g->y_build};
     const double h = 0.5 * s->dt, dt = s->dt, alpha = s->local_damping, gx = s->gx, gy = s->gy;
     const int gravity = s->plan.gravity, damped = s->plan.damped;
-    double move2 = 0.0;
+    double move2 = 0.0, f[3][PASS_BLOCK];
     for (int b0 = lo; b0 < hi; b0 += PASS_BLOCK) {
         const int b1 = b0 + PASS_BLOCK < hi ? b0 + PASS_BLOCK : hi;
-        if (WHAT & PASS_GATHER) gather_block(s, &a, b0, b1);
+        if (WHAT & PASS_GATHER) gather_block(s, f, b0, b1);
         double m2;
-        if (!(WHAT & PASS_GATHER)) m2 = kick_block(&a, b0, b1, h, dt, gx, gy, alpha, SIMD, 0, 0, WHAT);
-        else if (gravity) m2 = damped ? kick_block(&a, b0, b1, h, dt, gx, gy, alpha, SIMD, 1, 1, WHAT)
-                                      : kick_block(&a, b0, b1, h, dt, gx, gy, alpha, SIMD, 1, 0, WHAT);
-        else m2 = damped ? kick_block(&a, b0, b1, h, dt, gx, gy, alpha, SIMD, 0, 1, WHAT)
-                         : kick_block(&a, b0, b1, h, dt, gx, gy, alpha, SIMD, 0, 0, WHAT);
+        if (!(WHAT & PASS_GATHER)) m2 = kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 0, 0, WHAT);
+        else if (gravity) m2 = damped ? kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 1, 1, WHAT)
+                                      : kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 1, 0, WHAT);
+        else m2 = damped ? kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 0, 1, WHAT)
+                         : kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 0, 0, WHAT);
         move2 = m2 > move2 ? m2 : move2;
     }
     return move2;

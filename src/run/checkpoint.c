@@ -137,8 +137,6 @@ static const CkField BONDS_F[] = {
     CK_ARR(Bonds, t_break, n_bonds), CK_ARR(Bonds, diss, n_bonds), CK_ARR(Bonds, fdp, n_bonds),
     CK_ARR(Bonds, px, n_bonds), CK_ARR(Bonds, py, n_bonds), CK_ARR(Bonds, ti, n_bonds), CK_ARR(Bonds, tj, n_bonds),
     CK_NOT(Bonds, lane, "bonds_prepare (step_assemble), from intact and kind"),
-    CK_NOT(Bonds, ri, "bonds_prepare (step_assemble), from the radii"),
-    CK_NOT(Bonds, rsum, "bonds_prepare (step_assemble), from the radii"),
     CK_NOT(Bonds, cdamp, "bonds_prepare (step_assemble), from the masses and the contact law"),
     CK_NOT(Bonds, cap_prep, "bonds_prepare: this process's allocation"),
     CK_NOT(Bonds, inc, "bonds_finalize at the scene build (the bond topology never changes)"),
