@@ -37,6 +37,8 @@
  */
 #include "testutil.h"
 
+#include "jsontest.h"
+
 #include <dirent.h>
 #include <errno.h>
 #include <math.h>
@@ -336,7 +338,30 @@ static void test_speed_errors(void **state)
     free(nody);
 }
 
-/* The bisection on the saw's stop and the in-run onset detection agree. */
+/* The WL front of a run whose saw stops at x = stop (m) reached the far end. */
+static int runs_through(double stop, const char *name)
+{
+    char out[PATH_LEN + 32], path[2 * PATH_LEN], set[64];
+    snprintf(out, sizeof out, "%s/%s", g_dir, name);
+    snprintf(set, sizeof set, "saw.stop_x=%.4f", stop);
+    Result r = run_pst(ARGS("run", g_scene, "--out", out, "--threads", "1", "--quiet", SHORT_SETS, "--set", set));
+    if (r.status != 0) print_error("pst run: status %d, stderr: %s\n", r.status, r.err);
+    assert_int_equal(r.status, 0);
+    result_free(&r);
+    snprintf(path, sizeof path, "%s/summary.json", out);
+    char *json = slurp_file(path);
+    assert_non_null(json);
+    const double t_end = json_get_number(json, "analysis.wl_front_end_time_s");
+    print_message("    saw stopped at %.4f m: WL front %s the far end\n", stop, isnan(t_end) ? "did not reach" : "reached");
+    free(json);
+    return !isnan(t_end);
+}
+
+/* The stopped-saw critical length (bisection, 1 cm) is a static property:
+ * the saw stopped a tolerance and a half short of it leaves the layer
+ * standing, as far beyond it lets the crack run through the column.  The
+ * in-run a_c of the 2 m/s saw is larger: the saw cuts on while the crack
+ * gathers speed (docs/MODEL.md section 13). */
 static void test_critical_length(void **state)
 {
     (void)state;
@@ -345,13 +370,12 @@ static void test_critical_length(void **state)
     assert_int_equal(r.status, 0);
     const double bis = need_number(r.out, "critical_length_bisection_m");
     const double inrun = need_number(r.out, "critical_length_inrun_m");
-    print_message("a_c: bisection %.4f m, in run %.4f m, difference %.4f m (%.1f s wall)\n", bis, inrun,
-                  fabs(bis - inrun), r.wall_s);
-    assert_true(bis >= 0.0 && bis <= 0.5 * COLUMN_LENGTH);
-    assert_true(inrun >= 0.0 && inrun <= COLUMN_LENGTH);
-    /* issue 14: tolerance to be set with the issue-10 weak layer */
-    tu_assert_close(inrun, bis, 0.0, 0.07);
+    print_message("a_c: bisection %.4f m, in run %.4f m (%.1f s wall)\n", bis, inrun, r.wall_s);
     result_free(&r);
+    assert_true(bis > 0.0 && bis <= 0.5 * COLUMN_LENGTH);
+    assert_true(inrun > bis);
+    assert_false(runs_through(bis - 0.015, "short_of_ac"));
+    assert_true(runs_through(bis + 0.015, "beyond_ac"));
 }
 
 /* Elastic slab on an unbreakable weak layer: no onset, no slab fracture. */

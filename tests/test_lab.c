@@ -80,6 +80,8 @@
 /* README's figures for `pst calibrate slab` (measured: see the top) */
 #define SLAB_E_TOL 0.0045
 #define SLAB_SIGMA_T_TOL 0.0035
+/* the calibrated constants of params.def, to their 6 digits (docs/MODEL.md section 12) */
+#define WL_STRENGTH_TOL 0.001
 
 static char *g_dir; /* mkdtemp directory for the calibrations' outputs */
 
@@ -300,6 +302,8 @@ static EnvelopePoint wl_point(const Params *p, double angle)
     return e;
 }
 
+/* The calibrated defaults meet the targets within the precision of the
+ * constants written to params.def (6 digits: 750.0 and 600.2 Pa measured). */
 static void test_wl_compressive_tensile(void **state)
 {
     (void)state;
@@ -308,54 +312,120 @@ static void test_wl_compressive_tensile(void **state)
     assert_true(p.weak_layer_compressive_strength == 750.0);
     assert_true(p.weak_layer_tension_compression_ratio == 0.8);
     const EnvelopePoint c = wl_point(&p, 0.0), t = wl_point(&p, 180.0);
-    print_message("WL compressive strength %.2f Pa (target 750, %+.2f %%), tensile strength %.2f Pa (target 600, %+.2f %%)\n",
+    print_message("WL compressive strength %.2f Pa (target 750, %+.3f %%), tensile strength %.2f Pa (target 600, %+.3f %%)\n",
                   c.peak_pa, 100.0 * (c.peak_pa / 750.0 - 1.0), t.peak_pa, 100.0 * (t.peak_pa / 600.0 - 1.0));
-    /* issue 14: tolerance to be set with the issue-10 weak layer */
-    tu_assert_close(c.peak_pa, 750.0, 0.05, 0.0);
-    tu_assert_close(c.normal_pa, 750.0, 0.05, 0.0); /* pure compression: all normal */
-    tu_assert_close(t.peak_pa, 600.0, 0.05, 0.0);
-    tu_assert_close(t.normal_pa, -600.0, 0.05, 0.0); /* pure tension: normal < 0 */
+    tu_assert_close(c.peak_pa, 750.0, WL_STRENGTH_TOL, 0.0);
+    tu_assert_close(c.normal_pa, 750.0, WL_STRENGTH_TOL, 0.0); /* pure compression: all normal */
+    tu_assert_close(t.peak_pa, 600.0, WL_STRENGTH_TOL, 0.0);
+    tu_assert_close(t.normal_pa, -600.0, WL_STRENGTH_TOL, 0.0); /* pure tension: normal < 0 */
 }
 
+/* Weaker in shear than in compression, and the shear at failure falls away
+ * as the normal stress approaches sigma_c (docs/MODEL.md section 12). */
 static void test_wl_shear_envelope(void **state)
 {
     (void)state;
     Params p;
     params_defaults(&p);
     const double sig_c = wl_point(&p, 0.0).peak_pa;
-    const double angles[] = {30.0, 45.0, 60.0};
-    for (int k = 0; k < 3; k++) {
-        const EnvelopePoint e = wl_point(&p, angles[k]);
-        print_message("  angle %g: shear at failure %.2f Pa vs sigma_c / 2 = %.2f Pa (normal %.2f Pa)\n", angles[k],
-                      e.shear_pa, 0.5 * sig_c, e.normal_pa);
-        assert_true(e.shear_pa > 0.0);
-        assert_true(e.normal_pa > 0.0 && e.normal_pa < sig_c); /* shear-compression quadrant */
-        assert_true(e.shear_pa < 0.5 * sig_c);
-    }
-    /* the shear strength falls as the normal stress nears sigma_c */
-    const EnvelopePoint e15 = wl_point(&p, 15.0), e60 = wl_point(&p, 60.0);
-    print_message("  shear at failure: 15 deg %.2f Pa (normal %.2f Pa) < 60 deg %.2f Pa (normal %.2f Pa)\n",
-                  e15.shear_pa, e15.normal_pa, e60.shear_pa, e60.normal_pa);
-    assert_true(e15.normal_pa > e60.normal_pa);
-    assert_true(e15.shear_pa < e60.shear_pa);
+    const EnvelopePoint e15 = wl_point(&p, 15.0), e30 = wl_point(&p, 30.0), e60 = wl_point(&p, 60.0), e90 = wl_point(&p, 90.0);
+    print_message("  shear at failure: 15 deg %.1f Pa (normal %.1f), 30 deg %.1f (%.1f), 60 deg %.1f (%.1f), 90 deg %.1f (%.1f); "
+                  "sigma_c %.1f Pa\n", e15.shear_pa, e15.normal_pa, e30.shear_pa, e30.normal_pa, e60.shear_pa, e60.normal_pa,
+                  e90.shear_pa, e90.normal_pa, sig_c);
+    /* shear strength (90 degrees) between a fifth and a third of sigma_c (measured 0.27) */
+    assert_true(e90.shear_pa > 0.2 * sig_c && e90.shear_pa < 1.0 / 3.0 * sig_c);
+    assert_true(fabs(e90.normal_pa) < 0.01 * sig_c);
+    /* near compression the forms fail with almost no shear, in the
+     * shear-compression quadrant the shear stays below half of sigma_c */
+    assert_true(fabs(e15.shear_pa) < 0.1 * sig_c && fabs(e30.shear_pa) < 0.1 * sig_c);
+    assert_true(e60.shear_pa > 0.25 * sig_c && e60.shear_pa < 0.5 * sig_c);
+    assert_true(e15.normal_pa > e30.normal_pa && e30.normal_pa > e60.normal_pa && e60.normal_pa > 0.0);
 }
 
+/* Doubling or halving weak_layer.compressive_strength scales the strengths
+ * (docs/MODEL.md section 12: sigma_c within 3.5 %, sigma_t within 14 %, the
+ * shear strength within 3.5 %; the softening bonds' longer travel makes the
+ * layer's response not quite self-similar). */
 static void test_wl_linearity(void **state)
 {
     (void)state;
     Params p;
     params_defaults(&p);
-    Params q = p;
-    q.weak_layer_compressive_strength = 2.0 * p.weak_layer_compressive_strength;
-    const double angles[] = {0.0, 90.0, 180.0};
-    for (int k = 0; k < 3; k++) {
-        const EnvelopePoint a = wl_point(&p, angles[k]), b = wl_point(&q, angles[k]);
-        print_message("  angle %g: peak %.2f Pa at sigma_c^WL = %g, %.2f Pa at %g: ratio %.4f\n", angles[k], a.peak_pa,
-                      p.weak_layer_compressive_strength, b.peak_pa, q.weak_layer_compressive_strength,
-                      b.peak_pa / a.peak_pa);
-        /* issue 14: tolerance to be set with the issue-10 weak layer */
-        tu_assert_close(b.peak_pa, 2.0 * a.peak_pa, 0.03, 0.0);
+    static const double angles[] = {0.0, 90.0, 180.0}, tol[] = {0.035, 0.035, 0.14};
+    const EnvelopePoint ref[] = {wl_point(&p, 0.0), wl_point(&p, 90.0), wl_point(&p, 180.0)};
+    for (int f = 0; f < 2; f++) {
+        Params q = p;
+        const double scale = f ? 2.0 : 0.5;
+        q.weak_layer_compressive_strength = scale * p.weak_layer_compressive_strength;
+        for (int k = 0; k < 3; k++) {
+            const EnvelopePoint b = wl_point(&q, angles[k]);
+            print_message("  angle %g: peak %.2f Pa at sigma_c^WL = %g, %.2f Pa at %g: ratio %.4f (scale %g)\n", angles[k],
+                          ref[k].peak_pa, p.weak_layer_compressive_strength, b.peak_pa, q.weak_layer_compressive_strength,
+                          b.peak_pa / ref[k].peak_pa, scale);
+            tu_assert_close(b.peak_pa, scale * ref[k].peak_pa, tol[k], 0.0);
+        }
     }
+}
+
+/* The layer's own numbers of calibration.json against the curve they come
+ * from, computed here independently: the stiffness as the least-squares
+ * slope of the points between 10 % and 50 % of the peak before it, the
+ * fracture energy as the trapezoid area under the whole curve; and the
+ * figures docs/MODEL.md gives for the default layer. */
+static void check_curve_numbers(const EnvelopePoint *e, const Curve *c, double k_doc, double g_doc, double dpk_doc)
+{
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, area = 0;
+    int m = 0, past = 0;
+    for (int i = 0; i < c->n; i++) {
+        if (i > 0) area += 0.5 * (c->stress[i] + c->stress[i - 1]) * (c->strain[i] - c->strain[i - 1]);
+        past |= c->strain[i] > e->disp_at_peak_m;
+        if (past || c->stress[i] < 0.1 * e->peak_pa || c->stress[i] > 0.5 * e->peak_pa) continue;
+        sx += c->strain[i];
+        sy += c->stress[i];
+        sxx += c->strain[i] * c->strain[i];
+        sxy += c->strain[i] * c->stress[i];
+        m++;
+    }
+    assert_true(m >= 3);
+    const double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
+    print_message("  angle %g: stiffness %.5g Pa/m (hand %.5g), fracture energy %.5g J/m^2 (hand %.5g), peak at %.4g m, "
+                  "test to %.4g m, complete %d\n", e->angle_deg, e->stiffness_pa_per_m, slope, e->fracture_energy_j_per_m2, area,
+                  e->disp_at_peak_m, e->end_disp_m, e->complete);
+    tu_assert_close(e->stiffness_pa_per_m, slope, 1e-9, 0.0);
+    tu_assert_close(e->fracture_energy_j_per_m2, area, 1e-12, 1e-15);
+    tu_assert_close(e->stiffness_pa_per_m, k_doc, 0.02, 0.0);
+    tu_assert_close(e->fracture_energy_j_per_m2, g_doc, 0.03, 0.0);
+    tu_assert_close(e->disp_at_peak_m, dpk_doc, 0.03, 0.0);
+    assert_true(e->complete); /* the resistance fell below 5 % of the peak: the layer failed */
+}
+
+static void test_wl_layer_numbers(void **state)
+{
+    (void)state;
+    Params p;
+    params_defaults(&p);
+    EnvelopePoint e;
+    Curve c = {0};
+    assert_int_equal(lab_wl_run(&p, 0.0, WL_TRIANGLES, 1, 1.0, &e, &c), 0);
+    check_curve_numbers(&e, &c, 2.23e6, 1.07, 3.81e-4);
+    curve_free(&c);
+    assert_int_equal(lab_wl_run(&p, 90.0, WL_TRIANGLES, 1, 1.0, &e, &c), 0);
+    check_curve_numbers(&e, &c, 7.02e5, 0.451, 2.93e-4);
+    curve_free(&c);
+}
+
+/* The plate speed (0.1 D_wl per second) is quasi-static: four times slower
+ * moves the compressive strength by less than 1 % (src/lab/lab.c). */
+static void test_wl_rate(void **state)
+{
+    (void)state;
+    Params p;
+    params_defaults(&p);
+    EnvelopePoint fast, slow;
+    assert_int_equal(lab_wl_run(&p, 0.0, WL_TRIANGLES, 0, 1.0, &fast, NULL), 0);
+    assert_int_equal(lab_wl_run(&p, 0.0, WL_TRIANGLES, 0, 0.25, &slow, NULL), 0);
+    print_message("  compressive strength %.3f Pa at the plate speed, %.3f Pa four times slower\n", fast.peak_pa, slow.peak_pa);
+    tu_assert_close(slow.peak_pa, fast.peak_pa, 0.01, 0.0);
 }
 
 /* ---- stability under the slab's weight ------------------------------------- */
@@ -408,17 +478,20 @@ static int wl_breaks_under(double load_pa)
     return broken;
 }
 
-static void test_wl_stable_under_650(void **state)
+/* In the PST the layer carries the slab up to its laboratory strength: it
+ * holds rho g D = 710 Pa (plus 36 Pa of its own weight: 746 Pa, sigma_c
+ * -0.5 %) and fails at 720 Pa (measured); asserted at 700 and 740 Pa, 3 %
+ * either side of the measured capacity. */
+static void test_wl_stable_under_700(void **state)
 {
-    /* issue 14: tolerance to be set with the issue-10 weak layer */
     (void)state;
-    assert_int_equal(wl_breaks_under(650.0), 0);
+    assert_int_equal(wl_breaks_under(700.0), 0);
 }
 
-static void test_wl_breaks_under_850(void **state)
+static void test_wl_breaks_under_740(void **state)
 {
     (void)state;
-    assert_true(wl_breaks_under(850.0) > 0);
+    assert_true(wl_breaks_under(740.0) > 0);
 }
 
 int main(void)
@@ -432,8 +505,10 @@ int main(void)
         cmocka_unit_test(test_wl_compressive_tensile),
         cmocka_unit_test(test_wl_shear_envelope),
         cmocka_unit_test(test_wl_linearity),
-        cmocka_unit_test(test_wl_stable_under_650),
-        cmocka_unit_test(test_wl_breaks_under_850),
+        cmocka_unit_test(test_wl_layer_numbers),
+        cmocka_unit_test(test_wl_rate),
+        cmocka_unit_test(test_wl_stable_under_700),
+        cmocka_unit_test(test_wl_breaks_under_740),
     };
     g_dir = make_temp_dir("lab");
     if (!g_dir) return 1;

@@ -930,7 +930,10 @@ static void test_runner_calibration(void **state)
     free(r.err);
     csv_values(out, "wl_compressive_strength_pa", wl, sizeof wl);
     const double sigma = strtod(wl, NULL);
-    assert_true(sigma > 0.2 * 750.0 && sigma < 5.0 * 750.0); /* inside the start bracket */
+    /* inside the start bracket [min(0.2 sigma_c, rho g D), max(5 sigma_c, 10 rho g D)]
+     * (docs/MODEL.md section 13), rho g D of the 4 cm slab: 250 x 9.81 x 0.04 Pa */
+    const double load = 250.0 * 9.81 * 0.04;
+    assert_true(sigma >= fmin(0.2 * 750.0, load) && sigma <= fmax(5.0 * 750.0, 10.0 * load));
     char value[64];
     snprintf(value, sizeof value, "%.63s", wl);
     *strchr(value, ' ') = '\0';

@@ -183,7 +183,7 @@ static int envelope(const Params *p, int n_tri, double step, EnvelopePoint *pts,
     int n = 0;
     for (double a = 0.0; a <= 180.0 + 1e-9; a += step, n++) {
         Curve c = {0};
-        lab_wl_run(p, a, n_tri, 1, &pts[n], curves ? &c : NULL);
+        lab_wl_run(p, a, n_tri, 1, 1.0, &pts[n], curves ? &c : NULL);
         for (int k = 0; curves && k < c.n; k++)
             fprintf(curves, "%g,%.6e,%.6g,%.6g,%.6g\n", a, c.strain[k], c.stress[k], c.normal[k], c.shear[k]);
         curve_free(&c);

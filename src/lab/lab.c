@@ -160,14 +160,14 @@ static double curve_work(const Curve *c)
     return w;
 }
 
-int lab_wl_run(const Params *p, double angle_deg, int n_tri, int to_failure, EnvelopePoint *out, Curve *curve)
+int lab_wl_run(const Params *p, double angle_deg, int n_tri, int to_failure, double rate_scale, EnvelopePoint *out, Curve *curve)
 {
     static Sim s;
     lab_prepare(&s, p);
     scene_build_wl_sample(&s, n_tri);
     lab_start(&s);
     const double th = angle_deg * M_PI / 180.0, ux = sin(th), uy = -cos(th);
-    const double area = s.column_length * s.depth, speed = LAB_WL_RATE * p->weak_layer_thickness;
+    const double area = s.column_length * s.depth, speed = rate_scale * LAB_WL_RATE * p->weak_layer_thickness;
     s.rig[0].vx = speed * ux;
     s.rig[0].vy = speed * uy;
     /* the strength is the first peak: the largest resistance before it first
@@ -222,5 +222,5 @@ int lab_wl_run(const Params *p, double angle_deg, int n_tri, int to_failure, Env
 
 int lab_wl_test(const Params *p, double angle_deg, int n_tri, EnvelopePoint *out, Curve *curve)
 {
-    return lab_wl_run(p, angle_deg, n_tri, 0, out, curve);
+    return lab_wl_run(p, angle_deg, n_tri, 0, 1.0, out, curve);
 }
