@@ -323,6 +323,52 @@ static void test_break_tension(void **state)
     sim_free(&s);
 }
 
+/* A softening weak-layer bond pulled apart (docs/MODEL.md section 3): the
+ * pair's normal force -- bond spring plus the glued contact spring in
+ * tension, both scaled by keep(u) -- follows (k_n + kbar_n) x stretch up to
+ * the peak stretch s_p = sigma_t^b A / kbar_n, then falls linearly to zero
+ * at u_f s_p, where the bond breaks; the energy accounting books the area
+ * under that curve, F_p u_f s_p / 2, as dissipated (tension break: nothing
+ * left to release). */
+static void test_softening_bond(void **state)
+{
+    (void)state;
+    bond_defaults(1);
+    const double uf = 10.0, dt = 2e-7, v = 0.05;
+    s.p.weak_layer_bond_softening = uf;
+    make_bonded_pair(0.5 * R, 0.3, BOND_WL, 0.0, dt);
+    tu_energy_start(&s);
+    const BondKindParams *k = &s.b.kp[BOND_WL];
+    const double ktot = k->kn + k->kcn, sp = k->sig_t * k->area / k->kn, fp = ktot * sp;
+    double nx, ny;
+    pair_dir(s.g.x[0], s.g.y[0], s.g.x[1], s.g.y[1], &nx, &ny);
+    double worst = 0.0, stretch = 0.0;
+    int n = 0;
+    for (; n < 2000000 && s.b.intact[0]; n++) {
+        tu_prescribe(&s, 0, -v * nx, -v * ny, 0.0);
+        tu_prescribe(&s, 1, v * nx, v * ny, 0.0);
+        step_once(&s);
+        if (!s.b.intact[0]) break;
+        stretch = hypot(s.g.x[1] - s.g.x[0], s.g.y[1] - s.g.y[0]) - s.b.L0[0];
+        const double u = stretch / sp, want = u <= 1.0 ? ktot * stretch : fp * (uf - u) / (uf - 1.0);
+        const double f = s.b.px[0] * nx + s.b.py[0] * ny; /* the pair's force on i along the bond */
+        worst = fmax(worst, fabs(f - want) / fp);
+    }
+    const double e_hand = 0.5 * fp * uf * sp;
+    const EnergyReport e = energy_report(&s);
+    print_message("    softening bond (u_f = %g): peak %.5g N at %.4g m, broke at %.4g m (u_f s_p = %.4g m) after %d steps; "
+                  "largest force deviation %.2e of the peak; dissipated %.6g J, area F_p u_f s_p / 2 = %.6g J\n",
+                  uf, fp, sp, stretch, uf * sp, n, worst, e.dissipated, e_hand);
+    assert_int_equal(s.b.intact[0], 0);
+    assert_int_equal(s.b.mode[0], BREAK_TENSION);
+    /* broken within one step of u_f s_p (each step stretches by 2 v dt) */
+    tu_assert_close(stretch, uf * sp, 0.0, 2.0 * v * dt);
+    assert_true(worst < 1e-6);
+    /* the area under a curve sampled at 2 v dt: within one step's strip */
+    tu_assert_close(e.dissipated, e_hand, 0.0, fp * 2.0 * v * dt);
+    sim_free(&s);
+}
+
 /* The break is logged with the time of the state whose stress broke the
  * bond.  A step moves the grains from t to t + dt before the forces and the
  * failure check, so that time is t + dt (the saw's cut uses saw_tip(t + dt)
@@ -694,6 +740,7 @@ int main(void)
         cmocka_unit_test_teardown(test_shear_force, teardown),
         cmocka_unit_test_teardown(test_bending_moment, teardown),
         cmocka_unit_test_teardown(test_break_tension, teardown),
+        cmocka_unit_test_teardown(test_softening_bond, teardown),
         cmocka_unit_test_teardown(test_break_time_stamp, teardown),
         cmocka_unit_test_teardown(test_break_shear, teardown),
         cmocka_unit_test_teardown(test_break_bending, teardown),

@@ -361,6 +361,65 @@ static void test_collapse_height_none(void **state)
 
 /* ---- tip series ------------------------------------------------------------ */
 
+/* Rebound (Fig. 8): marker A reaches h, rises on to 1.2 h, falls back to
+ * 0.8 h and settles at h; marker B only rises.  The largest fall below a
+ * marker's highest value after it first reached 0.9 h_c is A's 0.4 h, at
+ * A's x and the time of its lowest point. */
+static void test_rebound_hand_made(void **state)
+{
+    (void)state;
+    const double h = 0.02;
+    MarkerTracks m;
+    tracks_init(&m);
+    static const double ta[] = {0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06}, ya[] = {0.0, 0.5, 1.0, 1.2, 0.8, 1.0, 1.0};
+    for (int k = 0; k < 7; k++) {
+        tracks_add(&m, 0.3, ta[k], ya[k] * h);
+        tracks_add(&m, 0.8, ta[k], fmin(1.0, ta[k] / 0.03) * h);
+    }
+    MarkerRows *r = rows_from_tracks(&m);
+    const Rebound rb = rows_rebound(r, h);
+    tu_assert_close(rb.drop_m, 0.4 * h, 1e-12, 0.0);
+    tu_assert_close(rb.x_m, 0.3, 0.0, 0.0);
+    tu_assert_close(rb.t_s, 0.04, 1e-12, 0.0);
+    /* no marker reached 0.9 h_c: no rebound */
+    assert_true(rows_rebound(r, 2.0 * h).drop_m == 0.0);
+    rows_free(r);
+    tracks_free(&m);
+}
+
+/* Suspended length (Fig. 15a): a front at c = 20 m/s from x = 0 at t = 0;
+ * each marker (every 5 cm from 2.5 cm) drops to h_c tau = 50 ms after the
+ * front has passed it, so the slab touches down c tau = 1 m behind the
+ * front (to the marker spacing), first when the front is at 0.025 + 1 m. */
+static double front_20mps(double t, void *ctx)
+{
+    (void)ctx;
+    return 20.0 * t;
+}
+
+static void test_suspension_hand_made(void **state)
+{
+    (void)state;
+    const double c = 20.0, tau = 0.05, hc = 0.02, dt = 5e-4;
+    MarkerTracks m;
+    tracks_init(&m);
+    for (double t = 0.0; t <= 0.2 + 1e-12; t += dt)
+        for (int j = 0; j < 60; j++) {
+            const double x = 0.025 + 0.05 * j;
+            tracks_add(&m, x, t, t >= x / c + tau - 1e-12 ? hc : 0.0);
+        }
+    MarkerRows *r = rows_from_tracks(&m);
+    const Suspension sp = rows_suspension(r, hc, front_20mps, NULL, 2.9);
+    print_message("    touchdown at %.4f s with the crack at %.4f m; suspended length %.4f m over %d rows\n", sp.t_touchdown_s,
+                  sp.crack_at_touchdown_m, sp.suspended_mean_m, sp.n_rows);
+    tu_assert_close(sp.t_touchdown_s, 0.025 / c + tau, 0.0, dt);
+    tu_assert_close(sp.crack_at_touchdown_m, 0.025 + c * tau, 0.0, c * dt);
+    tu_assert_close(sp.suspended_mean_m, c * tau, 0.0, 0.05);
+    assert_true(sp.n_rows > 100);
+    rows_free(r);
+    tracks_free(&m);
+}
+
 /* Three markers, four times, rows shuffled.  s = 0.5: at t = 0 nothing
  * exceeds (NAN); at t = 1 marker 0 only; at t = 2 marker 0.2 exceeds while
  * 0.1 does not (furthest wins); at t = 3 marker 0.2 has come back and 0.1 is
@@ -579,6 +638,8 @@ int main(void)
         cmocka_unit_test(test_default_thresholds_evenly_spaced),
         cmocka_unit_test(test_tip_series_hand_made_three_markers),
         cmocka_unit_test(test_collapse_height_hand_made),
+        cmocka_unit_test(test_rebound_hand_made),
+        cmocka_unit_test(test_suspension_hand_made),
         cmocka_unit_test(test_collapse_height_none),
         cmocka_unit_test(test_csv_permuted_columns_extra_column_comments),
         cmocka_unit_test(test_csv_bom_and_append),

@@ -130,8 +130,11 @@ static inline void bond_pair(Sim *s, int k, const int CHECK, const int DAMPING, 
         const double u_old = b->umax[k], u_max = fmax(u_old, fmax(us, ut));
         if (u_max >= kp->u_fail) b->flag[k] = us >= ut ? (fn > 0.0 ? BREAK_TENSION : BREAK_BENDING) : BREAK_SHEAR;
         keep = bond_keep(u_max, kp->u_fail);
-        if (ENERGY && u_max > u_old) /* the glue's share of the stored energy let go */
-            b->diss[k] += (bond_keep(u_old, kp->u_fail) - keep) * glue_energy(kp, fn, fs, mom, b->cfs[k], stretch);
+        if (ENERGY && u_max > u_old) { /* the glue's share of the stored energy let go: trapezoid over the step */
+            const double e_old = glue_energy(kp, b->fn[k], b->fs[k], b->mom[k], b->cfs[k], b->fn[k] / kp->kn);
+            const double e_new = glue_energy(kp, fn, fs, mom, b->cfs[k] + kp->kcs * vt * dt, stretch);
+            b->diss[k] += (bond_keep(u_old, kp->u_fail) - keep) * 0.5 * (e_old + e_new);
+        }
         b->umax[k] = u_max;
     }
     /* the contact springs in parallel, glued: they hold in tension and shear
