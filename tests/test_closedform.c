@@ -6,9 +6,9 @@
  *     own weight, relaxed with local damping, against Euler-Bernoulli: tip
  *     deflection q l^4 / (8 EI) and the surface stress 3 q (l - x)^2 / D^2
  *     over the middle of the span (from x = D/2, past the clamp's local
- *     disturbance, to l/2), within 5 %.  l / D = 10: the lattice's shear
- *     compliance, which Euler-Bernoulli leaves out, adds to the tip
- *     deflection (measured +9 % at l / D = 5, +4.9 % at 8);
+ *     disturbance, to l/2), within 5 %.  l / D = 10 (8 rows): the lattice's
+ *     shear compliance, which Euler-Bernoulli leaves out, adds to the tip
+ *     deflection (measured +3.75 % here; +9 % at l / D = 5 with 10 rows);
  *   - a PST with an unbreakable weak layer and an elastic slab, the saw (an
  *     idealised cut) stopped at a = 0.3 m, relaxed with local damping, against
  *     the beam on a Winkler foundation whose stiffness is the one the virtual
@@ -18,7 +18,7 @@
  * every run (summary.json, crack_length_at_touchdown_m); its computation is
  * tested on constructed tracks in test_summary.c.
  *
- * One thread; about 25 s (the cantilever 10 s, the sawn PST 15 s).
+ * One thread; about 10 s (the cantilever 3 s, the sawn PST 7 s).
  */
 #include "testutil.h"
 
@@ -91,7 +91,7 @@ static void test_cantilever(void **state)
     s.p.slab_tensile_strength = INFINITY;
     s.p.effects_saw = 0;
     s.p.weak_layer_present = 0;
-    const int nx = 101, ny = 10;
+    const int nx = 81, ny = 8; /* l = 1.6 m, D = 0.16 m */
     scene_build_cantilever(&s, nx, ny);
     const TimestepReport tr = timestep_bound(&s);
     s.dt_crit = tr.dt_crit;
@@ -164,8 +164,9 @@ static void test_sawn_pst_on_foundation(void **state)
     TimestepReport tr;
     if (run_prepare(&s, &tr, err, sizeof err)) fail_msg("%s", err);
     run_settle(&s);
-    /* the saw reaches its stop at 0.25 s; 0.55 s more of damped relaxation */
-    const long n = (long)ceil(0.8 / s.dt);
+    /* the saw reaches its stop at 0.25 s; 0.2 s more of damped relaxation
+     * (five periods of the slab on the layer: the profile moves < 1 % after) */
+    const long n = (long)ceil(0.45 / s.dt);
     for (long j = 0; j < n; j++) step_once(&s);
     const SlabLattice *lt = &s.lattice;
     const double D = s.slab_thickness, q = p.slab_density * G * D, EI = slab_rigidity(p.slab_youngs_modulus, D);
