@@ -10,12 +10,17 @@
 # scenes: "default" (params/pst_default.ini) and "stiff" (the same with
 # slab.density = 300, slab.youngs_modulus = 50e6).
 #   dt_factor     run.dt_factor = 0.05 0.1 0.25 0.5 0.75 1.0 (1.0 = the stable bound)
-#   grain_radius  slab.grain_radius = $R_VALUES m (was 0.02 0.01 0.0076923: 0.2/26, 13 rows, so D
-#                 stays 0.2 m), D_wl = 0.04 m, WL bond constants recalibrated for
-#                 each radius with `pst calibrate weak-layer` (README: rerun it when
-#                 the grain radius changes).  r = 0.005 m cannot be run with
-#                 D_wl = 0.04 m: the script checks that and writes why to
-#                 runs/accuracy/<scene>/r0.005_check.txt (docs/ACCURACY.md).
+#   grain_radius  the slab's resolution: slab.grain_radius = $R_VALUES m (and
+#                 $R_FINE m on the default scene), the weak layer the same at every r
+#                 (5 mm grains, forms 5 cm wide every weak_layer.form_pitch = 0.06 m,
+#                 a whole number of slab grains at each of these radii, so every
+#                 top grain sits right under a slab grain: at r = 7 mm it would
+#                 bond at a slant, and the layer's post-peak work changes by
+#                 half, measured), springs scaled with the
+#                 slice's depth (src/scene/micro.c), the WL bond constants
+#                 recalibrated for each radius with `pst calibrate weak-layer`
+#                 (the interface bonds change with r: README, rerun it when the
+#                 grain radius changes).
 #   interval      analysis.interval = 1 10 100 steps
 #   saw           saw.mode = blade | cut
 #   a_c           in-run onset detection (a default run) | `pst critical-length`
@@ -42,10 +47,11 @@
 #   ACCURACY_OUT    run directory (runs/accuracy; removed and rebuilt)
 #   ACCURACY_JOBS   runs side by side (2)
 #   ACCURACY_T_END  simulated time after settling (0.4 s)
-#   ACCURACY_R_VALUES  slab grain radii of the resolution study ("0.02 0.01")
+#   ACCURACY_R_VALUES  slab grain radii of the resolution study, both scenes ("0.01 0.006 0.005")
+#   ACCURACY_R_FINE    finer radii on the default scene only ("0.0025": 64 times the cost of r = 1 cm)
 #   ACCURACY_CSV    CSV written (plots/accuracy_cost.csv)
 #   ACCURACY_PNG    picture drawn (plots/accuracy_cost.png)
-# Without make:  make bin/pst && tools/accuracy.sh     (about 6 minutes on 2 cores)
+# Without make:  make bin/pst && tools/accuracy.sh     (about 30 minutes on 2 cores, most of it r = 2.5 mm)
 set -u
 SELF="$(cd "$(dirname "$0")" && pwd)/$(basename "$0")"
 cd "$(dirname "$0")/.." || exit 1
@@ -57,11 +63,9 @@ PNG=${ACCURACY_PNG:-plots/accuracy_cost.png}
 SCENE=params/pst_default.ini
 SCENES="default stiff"
 DT_VALUES="0.05 0.1 0.25 0.5 0.75 1.0"
-# r < 0.01 m: the compliant weak layer (8e3 N/m) cannot be calibrated there (sigma_t^WL
-# stops at 146-167 Pa for r = 0.0077-0.0087 m: the Lambda forms keep pitch 6 r at D_wl
-# = 4 cm); ACCURACY_R_VALUES overrides the list
-R_VALUES=${ACCURACY_R_VALUES:-"0.02 0.01"}
-R_BAD=0.005
+R_VALUES=${ACCURACY_R_VALUES:-"0.01 0.006 0.005"}
+R_FINE=${ACCURACY_R_FINE:-"0.0025"}
+WL_FIXED="--set weak_layer.form_pitch=0.06 --set weak_layer.grain_radius=0.005"
 N_VALUES="1 10 100"
 SAW_VALUES="blade cut"
 NOISE_VALUES="0 1e-6 2e-6 3e-6"
@@ -91,7 +95,7 @@ EOF
     case $choice in
     dt_factor)    cargs="--set run.dt_factor=$value" ;;
     grain_radius) cal="$OUT/$scene/calib_r$value"
-                  cargs="--set slab.grain_radius=$value --set weak_layer.thickness=0.04"
+                  cargs="--set slab.grain_radius=$value $WL_FIXED"
                   cargs="$cargs --set weak_layer.bond_tension_per_pa=$(calib "$cal" bond_tension_per_pa)"
                   cargs="$cargs --set weak_layer.bond_shear_per_pa=$(calib "$cal" bond_shear_per_pa)" ;;
     interval)     cargs="--set analysis.interval=$value" ;;
@@ -129,43 +133,26 @@ rm -rf "$OUT"; mkdir -p "$OUT" || exit 1
 cp bin/pst "$PST" || exit 1
 echo "accuracy: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null), $JOBS runs side by side, t_end = $T_END s"
 
-# 1. weak-layer calibration for every grain radius, and the r = 0.005 m check
+# radii of a scene's resolution study
+radii() { if [ "$1" = default ]; then echo "$R_VALUES $R_FINE"; else echo "$R_VALUES"; fi; }
+
+# 1. weak-layer calibration for every grain radius
 for scene in $SCENES; do
     sargs=$(scene_args "$scene") || exit 1
-    for r in $R_VALUES; do
+    for r in $(radii "$scene"); do
         cal="$OUT/$scene/calib_r$r"; mkdir -p "$cal"
         # shellcheck disable=SC2086
-        "$PST" calibrate weak-layer "$SCENE" --out "$cal" --set slab.grain_radius=$r --set weak_layer.thickness=0.04 \
+        "$PST" calibrate weak-layer "$SCENE" --out "$cal" --set slab.grain_radius=$r $WL_FIXED \
             $sargs >"$cal/stdout.txt" 2>&1 </dev/null
         if [ "$(calib "$cal" converged)" != true ]; then
             echo "accuracy: weak-layer calibration at r = $r m did not converge (see $cal/stdout.txt)" >&2; exit 1
         fi
     done
-    # r = 0.005 m: calibration and a 10-step settling, expected to fail (see the file)
-    chk="$OUT/$scene/r${R_BAD}_check"; mkdir -p "$chk/calib" "$chk/settle"
-    # shellcheck disable=SC2086
-    "$PST" calibrate weak-layer "$SCENE" --out "$chk/calib" --set slab.grain_radius=$R_BAD $sargs \
-        >"$chk/calib/stdout.txt" 2>&1 </dev/null
-    # shellcheck disable=SC2086
-    "$PST" run "$SCENE" --out "$chk/settle" --threads 1 --quiet $NOOUT $sargs --set slab.grain_radius=$R_BAD \
-        --set effects.saw=off --set run.settle_time=3e-5 --set run.t_end=1e-5 >/dev/null 2>&1 </dev/null
-    {
-        echo "r = $R_BAD m, D_wl = 0.04 m, scene $scene"
-        echo "calibrate weak-layer: converged = $(calib "$chk/calib" converged)," \
-             "compressive strength $(calib "$chk/calib" compressive_strength_pa) Pa (target 750)," \
-             "tensile $(calib "$chk/calib" tensile_strength_pa) Pa (target 600)"
-        echo "30 us of settling and 10 us of run, saw off:" \
-             "$(sed -n 's/^  "bonds_broken_weak_layer": \([0-9]*\),*$/\1/p' "$chk/settle/summary.json") weak-layer bonds broken" \
-             "of $(sed -n 's/^  "bonds_initial": \([0-9]*\),*$/\1/p' "$chk/settle/summary.json") bonds, $(grep -c '^-0.000030,' "$chk/settle/breaks.csv" ||
-             true) of them at the first step (t = -30 us)"
-        echo "first breaks (t_s,bond,i,j,kind,mode,x_m,y_m):"
-        sed -n 2,4p "$chk/settle/breaks.csv"
-    } >"$OUT/$scene/r${R_BAD}_check.txt"
-    sed 's/^/  /' "$OUT/$scene/r${R_BAD}_check.txt"
 done
 
 # 2. the runs, longest first so that the two lanes finish together
 jobs_list() {
+    for r in $R_FINE; do echo "default:grain_radius:$r"; done
     for scene in $SCENES; do echo "$scene:dt_factor:0.05"; done
     for scene in $SCENES; do echo "$scene:a_c:bisection"; done
     for scene in $SCENES; do echo "$scene:dt_factor:0.1"; done
@@ -191,7 +178,7 @@ raw="$OUT/raw.tsv"; : >"$raw"
 for scene in $SCENES; do
     for choice in dt_factor grain_radius interval saw a_c noise; do
         case $choice in
-        dt_factor) vals=$DT_VALUES ;; grain_radius) vals=$R_VALUES ;; interval) vals=$N_VALUES ;;
+        dt_factor) vals=$DT_VALUES ;; grain_radius) vals=$(radii "$scene") ;; interval) vals=$N_VALUES ;;
         saw) vals=$SAW_VALUES ;; a_c) vals="bisection inrun" ;; noise) vals=$NOISE_VALUES ;;
         esac
         for v in $vals; do

@@ -210,6 +210,7 @@ struct Sim {
     double skin;            /* neighbour skin (m) */
     double wl_pitch, wl_x0; /* weak-layer form spacing (m); form m spans [x0 + m pitch, x0 + (m+1) pitch) */
     int wl_n_forms;
+    int wl_aligned;         /* every form's top grain right below a slab grain (bond normal to the interface) */
     double local_damping;   /* local non-viscous damping coefficient (settling; the PST's run.damping) */
     int need_rebuild;       /* a bond broke with contact history to hand over */
     long n_rebuilds;

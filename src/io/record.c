@@ -109,6 +109,9 @@ static json_t *geometry_json(const Sim *s)
     jo_num(o, "column_length_m", s->column_length);
     jo_num(o, "slab_thickness_m", s->slab_thickness);
     jo_num(o, "weak_layer_thickness_m", s->wl_y1 - s->wl_y0);
+    jo_int(o, "weak_layer_forms", s->wl_n_forms);
+    jo_num(o, "weak_layer_form_pitch_m", s->wl_pitch);
+    jo_bool(o, "weak_layer_tops_under_slab_grains", s->wl_aligned);
     jo_num(o, "depth_m", s->depth);
     return o;
 }

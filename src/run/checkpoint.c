@@ -176,7 +176,7 @@ static const CkField SIM_F[] = {
     CK_NOT(Sim, threads, "run_prepare: the team size of this process"),
     CK_VAL(Sim, slab_y0), CK_VAL(Sim, slab_y1), CK_VAL(Sim, wl_y0), CK_VAL(Sim, wl_y1), CK_VAL(Sim, x_min),
     CK_VAL(Sim, x_max), CK_VAL(Sim, slab_thickness), CK_VAL(Sim, column_length), CK_VAL(Sim, porosity_slab),
-    CK_VAL(Sim, porosity_wl), CK_VAL(Sim, wl_pitch), CK_VAL(Sim, wl_x0), CK_VAL(Sim, wl_n_forms),
+    CK_VAL(Sim, porosity_wl), CK_VAL(Sim, wl_pitch), CK_VAL(Sim, wl_x0), CK_VAL(Sim, wl_n_forms), CK_VAL(Sim, wl_aligned),
     CK_NOT(Sim, lattice, "the scene builder"),
     CK_NOT(Sim, rig, "the virtual laboratory (a PST has no rigs)"), CK_NOT(Sim, n_rigs, "the virtual laboratory"),
     CK_VAL(Sim, energy), CK_NOT(Sim, stage, "step_assemble (function pointers of this process)"),

@@ -71,8 +71,10 @@ BondKindParams micro_wl_bond(const Params *p)
     return k;
 }
 
-/* The apex-to-slab bonds are WL bonds; a kind of their own only so that
- * breakage of the interface is logged apart. */
+/* The weak layer's top grains are bonded to the slab with the weak layer's
+ * own bond (its section that of a weak-layer grain whatever the slab's grain
+ * size, so that refining the slab leaves the layer as it is); a kind of its
+ * own only so that breakage at the interface is logged apart. */
 BondKindParams micro_interface_bond(const Params *p) { return micro_wl_bond(p); }
 
 ContactLaw micro_contact_law(const Params *p)

@@ -130,6 +130,7 @@ void scene_build_pst(Sim *s)
     s->wl_pitch = wl ? lay.wl.pitch : 0.0;
     s->wl_x0 = wl ? lay.wl.x_first - 0.5 * lay.wl.pitch : 0.0;
     s->wl_n_forms = lay.n_forms;
+    s->wl_aligned = wl && lay.wl.aligned;
     free(lay.slab_id);
     free(lay.sub_id);
     const double margin = (lay.sub_margin + 2) * lay.r;

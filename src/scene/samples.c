@@ -110,6 +110,7 @@ void scene_build_wl_sample(Sim *s, int n_tri)
     s->wl_pitch = lay.wl.pitch;
     s->wl_x0 = lay.wl.x_first - 0.5 * lay.wl.pitch;
     s->wl_n_forms = n_tri;
+    s->wl_aligned = lay.wl.aligned;
     scene_finish(s, -4.0 * lay.r, lay.L + 4.0 * lay.r, -2.0 * lay.r, s->slab_y1 + 2.0 * lay.r);
     int *plate = dem_malloc((size_t)lay.nx * sizeof(int));
     for (int ix = 0; ix < lay.nx; ix++) plate[ix] = s->lattice.grain[ix];

@@ -136,16 +136,26 @@ int wl_template(WlTemplate *t, const Params *p, double slab_r)
     /* pitch from the target porosity, in steps that hold a whole number of
      * substratum grains (so one substratum row serves every foot) and of slab
      * grains (so every top grain sits right below a slab grain and its bond
-     * to the slab is normal to the interface); forms never touch */
+     * to the slab is normal to the interface); forms never touch.  Without
+     * such a step (or with a pitch asked for that is none) the top grains
+     * bond to the nearest slab grain, at a slant. */
     const double step = common_step(2.0 * rw, 2.0 * slab_r);
-    t->aligned = step > 0.0;
-    const double grid = t->aligned ? step : 2.0 * rw;
     const double solid = t->n * M_PI * rw * rw;
-    const double want = solid / ((1.0 - p->weak_layer_porosity) * t->dwl);
     const double min_pitch = 2.0 * t->half_base + 4.0 * rw;
-    t->pitch = grid * fmax(ceil(min_pitch / grid - 1e-9), floor(want / grid + 0.5));
-    /* the first form's centre line: under the slab grain nearest half a pitch */
-    t->x_first = slab_r + 2.0 * slab_r * floor((0.5 * t->pitch - slab_r) / (2.0 * slab_r) + 0.5);
+    if (p->weak_layer_form_pitch > 0.0) {
+        /* a pitch asked for: whole substratum grains; aligned with the slab
+         * only if it also holds whole slab grains */
+        t->pitch = 2.0 * rw * fmax(ceil(min_pitch / (2.0 * rw) - 1e-9), floor(p->weak_layer_form_pitch / (2.0 * rw) + 0.5));
+        t->aligned = step > 0.0 && fabs(t->pitch / step - floor(t->pitch / step + 0.5)) < 1e-6;
+    } else {
+        t->aligned = step > 0.0;
+        const double grid = t->aligned ? step : 2.0 * rw;
+        const double want = solid / ((1.0 - p->weak_layer_porosity) * t->dwl);
+        t->pitch = grid * fmax(ceil(min_pitch / grid - 1e-9), floor(want / grid + 0.5));
+    }
+    /* the first form's centre line: under the slab grain nearest half a
+     * pitch when aligned (then every form's top grain is), else half a pitch */
+    t->x_first = t->aligned ? slab_r + 2.0 * slab_r * floor((0.5 * t->pitch - slab_r) / (2.0 * slab_r) + 0.5) : 0.5 * t->pitch;
     t->sub_align = t->x_first + t->half_base;
     t->porosity = 1.0 - solid / (t->pitch * t->dwl);
     return 0;
