@@ -15,9 +15,19 @@ if [ -z "${GOMP_SPINCOUNT:-}" ] && [ -z "${OMP_WAIT_POLICY:-}" ]; then
     OMP_WAIT_POLICY=passive
     export OMP_WAIT_POLICY
 fi
+# Binaries run side by side, TEST_JOBS at a time (default: the number of
+# cores); each one's output is kept apart and printed in the order given.
+jobs=${TEST_JOBS:-$(nproc 2>/dev/null || echo 1)}
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/snowdem-tests.XXXXXX") || exit 1
+trap 'rm -rf "$tmp"' EXIT
+i=0
+for t in "$@"; do i=$((i + 1)); printf '%s %s\n' "$i" "$t"; done |
+    xargs -P "$jobs" -L 1 sh -c '"$2" >"$0/$1.out" 2>&1; echo $? >"$0/$1.rc"' "$tmp"
 passed=0; failed=0; xfail=0; bad_bins=""
+i=0
 for t in "$@"; do
-    out=$("$t" 2>&1); status=$?
+    i=$((i + 1))
+    out=$(cat "$tmp/$i.out" 2>/dev/null); status=$(cat "$tmp/$i.rc" 2>/dev/null || echo 1)
     printf '%s\n' "$out"
     p=$(printf '%s\n' "$out" | sed -n 's/^\[  PASSED  \] \([0-9][0-9]*\) test.*/\1/p' | tail -n 1)
     f=$(printf '%s\n' "$out" | sed -n 's/^\[  FAILED  \] \([0-9][0-9]*\) test.*/\1/p' | tail -n 1)

@@ -12,24 +12,26 @@
  *     sqrt(E / rho) = 176.64 m/s, beam theory's l* = sqrt(sigma_t D / (3 rho
  *     g)) = 0.52138 m, its l_0 from Eq. 8 with the run's own h_c and
  *     sigma_xx there from Eq. 7, a_c in [0, L]; stress_0.200.csv exists with
- *     header x_m,y_m,sxx_pa and data rows.  (The values of the weak layer's
- *     answers are tested on a constructed run in test_summary.c: here they
- *     are the model's, being redesigned in issue 10);
+ *     header x_m,y_m,sxx_pa and data rows; the stable bound 3.53e-5 s; the
+ *     saw pulled out at the onset (saw.withdrawn, tip >= a_c).  (The default
+ *     scene's own numbers are test_default.c's);
  *   - the field twin: `pst speed OUT/markers.csv --json` gives exactly the
  *     summary's crack_speed_mps and the same per-threshold speeds (same
  *     printed numbers, equal as doubles);
  *   - `pst speed` errors: a missing file and a file without the dy_m column
  *     exit with status 2 naming the file / the column;
- *   - `pst critical-length` on the same scene prints
- *     critical_length_bisection_m and critical_length_inrun_m, both numbers
- *     agreeing within 0.07 m (one Lambda pitch of 6 cm + bisection tolerance);
+ *   - `pst critical-length` on the same scene: the stopped-saw a_c is a
+ *     static property (the saw stopped 1.5 cm short of it leaves the layer
+ *     standing, 1.5 cm beyond it lets the crack run through the column), and
+ *     the in-run a_c of the moving saw is larger;
  *   - an elastic slab on an unbreakable weak layer does not propagate:
  *     critical_length_m is null and the outcome is "END";
  *   - a weak slab on the cut (Fig. 11d's setting) breaks 60 ms before the
  *     weak-layer front arrives: outcome SF with l* the crack's x (the rule
  *     itself, with constructed times, is test_summary.c's).
  * JSON is read with a tiny scanner below (member lookup at one object's top
- * level, then strtod), no JSON library.  Every child runs with --threads 1:
+ * level, then strtod, keeping the printed digits) and, for dotted paths,
+ * with jsontest.h (jansson).  Every child runs with --threads 1:
  * at 686 grains one thread is as fast as two, and a 2-thread team on a
  * machine whose cores are busy with other jobs spends a scheduler quantum at
  * each barrier (measured: 1.9 s -> 125 s for the short run).  About 12 s in
@@ -249,6 +251,21 @@ static void test_summary_analysis(void **state)
     print_message("a_c (in run) = %.4f m\n", ac);
     if (!(ac >= 0.0 && ac <= COLUMN_LENGTH)) print_error("critical_length_m = %g outside [0, %g]\n", ac, COLUMN_LENGTH);
     assert_true(ac >= 0.0 && ac <= COLUMN_LENGTH);
+
+    /* saw.stop_at_onset (default): the blade was pulled out once the crack ran,
+     * at most one analysis sample after the tip passed a_c */
+    assert_true(json_true_at(json, "saw.withdrawn"));
+    const double tip = json_get_number(json, "saw.tip_m"), onset = need_number(a, "onset_time_s");
+    print_message("saw pulled out at %.4f m (a_c %.4f m, onset %.4f s)\n", tip, ac, onset);
+    assert_true(tip >= ac && tip < 0.5 * COLUMN_LENGTH);
+
+    /* the stable bound of the default scene (docs/MODEL.md section 8): 3.53e-5 s,
+     * set by the slab's translation rows, not by the weak layer's bonds */
+    const double dt_crit = json_get_number(json, "dt_crit_s");
+    print_message("dt_crit %.4e s (translation %.4e s, rotation %.4e s)\n", dt_crit, json_get_number(json, "dt_translation_bound_s"),
+                  json_get_number(json, "dt_rotation_bound_s"));
+    tu_assert_close(dt_crit, 3.53e-5, 0.002, 0.0);
+    assert_true(json_get_number(json, "dt_translation_bound_s") < json_get_number(json, "dt_rotation_bound_s"));
 
     const char *outcome = need_member(a, "outcome");
     if (strncmp(outcome, "\"SF\"", 4) && strncmp(outcome, "\"END\"", 5)) print_error("outcome: %.20s\n", outcome);

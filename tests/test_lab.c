@@ -412,6 +412,9 @@ static void test_wl_layer_numbers(void **state)
     assert_int_equal(lab_wl_run(&p, 90.0, WL_TRIANGLES, 1, 1.0, &e, &c), 0);
     check_curve_numbers(&e, &c, 7.02e5, 0.451, 2.93e-4);
     curve_free(&c);
+    assert_int_equal(lab_wl_run(&p, 180.0, WL_TRIANGLES, 1, 1.0, &e, &c), 0);
+    check_curve_numbers(&e, &c, 2.26e6, 3.84, 1.41e-3);
+    curve_free(&c);
 }
 
 /* The plate speed (0.1 D_wl per second) is quasi-static: four times slower

@@ -308,7 +308,6 @@ static void test_speed_rises_with_density(void **state)
         assert_true(wl > wl_prev);
 
         if (!strcmp(f.cell[k][fvalid], "1")) {
-            /* issue 14: tolerance to be set with the issue-10 weak layer */
             const double m = csv_num(&r, k, cm);
             check_speed("crack_speed_mps", id, rho, m, ce);
             if (!(m > m_prev))

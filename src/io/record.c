@@ -164,6 +164,13 @@ int record_write_summary(const Sim *s, const TimestepReport *tr, const RunRecord
     jo_num(por, "weak_layer", s->porosity_wl);
     jo_set(o, "porosity", por);
     jo_set(o, "geometry", geometry_json(s));
+    if (p->effects_saw) {
+        /* where the saw ended: at saw.stop_x, or pulled out at the onset (saw.stop_at_onset) */
+        json_t *w = jo_object();
+        jo_num(w, "tip_m", s->saw.x_tip);
+        jo_bool(w, "withdrawn", s->saw.withdrawn);
+        jo_set(o, "saw", w);
+    }
     jo_set(o, "micro", micro_json(s));
     jo_num(o, "elastic_wave_speed_mps", sqrt(p->slab_youngs_modulus / p->slab_density));
     jo_set(o, "timers_s", timers_json(s));

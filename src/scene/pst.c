@@ -2,12 +2,10 @@
  *
  * Coordinates: x along the slope (pointing upslope; the saw enters at x = 0,
  * the downslope end), y slope-normal; the substratum surface is y = 0.
- *  - substratum: fixed grains of radius r/2 at y = -r/2, every r in x;
- *  - weak layer, y in [0, D_wl]: isosceles triangles of WL grains (radius
- *    r/2) every 3 slab grains (pitch 6r).  Base: 5 grains spaced r, each
- *    bonded to the substratum grain below; legs: evenly spaced grains (no
- *    closer than r) from the base corners to the apex, which is bonded to the
- *    slab grain directly above.  Thin layers (D_wl < 3r) use a 3-grain base.
+ *  - substratum and weak layer (src/scene/wl_forms.c): a row of fixed grains
+ *    of the weak layer's radius at y = -r_wl, under collapsible forms of
+ *    physical size (weak_layer.form, form_width, form_pitch) whose feet are
+ *    bonded to the substratum and whose top grains to the slab grain above;
  *  - slab, y in [D_wl, D_wl + D]: square packing, bonds to the 4 neighbours.
  */
 #include "scene.h"
