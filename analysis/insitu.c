@@ -48,6 +48,8 @@ void insitu_init(Insitu *a, const Sim *s)
     a->tri_failed = dem_calloc((size_t)(a->n_tri ? a->n_tri : 1), 1);
     map_bonds_to_lambdas(a, s);
     a->t_attached = a->saw_attached = a->t_onset = a->a_c = NAN;
+    a->rise_max = -INFINITY;
+    a->rise_x = a->rise_t = a->surface_y = NAN;
     if (a->stress) {
         a->sxx = dem_calloc((size_t)s->g.n, sizeof(double));
         a->syy = dem_calloc((size_t)s->g.n, sizeof(double));
@@ -100,11 +102,35 @@ static void track_onset(Insitu *a, double t, double saw, double front)
     }
 }
 
+/* Grains thrown above the slab (Fig. 7): the highest any mobile grain's top
+ * has been above the slab's surface at rest (the top of its top row). */
+static void track_rise(Insitu *a, const Sim *s)
+{
+    const Grains *g = &s->g;
+    const SlabLattice *lt = &s->lattice;
+    if (isnan(a->surface_y)) {
+        a->surface_y = -INFINITY;
+        for (int ix = 0; ix < lt->nx && lt->ny > 0; ix++) {
+            const int q = lt->grain[(lt->ny - 1) * lt->nx + ix];
+            a->surface_y = fmax(a->surface_y, g->y_ref[q] + g->r[q]);
+        }
+    }
+    for (int q = 0; q < g->n_mobile; q++) {
+        const double up = g->y[q] + g->r[q] - a->surface_y;
+        if (up > a->rise_max) {
+            a->rise_max = up;
+            a->rise_x = g->x[q];
+            a->rise_t = s->t;
+        }
+    }
+}
+
 void insitu_sample(Insitu *a, const Sim *s)
 {
     if (a->stress) love_stress(s, a->sxx, a->syy, a->sxy);
 #pragma omp single
     {
+        if (a->crack) track_rise(a, s);
         const Params *p = &s->p;
         const double front = wl_front(a, s);
         double smax = NAN, smax_x = NAN, sbeam = NAN;
@@ -218,6 +244,22 @@ static void finish_stress(const Insitu *a, json_t *json)
     jo_num(json, "sigma_xx_max_time_s", a->ser.sxx_best_t);
 }
 
+static double series_front(double t, void *ctx) { return series_front_at(ctx, t); }
+
+/* The slab behind the running crack against Eq. 8 (SPEC section 9): the
+ * crack length when the slab first touches the collapsed layer, and the
+ * suspended length behind the front after that. */
+static void finish_suspended(Insitu *a, const Sim *s, MarkerRows *m, double hc, double l0, json_t *json)
+{
+    const Suspension sp = rows_suspension(m, hc, series_front, &a->ser, s->column_length - a->onset_gap_m);
+    jo_num(json, "touchdown_time_s", sp.t_touchdown_s);
+    jo_num(json, "crack_length_at_touchdown_m", sp.crack_at_touchdown_m);
+    jo_num(json, "crack_length_at_touchdown_over_l0", sp.crack_at_touchdown_m / l0);
+    jo_num(json, "suspended_length_m", sp.suspended_mean_m);
+    jo_num(json, "suspended_length_over_l0", sp.suspended_mean_m / l0);
+    jo_int(json, "suspended_length_samples", sp.n_rows);
+}
+
 static void finish_beam(const Sim *s, double hc, json_t *json)
 {
     const Params *p = &s->p;
@@ -245,6 +287,20 @@ void insitu_finish(Insitu *a, const Sim *s, const char *dir, json_t *json)
     if (a->arrest) finish_outcome(a, s, json);
     if (a->stress) finish_stress(a, json);
     if (a->beam) finish_beam(s, hc, json);
+    if (a->crack) {
+        const Params *p = &s->p;
+        const double l0 = beam_touchdown_length(p->slab_youngs_modulus, s->slab_thickness, hc, p->slab_density,
+                                                p->geometry_slope_deg * M_PI / 180.0);
+        finish_suspended(a, s, m, hc, l0, json);
+        const Rebound rb = rows_rebound(m, hc);
+        jo_num(json, "rebound_m", rb.drop_m);
+        jo_num(json, "rebound_over_hc", rb.drop_m / hc);
+        jo_num(json, "rebound_x_m", rb.x_m);
+        jo_num(json, "rebound_time_s", rb.t_s);
+        jo_num(json, "max_height_above_surface_m", a->rise_max);
+        jo_num(json, "max_height_above_surface_x_m", a->rise_x);
+        jo_num(json, "max_height_above_surface_time_s", a->rise_t);
+    }
     jo_num(json, "collapse_height_m", hc);
     jo_num(json, "elastic_wave_speed_mps", sqrt(s->p.slab_youngs_modulus / s->p.slab_density));
     rows_free(m);

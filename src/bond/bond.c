@@ -199,6 +199,9 @@ SIMD_INLINE int bond_lane(const BondArrays *a, const KindTable *kt, double dt, i
     const double fn = kp.kn * stretch;
     const double fs = fs_old + kp.ks * vt * dt;
     const double mom = mom_old + kp.km * (a->om[j] - a->om[i]) * dt;
+    /* the contact springs in parallel, glued: they hold in tension and shear
+     * too, and soften with the bond; in compression the contact presses */
+    const double cfs = cfs_old + kp.kcs * vt * dt;
     double diss = ENERGY ? a->diss[k] : 0.0;
     /* failure and softening from the undamaged springs' rim stresses */
     double keep = 1.0;
@@ -208,15 +211,15 @@ SIMD_INLINE int bond_lane(const BondArrays *a, const KindTable *kt, double dt, i
         bond_utilisation(&kp, fn, fs, mom, &us, &ut);
         const double u_old = a->umax[k], u_max = max_num(u_old, max_num(us, ut));
         fail = u_max >= kp.u_fail ? 1 : 0;
-        keep = fail ? 1.0 : (u_max > 1.0 ? bond_keep(u_max, kp.u_fail) : 1.0);
-        if (ENERGY) /* the glue's share of the stored energy let go */
-            diss = u_max > u_old ? diss + (bond_keep(u_old, kp.u_fail) - keep) * glue_energy(&kp, fn, fs, mom, cfs_old, stretch)
-                                 : diss;
+        keep = bond_keep(u_max, kp.u_fail);
+        if (ENERGY) { /* the glue's share of the stored energy let go: trapezoid over the step */
+            const double fn_old = a->fn[k];
+            const double e_old = glue_energy(&kp, fn_old, fs_old, mom_old, cfs_old, fn_old / kp.kn);
+            const double e_new = glue_energy(&kp, fn, fs, mom, cfs, stretch);
+            diss = u_max > u_old ? diss + (bond_keep(u_old, kp.u_fail) - keep) * 0.5 * (e_old + e_new) : diss;
+        }
         a->umax[k] = on ? u_max : u_old;
     }
-    /* the contact springs in parallel, glued: they hold in tension and shear
-     * too, and soften with the bond; in compression the contact presses */
-    const double cfs = cfs_old + kp.kcs * vt * dt;
     double f_normal = keep * fn + kp.kcn * (stretch > 0.0 ? keep * stretch : stretch);
     if (DAMPING) {
         const double vn = dvx * nx + dvy * ny;

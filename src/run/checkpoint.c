@@ -163,7 +163,7 @@ static const CkField CONTACTS_F[] = {
 static const CkTable CONTACTS_T = CK_TABLE(Contacts, CONTACTS_F);
 
 static const CkField SAW_F[] = {
-    CK_SAME(Saw, mode), CK_VAL(Saw, x_tip), CK_VAL(Saw, x_stop), CK_VAL(Saw, speed), CK_VAL(Saw, y_lo),
+    CK_SAME(Saw, mode), CK_VAL(Saw, x_tip), CK_VAL(Saw, x_stop), CK_VAL(Saw, withdrawn), CK_VAL(Saw, speed), CK_VAL(Saw, y_lo),
     CK_VAL(Saw, y_hi), CK_VAL(Saw, length), CK_ARR(Saw, ft, n_blade), CK_VAL(Saw, fx_total),
     CK_VAL(Saw, fx_grains), CK_VAL(Saw, work), CK_VAL(Saw, diss), CK_VAL(Saw, elastic), CK_ARR(Saw, fdp, n_blade),
     CK_NOT(Saw, bfx, "the blade's force of one step, used in that step"), CK_NOT(Saw, bfy, "likewise"),
@@ -181,7 +181,7 @@ static const CkField SIM_F[] = {
     CK_NOT(Sim, threads, "run_prepare: the team size of this process"),
     CK_VAL(Sim, slab_y0), CK_VAL(Sim, slab_y1), CK_VAL(Sim, wl_y0), CK_VAL(Sim, wl_y1), CK_VAL(Sim, x_min),
     CK_VAL(Sim, x_max), CK_VAL(Sim, slab_thickness), CK_VAL(Sim, column_length), CK_VAL(Sim, porosity_slab),
-    CK_VAL(Sim, porosity_wl), CK_VAL(Sim, wl_pitch), CK_VAL(Sim, wl_x0), CK_VAL(Sim, wl_n_forms),
+    CK_VAL(Sim, porosity_wl), CK_VAL(Sim, wl_pitch), CK_VAL(Sim, wl_x0), CK_VAL(Sim, wl_n_forms), CK_VAL(Sim, wl_aligned),
     CK_NOT(Sim, lattice, "the scene builder"),
     CK_NOT(Sim, rig, "the virtual laboratory (a PST has no rigs)"), CK_NOT(Sim, n_rigs, "the virtual laboratory"),
     CK_VAL(Sim, energy), CK_NOT(Sim, plan, "step_assemble (function pointers of this process)"),
@@ -210,6 +210,7 @@ static const CkField INSITU_F[] = {
     CK_ARR(Insitu, tri_failed, n_forms), CK_VAL(Insitu, n_contig), CK_VAL(Insitu, log_seen),
     CK_VAL(Insitu, onset_found), CK_VAL(Insitu, t_attached), CK_VAL(Insitu, saw_attached), CK_VAL(Insitu, t_onset),
     CK_VAL(Insitu, a_c), CK_ARR(Insitu, sxx, n_stress), CK_ARR(Insitu, syy, n_stress), CK_ARR(Insitu, sxy, n_stress),
+    CK_VAL(Insitu, rise_max), CK_VAL(Insitu, rise_x), CK_VAL(Insitu, rise_t), CK_VAL(Insitu, surface_y),
     CK_SUB(Insitu, ser, SERIES_T),
 };
 static const CkTable INSITU_T = CK_TABLE(Insitu, INSITU_F);

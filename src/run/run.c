@@ -36,7 +36,7 @@ volatile int run_interrupted = 0;
 /* Below this many mobile grains a second thread is not even tried: the team
  * plan (team.h) would find it slower, after a trial that costs more than the
  * run itself in the tests' tiny scenes. */
-#define RUN_PARALLEL_MIN_GRAINS 256
+#define RUN_PARALLEL_MIN_GRAINS 1000
 
 int run_team_size(const Sim *s)
 {
@@ -271,6 +271,8 @@ static int pst_after_step(Sim *s, void *ctx)
     PstHook *h = ctx;
     RunStreams *st = h->st;
     double t0 = wall_clock();
+    /* the crack runs on its own: the observer stops sawing and pulls the saw out */
+    if (s->p.saw_stop_at_onset && st->ana.onset_found && !s->saw.withdrawn) saw_withdraw(s);
     write_outputs_due(s, st, h->dir);
     if (st->checkpoint_every > 0.0 && s->t + 0.5 * s->dt >= st->next_checkpoint) {
         /* the next one first: a run resumed from this checkpoint goes on from there */
