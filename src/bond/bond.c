@@ -21,6 +21,7 @@ void bonds_alloc(Bonds *b, int cap)
     b->intact = dem_calloc(n, 1);
     b->mode = dem_calloc(n, 1);
     b->handover = dem_calloc(n, 1);
+    b->lane = dem_calloc(n, sizeof(int));
     double **dbl[] = {&b->L0, &b->fn, &b->fs, &b->mom, &b->cfs, &b->umax, &b->t_break, &b->px, &b->py, &b->ti, &b->tj, &b->diss, &b->fdp};
     for (size_t k = 0; k < sizeof dbl / sizeof dbl[0]; k++) *dbl[k] = dem_calloc(n, sizeof(double));
 }
@@ -42,6 +43,7 @@ int bonds_add(Bonds *b, const Grains *g, int a, int c, int kind)
     b->j[k] = hi;
     b->kind[k] = (uint8_t)kind;
     b->intact[k] = 1;
+    b->lane[k] = kind;
     b->L0[k] = hypot(g->x[hi] - g->x[lo], g->y[hi] - g->y[lo]);
     return k;
 }
@@ -85,6 +87,7 @@ void bonds_finalize(Bonds *b, int n_grains, const int breakable[N_BOND_KINDS])
     memcpy(b->j, jj, (size_t)n * sizeof(int));
     memcpy(b->kind, kk, (size_t)n);
     memcpy(b->L0, ll, (size_t)n * sizeof(double));
+    for (int k = 0; k < n; k++) b->lane[k] = b->intact[k] ? b->kind[k] : -1;
     free(perm); free(ii); free(jj); free(kk); free(ll);
     incidence_build(&b->inc, n_grains, n, b->i, b->j);
 }
@@ -152,12 +155,11 @@ void bonds_prepare(Bonds *b, const Grains *g, const ContactLaw *law)
 {
     if (b->cap_prep < b->n) {
         b->cap_prep = b->n;
-        b->lane = dem_realloc(b->lane, (size_t)b->n * sizeof(int));
         b->cdamp = dem_realloc(b->cdamp, (size_t)b->n * sizeof(double));
     }
     for (int k = 0; k < b->n; k++) {
         const int i = b->i[k], j = b->j[k];
-        b->lane[k] = b->intact[k] ? b->kind[k] : -1;
+        b->lane[k] = b->intact[k] ? b->kind[k] : -1; /* a restored checkpoint brings intact only */
         /* the kernel's 2 xi sqrt(m_eff kcn) vn, with its factors in the same order */
         const double m_eff = 1.0 / (g->inv_m[i] + g->inv_m[j]);
         b->cdamp[k] = 2.0 * law->damp_ratio * sqrt(m_eff * b->kp[b->kind[k]].kcn);
@@ -259,13 +261,7 @@ SIMD_INLINE void bond_range(Sim *s, const int SIMD, const int CHECK, const int D
     const BondArrays a = {b->i, b->j, b->lane, g->x, g->y, g->vx, g->vy, g->om, g->r, b->L0, b->cdamp,
                           b->fn, b->fs, b->mom, b->cfs, b->umax, b->diss, b->fdp, b->px, b->py, b->ti, b->tj};
     const double dt = s->dt;
-    if (SIMD) {
-#pragma omp simd reduction(+ : failing)
-        for (int k = lo; k < hi; k++) failing += bond_lane(&a, &kt, dt, k, CHECK, DAMPING, ENERGY);
-    } else {
-#pragma omp simd safelen(1) reduction(+ : failing)
-        for (int k = lo; k < hi; k++) failing += bond_lane(&a, &kt, dt, k, CHECK, DAMPING, ENERGY);
-    }
+    SIMD_FOR(SIMD, k, lo, hi, reduction(+ : failing), failing += bond_lane(&a, &kt, dt, k, CHECK, DAMPING, ENERGY));
     if (CHECK) team_put(CELL_FAILING, failing);
 }
 
@@ -290,12 +286,16 @@ static void bond_log(Bonds *b, const Grains *g, int k, double t)
 
 /* Elastic energy of an intact bonded pair: what the glue still holds of the
  * bond and glued contact springs, and the contact pressed in compression (J). */
+SIMD_INLINE double pair_energy(const BondKindParams *kp, double fn, double fs, double mom, double cfs, double umax)
+{
+    const double stretch = fn / kp->kn;
+    const double pressed = stretch < 0.0 ? 0.5 * kp->kcn * stretch * stretch : 0.0;
+    return bond_keep(umax, kp->u_fail) * glue_energy(kp, fn, fs, mom, cfs, stretch) + pressed;
+}
+
 static double bonded_pair_energy(const Bonds *b, int k)
 {
-    const BondKindParams *kp = &b->kp[b->kind[k]];
-    const double stretch = b->fn[k] / kp->kn;
-    const double pressed = stretch < 0.0 ? 0.5 * kp->kcn * stretch * stretch : 0.0;
-    return bond_keep(b->umax[k], kp->u_fail) * glue_energy(kp, b->fn[k], b->fs[k], b->mom[k], b->cfs[k], stretch) + pressed;
+    return pair_energy(&b->kp[b->kind[k]], b->fn[k], b->fs[k], b->mom[k], b->cfs[k], b->umax[k]);
 }
 
 /* Energy the pair keeps as an ordinary contact after breaking (J). */
@@ -315,7 +315,7 @@ void bond_break(Sim *s, int k, int mode)
     if (!b->intact[k]) return;
     const double e_before = s->energy.on ? bonded_pair_energy(b, k) : 0.0;
     b->intact[k] = 0;
-    if (b->lane) b->lane[k] = -1;
+    b->lane[k] = -1;
     b->mode[k] = (uint8_t)mode;
     /* forces are evaluated in the state of time t + dt (step_once advances t after) */
     const double t_state = s->t + s->dt;
@@ -360,27 +360,29 @@ void bond_apply_breaks(Sim *s)
     bond_apply_breaks_serial(s);
 }
 
-typedef struct { const Sim *s; } BondCtx;
-
-static double bond_energy_term(const void *ctx, int k)
+/* Terms [lo, hi) of the sums over bonds, as vector loops (TERMS_PATHS). */
+SIMD_INLINE void bond_energy_block(const void *ctx, int lo, int hi, double *out, const int SIMD)
 {
-    const Bonds *b = &((const BondCtx *)ctx)->s->b;
-    return b->intact[k] ? bonded_pair_energy(b, k) : 0.0;
+    const Bonds *b = ctx;
+    KindTable kt;
+    kind_table(b, &kt);
+    const int *restrict lane = b->lane;
+    const double *restrict fn = b->fn, *restrict fs = b->fs, *restrict mom = b->mom, *restrict cfs = b->cfs,
+                           *restrict umax = b->umax;
+    SIMD_FOR(SIMD, k, lo, hi, , const int code = lane[k]; const BondKindParams kp = kind_params(&kt, code >= 0 ? code : 0);
+             const double e = pair_energy(&kp, fn[k], fs[k], mom[k], cfs[k], umax[k]); out[k - lo] = code >= 0 ? e : 0.0);
+}
+TERMS_PATHS(bond_energy_terms, bond_energy_block)
+
+static void bond_diss_terms(const void *ctx, int lo, int hi, double *out)
+{
+    const Bonds *b = ctx;
+    memcpy(out, b->diss + lo, (size_t)(hi - lo) * sizeof(double));
 }
 
-static double bond_diss_term(const void *ctx, int k) { return ((const BondCtx *)ctx)->s->b.diss[k]; }
+double bond_dissipated(const Sim *s) { return det_sum_blocks(s->b.n, bond_diss_terms, &s->b); }
 
-double bond_dissipated(const Sim *s)
-{
-    BondCtx ctx = {s};
-    return det_sum(s->b.n, bond_diss_term, &ctx);
-}
-
-double bond_elastic_energy(const Sim *s)
-{
-    BondCtx ctx = {s};
-    return det_sum(s->b.n, bond_energy_term, &ctx);
-}
+double bond_elastic_energy(const Sim *s) { return det_sum_blocks(s->b.n, bond_energy_terms, &s->b); }
 
 int bonds_intact(const Bonds *b)
 {

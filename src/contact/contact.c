@@ -65,33 +65,25 @@ SIMD_INLINE void contact_pairs(Sim *s, const int SIMD, const int FRICTION, const
                              c->ft, c->diss, c->fdp, c->px, c->py, c->ti, c->tj};
     int lo, hi;
     team_share(0, c->n, &lo, &hi);
-    if (SIMD) {
-#pragma omp simd
-        for (int k = lo; k < hi; k++) contact_lane(&a, &law, dt, k, FRICTION, DAMPING, ENERGY);
-    } else {
-#pragma omp simd safelen(1)
-        for (int k = lo; k < hi; k++) contact_lane(&a, &law, dt, k, FRICTION, DAMPING, ENERGY);
-    }
+    SIMD_FOR(SIMD, k, lo, hi, , contact_lane(&a, &law, dt, k, FRICTION, DAMPING, ENERGY));
 }
 
 STAGE_VARIANTS3_SIMD(contact_stage, contact_pairs)
 
-typedef struct { const Sim *s; } EnergyCtx;
-
-static double contact_energy_term(const void *ctx, int k)
+/* Elastic energy of the contact springs, terms [lo, hi) (TERMS_PATHS). */
+SIMD_INLINE void contact_energy_block(const void *ctx, int lo, int hi, double *out, const int SIMD)
 {
-    const Sim *s = ((const EnergyCtx *)ctx)->s;
+    const Sim *s = ctx;
     const Grains *g = &s->g;
     const Contacts *c = &s->c;
-    const int i = c->i[k], j = c->j[k];
-    const double dx = g->x[j] - g->x[i], dy = g->y[j] - g->y[i];
-    const double overlap = g->r[i] + g->r[j] - sqrt(dx * dx + dy * dy);
-    if (overlap <= 0.0) return 0.0;
-    return 0.5 * s->law.kn * overlap * overlap + 0.5 * c->ft[k] * c->ft[k] / s->law.ks;
+    const double kn = s->law.kn, ks = s->law.ks;
+    const int *restrict ci = c->i, *restrict cj = c->j;
+    const double *restrict x = g->x, *restrict y = g->y, *restrict r = g->r, *restrict ft = c->ft;
+    SIMD_FOR(SIMD, k, lo, hi, , const int i = ci[k]; const int j = cj[k];
+             const double dx = x[j] - x[i]; const double dy = y[j] - y[i];
+             const double overlap = r[i] + r[j] - sqrt(dx * dx + dy * dy);
+             out[k - lo] = overlap <= 0.0 ? 0.0 : 0.5 * kn * overlap * overlap + 0.5 * ft[k] * ft[k] / ks);
 }
+TERMS_PATHS(contact_energy_terms, contact_energy_block)
 
-double contact_elastic_energy(const Sim *s)
-{
-    EnergyCtx ctx = {s};
-    return det_sum(s->c.n, contact_energy_term, &ctx);
-}
+double contact_elastic_energy(const Sim *s) { return det_sum_blocks(s->c.n, contact_energy_terms, s); }

@@ -87,7 +87,7 @@ void incidence_free(Incidence *inc)
     memset(inc, 0, sizeof *inc);
 }
 
-double det_sum(int n, TermFn term, const void *ctx)
+double det_sum_blocks(int n, TermsFn terms, const void *ctx)
 {
     int nchunk = (n + DS_CHUNK - 1) / DS_CHUNK;
     if (nchunk == 0) return 0.0;
@@ -96,12 +96,31 @@ double det_sum(int n, TermFn term, const void *ctx)
 #pragma omp parallel for schedule(static) if (nchunk >= DS_PARALLEL_MIN_CHUNKS)
     for (int c = 0; c < nchunk; c++) {
         int lo = c * DS_CHUNK, hi = lo + DS_CHUNK < n ? lo + DS_CHUNK : n;
+        double buf[DS_CHUNK];
+        terms(ctx, lo, hi, buf);
         double s = 0.0;
-        for (int k = lo; k < hi; k++) s += term(ctx, k);
+        for (int k = 0; k < hi - lo; k++) s += buf[k]; /* in index order: the bits of the term-by-term sum */
         part[c] = s;
     }
     double total = 0.0;
     for (int c = 0; c < nchunk; c++) total += part[c];
     if (part != stack_part) free(part);
     return total;
+}
+
+typedef struct {
+    TermFn term;
+    const void *ctx;
+} OneByOne;
+
+static void one_by_one(const void *ctx, int lo, int hi, double *out)
+{
+    const OneByOne *o = ctx;
+    for (int k = lo; k < hi; k++) out[k - lo] = o->term(o->ctx, k);
+}
+
+double det_sum(int n, TermFn term, const void *ctx)
+{
+    const OneByOne o = {term, ctx};
+    return det_sum_blocks(n, one_by_one, &o);
 }

@@ -19,5 +19,10 @@ void incidence_free(Incidence *inc);
  * index order, so the result is the same for any thread count (STYLE 8). */
 typedef double (*TermFn)(const void *ctx, int k);
 double det_sum(int n, TermFn term, const void *ctx);
+/* The same sum with the terms of [lo, hi) written by one call to out[0 ..
+ * hi - lo), at most 1024 at a time, so that they can be computed in a vector
+ * loop; the sum is the same, bit for bit, as det_sum's over the same terms. */
+typedef void (*TermsFn)(const void *ctx, int lo, int hi, double *out);
+double det_sum_blocks(int n, TermsFn terms, const void *ctx);
 
 #endif

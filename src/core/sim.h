@@ -91,11 +91,12 @@ typedef struct {
     double *diss;           /* energy accounting: dashpot dissipation of each bond (J) */
     double *fdp;            /* energy accounting: dashpot force of the last step (N) */
     double *px, *py, *ti, *tj; /* this step: force on i (N), torque on i and on j (N m) */
-    /* kernel constants of each bond (bonds_prepare, at every step_assemble):
-     * lane = kind while intact, -1 once broken (32-bit, so the vector loop
-     * runs at the width of its doubles); cdamp = 2 xi sqrt(m_eff k_n), the
-     * contact dashpot's coefficient (a division and a square root less per
-     * bond and step) */
+    /* for the vector loops over bonds: lane = kind while intact, -1 once
+     * broken (32-bit, so that a loop runs at the width of its doubles; kept
+     * with intact by bonds_add, bonds_finalize, bond_break, bonds_prepare);
+     * cdamp = 2 xi sqrt(m_eff k_n), the contact dashpot's coefficient, by
+     * bonds_prepare at every step_assemble (a division and a square root
+     * less per bond and step) */
     int *lane;
     double *cdamp;
     int cap_prep;           /* bonds the kernel constants have room for */

@@ -60,4 +60,19 @@ int simd_lanes(int path);
 /* Kernel helpers are inlined into every variant, whatever its target. */
 #define SIMD_INLINE static inline __attribute__((always_inline))
 
+/* for (int k = lo; k < hi; k++) { body }: one vector loop if SIMD (a literal
+ * 1), else one element at a time (the scalar path: safelen(1) forbids the
+ * vectoriser).  `clauses` are more omp simd clauses (a reduction), or empty. */
+#define SIMD_PRAGMA_(x) _Pragma(#x)
+#define SIMD_FOR(SIMD, k, lo, hi, clauses, ...)                                                  \
+    do {                                                                                      \
+        if (SIMD) {                                                                           \
+            SIMD_PRAGMA_(omp simd clauses)                                                    \
+            for (int k = (lo); k < (hi); k++) { __VA_ARGS__; }                                \
+        } else {                                                                              \
+            SIMD_PRAGMA_(omp simd safelen(1) clauses)                                         \
+            for (int k = (lo); k < (hi); k++) { __VA_ARGS__; }                                \
+        }                                                                                     \
+    } while (0)
+
 #endif

@@ -51,4 +51,24 @@
         return paths[simd_path()][4 * (a != 0) + 2 * (b != 0) + (c != 0)];                        \
     }
 
+/* A block of terms of a deterministic sum (grains.h, det_sum_blocks),
+ * body(ctx, lo, hi, out, SIMD), compiled once per kernel path; `name` is the
+ * TermsFn that runs the one of simd_path(). */
+#define TERMS_PATH_(attr, body, name, path, simd) \
+    attr static void name##_##path(const void *c, int lo, int hi, double *o) { body(c, lo, hi, o, simd); }
+#if SIMD_HAVE_X86
+#define TERMS_PATHS_X86_(body, name) TERMS_PATH_(SIMD_TARGET_AVX2, body, name, avx2, 1) TERMS_PATH_(SIMD_TARGET_AVX512, body, name, avx512, 1)
+#define TERMS_TABLE_(name) {name##_scalar, name##_avx2, name##_avx512}
+#else
+#define TERMS_PATHS_X86_(body, name)
+#define TERMS_TABLE_(name) {name##_scalar, name##_scalar, name##_scalar}
+#endif
+#define TERMS_PATHS(name, body)                                                                   \
+    TERMS_PATH_(, body, name, scalar, 0) TERMS_PATHS_X86_(body, name)                             \
+    static void name(const void *c, int lo, int hi, double *o)                                    \
+    {                                                                                             \
+        static void (*const paths[N_SIMD_PATHS])(const void *, int, int, double *) = TERMS_TABLE_(name); \
+        paths[simd_path()](c, lo, hi, o);                                                         \
+    }
+
 #endif

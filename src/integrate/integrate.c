@@ -7,6 +7,7 @@
 #include "grains.h"
 #include "simd.h"
 #include "team.h"
+#include "variants.h"
 
 /* Sum of the pair results incident to grain q, in incidence order.  The
  * side bit of an entry picks the sign and the torque: f - p is f + (-p) in
@@ -148,19 +149,9 @@ SIMD_INLINE double kick_block(const GrainArrays *a, double (*f)[PASS_BLOCK], int
                               const unsigned WHAT)
 {
     double move2 = 0.0;
-    if (SIMD) {
-#pragma omp simd reduction(max : move2)
-        for (int q = lo; q < hi; q++) {
-            const double d2 = kick_grain(a, f, lo, q, h, dt, gx, gy, alpha, GRAVITY, DAMPED, WHAT);
-            move2 = d2 > move2 ? d2 : move2;
-        }
-    } else {
-#pragma omp simd safelen(1) reduction(max : move2)
-        for (int q = lo; q < hi; q++) {
-            const double d2 = kick_grain(a, f, lo, q, h, dt, gx, gy, alpha, GRAVITY, DAMPED, WHAT);
-            move2 = d2 > move2 ? d2 : move2;
-        }
-    }
+    SIMD_FOR(SIMD, q, lo, hi, reduction(max : move2),
+             const double d2 = kick_grain(a, f, lo, q, h, dt, gx, gy, alpha, GRAVITY, DAMPED, WHAT);
+             move2 = d2 > move2 ? d2 : move2);
     return move2;
 }
 
@@ -224,24 +215,30 @@ void integrate_pass(Sim *s, unsigned what)
     if (what & PASS_MEASURE) team_put(CELL_MAX_MOVE2, move2);
 }
 
-static double ke_term(const void *ctx, int q)
+/* Kinetic and potential energy of the mobile grains, terms [lo, hi) (TERMS_PATHS). */
+SIMD_INLINE void kinetic_block(const void *ctx, int lo, int hi, double *out, const int SIMD)
 {
     const Grains *g = ctx;
-    return 0.5 * (g->m[q] * (g->vx[q] * g->vx[q] + g->vy[q] * g->vy[q]) + g->moi[q] * g->om[q] * g->om[q]);
+    const double *restrict m = g->m, *restrict moi = g->moi, *restrict vx = g->vx, *restrict vy = g->vy, *restrict om = g->om;
+    SIMD_FOR(SIMD, q, lo, hi, , out[q - lo] = 0.5 * (m[q] * (vx[q] * vx[q] + vy[q] * vy[q]) + moi[q] * om[q] * om[q]));
 }
+TERMS_PATHS(kinetic_terms, kinetic_block)
 
-double kinetic_energy(const Sim *s) { return det_sum(s->g.n_mobile, ke_term, &s->g); }
+double kinetic_energy(const Sim *s) { return det_sum_blocks(s->g.n_mobile, kinetic_terms, &s->g); }
 
 typedef struct { const Grains *g; double gx, gy; } PotCtx;
 
-static double pot_term(const void *ctx, int q)
+SIMD_INLINE void potential_block(const void *ctx, int lo, int hi, double *out, const int SIMD)
 {
     const PotCtx *c = ctx;
-    return -c->g->m[q] * (c->gx * c->g->x[q] + c->gy * c->g->y[q]);
+    const double gx = c->gx, gy = c->gy;
+    const double *restrict m = c->g->m, *restrict x = c->g->x, *restrict y = c->g->y;
+    SIMD_FOR(SIMD, q, lo, hi, , out[q - lo] = -m[q] * (gx * x[q] + gy * y[q]));
 }
+TERMS_PATHS(potential_terms, potential_block)
 
 double gravity_potential(const Sim *s)
 {
     PotCtx c = {&s->g, s->gx, s->gy};
-    return det_sum(s->g.n_mobile, pot_term, &c);
+    return det_sum_blocks(s->g.n_mobile, potential_terms, &c);
 }
