@@ -290,6 +290,15 @@ static void compare_outputs(const char *dir_a, const char *dir_b)
 
 /* ---- tests -------------------------------------------------------------------- */
 
+/* other's run equals ref's (state and outputs); other is freed. */
+static void same_run(const Sim *ref, const char *out_ref, Sim *other, const char *out)
+{
+    compare_states(ref, other);
+    compare_outputs(out_ref, out);
+    sim_free(other);
+    memset(other, 0, sizeof *other);
+}
+
 /* One run with 1 thread, then N_TWO runs with 2 threads, each compared with
  * it (a race shows up in some runs only). */
 #define N_TWO 2
@@ -310,10 +319,7 @@ static void check_mode(int saw_mode)
     for (int r = 0; r < N_TWO; r++) {
         snprintf(name, sizeof name, "%s_2_%d", mode, r);
         build_and_run(two, 2, saw_mode, name, out_two, sizeof out_two);
-        compare_states(one, two);
-        compare_outputs(out_one, out_two);
-        sim_free(two);
-        memset(two, 0, sizeof *two);
+        same_run(one, out_one, two, out_two);
     }
     sim_free(one);
     memset(one, 0, sizeof *one);
@@ -355,10 +361,7 @@ static void test_paths_and_team(void **state)
         assert_true(simd_set_path(path));
         print_message("    kernel path %s (%d doubles a vector) = %s:\n", simd_path_name(p), simd_lanes(p),
                       simd_path_name(path));
-        compare_states(ref, other);
-        compare_outputs(out_ref, out);
-        sim_free(other);
-        memset(other, 0, sizeof *other);
+        same_run(ref, out_ref, other, out);
     }
     setenv("SNOWDEM_TEAM", "alternate", 1);
     build_and_run(other, 2, SAW_BLADE, "team_alternate", out, sizeof out);
@@ -366,10 +369,7 @@ static void test_paths_and_team(void **state)
     print_message("    team switched between 1 and 2 threads %ld times (%ld of %ld steps on 2) = 1 thread:\n",
                   other->team.segments, other->team.steps_multi, other->team.steps);
     assert_true(other->team.segments > other->team.steps / 8 && other->team.steps_multi > 0);
-    compare_states(ref, other);
-    compare_outputs(out_ref, out);
-    sim_free(other);
-    memset(other, 0, sizeof *other);
+    same_run(ref, out_ref, other, out);
     sim_free(ref);
     memset(ref, 0, sizeof *ref);
 }
