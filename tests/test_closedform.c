@@ -39,14 +39,6 @@
 
 #define G 9.81
 
-static int setup_threads(void **state)
-{
-    (void)state;
-#ifdef _OPENMP
-    omp_set_num_threads(1);
-#endif
-    return 0;
-}
 
 /* ---- the formulas ----------------------------------------------------------- */
 
@@ -194,5 +186,5 @@ int main(void)
         cmocka_unit_test(test_cantilever),
         cmocka_unit_test(test_sawn_pst_on_foundation),
     };
-    return cmocka_run_group_tests_name("closedform", tests, setup_threads, NULL);
+    return cmocka_run_group_tests_name("closedform", tests, tu_setup_one_thread, NULL);
 }

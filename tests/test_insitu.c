@@ -79,6 +79,32 @@ static Result run_pst(const char *const *args)
     return run_child(g_pst, args, g_dir, CHILD_TIMEOUT_S, what);
 }
 
+/* `pst run` of the scene into g_dir/name with the --set arguments sets
+ * (NULL-terminated), one thread, quiet; fails unless it exited 0.  Returns
+ * its summary.json text (malloc'd). */
+static char *run_summary(const char *name, const char *const *sets)
+{
+    char out[PATH_LEN + 32], path[2 * PATH_LEN];
+    snprintf(out, sizeof out, "%s/%s", g_dir, name);
+    const char *argv[64] = {"run", g_scene, "--out", out, "--threads", "1", "--quiet"};
+    int n = 7;
+    for (int k = 0; sets[k]; k++) {
+        assert_true(n < 63);
+        argv[n++] = sets[k];
+    }
+    argv[n] = NULL;
+    Result r = run_pst(argv);
+    if (r.status != 0) print_error("pst run (%s): status %d, stderr: %s\n", name, r.status, r.err);
+    assert_int_equal(r.status, 0);
+    print_message("%s run: %.1f s wall\n", name, r.wall_s);
+    result_free(&r);
+    snprintf(path, sizeof path, "%s/summary.json", out);
+    char *json = slurp_file(path);
+    if (!json) print_error("cannot read %s\n", path);
+    assert_non_null(json);
+    return json;
+}
+
 /* ---- minimal JSON scanning --------------------------------------------------- */
 
 static const char *skip_ws(const char *p)
@@ -358,16 +384,9 @@ static void test_speed_errors(void **state)
 /* The WL front of a run whose saw stops at x = stop (m) reached the far end. */
 static int runs_through(double stop, const char *name)
 {
-    char out[PATH_LEN + 32], path[2 * PATH_LEN], set[64];
-    snprintf(out, sizeof out, "%s/%s", g_dir, name);
+    char set[64];
     snprintf(set, sizeof set, "saw.stop_x=%.4f", stop);
-    Result r = run_pst(ARGS("run", g_scene, "--out", out, "--threads", "1", "--quiet", SHORT_SETS, "--set", set));
-    if (r.status != 0) print_error("pst run: status %d, stderr: %s\n", r.status, r.err);
-    assert_int_equal(r.status, 0);
-    result_free(&r);
-    snprintf(path, sizeof path, "%s/summary.json", out);
-    char *json = slurp_file(path);
-    assert_non_null(json);
+    char *json = run_summary(name, ARGS(SHORT_SETS, "--set", set));
     const double t_end = json_get_number(json, "analysis.wl_front_end_time_s");
     print_message("    saw stopped at %.4f m: WL front %s the far end\n", stop, isnan(t_end) ? "did not reach" : "reached");
     free(json);
@@ -399,17 +418,8 @@ static void test_critical_length(void **state)
 static void test_no_propagation(void **state)
 {
     (void)state;
-    char out[PATH_LEN + 16], path[2 * PATH_LEN];
-    snprintf(out, sizeof out, "%s/elastic", g_dir);
-    Result r = run_pst(ARGS("run", g_scene, "--out", out, "--threads", "1", "--quiet", SHORT_SETS, "--set",
-                            "weak_layer.compressive_strength=inf", "--set", "slab.tensile_strength=inf"));
-    if (r.status != 0) print_error("pst run: status %d, stderr: %s\n", r.status, r.err);
-    assert_int_equal(r.status, 0);
-    print_message("elastic run: %.1f s wall\n", r.wall_s);
-    result_free(&r);
-    snprintf(path, sizeof path, "%s/summary.json", out);
-    char *json = slurp_file(path);
-    assert_non_null(json);
+    char *json = run_summary("elastic", ARGS(SHORT_SETS, "--set", "weak_layer.compressive_strength=inf", "--set",
+                                             "slab.tensile_strength=inf"));
     const char *a = need_member(json, "analysis");
     double ac;
     if (json_number(need_member(a, "critical_length_m"), &ac, NULL, 0))
@@ -427,18 +437,11 @@ static void test_no_propagation(void **state)
 static void test_outcome_rule(void **state)
 {
     (void)state;
-    char out[PATH_LEN + 16], path[2 * PATH_LEN];
-    snprintf(out, sizeof out, "%s/outcome_weak", g_dir);
-    Result r = run_pst(ARGS("run", g_scene, "--out", out, "--threads", "1", "--quiet", "--set", "run.dt_factor=0.5",
-                            "--set", "run.t_end=0.35", "--set", "output.plots=off", "--set", "output.vtk_times=",
-                            "--set", "output.snapshot_times=", "--set", "analysis.stress=off", "--set", "saw.mode=cut",
-                            "--set", "slab.tensile_strength=2000", "--set", "slab.youngs_modulus=4e6"));
-    if (r.status != 0) print_error("pst run: status %d, stderr: %s\n", r.status, r.err);
-    assert_int_equal(r.status, 0);
-    result_free(&r);
-    snprintf(path, sizeof path, "%s/summary.json", out);
-    char *json = slurp_file(path);
-    assert_non_null(json);
+    char *json = run_summary("outcome_weak",
+                             ARGS("--set", "run.dt_factor=0.5", "--set", "run.t_end=0.35", "--set", "output.plots=off", "--set",
+                                  "output.vtk_times=", "--set", "output.snapshot_times=", "--set", "analysis.stress=off",
+                                  "--set", "saw.mode=cut", "--set", "slab.tensile_strength=2000", "--set",
+                                  "slab.youngs_modulus=4e6"));
     const char *a = need_member(json, "analysis");
     double t_end, lstar;
     const double t_frac = need_number(a, "slab_fracture_time_s"), x_frac = need_number(a, "slab_fracture_x_m");

@@ -85,14 +85,6 @@
 
 static char *g_dir; /* mkdtemp directory for the calibrations' outputs */
 
-static int setup_threads(void **state)
-{
-    (void)state;
-#ifdef _OPENMP
-    omp_set_num_threads(1);
-#endif
-    return 0;
-}
 
 /* ---- slab ------------------------------------------------------------------ */
 
@@ -515,7 +507,7 @@ int main(void)
     };
     g_dir = make_temp_dir("lab");
     if (!g_dir) return 1;
-    const int failed = cmocka_run_group_tests(tests, setup_threads, NULL);
+    const int failed = cmocka_run_group_tests(tests, tu_setup_one_thread, NULL);
     if (!failed) remove_tree(g_dir);
     else fprintf(stderr, "test_lab: outputs kept in %s\n", g_dir);
     return failed;

@@ -16,6 +16,20 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+/* cmocka group setup: the tests of the group run on one thread (the suite
+ * runs binaries side by side; tests/README.md). */
+static inline int tu_setup_one_thread(void **state)
+{
+    (void)state;
+#ifdef _OPENMP
+    omp_set_num_threads(1);
+#endif
+    return 0;
+}
 
 /* Writes text to dir/name (replacing any old file) and returns the path,
  * malloc'd; the test frees it.  Any failure fails the current test. */
