@@ -46,6 +46,7 @@
 #   BENCH_REF      an older bin/pst: table 6 also runs the default PST with it
 #   BENCH_LOAD_T   t_end of the long-column runs under load in table 6 (0.15 s)
 #   BENCH_LAMMPS   auto | off (table 6's LAMMPS run)
+#   BENCH_SHIPPED_SET  extra --set arguments of table 6's default PST (none: as shipped)
 # Two threads are the team pst runs by default, 1 or 2 per segment of the run
 # as measured (src/core/team.h); the summary's team.steps_multi says how many
 # steps the 2-thread team ran ("2-thr share" columns).
@@ -357,9 +358,11 @@ if want 6; then
     done
     # as shipped: every output but the plots (gnuplot runs after the timed part anyway)
     RUN_OUTS="--set output.plots=off"
-    bench_run "$OUT/pst-default-1" "$DEFAULT" 1
+    # shellcheck disable=SC2086
+    bench_run "$OUT/pst-default-1" "$DEFAULT" 1 ${BENCH_SHIPPED_SET:-}
+    # shellcheck disable=SC2086
     [ -n "$REF" ] && [ -x "$REF" ] && { cp "$REF" "$OUT/pst-ref"; PST_SAVE=$PST; PST="$OUT/pst-ref"
-        bench_run "$OUT/pst-default-ref" "$DEFAULT" 1; PST=$PST_SAVE; }
+        bench_run "$OUT/pst-default-ref" "$DEFAULT" 1 ${BENCH_SHIPPED_SET:-}; PST=$PST_SAVE; }
     unset RUN_OUTS
     d1="$OUT/slab-full-1"; d2="$OUT/slab-full-2"
     lp=$(ok "$d1" && lammps_pps "$(field "$d1" steps)" "$(field "$d1" dt_s)")
