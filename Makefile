@@ -9,7 +9,7 @@ CSTD     = -std=c11 -D_POSIX_C_SOURCE=200809L
 WARN     = -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter
 XML_CFLAGS ?= $(shell pkg-config --cflags libxml-2.0 2>/dev/null || echo -I/usr/include/libxml2)
 XML_LIBS   ?= -lxml2
-CFLAGS  += $(CSTD) $(WARN) $(OPT) -g -ffp-contract=off -fno-math-errno -Isrc $(addprefix -I,$(wildcard src/*/)) -Ianalysis $(XML_CFLAGS) -MMD -MP
+CFLAGS  += $(CSTD) $(WARN) $(OPT) -g -ffp-contract=off -fno-math-errno -fno-trapping-math -fopenmp-simd -Isrc $(addprefix -I,$(wildcard src/*/)) -Ianalysis $(XML_CFLAGS) -MMD -MP
 LDLIBS  += -linih -ljansson $(XML_LIBS) $(GSL_LIBS) -lm
 ifeq ($(OPENMP),1)
 CFLAGS  += -fopenmp
@@ -28,6 +28,11 @@ all: bin/pst
 
 deps:
 	@tools/deps.sh
+
+# The pair kernels: GCC's sinking pass would put a broken pair's arithmetic
+# under a branch that the vectoriser cannot turn back into selects (simd.h).
+KERNEL_OBJ = build/src/bond/bond.o build/src/contact/contact.o
+$(KERNEL_OBJ): CFLAGS += -fno-tree-sink
 
 build/%.o: %.c
 	@mkdir -p $(dir $@)

@@ -18,10 +18,16 @@
  * so breakage, contacts and the stress maps are exercised; both saw modes
  * (blade and cut) are checked.  About 3 s on an idle 2-core machine.
  *
- * Below 4000 mobile grains the run keeps one thread, settling and energy
+ * Below 1000 mobile grains the run keeps one thread, settling and energy
  * sums included (README "Threads"): a small PST run with 2 threads allowed
  * leaves the process with its one thread (libgomp starts its workers at the
  * first team of two and keeps them), checked first, before any team forms.
+ *
+ * The same comparisons cover what else must not change the bits: the kernel
+ * path (scalar, AVX2 and AVX-512 vector code, src/core/simd.h) against the
+ * widest one, and a team that switches between 1 and 2 threads every 7
+ * steps (SNOWDEM_TEAM=alternate, src/core/team.c), which also mixes the
+ * step loop's fused and unfused steps (src/run/step.c), against 1 thread.
  *
  * A watchdog (alarm) ends the binary with a message if one test takes longer
  * than $SNOWDEM_TEST_TIMEOUT seconds (default 600, well over 10x the idle
@@ -38,6 +44,7 @@
 #include "run.h"
 #include "scene.h"
 #include "sim.h"
+#include "simd.h"
 
 #include <signal.h>
 #include <unistd.h>
@@ -47,7 +54,7 @@
 #endif
 
 #define ERRLEN 2048
-#define MIN_PARALLEL_GRAINS 4000 /* RUN_PARALLEL_MIN_GRAINS of src/run/run.c */
+#define MIN_PARALLEL_GRAINS 1000 /* RUN_PARALLEL_MIN_GRAINS of src/run/run.c */
 
 /* Two states compared directly; zeroed before every build. */
 static Sim g_sims[2];
@@ -191,9 +198,11 @@ static void compare_states(const Sim *a, const Sim *b)
 /* ---- the output files --------------------------------------------------------- */
 
 /* Top-level summary.json members that measure the run, not the model
- * (parameters.run.threads, deeper, stays). */
+ * (parameters.run.threads, deeper, stays); "team" is what the team did, by
+ * the wall clock (src/core/team.h), "kernel_path" the vector code used. */
 static const char *const RUN_MEASURES[] = {"wall_time_s", "settle_wall_time_s", "particle_steps_per_second", "threads",
-                                           "timers_s"};
+                                           "timers_s", "team", "kernel_path"};
+#define N_RUN_MEASURES ((int)(sizeof RUN_MEASURES / sizeof RUN_MEASURES[0]))
 
 /* The summary as a JSON document without the members that measure the run;
  * how many it had goes to *dropped. */
@@ -263,8 +272,8 @@ static void compare_outputs(const char *dir_a, const char *dir_b)
             /* every value but the run's measures, exactly (jansson compares the numbers as doubles) */
             int da, db;
             json_t *ja = summary_model(a, &da), *jb = summary_model(b, &db);
-            assert_int_equal(da, 5);
-            assert_int_equal(db, 5);
+            assert_int_equal(da, N_RUN_MEASURES);
+            assert_int_equal(db, N_RUN_MEASURES);
             if (!json_equal(ja, jb)) print_error("summary.json differs between 1 and 2 threads\n%s\n%s\n", a, b);
             assert_true(json_equal(ja, jb));
             json_decref(ja);
@@ -280,6 +289,15 @@ static void compare_outputs(const char *dir_a, const char *dir_b)
 }
 
 /* ---- tests -------------------------------------------------------------------- */
+
+/* other's run equals ref's (state and outputs); other is freed. */
+static void same_run(const Sim *ref, const char *out_ref, Sim *other, const char *out)
+{
+    compare_states(ref, other);
+    compare_outputs(out_ref, out);
+    sim_free(other);
+    memset(other, 0, sizeof *other);
+}
 
 /* One run with 1 thread, then N_TWO runs with 2 threads, each compared with
  * it (a race shows up in some runs only). */
@@ -301,10 +319,7 @@ static void check_mode(int saw_mode)
     for (int r = 0; r < N_TWO; r++) {
         snprintf(name, sizeof name, "%s_2_%d", mode, r);
         build_and_run(two, 2, saw_mode, name, out_two, sizeof out_two);
-        compare_states(one, two);
-        compare_outputs(out_one, out_two);
-        sim_free(two);
-        memset(two, 0, sizeof *two);
+        same_run(one, out_one, two, out_two);
     }
     sim_free(one);
     memset(one, 0, sizeof *one);
@@ -326,6 +341,39 @@ static void test_threads_cut(void **state)
     check_mode(SAW_CUT);
 }
 
+/* Every other kernel path this CPU runs, and a team switching size every 7
+ * steps, against one thread on the widest path (blade mode). */
+static void test_paths_and_team(void **state)
+{
+    (void)state;
+    Sim *ref = &g_sims[0], *other = &g_sims[1];
+    char out_ref[PATH_LEN], out[PATH_LEN], name[64];
+    const int path = simd_path();
+    build_and_run(ref, 1, SAW_BLADE, "path_ref", out_ref, sizeof out_ref);
+    for (int p = SIMD_SCALAR; p < N_SIMD_PATHS; p++) {
+        if (p == path) continue;
+        if (!simd_set_path(p)) {
+            print_message("    kernel path %s: not on this CPU\n", simd_path_name(p));
+            continue;
+        }
+        snprintf(name, sizeof name, "path_%s", simd_path_name(p));
+        build_and_run(other, 1, SAW_BLADE, name, out, sizeof out);
+        assert_true(simd_set_path(path));
+        print_message("    kernel path %s (%d doubles a vector) = %s:\n", simd_path_name(p), simd_lanes(p),
+                      simd_path_name(path));
+        same_run(ref, out_ref, other, out);
+    }
+    setenv("SNOWDEM_TEAM", "alternate", 1);
+    build_and_run(other, 2, SAW_BLADE, "team_alternate", out, sizeof out);
+    unsetenv("SNOWDEM_TEAM");
+    print_message("    team switched between 1 and 2 threads %ld times (%ld of %ld steps on 2) = 1 thread:\n",
+                  other->team.segments, other->team.steps_multi, other->team.steps);
+    assert_true(other->team.segments > other->team.steps / 8 && other->team.steps_multi > 0);
+    same_run(ref, out_ref, other, out);
+    sim_free(ref);
+    memset(ref, 0, sizeof *ref);
+}
+
 /* Threads of this process (entries of /proc/self/task). */
 static int process_threads(void)
 {
@@ -337,7 +385,7 @@ static int process_threads(void)
     return n;
 }
 
-/* The default scene on a 0.6 m column (under 4000 mobile grains), settled
+/* The default scene on a 0.6 m column (under 1000 mobile grains), settled
  * and run with 2 threads allowed: no second thread is ever started. */
 static void test_small_scene_one_thread(void **state)
 {
@@ -374,10 +422,11 @@ static void test_summary_filter(void **state)
 {
     (void)state;
     const char *text = "{\"steps\": 12, \"wall_time_s\": 1.5, \"threads\": 2, \"timers_s\": {\"a\": 1},"
-                       " \"parameters\": {\"threads\": 0}, \"settle_wall_time_s\": 0.1, \"particle_steps_per_second\": 3}";
+                       " \"parameters\": {\"threads\": 0}, \"settle_wall_time_s\": 0.1, \"particle_steps_per_second\": 3,"
+                       " \"team\": {\"segments\": 4}, \"kernel_path\": \"avx512\"}";
     int dropped;
     json_t *doc = summary_model(text, &dropped), *want = json_loads("{\"steps\": 12, \"parameters\": {\"threads\": 0}}", 0, NULL);
-    assert_int_equal(dropped, 5);
+    assert_int_equal(dropped, N_RUN_MEASURES);
     assert_true(json_equal(doc, want));
     json_decref(doc);
     json_decref(want);
@@ -432,6 +481,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_summary_filter),
         cmocka_unit_test_prestate_setup_teardown(test_threads_blade, setup, teardown, "test_threads_blade"),
         cmocka_unit_test_prestate_setup_teardown(test_threads_cut, setup, teardown, "test_threads_cut"),
+        cmocka_unit_test_prestate_setup_teardown(test_paths_and_team, setup, teardown, "test_paths_and_team"),
     };
     const int failed = cmocka_run_group_tests_name("determinism", tests, NULL, NULL);
     if (!failed) remove_tree(g_dir);

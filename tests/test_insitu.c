@@ -12,34 +12,38 @@
  *     sqrt(E / rho) = 176.64 m/s, beam theory's l* = sqrt(sigma_t D / (3 rho
  *     g)) = 0.52138 m, its l_0 from Eq. 8 with the run's own h_c and
  *     sigma_xx there from Eq. 7, a_c in [0, L]; stress_0.200.csv exists with
- *     header x_m,y_m,sxx_pa and data rows.  (The values of the weak layer's
- *     answers are tested on a constructed run in test_summary.c: here they
- *     are the model's, being redesigned in issue 10);
+ *     header x_m,y_m,sxx_pa and data rows; the stable bound 3.53e-5 s; the
+ *     saw pulled out at the onset (saw.withdrawn, tip >= a_c).  (The default
+ *     scene's own numbers are test_default.c's);
  *   - the field twin: `pst speed OUT/markers.csv --json` gives exactly the
  *     summary's crack_speed_mps and the same per-threshold speeds (same
  *     printed numbers, equal as doubles);
  *   - `pst speed` errors: a missing file and a file without the dy_m column
  *     exit with status 2 naming the file / the column;
- *   - `pst critical-length` on the same scene prints
- *     critical_length_bisection_m and critical_length_inrun_m, both numbers
- *     agreeing within 0.07 m (one Lambda pitch of 6 cm + bisection tolerance);
+ *   - `pst critical-length` on the same scene: the stopped-saw a_c is a
+ *     static property (the saw stopped 1.5 cm short of it leaves the layer
+ *     standing, 1.5 cm beyond it lets the crack run through the column), and
+ *     the in-run a_c of the moving saw is larger;
  *   - an elastic slab on an unbreakable weak layer does not propagate:
  *     critical_length_m is null and the outcome is "NONE" (no result); with
  *     run.stop_at_outcome the run ends 0.2 s after the saw stopped;
  *   - the default scene with a weaker slab (sigma_t = 6 kPa) breaks at 0.9 m
  *     as the crack starts, the front stopping there: outcome SF with l* the
- *     crack's x (the rule
- *     itself, with constructed times, is test_summary.c's); the same run with
- *     run.stop_at_outcome ends analysis.arrest_wait after that crack opened
- *     (to one analysis interval), with the same outcome, l* and a_c.
+ *     crack's x (the rule itself, with constructed times, is
+ *     test_summary.c's); the same run with run.stop_at_outcome ends
+ *     analysis.arrest_wait after that crack opened (to one analysis
+ *     interval), with the same outcome, l* and a_c.
  * JSON is read with a tiny scanner below (member lookup at one object's top
- * level, then strtod), no JSON library.  Every child runs with --threads 1:
+ * level, then strtod, keeping the printed digits) and, for dotted paths,
+ * with jsontest.h (jansson).  Every child runs with --threads 1:
  * at 686 grains one thread is as fast as two, and a 2-thread team on a
  * machine whose cores are busy with other jobs spends a scheduler quantum at
  * each barrier (measured: 1.9 s -> 125 s for the short run).  About 12 s in
  * all on an idle 2-core machine.
  */
 #include "testutil.h"
+
+#include "jsontest.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -77,6 +81,32 @@ static Result run_pst(const char *const *args)
     char what[64];
     snprintf(what, sizeof what, "bin/pst %s", args[0]);
     return run_child(g_pst, args, g_dir, CHILD_TIMEOUT_S, what);
+}
+
+/* `pst run` of the scene into g_dir/name with the --set arguments sets
+ * (NULL-terminated), one thread, quiet; fails unless it exited 0.  Returns
+ * its summary.json text (malloc'd). */
+static char *run_summary(const char *name, const char *const *sets)
+{
+    char out[PATH_LEN + 32], path[2 * PATH_LEN];
+    snprintf(out, sizeof out, "%s/%s", g_dir, name);
+    const char *argv[64] = {"run", g_scene, "--out", out, "--threads", "1", "--quiet"};
+    int n = 7;
+    for (int k = 0; sets[k]; k++) {
+        assert_true(n < 63);
+        argv[n++] = sets[k];
+    }
+    argv[n] = NULL;
+    Result r = run_pst(argv);
+    if (r.status != 0) print_error("pst run (%s): status %d, stderr: %s\n", name, r.status, r.err);
+    assert_int_equal(r.status, 0);
+    print_message("%s run: %.1f s wall\n", name, r.wall_s);
+    result_free(&r);
+    snprintf(path, sizeof path, "%s/summary.json", out);
+    char *json = slurp_file(path);
+    if (!json) print_error("cannot read %s\n", path);
+    assert_non_null(json);
+    return json;
 }
 
 /* ---- minimal JSON scanning --------------------------------------------------- */
@@ -252,6 +282,21 @@ static void test_summary_analysis(void **state)
     if (!(ac >= 0.0 && ac <= COLUMN_LENGTH)) print_error("critical_length_m = %g outside [0, %g]\n", ac, COLUMN_LENGTH);
     assert_true(ac >= 0.0 && ac <= COLUMN_LENGTH);
 
+    /* saw.stop_at_onset (default): the blade was pulled out once the crack ran,
+     * at most one analysis sample after the tip passed a_c */
+    assert_true(json_true_at(json, "saw.withdrawn"));
+    const double tip = json_get_number(json, "saw.tip_m"), onset = need_number(a, "onset_time_s");
+    print_message("saw pulled out at %.4f m (a_c %.4f m, onset %.4f s)\n", tip, ac, onset);
+    assert_true(tip >= ac && tip < 0.5 * COLUMN_LENGTH);
+
+    /* the stable bound of the default scene (docs/MODEL.md section 8): 3.53e-5 s,
+     * set by the slab's translation rows, not by the weak layer's bonds */
+    const double dt_crit = json_get_number(json, "dt_crit_s");
+    print_message("dt_crit %.4e s (translation %.4e s, rotation %.4e s)\n", dt_crit, json_get_number(json, "dt_translation_bound_s"),
+                  json_get_number(json, "dt_rotation_bound_s"));
+    tu_assert_close(dt_crit, 3.53e-5, 0.002, 0.0);
+    assert_true(json_get_number(json, "dt_translation_bound_s") < json_get_number(json, "dt_rotation_bound_s"));
+
     const char *outcome = need_member(a, "outcome");
     if (strncmp(outcome, "\"SF\"", 4) && strncmp(outcome, "\"END\"", 5)) print_error("outcome: %.20s\n", outcome);
     assert_true(!strncmp(outcome, "\"SF\"", 4) || !strncmp(outcome, "\"END\"", 5));
@@ -340,7 +385,23 @@ static void test_speed_errors(void **state)
     free(nody);
 }
 
-/* The bisection on the saw's stop and the in-run onset detection agree. */
+/* The WL front of a run whose saw stops at x = stop (m) reached the far end. */
+static int runs_through(double stop, const char *name)
+{
+    char set[64];
+    snprintf(set, sizeof set, "saw.stop_x=%.4f", stop);
+    char *json = run_summary(name, ARGS(SHORT_SETS, "--set", set));
+    const double t_end = json_get_number(json, "analysis.wl_front_end_time_s");
+    print_message("    saw stopped at %.4f m: WL front %s the far end\n", stop, isnan(t_end) ? "did not reach" : "reached");
+    free(json);
+    return !isnan(t_end);
+}
+
+/* The stopped-saw critical length (bisection, 1 cm) is a static property:
+ * the saw stopped a tolerance and a half short of it leaves the layer
+ * standing, as far beyond it lets the crack run through the column.  The
+ * in-run a_c of the 2 m/s saw is larger: the saw cuts on while the crack
+ * gathers speed (docs/MODEL.md section 13). */
 static void test_critical_length(void **state)
 {
     (void)state;
@@ -349,30 +410,20 @@ static void test_critical_length(void **state)
     assert_int_equal(r.status, 0);
     const double bis = need_number(r.out, "critical_length_bisection_m");
     const double inrun = need_number(r.out, "critical_length_inrun_m");
-    print_message("a_c: bisection %.4f m, in run %.4f m, difference %.4f m (%.1f s wall)\n", bis, inrun,
-                  fabs(bis - inrun), r.wall_s);
-    assert_true(bis >= 0.0 && bis <= 0.5 * COLUMN_LENGTH);
-    assert_true(inrun >= 0.0 && inrun <= COLUMN_LENGTH);
-    /* issue 14: tolerance to be set with the issue-10 weak layer */
-    tu_assert_close(inrun, bis, 0.0, 0.07);
+    print_message("a_c: bisection %.4f m, in run %.4f m (%.1f s wall)\n", bis, inrun, r.wall_s);
     result_free(&r);
+    assert_true(bis > 0.0 && bis <= 0.5 * COLUMN_LENGTH);
+    assert_true(inrun > bis);
+    assert_false(runs_through(bis - 0.015, "short_of_ac"));
+    assert_true(runs_through(bis + 0.015, "beyond_ac"));
 }
 
 /* Elastic slab on an unbreakable weak layer: no onset, no slab fracture. */
 static void test_no_propagation(void **state)
 {
     (void)state;
-    char out[PATH_LEN + 16], path[2 * PATH_LEN];
-    snprintf(out, sizeof out, "%s/elastic", g_dir);
-    Result r = run_pst(ARGS("run", g_scene, "--out", out, "--threads", "1", "--quiet", SHORT_SETS, "--set",
-                            "weak_layer.compressive_strength=inf", "--set", "slab.tensile_strength=inf"));
-    if (r.status != 0) print_error("pst run: status %d, stderr: %s\n", r.status, r.err);
-    assert_int_equal(r.status, 0);
-    print_message("elastic run: %.1f s wall\n", r.wall_s);
-    result_free(&r);
-    snprintf(path, sizeof path, "%s/summary.json", out);
-    char *json = slurp_file(path);
-    assert_non_null(json);
+    char *json = run_summary("elastic", ARGS(SHORT_SETS, "--set", "weak_layer.compressive_strength=inf", "--set",
+                                             "slab.tensile_strength=inf"));
     const char *a = need_member(json, "analysis");
     double ac;
     if (json_number(need_member(a, "critical_length_m"), &ac, NULL, 0))
@@ -384,15 +435,9 @@ static void test_no_propagation(void **state)
     free(json);
     /* run.stop_at_outcome: NONE settles 4 analysis.arrest_wait after the saw stopped
      * (at 0.02 m, from -0.2 m at 2 m/s: 0.11 s), so at 0.31 s of the 0.35 */
-    snprintf(out, sizeof out, "%s/elastic_early", g_dir);
-    r = run_pst(ARGS("run", g_scene, "--out", out, "--threads", "1", "--quiet", SHORT_SETS, "--set",
-                     "weak_layer.compressive_strength=inf", "--set", "slab.tensile_strength=inf", "--set",
-                     "run.stop_at_outcome=on", "--set", "saw.stop_x=0.02"));
-    assert_int_equal(r.status, 0);
-    result_free(&r);
-    snprintf(path, sizeof path, "%s/summary.json", out);
-    json = slurp_file(path);
-    assert_non_null(json);
+    json = run_summary("elastic_early", ARGS(SHORT_SETS, "--set", "weak_layer.compressive_strength=inf", "--set",
+                                             "slab.tensile_strength=inf", "--set", "run.stop_at_outcome=on", "--set",
+                                             "saw.stop_x=0.02"));
     const double t_end = need_number(json, "t_end_s"), dt = need_number(json, "dt_s");
     print_message("stop_at_outcome without an onset: ended at %g s\n", t_end);
     assert_true(t_end >= 0.31 - 1e-9 && t_end <= 0.31 + 10 * dt + 1e-9);
@@ -408,28 +453,10 @@ static void test_no_propagation(void **state)
         "output.vtk_times=", "--set", "output.snapshot_times=", "--set", "analysis.stress=off", "--set",      \
         "slab.tensile_strength=6000"
 
-/* summary.json of `pst run` of the default scene into g_dir/NAME with the
- * weak slab's settings and `extra` (one --set value, or NULL); malloc'd. */
-static char *weak_slab_run(const char *name, const char *extra)
-{
-    char out[PATH_LEN + 16], path[2 * PATH_LEN];
-    snprintf(out, sizeof out, "%s/%s", g_dir, name);
-    Result r = extra ? run_pst(ARGS("run", g_scene, "--out", out, "--threads", "1", "--quiet", WEAK_SLAB_SETS,
-                                    "--set", extra))
-                     : run_pst(ARGS("run", g_scene, "--out", out, "--threads", "1", "--quiet", WEAK_SLAB_SETS));
-    if (r.status != 0) print_error("pst run: status %d, stderr: %s\n", r.status, r.err);
-    assert_int_equal(r.status, 0);
-    result_free(&r);
-    snprintf(path, sizeof path, "%s/summary.json", out);
-    char *json = slurp_file(path);
-    assert_non_null(json);
-    return json;
-}
-
 static void test_outcome_rule(void **state)
 {
     (void)state;
-    char *json = weak_slab_run("outcome_weak", NULL);
+    char *json = run_summary("outcome_weak", ARGS(WEAK_SLAB_SETS));
     const char *a = need_member(json, "analysis");
     double t_end, lstar;
     const double t_frac = need_number(a, "slab_fracture_time_s"), x_frac = need_number(a, "slab_fracture_x_m");
@@ -444,7 +471,7 @@ static void test_outcome_rule(void **state)
     assert_true(!has_end || t_frac < t_end);
     assert_int_equal(strncmp(need_member(a, "slab_fracture_after_collapse"), "false", 5), 0);
     /* run.stop_at_outcome: the same answers, the run ended once SF was settled */
-    char *early = weak_slab_run("outcome_weak_early", "run.stop_at_outcome=on");
+    char *early = run_summary("outcome_weak_early", ARGS(WEAK_SLAB_SETS, "--set", "run.stop_at_outcome=on"));
     const char *b = need_member(early, "analysis");
     assert_int_equal(strncmp(need_member(b, "outcome"), "\"SF\"", 4), 0);
     tu_assert_close(need_number(b, "propagation_distance_m"), lstar, 0.0, 0.0);

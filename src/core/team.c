@@ -1,0 +1,154 @@
+/* team.c -- result cells of the team and the run-time choice of its size.  See team.h. */
+#include "team.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* One cache line per thread: cells written by different threads never share a line. */
+typedef struct {
+    _Alignas(64) double v[N_TEAM_CELLS];
+} Cells64;
+static Cells64 cells[TEAM_MAX];
+
+void team_put(int cell, double v)
+{
+    const int r = team_rank();
+    if (r < TEAM_MAX) cells[r].v[cell] = v;
+}
+
+double team_sum(int cell)
+{
+    const int t = team_size() < TEAM_MAX ? team_size() : TEAM_MAX;
+    double s = 0.0;
+    for (int r = 0; r < t; r++) s += cells[r].v[cell];
+    return s;
+}
+
+double team_max(int cell)
+{
+    const int t = team_size() < TEAM_MAX ? team_size() : TEAM_MAX;
+    double m = cells[0].v[cell];
+    for (int r = 1; r < t; r++) m = cells[r].v[cell] > m ? cells[r].v[cell] : m;
+    return m;
+}
+
+double team_get0(int cell) { return cells[0].v[cell]; }
+
+/* ---- team size ------------------------------------------------------------------
+ *
+ * The run is cut into segments, each run by one team (an `omp parallel`
+ * region: starting and ending one costs a few microseconds).  After a first
+ * short trial of each size, segments of about SEG_WALL seconds run the size
+ * that cost less per step, and one short probe of PROBE_WALL seconds runs the
+ * other after `backoff` segments: 1 at first, doubling each time the probe
+ * confirms the verdict, up to MAX_BACKOFF.  Every segment, probe or not,
+ * updates the cost of its size, so a size that slows down (a competing
+ * process appears) loses at the next segment boundary, and a segment that
+ * takes WALL_CAP times its budget ends early (step.c ends it at the next
+ * step).  The other size takes over only if it is SWITCH_GAIN cheaper: under
+ * a fluctuating load one lucky probe does not flip the team.
+ *
+ * Cost of being wrong, with one competing CPU-bound process on a 2-core
+ * machine, where a 2-thread step can cost ten times a 1-thread one: a probe
+ * ends after at most WALL_CAP PROBE_WALL, and once the verdict holds at most
+ * one segment in MAX_BACKOFF + 1 is a probe: well under 1 % of the run.  On a
+ * quiet machine a 1-thread probe costs (c1/c2 - 1) PROBE_WALL, as little.
+ * SNOWDEM_TEAM_TRACE=1 prints every segment on stderr.
+ *
+ * SNOWDEM_TEAM=fixed keeps the size asked for (benchmarks of the raw 2-thread
+ * speed); SNOWDEM_TEAM=alternate switches size every 7 steps (tests: results
+ * must not change when the team does). */
+#define SEG_WALL 0.1
+#define PROBE_WALL 0.01
+#define WALL_CAP 1.5
+#define SWITCH_GAIN 0.85
+#define TRIAL_STEPS 32
+#define MAX_BACKOFF 64
+#define MIN_STEPS 8
+#define ALTERNATE_STEPS 7
+
+enum { MODE_ADAPTIVE, MODE_FIXED, MODE_ALTERNATE };
+
+static int team_mode(void)
+{
+    const char *e = getenv("SNOWDEM_TEAM");
+    if (e && !strcmp(e, "fixed")) return MODE_FIXED;
+    if (e && !strcmp(e, "alternate")) return MODE_ALTERNATE;
+    return MODE_ADAPTIVE;
+}
+
+void team_plan_init(TeamPlan *tp, int max_threads)
+{
+    memset(tp, 0, sizeof *tp);
+    tp->max_threads = max_threads > 1 ? max_threads : 1;
+    tp->threads = tp->max_threads;
+    tp->best = tp->max_threads > 1;
+    tp->backoff = 1;
+}
+
+/* Steps that take about `wall` seconds at the cost last measured for size s. */
+static long steps_for(const TeamPlan *tp, int s, double wall)
+{
+    if (!tp->measured[s] || !(tp->cost[s] > 0.0)) return TRIAL_STEPS;
+    const double n = wall / tp->cost[s];
+    return n < MIN_STEPS ? MIN_STEPS : (n > 1e9 ? 1000000000L : (long)n);
+}
+
+/* Run size s (0 or 1) for `wall` seconds. */
+static int plan(TeamPlan *tp, int s, double wall, long *steps)
+{
+    tp->threads = s ? tp->max_threads : 1;
+    *steps = steps_for(tp, s, wall);
+    tp->wall_cap = WALL_CAP * wall;
+    return tp->threads;
+}
+
+int team_plan_next(TeamPlan *tp, long *steps)
+{
+    const int mode = team_mode();
+    if (tp->max_threads == 1 || mode == MODE_FIXED) return plan(tp, tp->max_threads > 1, SEG_WALL, steps);
+    if (mode == MODE_ALTERNATE) {
+        tp->threads = tp->segments % 2 ? 1 : tp->max_threads;
+        *steps = ALTERNATE_STEPS;
+        tp->wall_cap = INFINITY;
+        return tp->threads;
+    }
+    for (int s = 1; s >= 0; s--) /* a first trial of each size */
+        if (!tp->measured[s]) {
+            plan(tp, s, SEG_WALL, steps);
+            *steps = TRIAL_STEPS;
+            return tp->threads;
+        }
+    if (tp->since >= tp->backoff) { /* probe the other size */
+        tp->since = -1;
+        return plan(tp, !tp->best, PROBE_WALL, steps);
+    }
+    return plan(tp, tp->best, SEG_WALL, steps);
+}
+
+void team_plan_record(TeamPlan *tp, int threads, long steps, double wall)
+{
+    if (steps <= 0) return;
+    const int s = threads > 1 && tp->max_threads > 1;
+    tp->cost[s] = wall / (double)steps;
+    tp->measured[s] = 1;
+    tp->segments++;
+    tp->segments_multi += s;
+    tp->steps += steps;
+    tp->steps_multi += s ? steps : 0;
+    if (getenv("SNOWDEM_TEAM_TRACE"))
+        fprintf(stderr, "team segment %ld: %d thread(s), %ld steps, %.4f s, %.3g s/step (costs: 1 thread %.3g, %d threads %.3g)\n",
+                tp->segments, threads, steps, wall, tp->cost[s], tp->cost[0], tp->max_threads, tp->cost[1]);
+    if (!tp->measured[0] || !tp->measured[1]) return;
+    if (tp->segments == 2) { /* the trials: the cheaper one */
+        tp->best = tp->cost[1] < tp->cost[0];
+        return;
+    }
+    const int best = tp->cost[!tp->best] < SWITCH_GAIN * tp->cost[tp->best] ? !tp->best : tp->best;
+    if (tp->since < 0) /* that was a probe: the verdict held, or it changes */
+        tp->backoff = best == tp->best ? (tp->backoff < MAX_BACKOFF ? 2 * tp->backoff : MAX_BACKOFF) : 1;
+    tp->since++;
+    tp->best = best;
+}
