@@ -16,6 +16,7 @@
 
 #include "advise.h"
 #include "atomic.h"
+#include "caaml.h"
 #include "calibrate.h"
 #include "checkpoint.h"
 #include "cli.h"
@@ -125,10 +126,7 @@ static int cli_option(Cli *cli, int id, const char *v, char *err, size_t len)
             return cli_fail(err, len, "--tolerance %s: allowed a relative width in (0, 0.5], e.g. 0.01", v);
         return 0;
     case OPT_CAAML: cli->caaml = v; return 0;
-    case OPT_TEST:
-        if (cli_long(v, 1, 1000, &n)) return cli_fail(err, len, "--test %s: allowed 1 .. 1000 (the PST's number in the profile)", v);
-        cli->test = (int)n;
-        return 0;
+    case OPT_TEST: return caaml_test_option(v, &cli->test, err, len);
     case OPT_DENSITY:
         if (cli_double(v, 1.0, 917.0, &cli->fill_density))
             return cli_fail(err, len, "--density %s: allowed 1 .. 917 kg/m^3", v);

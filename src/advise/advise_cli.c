@@ -4,6 +4,7 @@
  * beside them when a profile gave one. */
 #include "advise_internal.h"
 
+#include "caaml.h"
 #include "cli.h"
 #include "error.h"
 #include "jsonio.h"
@@ -90,10 +91,7 @@ static int parse_option(Cli *c, int id, const char *v, char *err, size_t len)
     case O_TABLE: c->table = v; return 0;
     case O_OUT: c->out = v; return 0;
     case O_CAAML: c->caaml = v; return 0;
-    case O_TEST:
-        if (cli_long(v, 1, 1000, &n)) return cli_fail(err, len, "--test %s: allowed 1 .. 1000 (the PST's number in the profile)", v);
-        c->test = (int)n;
-        return 0;
+    case O_TEST: return caaml_test_option(v, &c->test, err, len);
     case O_THREADS:
         if (cli_long(v, 1, 256, &n)) return cli_fail(err, len, "--threads %s: allowed 1 .. 256", v);
         c->threads = (int)n;

@@ -35,10 +35,9 @@ __attribute__((format(printf, 2, 3)))
 static int fail_at(const Where *w, const char *fmt, ...)
 {
     int n = snprintf(w->err, w->errlen, "%s:%d: ", w->path, w->line);
-    if (n < 0 || (size_t)n >= w->errlen) return 1;
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(w->err + n, w->errlen - (size_t)n, fmt, ap);
+    text_vappend_error(w->err, w->errlen, n, fmt, ap);
     va_end(ap);
     return 1;
 }

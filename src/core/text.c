@@ -41,3 +41,9 @@ char *text_read_file(const char *path)
     fclose(f);
     return text;
 }
+
+int text_vappend_error(char *err, size_t len, int at, const char *fmt, va_list ap)
+{
+    if (at >= 0 && (size_t)at < len) vsnprintf(err + at, len - (size_t)at, fmt, ap);
+    return 1;
+}

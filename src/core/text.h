@@ -1,8 +1,9 @@
-/* text.h -- two small text helpers shared by the scene reader (params.c),
+/* text.h -- small text helpers shared by the scene reader (params.c),
  * the sweep (src/sweep/) and the advisor (src/advise/). */
 #ifndef SNOWDEM_TEXT_H
 #define SNOWDEM_TEXT_H
 
+#include <stdarg.h>
 #include <stddef.h>
 
 /* Shortest %g text that reads back to the same double (%.17g always does, but
@@ -15,5 +16,10 @@ char *text_trim(char *s);
 
 /* Whole file as a malloc'd NUL-terminated string, or NULL (errno set). */
 char *text_read_file(const char *path);
+
+/* For error messages with a location prefix: err[len] already holds `at`
+ * characters (snprintf's return); appends fmt with ap after them when they fit
+ * (a truncated prefix stays as it is).  Returns 1, for `return ...`. */
+int text_vappend_error(char *err, size_t len, int at, const char *fmt, va_list ap);
 
 #endif

@@ -30,10 +30,9 @@ static int fail_at(const Doc *d, const xmlNode *n, const char *fmt, ...)
 {
     int k = snprintf(d->err, d->len, "%s:%ld: element %s: ", d->path, n ? xmlGetLineNo(n) : 0L,
                      n ? (const char *)n->name : "?");
-    if (k < 0 || (size_t)k >= d->len) return 1;
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(d->err + k, d->len - (size_t)k, fmt, ap);
+    text_vappend_error(d->err, d->len, k, fmt, ap);
     va_end(ap);
     return 1;
 }
@@ -325,5 +324,13 @@ int caaml_slab_density(const CaamlProfile *p, double depth, double fill, double 
         covered = depth;
     }
     *rho = mass / covered;
+    return 0;
+}
+
+int caaml_test_option(const char *text, int *test, char *err, size_t len)
+{
+    long n;
+    if (cli_long(text, 1, 1000, &n)) return cli_fail(err, len, "--test %s: allowed 1 .. 1000 (the PST's number in the profile)", text);
+    *test = (int)n;
     return 0;
 }

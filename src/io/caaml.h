@@ -68,4 +68,8 @@ void caaml_free(CaamlProfile *p);
  * covers).  Nonzero with the message. */
 int caaml_slab_density(const CaamlProfile *p, double depth, double fill, double *rho, char *err, size_t len);
 
+/* The value of --test (pst advise, pst run): which PST of the profile, 1 ..
+ * 1000.  Nonzero with the message in err otherwise. */
+int caaml_test_option(const char *text, int *test, char *err, size_t len);
+
 #endif
