@@ -32,7 +32,7 @@ set xlabel "observed l* (m)"
 set ylabel "predicted l* (m)"
 set grid
 set datafile missing "nan"
-set key top left
+set key bottom right box opaque
 plot dir . "/validation.csv" skip 1 using (strcol(9) eq "SF" && strcol(10) eq "SF" ? column(12) : NaN):13 \
-       with points pt 7 ps 1.5 lc rgb "#b2182b" title "test", x with lines dt 2 lc rgb "black" title "predicted = observed"
+       with points pt 7 ps 1.5 lc rgb "#b2182b" title "SF test", x with lines dt 2 lc rgb "black" title "predicted = observed"
 unset multiplot

@@ -24,7 +24,11 @@
  *   - `pst run SCENE --caaml default_ns.xml --test 1` (a few steps): the run's
  *     parameters are the profile's (density 196, thickness 0.50 cos 10, slope
  *     10, column 1.2 m, failure layer 2 cm), a --set on the command line wins;
- *     a profile that is not CAAML v6 exits 2 before anything is written.
+ *     a profile that is not CAAML v6 exits 2 before anything is written;
+ *   - the README's worked example, params/examples/field_profile.xml: slope
+ *     15 deg, two PSTs at 45 cm, the slab (160 0.25 + 230 0.20) / 0.45 =
+ *     191.1 kg/m^3 and 0.45 cos 15 = 0.4347 m thick, test 1 SF r_c 0.20 of
+ *     1.5 m, test 2 End r_c 0.25 of 1.0 m, a 2 cm failure layer.
  * Tolerances: the profile's numbers are exact decimals: 1e-12.
  */
 #include "testutil.h"
@@ -272,6 +276,31 @@ static void test_pst_run_caaml(void **state)
     free(bad);
 }
 
+/* The shipped example of README.md, "From your field book to a prediction". */
+static void test_shipped_example(void **state)
+{
+    (void)state;
+    char path[PATH_LEN], err[ERRLEN];
+    snprintf(path, sizeof path, "%s/params/examples/field_profile.xml", g_root);
+    AdviseCase *c;
+    int n;
+    if (advise_cases_from_caaml(path, 0, NAN, NAN, &c, &n, err, sizeof err)) fail_msg("%s", err);
+    assert_int_equal(n, 2);
+    for (int k = 0; k < 2; k++) {
+        tu_assert_close(c[k].q.slope_deg, 15, 0, 0);
+        tu_assert_close(c[k].q.density_kg_m3, (160 * 0.25 + 230 * 0.20) / 0.45, 1e-12, 0);
+        tu_assert_close(c[k].q.thickness_m, 0.45 * cos(15 * M_PI / 180), 1e-12, 0);
+        tu_assert_close(c[k].wl_thickness_m, 0.02, 1e-12, 0);
+    }
+    tu_assert_close(c[0].q.cut_length_m, 0.20, 1e-12, 0);
+    tu_assert_close(c[0].q.column_length_m, 1.5, 1e-12, 0);
+    assert_int_equal(c[0].observed, OUTCOME_SF);
+    tu_assert_close(c[1].q.cut_length_m, 0.25, 1e-12, 0);
+    tu_assert_close(c[1].q.column_length_m, 1.0, 1e-12, 0);
+    assert_int_equal(c[1].observed, OUTCOME_END);
+    free(c);
+}
+
 int main(void)
 {
     char pst[PATH_LEN], path[PATH_LEN];
@@ -287,6 +316,7 @@ int main(void)
         cmocka_unit_test(test_malformed),
         cmocka_unit_test(test_missing_density),
         cmocka_unit_test(test_pst_run_caaml),
+        cmocka_unit_test(test_shipped_example),
     };
     int failed = cmocka_run_group_tests_name("caaml", tests, NULL, NULL);
     remove_tree(g_dir);
