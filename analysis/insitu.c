@@ -154,13 +154,20 @@ void insitu_stress_map(Insitu *a, const Sim *s, const char *dir, double t_snap)
 /* ---- results ------------------------------------------------------------ */
 
 /* Speed of the WL front: least squares over the samples after the onset
- * while the front is between 10 % and 90 % of the column, one point per
- * advance of the front (series.h keeps them). */
-static double front_speed(const Insitu *a)
+ * while the front is between 10 % and 90 % of the column and short of x_max
+ * (m), one point per advance of the front (series.h keeps them). */
+static double front_speed(const Insitu *a, double x_max)
 {
     const Points *f = &a->ser.fit;
+    double *t = dem_malloc((size_t)(f->n > 0 ? f->n : 1) * sizeof(double));
+    double *x = dem_malloc((size_t)(f->n > 0 ? f->n : 1) * sizeof(double));
+    size_t n = 0;
+    for (int k = 0; k < f->n; k++)
+        if (f->x[k] < x_max) t[n] = f->t[k], x[n++] = f->x[k];
     double c0, c1 = NAN, v00, v01, v11, ss;
-    if (f->n < 3 || gsl_fit_linear(f->t, 1, f->x, 1, (size_t)f->n, &c0, &c1, &v00, &v01, &v11, &ss) != 0) c1 = NAN;
+    if (n < 3 || gsl_fit_linear(t, 1, x, 1, n, &c0, &c1, &v00, &v01, &v11, &ss) != 0) c1 = NAN;
+    free(t);
+    free(x);
     return c1;
 }
 
@@ -179,7 +186,8 @@ static void write_speed_files(const CrackSpeed *cs, MarkerRows *m, const char *d
     atomic_commit(&af);
 }
 
-static void finish_crack(Insitu *a, const Sim *s, MarkerRows *m, const char *dir, json_t *json)
+/* fit_x_max: where the front-speed fit ends (m; front_fit_end). */
+static void finish_crack(Insitu *a, const Sim *s, MarkerRows *m, double fit_x_max, const char *dir, json_t *json)
 {
     const Params *p = &s->p;
     double thr[CS_MAX_THRESHOLDS];
@@ -203,7 +211,7 @@ static void finish_crack(Insitu *a, const Sim *s, MarkerRows *m, const char *dir
                  "front (simultaneous collapse or broken slab); use crack_speed_wl_front_mps", cs.speed_mean, ce);
     jo_bool(json, "crack_speed_valid", !err[0] && isfinite(cs.speed_mean));
     if (err[0]) jo_str(json, "crack_speed_note", err);
-    jo_num(json, "crack_speed_wl_front_mps", front_speed(a));
+    jo_num(json, "crack_speed_wl_front_mps", front_speed(a, fit_x_max));
 }
 
 static Arrest finish_arrest(const Sim *s)
@@ -277,6 +285,19 @@ static void finish_outcome(const Insitu *a, const Sim *s, json_t *json)
     jo_int(json, "slab_cracks", r.n_cracks);
 }
 
+/* In an SF run the front-speed fit ends at the slab crack: beyond it the front
+ * runs under a broken-off block, whose fall is no crack under a bending slab,
+ * and the time it waits there jumps by tens of ms under micrometre shifts of
+ * the saw (docs/ACCURACY.md, stiff scene).  Elsewhere it runs to 90 %. */
+static double front_fit_end(const Insitu *a, const Sim *s)
+{
+    if (!a->arrest) return INFINITY;
+    const Arrest r = finish_arrest(s);
+    const OutcomeInput in = outcome_input(a, s, &r);
+    const Outcome o = outcome_decide(&in);
+    return o.outcome == OUTCOME_SF ? o.l_star_m : INFINITY;
+}
+
 static void finish_stress(const Insitu *a, json_t *json)
 {
     jo_num(json, "sigma_xx_max_pa", a->ser.sxx_best);
@@ -323,7 +344,7 @@ void insitu_finish(Insitu *a, const Sim *s, const char *dir, json_t *json)
     MarkerRows *m = rows_from_csv(path, err, sizeof err); /* streamed: the run's memory stays flat */
     if (!m) dem_fatal("in-situ analysis: %s", err);
     const double hc = rows_collapse_height(m);
-    if (a->crack) finish_crack(a, s, m, dir, json);
+    if (a->crack) finish_crack(a, s, m, front_fit_end(a, s), dir, json);
     if (a->arrest) finish_outcome(a, s, json);
     if (a->stress) finish_stress(a, json);
     if (a->beam) finish_beam(s, hc, json);

@@ -72,11 +72,13 @@ typedef struct {
     int stop_forms;         /* 0: to the far end */
     int no_onset;
     int tail;
+    int stall;              /* > 0: the front waits this many 2 ms samples at the
+                             * slab crack's form, then every form fails at once */
 } Scenario;
 
 static Sim s;
 static Insitu ana;
-static Scenario g_case = {0, 0, 30};
+static Scenario g_case = {0, 0, 30, 0};
 static MarkerTracks tracks;
 static Expected known;
 static char *g_dir;
@@ -162,17 +164,27 @@ static void run_timeline(void)
     const double tip_on = 0.01 * (k + 1);
     const int m0 = (int)floor((tip_on + ONSET_GAP) / P) + 1; /* more than the gap ahead */
     const int m_end = g_case.stop_forms > 0 ? g_case.stop_forms : ana.n_tri;
+    known.crack_gap = s.lattice.nx / 2;
+    known.x_crack = s.lattice.x0 + (known.crack_gap + 0.5) * s.lattice.pitch;
+    /* with a stall: run up to the form under the slab crack, wait, then all at once */
+    const int m_run = g_case.stall > 0 ? (int)floor((known.x_crack - s.wl_x0) / P) : m_end;
     int j = 0;
-    for (; m0 + j <= m_end; j++) sample(known.t_onset + 0.002 * j, tip_on + 0.004 * j, m0 + j);
+    for (; m0 + j <= m_run; j++) sample(known.t_onset + 0.002 * j, tip_on + 0.004 * j, m0 + j);
     known.front_speed = P / 0.002;
     known.t_front_end = g_case.stop_forms > 0 ? NAN
                         : known.t_onset + 0.002 * fmax(0.0, ceil((L - ONSET_GAP) / P - 1e-9) - m0);
+    if (g_case.stall > 0) {
+        for (int q = 0; q < g_case.stall; q++, j++) sample(known.t_onset + 0.002 * j, tip_on + 0.004 * j, m_run);
+        /* the block falls in two samples: half its forms, then the rest */
+        sample(known.t_onset + 0.002 * j, tip_on + 0.004 * j, (m_run + m_end) / 2);
+        j++;
+        sample(known.t_onset + 0.002 * j, tip_on + 0.004 * j, m_end);
+        known.t_front_end = known.t_onset + 0.002 * j++;
+    }
     known.x_stop = s.wl_x0 + m_end * P;
     known.t_stop = known.t_onset + 0.002 * (j - 1);
     for (int q = 0; q < g_case.tail; q++, j++) sample(known.t_onset + 0.002 * j, tip_on + 0.004 * j, m_end);
     known.t_last = known.t_onset + 0.002 * (j - 1);
-    known.crack_gap = s.lattice.nx / 2;
-    known.x_crack = s.lattice.x0 + (known.crack_gap + 0.5) * s.lattice.pitch;
     print_message("    forms of %.3g m, %d; a_c %.3g m, onset %.3g s, front %.3g m/s to the end at %.3g s; crack at %.3g m\n",
                   P, ana.n_tri, known.a_c, known.t_onset, known.front_speed, known.t_front_end, known.x_crack);
 }
@@ -211,7 +223,8 @@ static void slab_crack(double t)
  * 20 ms after it reached the far end, in settling, none, and, for a front
  * that stops, half the arrest wait after its stop (it broke as the crack
  * stopped) or 5 ms more than the wait (after the arrest). */
-enum { CRACK_BEFORE_ARRIVAL, CRACK_AFTER_ARRIVAL, CRACK_IN_SETTLING, CRACK_NONE, CRACK_AS_IT_STOPS, CRACK_AFTER_ARREST };
+enum { CRACK_BEFORE_ARRIVAL, CRACK_AFTER_ARRIVAL, CRACK_IN_SETTLING, CRACK_NONE, CRACK_AS_IT_STOPS, CRACK_AFTER_ARREST,
+       CRACK_AT_ONSET };
 #define ARREST_WAIT 0.05 /* analysis.arrest_wait of the defaults (s) */
 
 /* The tracks as a run's markers.csv in g_dir (insitu_finish reads it back). */
@@ -239,6 +252,7 @@ static char *analysis_of(int crack, double *t_crack)
                : crack == CRACK_IN_SETTLING  ? -0.01
                : crack == CRACK_AS_IT_STOPS  ? known.t_stop + 0.5 * ARREST_WAIT
                : crack == CRACK_AFTER_ARREST ? known.t_stop + ARREST_WAIT + 0.005
+               : crack == CRACK_AT_ONSET     ? known.t_onset
                                              : NAN;
     assert_true(isnan(*t_crack) || *t_crack <= known.t_last);
     if (!isnan(*t_crack)) slab_crack(*t_crack);
@@ -359,6 +373,33 @@ static void test_broke_in_settling(void **state)
     free(json);
 }
 
+/* The slab cracks ahead of the front at the onset (the stiff scene of
+ * docs/ACCURACY.md); the front runs at P / 2 ms up to the crack's form, waits
+ * there 20 ms and then the block beyond falls within 2 ms.  SF at the crack, and
+ * the front's speed is the run up to the crack: the wait and the jump after
+ * it are left out of the fit (with them a line through all advances gives
+ * another speed, checked below). */
+static void test_front_speed_ends_at_slab_crack(void **state)
+{
+    (void)state;
+    double tc;
+    g_case.stall = 10;
+    char *json = analysis_of(CRACK_AT_ONSET, &tc);
+    want_string(json, "outcome", "SF");
+    tu_assert_close(number(json, "propagation_distance_m"), known.x_crack, 1e-7, 0.0);
+    tu_assert_close(number(json, "crack_speed_wl_front_mps"), known.front_speed, 1e-7, 0.0);
+    free(json);
+    /* the same front without the slab crack: END, and the fit runs through
+     * the wait and the jump (to 90 % of the column), a different speed */
+    json = analysis_of(CRACK_NONE, &tc);
+    want_string(json, "outcome", "END");
+    const double all = number(json, "crack_speed_wl_front_mps");
+    if (!(fabs(all - known.front_speed) > 0.05 * known.front_speed))
+        fail_msg("a fit through the wait gives %g m/s, within 5 %% of the run-up's %g m/s: the test shows nothing",
+                 all, known.front_speed);
+    free(json);
+}
+
 /* ---- ARR and no result (docs/MODEL.md section 13, analysis/outcome.h) -------- */
 
 /* The front stops after half the forms, the slab intact: ARR at the stop. */
@@ -445,7 +486,7 @@ static void test_no_onset(void **state)
 static int teardown(void **state)
 {
     (void)state;
-    g_case = (Scenario){0, 0, 30};
+    g_case = (Scenario){0, 0, 30, 0};
     insitu_free(&ana);
     tracks_free(&tracks);
     sim_free(&s);
@@ -464,6 +505,7 @@ int main(void)
         cmocka_unit_test_teardown(test_crack_after_collapse, teardown),
         cmocka_unit_test_teardown(test_no_crack, teardown),
         cmocka_unit_test_teardown(test_broke_in_settling, teardown),
+        cmocka_unit_test_teardown(test_front_speed_ends_at_slab_crack, teardown),
         cmocka_unit_test_teardown(test_arrest_in_weak_layer, teardown),
         cmocka_unit_test_teardown(test_slab_breaks_as_crack_stops, teardown),
         cmocka_unit_test_teardown(test_slab_breaks_after_arrest, teardown),
