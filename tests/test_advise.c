@@ -27,7 +27,9 @@
  *     table naming `make advise-table`;
  *   - --caaml: the profiles of tests/data/caaml/ answered test by test with
  *     the observation beside the prediction (the profile's numbers: see
- *     test_caaml.c), --test N, a profile refused with the element named;
+ *     test_caaml.c), --test N, a profile refused with the element named; a
+ *     test the table cannot answer (r_c 2 cm) refused naming the test, the
+ *     other still answered (text and JSON), exit 2;
  *   - --simulate against a fake `pst` (a shell script whose a_c is
  *     0.5 (K - 1) and whose outcome is SF below K = 1.62, ARR above): the
  *     search starts at K = 1.5 (a_c 0.25 m), steps up to 1.95 (no crack
@@ -457,6 +459,28 @@ static void test_caaml_cli(void **state)
     assert_int_equal(run_cli(count_args(t9), t9, NULL, out, errout), 2);
     tu_assert_contains(errout, "--test 9: ");
     tu_assert_contains(errout, "has 3 PropSawTests");
+
+    /* test 2 cut at 2 cm, below every tabulated a_c: refused, test 1 answered */
+    char *text = slurp_file(profile);
+    assert_non_null(text);
+    char *variant = tu_write_variant(g_dir, "one_refused.xml", text, "<caaml:cutLength uom=\"cm\">20<",
+                                     "<caaml:cutLength uom=\"cm\">2<");
+    char *v_argv[] = { "pst", "advise", "--caaml", variant, "--table", g_table, NULL };
+    assert_int_equal(run_cli(count_args(v_argv), v_argv, NULL, out, errout), 2);
+    tu_assert_contains(out, "observed (CAAML test 1): SF");
+    tu_assert_contains(errout, "pst: error: CAAML test 2: --cut-length 0.02 m: a cut length no tabulated strength reaches");
+    char *vj_argv[] = { "pst", "advise", "--caaml", variant, "--table", g_table, "--json", NULL };
+    assert_int_equal(run_cli(count_args(vj_argv), vj_argv, NULL, out, errout), 2);
+    char jerr[256];
+    json_t *doc = ji_loads(out, "output", jerr, sizeof jerr);
+    if (!doc) fail_msg("%s", jerr);
+    assert_true(json_is_array(doc));
+    assert_int_equal(json_array_size(doc), 1); /* the answered test only */
+    tu_assert_close(json_number_value(ji_path(json_array_get(doc, 0), "observed.test")), 1, 0, 0);
+    json_decref(doc);
+    tu_assert_contains(errout, "CAAML test 2: ");
+    free(variant);
+    free(text);
 }
 
 /* ---- --simulate ----------------------------------------------------------- */

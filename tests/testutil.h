@@ -46,6 +46,21 @@ static inline char *tu_write_temp(const char *dir, const char *name, const char 
     return path;
 }
 
+/* tu_write_temp of text with its first `from` replaced by `to` (the test
+ * fails when text has no `from`): a variant of a good input file. */
+static inline char *tu_write_variant(const char *dir, const char *name, const char *text, const char *from, const char *to)
+{
+    const char *at = strstr(text, from);
+    if (!at) fail_msg("%s: '%s' not in the text it varies", name, from);
+    const size_t n = strlen(text) + strlen(to) + 1;
+    char *variant = malloc(n);
+    assert_non_null(variant);
+    snprintf(variant, n, "%.*s%s%s", (int)(at - text), text, to, at + strlen(from));
+    char *path = tu_write_temp(dir, name, variant);
+    free(variant);
+    return path;
+}
+
 /* Fails the test, showing both strings, unless needle occurs in text. */
 #define tu_assert_contains(text, needle) tu_assert_contains_((text), (needle), __FILE__, __LINE__)
 

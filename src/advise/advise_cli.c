@@ -172,8 +172,11 @@ static int answer_one(const Cli *c, const AdviseTable *t, const AdviseCase *k, F
     memset(&src, 0, sizeof src);
     int st;
     if (c->simulate) st = advise_simulate(&k->q, t, c->out, c->threads, k->test, &a, &src);
-    else {
-        st = advise_query(t, &k->q, &a, err, sizeof err) ? bad_input(err) : 0;
+    else if (advise_query(t, &k->q, &a, err, sizeof err)) {
+        if (k->test > 0) fprintf(stderr, "pst: error: CAAML test %d: %s\n", k->test, err);
+        st = k->test > 0 ? DEM_EXIT_BADINPUT : bad_input(err);
+    } else {
+        st = 0;
         src.table = t;
     }
     if (st) return st;
@@ -188,7 +191,9 @@ static int answer_one(const Cli *c, const AdviseTable *t, const AdviseCase *k, F
 }
 
 /* Every question (one, or a profile's tests), answered in turn; with --json
- * one object, or an array for several tests. */
+ * one object, or an array for several tests.  A test that cannot be answered
+ * is refused on stderr and the others are still answered (the array holds
+ * the answered ones); the status is the first refusal's. */
 static int answer_all(const Cli *c, const AdviseCase *cases, int n, FILE *out)
 {
     char err[2048];
@@ -197,12 +202,14 @@ static int answer_all(const Cli *c, const AdviseCase *cases, int n, FILE *out)
     if (have_table && advise_read_default_table(c->table, &t, err, sizeof err)) return bad_input(err);
     json_t *all = jo_array();
     int status = 0;
-    for (int k = 0; k < n && !status; k++) {
+    for (int k = 0; k < n; k++) {
         json_t *one = NULL;
-        status = answer_one(c, have_table ? &t : NULL, &cases[k], out, &one);
+        const int st = answer_one(c, have_table ? &t : NULL, &cases[k], out, &one);
+        if (!status) status = st;
         if (one) jo_append(all, one);
+        if (!c->json && n > 1 && k + 1 < n) fputc('\n', out);
     }
-    if (!status && c->json) jo_print(out, n == 1 ? json_array_get(all, 0) : all);
+    if (c->json && (n > 1 || !status)) jo_print(out, n == 1 ? json_array_get(all, 0) : all);
     json_decref(all);
     if (have_table) advise_table_free(&t);
     return status;

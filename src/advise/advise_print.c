@@ -66,7 +66,13 @@ static void print_source_text(FILE *f, const Advice *a, const AdviseSource *src)
         print_nodes_text(f, a);
         return;
     }
-    fprintf(f, "  from a simulation of your test (%d trial runs): %s\n", src->trials, src->run_dir);
+    fprintf(f, "  from a simulation of your test (%d trial run%s): %s\n", src->trials, src->trials == 1 ? "" : "s",
+            src->run_dir);
+    if (src->trials == 1) {
+        fprintf(f, "  its a_c is within 1 cm of r_c (K = %.4g, a_c %.3f m, %s): no neighbouring trial to disagree\n",
+                src->bracket_k[0], src->bracket_ac[0], outcome_name(src->bracket_outcome[0]));
+        return;
+    }
     fprintf(f, "  the strengths around r_c: K = %.4g (a_c %.3f m, %s) and K = %.4g (a_c %.3f m, %s)\n", src->bracket_k[0],
             src->bracket_ac[0], outcome_name(src->bracket_outcome[0]), src->bracket_k[1], src->bracket_ac[1],
             outcome_name(src->bracket_outcome[1]));
