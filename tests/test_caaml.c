@@ -28,7 +28,9 @@
  *   - the README's worked example, params/examples/field_profile.xml: slope
  *     15 deg, two PSTs at 45 cm, the slab (160 0.25 + 230 0.20) / 0.45 =
  *     191.1 kg/m^3 and 0.45 cos 15 = 0.4347 m thick, test 1 SF r_c 0.20 of
- *     1.5 m, test 2 End r_c 0.25 of 1.0 m, a 2 cm failure layer.
+ *     1.5 m, test 2 End r_c 0.22 of 1.0 m, a 2 cm failure layer; and the
+ *     README's text of its answer is what `pst advise --caaml` prints from
+ *     the shipped table (rebuilding the table means updating the README).
  * Tolerances: the profile's numbers are exact decimals: 1e-12.
  */
 #include "testutil.h"
@@ -136,18 +138,11 @@ static void test_run_sets(void **state)
 /* two_tests.xml with `from` replaced by `to`, read: status and message. */
 static int read_variant(const char *name, const char *from, const char *to, char *err)
 {
-    const char *at = strstr(g_two, from);
-    if (!at) fail_msg("'%s' not in two_tests.xml", from);
-    const size_t n = strlen(g_two) + strlen(to) + 1;
-    char *text = malloc(n);
-    assert_non_null(text);
-    snprintf(text, n, "%.*s%s%s", (int)(at - g_two), g_two, to, at + strlen(from));
-    char *path = tu_write_temp(g_dir, name, text);
+    char *path = tu_write_variant(g_dir, name, g_two, from, to);
     CaamlProfile p;
     const int st = caaml_read(path, &p, err, ERRLEN);
     if (!st) caaml_free(&p);
     free(path);
-    free(text);
     return st;
 }
 
@@ -295,10 +290,56 @@ static void test_shipped_example(void **state)
     tu_assert_close(c[0].q.cut_length_m, 0.20, 1e-12, 0);
     tu_assert_close(c[0].q.column_length_m, 1.5, 1e-12, 0);
     assert_int_equal(c[0].observed, OUTCOME_SF);
-    tu_assert_close(c[1].q.cut_length_m, 0.25, 1e-12, 0);
+    tu_assert_close(c[1].q.cut_length_m, 0.22, 1e-12, 0);
     tu_assert_close(c[1].q.column_length_m, 1.0, 1e-12, 0);
     assert_int_equal(c[1].observed, OUTCOME_END);
     free(c);
+}
+
+/* README.md's block between the worked-example comments, its 4-space indent
+ * removed (malloc'd). */
+static char *readme_example(void)
+{
+    char path[PATH_LEN];
+    snprintf(path, sizeof path, "%s/README.md", g_root);
+    char *readme = slurp_file(path);
+    if (!readme) fail_msg("cannot read %s", path);
+    const char *open = "<!-- worked example: bin/pst advise --caaml params/examples/field_profile.xml -->\n\n";
+    const char *from = strstr(readme, open), *to = strstr(readme, "\n<!-- end of the worked example -->");
+    if (!from || !to || to < from) fail_msg("%s: no worked-example block", path);
+    from += strlen(open);
+    char *text = malloc((size_t)(to - from) + 1), *w = text;
+    assert_non_null(text);
+    for (const char *line = from; line < to;) {
+        const char *nl = memchr(line, '\n', (size_t)(to - line));
+        const char *end = nl ? nl + 1 : to;
+        if (!strncmp(line, "    ", 4)) line += 4;
+        memcpy(w, line, (size_t)(end - line));
+        w += end - line;
+        line = end;
+    }
+    *w = '\0';
+    free(readme);
+    return text;
+}
+
+static void test_readme_example_current(void **state)
+{
+    (void)state;
+    char pst[PATH_LEN], cwd[PATH_LEN];
+    snprintf(pst, sizeof pst, "%s/bin/pst", g_root);
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    assert_int_equal(chdir(g_root), 0);
+    Result r = run_child(pst, ARGS("advise", "--caaml", "params/examples/field_profile.xml"), g_dir, 60, "pst advise --caaml");
+    assert_int_equal(chdir(cwd), 0);
+    if (r.status) print_error("%s\n", r.err);
+    assert_int_equal(r.status, 0);
+    char *want = readme_example();
+    if (strcmp(r.out, want))
+        fail_msg("README.md's worked example is stale: put the output of `bin/pst advise --caaml "
+                 "params/examples/field_profile.xml` (4-space indented) between its comments; the program prints:\n%s", r.out);
+    free(want);
+    result_free(&r);
 }
 
 int main(void)
@@ -317,6 +358,7 @@ int main(void)
         cmocka_unit_test(test_missing_density),
         cmocka_unit_test(test_pst_run_caaml),
         cmocka_unit_test(test_shipped_example),
+        cmocka_unit_test(test_readme_example_current),
     };
     int failed = cmocka_run_group_tests_name("caaml", tests, NULL, NULL);
     remove_tree(g_dir);

@@ -72,7 +72,7 @@
             </caaml:Layer>
             <caaml:Results>
               <caaml:fracturePropagation>End</caaml:fracturePropagation>
-              <caaml:cutLength uom="cm">25</caaml:cutLength>
+              <caaml:cutLength uom="cm">22</caaml:cutLength>
               <caaml:columnLength uom="cm">100</caaml:columnLength>
             </caaml:Results>
           </caaml:failedOn>
