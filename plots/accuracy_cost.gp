@@ -2,7 +2,7 @@
 #
 # Input : infile (plots/accuracy_cost.csv), header
 #         scene,choice,value,a_c_m,c_mps,l_star_m,sigma_xx_max_pa,wall_s,
-#         dev_a_c,dev_c,dev_l_star,dev_sigma
+#         dev_a_c,dev_c,dev_l_star,dev_sigma,front_mps,h_c_m,dev_front,dev_h_c
 #         one row per run; dev_* are relative deviations from the most accurate
 #         setting of the same choice (NaN where not measured); the rows of one
 #         scene and choice are contiguous.
@@ -11,8 +11,9 @@
 #
 # One panel per scene (default, stiff), top row.  y: the largest |dev| of the four
 # answers (a_c, c, l*, sigma_xx^m) in %, log scale; x: wall time in s, log scale.
-# Bottom row, same axes: the largest |dev| of a_c and sigma_xx^m only, the two
-# answers that are not chaotic (the noise rows show c and l* are).  One
+# Bottom row, same axes: the largest |dev| of a_c, the weak-layer front's speed
+# and h_c, the answers that 1-3 um shifts of the saw move by < 2 % (the noise
+# rows show that the marker speed c, l* and sigma_xx^m move more).  One
 # curve per choice, each point labelled with its setting.  A reference setting
 # (deviation 0) is drawn at the floor `floor_pct` (0.01 %).  The rows of choice
 # "noise" (the default run with the saw's start shifted by 1-3 micrometres) are
@@ -32,9 +33,9 @@ isnan(x) = (x != x)
 absv(x)  = (x < 0 ? -x : x)
 mx(a, b) = isnan(a) ? absv(b) : (isnan(b) ? absv(a) : (absv(a) > absv(b) ? absv(a) : absv(b)))
 clip(m) = isnan(m) ? NaN : (m < floor_pct ? floor_pct : m)
-# which = 4: a_c, c, l*, sigma;  which = 2: a_c and sigma
+# which = 4: a_c, c, l*, sigma;  which = 2: a_c, front speed and h_c
 pct(which) = clip(100.0 * (which == 4 ? mx(mx(mx(column(9), column(10)), column(11)), column(12)) \
-                                      : mx(column(9), column(12))))
+                                      : mx(mx(column(9), column(15)), column(16))))
 sel(sc, ch) = (strcol(1) eq sc && strcol(2) eq ch)
 lab(s) = (s eq "0.0076923" ? "0.0077" : s)
 Y(sc, ch, which) = sel(sc, ch) ? pct(which) : NaN
@@ -61,10 +62,10 @@ set multiplot layout 2,2 title "snowdem: accuracy against cost (deviation from t
 do for [which in "4 2"] {
     w = int(which)
     if (w == 4) { set ylabel "largest deviation of a_c, c, l*, σ_{xx}^m (%)"; unset key }
-    if (w == 2) { set ylabel "largest deviation of a_c and σ_{xx}^m (%)"; set key below horizontal maxcols 3 font ",9" }
+    if (w == 2) { set ylabel "largest deviation of a_c, front speed, h_c (%)"; set key below horizontal maxcols 3 font ",9" }
     do for [sc in "default stiff"] {
         set title (sc eq "default" ? "default scene (ρ = 250 kg/m^3, E = 7.8 MPa)" : "stiff scene (ρ = 300 kg/m^3, E = 50 MPa)") . \
-                  (w == 4 ? ": all four answers" : ": a_c and σ_{xx}^m")
+                  (w == 4 ? ": a_c, c, l*, σ_{xx}^m" : ": a_c, front speed, h_c")
         plot for [k = 1:5] infile using (X(sc, word(choices, k))):(Y(sc, word(choices, k), w)) \
                  with linespoints ls k title word(titles, k), \
              for [k = 1:5] infile using (X(sc, word(choices, k))):(Y(sc, word(choices, k), w)):(lab(strcol(3))) \

@@ -9,7 +9,7 @@
 # One numerical choice is varied at a time, the others at their defaults, on two
 # scenes: "default" (params/pst_default.ini) and "stiff" (the same with
 # slab.density = 300, slab.youngs_modulus = 50e6).
-#   dt_factor     run.dt_factor = 0.05 0.1 0.25 0.5 0.75 1.0 (1.0 = the stable bound)
+#   dt_factor     run.dt_factor = 0.0125 0.025 0.05 0.1 0.25 0.5 0.75 1.0 (1.0 = the stable bound)
 #   grain_radius  the slab's resolution: slab.grain_radius = $R_VALUES m (and
 #                 $R_FINE m on the default scene), the weak layer the same at every r
 #                 (5 mm grains, forms 5 cm wide every weak_layer.form_pitch = 0.06 m,
@@ -62,7 +62,7 @@ CSV=${ACCURACY_CSV:-plots/accuracy_cost.csv}
 PNG=${ACCURACY_PNG:-plots/accuracy_cost.png}
 SCENE=params/pst_default.ini
 SCENES="default stiff"
-DT_VALUES="0.05 0.1 0.25 0.5 0.75 1.0"
+DT_VALUES="0.0125 0.025 0.05 0.1 0.25 0.5 0.75 1.0"
 R_VALUES=${ACCURACY_R_VALUES:-"0.01 0.006 0.005"}
 R_FINE=${ACCURACY_R_FINE:-"0.0025"}
 WL_FIXED="--set weak_layer.form_pitch=0.06 --set weak_layer.grain_radius=0.005"
@@ -153,6 +153,8 @@ done
 # 2. the runs, longest first so that the two lanes finish together
 jobs_list() {
     for r in $R_FINE; do echo "default:grain_radius:$r"; done
+    for scene in $SCENES; do echo "$scene:dt_factor:0.0125"; done
+    for scene in $SCENES; do echo "$scene:dt_factor:0.025"; done
     for scene in $SCENES; do echo "$scene:dt_factor:0.05"; done
     for scene in $SCENES; do echo "$scene:a_c:bisection"; done
     for scene in $SCENES; do echo "$scene:dt_factor:0.1"; done
@@ -170,7 +172,7 @@ jobs_list | xargs -P "$JOBS" -n 1 bash "$SELF" --job || { echo "accuracy: a run 
 t_runs_end=$(now)
 
 # 3. the table
-# raw.tsv: scene choice value a_c c l_star sigma wall outcome
+# raw.tsv: scene choice value a_c c l_star sigma wall outcome front h_c
 num() { v=$(sed -n "/^  \"analysis\": {/,/^  }/s/^    \"$2\": \([^,]*\),*$/\1/p" "$1/summary.json" | head -n 1)
         case $v in ""|null|\"*) echo NaN ;; *) echo "$v" ;; esac; }
 outcome() { sed -n '/^  "analysis": {/,/^  }/s/^    "outcome": "\([A-Z]*\)",*$/\1/p' "$1/summary.json" | head -n 1; }
@@ -186,14 +188,15 @@ for scene in $SCENES; do
             if [ "$choice:$v" = a_c:bisection ]; then
                 ac=$(sed -n 's/^  "critical_length_bisection_m": \([^,]*\),*$/\1/p' "$d/critical.json")
                 [ "$ac" = null ] && ac=NaN
-                printf '%s\t%s\t%s\t%s\tNaN\tNaN\tNaN\t%s\t-\n' "$scene" "$choice" "$v" "$ac" "$(cat "$d/wall_s")" >>"$raw"
+                printf '%s\t%s\t%s\t%s\tNaN\tNaN\tNaN\t%s\t-\tNaN\tNaN\n' "$scene" "$choice" "$v" "$ac" "$(cat "$d/wall_s")" >>"$raw"
             elif [ "$choice" = a_c ]; then
-                printf '%s\t%s\t%s\t%s\tNaN\tNaN\tNaN\t%s\t-\n' "$scene" "$choice" "$v" "$(num "$d" critical_length_m)" \
+                printf '%s\t%s\t%s\t%s\tNaN\tNaN\tNaN\t%s\t-\tNaN\tNaN\n' "$scene" "$choice" "$v" "$(num "$d" critical_length_m)" \
                     "$(sed -n 's/^  "wall_time_s": \([^,]*\),*$/\1/p' "$d/summary.json")" >>"$raw"
             else
-                printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$scene" "$choice" "$v" "$(num "$d" critical_length_m)" \
+                printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$scene" "$choice" "$v" "$(num "$d" critical_length_m)" \
                     "$(num "$d" crack_speed_mps)" "$(num "$d" propagation_distance_m)" "$(num "$d" sigma_xx_max_pa)" \
-                    "$(sed -n 's/^  "wall_time_s": \([^,]*\),*$/\1/p' "$d/summary.json")" "$(outcome "$d")" >>"$raw"
+                    "$(sed -n 's/^  "wall_time_s": \([^,]*\),*$/\1/p' "$d/summary.json")" "$(outcome "$d")" \
+                    "$(num "$d" crack_speed_wl_front_mps)" "$(num "$d" collapse_height_m)" >>"$raw"
             fi
         done
     done
@@ -207,19 +210,20 @@ function refval(c, v) {  # is value v the reference of choice c?
     if (c == "a_c") return v == "bisection"
     return 0
 }
-{ n++; for (k = 1; k <= 9; k++) f[n, k] = $k
+{ n++; for (k = 1; k <= 11; k++) f[n, k] = $k
   key = $1 SUBSEP $2
   if ($2 == "saw" || $2 == "a_c") { if (refval($2, $3)) ref[key] = n }
   else if (!(key in ref) || $3 + 0 < f[ref[key], 3] + 0) ref[key] = n }
 END {
-    print "scene,choice,value,a_c_m,c_mps,l_star_m,sigma_xx_max_pa,wall_s,dev_a_c,dev_c,dev_l_star,dev_sigma"
+    print "scene,choice,value,a_c_m,c_mps,l_star_m,sigma_xx_max_pa,wall_s,dev_a_c,dev_c,dev_l_star,dev_sigma,front_mps,h_c_m,dev_front,dev_h_c"
     for (i = 1; i <= n; i++) {
         q = ref[f[i, 1], f[i, 2]]
         dl = dev(f[i, 6], f[q, 6])
         if (f[i, 9] != "-" && f[q, 9] != "-" && (isnan(f[i, 6]) || isnan(f[q, 6])))
             dl = f[i, 9] == f[q, 9] ? 0 : 1   # END: compare the outcomes
         print f[i, 1], f[i, 2], f[i, 3], f[i, 4], f[i, 5], f[i, 6], f[i, 7], f[i, 8],
-              dev(f[i, 4], f[q, 4]), dev(f[i, 5], f[q, 5]), dl, dev(f[i, 7], f[q, 7])
+              dev(f[i, 4], f[q, 4]), dev(f[i, 5], f[q, 5]), dl, dev(f[i, 7], f[q, 7]),
+              f[i, 10], f[i, 11], dev(f[i, 10], f[q, 10]), dev(f[i, 11], f[q, 11])
     }
 }' "$raw" >"$CSV.tmp" && mv "$CSV.tmp" "$CSV" || exit 1
 # outcomes beside the CSV, for the docs
