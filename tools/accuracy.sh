@@ -47,7 +47,7 @@
 #   ACCURACY_OUT    run directory (runs/accuracy; removed and rebuilt)
 #   ACCURACY_JOBS   runs side by side (2)
 #   ACCURACY_T_END  simulated time after settling (0.4 s)
-#   ACCURACY_R_VALUES  slab grain radii of the resolution study, both scenes ("0.01 0.006 0.005")
+#   ACCURACY_R_VALUES  slab grain radii of the resolution study, both scenes ("0.01 0.007 0.006 0.005")
 #   ACCURACY_R_FINE    finer radii on the default scene only ("0.0025": 64 times the cost of r = 1 cm)
 #   ACCURACY_CSV    CSV written (plots/accuracy_cost.csv)
 #   ACCURACY_PNG    picture drawn (plots/accuracy_cost.png)
@@ -63,7 +63,7 @@ PNG=${ACCURACY_PNG:-plots/accuracy_cost.png}
 SCENE=params/pst_default.ini
 SCENES="default stiff"
 DT_VALUES="0.0125 0.025 0.05 0.1 0.25 0.5 0.75 1.0"
-R_VALUES=${ACCURACY_R_VALUES:-"0.01 0.006 0.005"}
+R_VALUES=${ACCURACY_R_VALUES:-"0.01 0.007 0.006 0.005"}
 R_FINE=${ACCURACY_R_FINE:-"0.0025"}
 WL_FIXED="--set weak_layer.form_pitch=0.06 --set weak_layer.grain_radius=0.005"
 N_VALUES="1 10 100"
