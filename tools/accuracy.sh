@@ -13,10 +13,12 @@
 #   grain_radius  the slab's resolution: slab.grain_radius = $R_VALUES m (and
 #                 $R_FINE m on the default scene), the weak layer the same at every r
 #                 (5 mm grains, forms 5 cm wide every weak_layer.form_pitch = 0.06 m,
-#                 a whole number of slab grains at each of these radii, so every
-#                 top grain sits right under a slab grain: at r = 7 mm it would
-#                 bond at a slant, and the layer's post-peak work changes by
-#                 half, measured), springs scaled with the
+#                 a whole number of slab grains at r = 10, 6, 5 and 2.5 mm, so every
+#                 top grain sits right under a slab grain; at r = 7 mm, the
+#                 issue's middle value, run too, the tops bond at a slant and the
+#                 layer's post-peak work changes by half, measured: that row
+#                 measures the interface's geometry as much as the resolution),
+#                 springs scaled with the
 #                 slice's depth (src/scene/micro.c), the WL bond constants
 #                 recalibrated for each radius with `pst calibrate weak-layer`
 #                 (the interface bonds change with r: README, rerun it when the
