@@ -2,7 +2,8 @@
  * shows today") and docs/MODEL.md section 16 describe it.
  *
  * Runs `bin/pst run params/pst_default.ini` unchanged (one thread; plots, VTK
- * and snapshots off, which do not touch the physics) and holds each number
+ * and snapshots off and the energy accounting on, which do not touch the
+ * physics: the same markers.csv and breaks.csv, byte for byte) and holds each number
  * the documentation gives for it.  Counts and the step are exact.  The
  * weak layer's answers are held within the scatter that shifting the saw's
  * start by 1, 2 and 3 micrometres gives (docs/ACCURACY.md, "noise"): a
@@ -41,7 +42,7 @@ static int run_default(void **state)
     snprintf(g_out, sizeof g_out, "%s/default", g_dir);
     Result r = run_child(g_pst,
                          ARGS("run", scene, "--out", g_out, "--threads", "1", "--quiet", "--set", "output.plots=off", "--set",
-                              "output.vtk_times=", "--set", "output.snapshot_times="),
+                              "output.vtk_times=", "--set", "output.snapshot_times=", "--set", "analysis.energy=on"),
                          g_dir, CHILD_TIMEOUT_S, "bin/pst run (default scene)");
     fprintf(stderr, "test_default: default scene, status %d, %.1f s wall\n", r.status, r.wall_s);
     if (r.status != 0) fprintf(stderr, "%s\n", r.err);
@@ -120,6 +121,16 @@ static void test_slab_response(void **state)
     tu_assert_close(num("analysis.suspended_length_m"), free_fall, 0.03, 0.0);
 }
 
+/* The energy balance of the whole run (docs/MODEL.md sections 8 and 14:
+ * -0.009 % of the work at dt_factor 0.1, "within 0.01 %"). */
+static void test_energy_balance(void **state)
+{
+    (void)state;
+    const double e = num("energy.balance_error");
+    print_message("  energy balance error %.3g of the work (documented: within 1e-4)\n", e);
+    assert_true(fabs(e) <= 1e-4);
+}
+
 /* Outcome: END with the fallen slab broken after the collapse, or (the same
  * scene within micrometres) SF with l* near the far end. */
 static void test_outcome(void **state)
@@ -145,6 +156,7 @@ int main(void)
         cmocka_unit_test(test_scene_counts),
         cmocka_unit_test(test_onset_and_speeds),
         cmocka_unit_test(test_slab_response),
+        cmocka_unit_test(test_energy_balance),
         cmocka_unit_test(test_outcome),
     };
     const int failed = cmocka_run_group_tests_name("default_scene", tests, run_default, NULL);
