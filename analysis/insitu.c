@@ -154,16 +154,20 @@ void insitu_stress_map(Insitu *a, const Sim *s, const char *dir, double t_snap)
 /* ---- results ------------------------------------------------------------ */
 
 /* Speed of the WL front: least squares over the samples after the onset
- * while the front is between 10 % and 90 % of the column and short of x_max
- * (m), one point per advance of the front (series.h keeps them). */
-static double front_speed(const Insitu *a, double x_max)
+ * while the front is between 10 % and 90 % of the column, one point per
+ * advance of the front (series.h keeps them), on one side of x_split (m):
+ * the side with more points, the nearer one on a tie. */
+static double front_speed(const Insitu *a, double x_split)
 {
     const Points *f = &a->ser.fit;
+    int n_below = 0;
+    for (int k = 0; k < f->n; k++) n_below += f->x[k] < x_split;
+    const int below = n_below >= f->n - n_below;
     double *t = dem_malloc((size_t)(f->n > 0 ? f->n : 1) * sizeof(double));
     double *x = dem_malloc((size_t)(f->n > 0 ? f->n : 1) * sizeof(double));
     size_t n = 0;
     for (int k = 0; k < f->n; k++)
-        if (f->x[k] < x_max) t[n] = f->t[k], x[n++] = f->x[k];
+        if ((f->x[k] < x_split) == below) t[n] = f->t[k], x[n++] = f->x[k];
     double c0, c1 = NAN, v00, v01, v11, ss;
     if (n < 3 || gsl_fit_linear(t, 1, x, 1, n, &c0, &c1, &v00, &v01, &v11, &ss) != 0) c1 = NAN;
     free(t);
@@ -186,8 +190,8 @@ static void write_speed_files(const CrackSpeed *cs, MarkerRows *m, const char *d
     atomic_commit(&af);
 }
 
-/* fit_x_max: where the front-speed fit ends (m; front_fit_end). */
-static void finish_crack(Insitu *a, const Sim *s, MarkerRows *m, double fit_x_max, const char *dir, json_t *json)
+/* fit_split: the slab crack that splits the front-speed fit (m; front_fit_split). */
+static void finish_crack(Insitu *a, const Sim *s, MarkerRows *m, double fit_split, const char *dir, json_t *json)
 {
     const Params *p = &s->p;
     double thr[CS_MAX_THRESHOLDS];
@@ -211,7 +215,7 @@ static void finish_crack(Insitu *a, const Sim *s, MarkerRows *m, double fit_x_ma
                  "front (simultaneous collapse or broken slab); use crack_speed_wl_front_mps", cs.speed_mean, ce);
     jo_bool(json, "crack_speed_valid", !err[0] && isfinite(cs.speed_mean));
     if (err[0]) jo_str(json, "crack_speed_note", err);
-    jo_num(json, "crack_speed_wl_front_mps", front_speed(a, fit_x_max));
+    jo_num(json, "crack_speed_wl_front_mps", front_speed(a, fit_split));
 }
 
 static Arrest finish_arrest(const Sim *s)
@@ -285,11 +289,12 @@ static void finish_outcome(const Insitu *a, const Sim *s, json_t *json)
     jo_int(json, "slab_cracks", r.n_cracks);
 }
 
-/* In an SF run the front-speed fit ends at the slab crack: beyond it the front
- * runs under a broken-off block, whose fall is no crack under a bending slab,
- * and the time it waits there jumps by tens of ms under micrometre shifts of
- * the saw (docs/ACCURACY.md, stiff scene).  Elsewhere it runs to 90 %. */
-static double front_fit_end(const Insitu *a, const Sim *s)
+/* In an SF run the slab crack splits the slab in two beams, and the front's
+ * speed is fitted under one of them: the stretch with more of the front's
+ * advances.  Across the crack the front passes from one beam to the other, or
+ * waits at the crack while the block beyond falls, a wait that jumps by tens
+ * of ms under micrometre shifts of the saw (docs/ACCURACY.md, stiff scene). */
+static double front_fit_split(const Insitu *a, const Sim *s)
 {
     if (!a->arrest) return INFINITY;
     const Arrest r = finish_arrest(s);
@@ -344,7 +349,7 @@ void insitu_finish(Insitu *a, const Sim *s, const char *dir, json_t *json)
     MarkerRows *m = rows_from_csv(path, err, sizeof err); /* streamed: the run's memory stays flat */
     if (!m) dem_fatal("in-situ analysis: %s", err);
     const double hc = rows_collapse_height(m);
-    if (a->crack) finish_crack(a, s, m, front_fit_end(a, s), dir, json);
+    if (a->crack) finish_crack(a, s, m, front_fit_split(a, s), dir, json);
     if (a->arrest) finish_outcome(a, s, json);
     if (a->stress) finish_stress(a, json);
     if (a->beam) finish_beam(s, hc, json);

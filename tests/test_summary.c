@@ -74,11 +74,13 @@ typedef struct {
     int tail;
     int stall;              /* > 0: the front waits this many 2 ms samples at the
                              * slab crack's form, then every form fails at once */
+    double crack_x;         /* > 0: the slab crack at the column gap nearest this x (m);
+                             * 0: the middle gap */
 } Scenario;
 
 static Sim s;
 static Insitu ana;
-static Scenario g_case = {0, 0, 30, 0};
+static Scenario g_case = {0, 0, 30, 0, 0.0};
 static MarkerTracks tracks;
 static Expected known;
 static char *g_dir;
@@ -164,7 +166,7 @@ static void run_timeline(void)
     const double tip_on = 0.01 * (k + 1);
     const int m0 = (int)floor((tip_on + ONSET_GAP) / P) + 1; /* more than the gap ahead */
     const int m_end = g_case.stop_forms > 0 ? g_case.stop_forms : ana.n_tri;
-    known.crack_gap = s.lattice.nx / 2;
+    known.crack_gap = g_case.crack_x > 0.0 ? (int)floor((g_case.crack_x - s.lattice.x0) / s.lattice.pitch) : s.lattice.nx / 2;
     known.x_crack = s.lattice.x0 + (known.crack_gap + 0.5) * s.lattice.pitch;
     /* with a stall: run up to the form under the slab crack, wait, then all at once */
     const int m_run = g_case.stall > 0 ? (int)floor((known.x_crack - s.wl_x0) / P) : m_end;
@@ -376,8 +378,8 @@ static void test_broke_in_settling(void **state)
 /* The slab cracks ahead of the front at the onset (the stiff scene of
  * docs/ACCURACY.md); the front runs at P / 2 ms up to the crack's form, waits
  * there 20 ms and then the block beyond falls within 2 ms.  SF at the crack, and
- * the front's speed is the run up to the crack: the wait and the jump after
- * it are left out of the fit (with them a line through all advances gives
+ * the front's speed is the run up to the crack (more advances than beyond
+ * it): the wait and the jump after it are left out of the fit (with them a line through all advances gives
  * another speed, checked below). */
 static void test_front_speed_ends_at_slab_crack(void **state)
 {
@@ -397,6 +399,23 @@ static void test_front_speed_ends_at_slab_crack(void **state)
     if (!(fabs(all - known.front_speed) > 0.05 * known.front_speed))
         fail_msg("a fit through the wait gives %g m/s, within 5 %% of the run-up's %g m/s: the test shows nothing",
                  all, known.front_speed);
+    free(json);
+}
+
+/* The slab cracks at the onset just ahead of the saw (0.15 m, the finer slabs
+ * of docs/ACCURACY.md's resolution rows), and the front runs on under the
+ * slab beyond it to the far end: SF at the crack, and the front's speed is
+ * fitted beyond it, where all its advances are (none lie before it). */
+static void test_front_speed_beyond_slab_crack(void **state)
+{
+    (void)state;
+    double tc;
+    g_case.crack_x = 0.15;
+    char *json = analysis_of(CRACK_AT_ONSET, &tc);
+    want_string(json, "outcome", "SF");
+    tu_assert_close(number(json, "propagation_distance_m"), known.x_crack, 1e-7, 0.0);
+    assert_true(known.x_crack < 0.2);
+    tu_assert_close(number(json, "crack_speed_wl_front_mps"), known.front_speed, 1e-7, 0.0);
     free(json);
 }
 
@@ -486,7 +505,7 @@ static void test_no_onset(void **state)
 static int teardown(void **state)
 {
     (void)state;
-    g_case = (Scenario){0, 0, 30, 0};
+    g_case = (Scenario){0, 0, 30, 0, 0.0};
     insitu_free(&ana);
     tracks_free(&tracks);
     sim_free(&s);
@@ -506,6 +525,7 @@ int main(void)
         cmocka_unit_test_teardown(test_no_crack, teardown),
         cmocka_unit_test_teardown(test_broke_in_settling, teardown),
         cmocka_unit_test_teardown(test_front_speed_ends_at_slab_crack, teardown),
+        cmocka_unit_test_teardown(test_front_speed_beyond_slab_crack, teardown),
         cmocka_unit_test_teardown(test_arrest_in_weak_layer, teardown),
         cmocka_unit_test_teardown(test_slab_breaks_as_crack_stops, teardown),
         cmocka_unit_test_teardown(test_slab_breaks_after_arrest, teardown),
