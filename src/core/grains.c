@@ -8,6 +8,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "error.h"
 
@@ -16,6 +19,22 @@
  * thousand terms costs more than it saves, and far more when a core is busy
  * (the energies of small scenes are summed at every output row). */
 #define DS_PARALLEL_MIN_CHUNKS 4
+
+/* Whether a sum may fork a team of its own: only outside every parallel
+ * region, inactive ones included.  The step loop runs its one-thread
+ * segments in an inactive region (step.c); a sum forked there (the energies
+ * of each output row) woke the idle second thread each time, and on a busy
+ * machine waited a time slice for it: 1.2 s of output in a 12.9 s run of
+ * params/hard/long_column.ini under one competing process, 0.08 s on one
+ * thread.  Inside an active region nested teams are off anyway. */
+static int ds_may_fork(void)
+{
+#ifdef _OPENMP
+    return omp_get_level() == 0;
+#else
+    return 0;
+#endif
+}
 
 void grains_alloc(Grains *g, int n)
 {
@@ -93,7 +112,7 @@ double det_sum_blocks(int n, TermsFn terms, const void *ctx)
     if (nchunk == 0) return 0.0;
     double stack_part[64];
     double *part = nchunk <= 64 ? stack_part : dem_malloc((size_t)nchunk * sizeof(double));
-#pragma omp parallel for schedule(static) if (nchunk >= DS_PARALLEL_MIN_CHUNKS)
+#pragma omp parallel for schedule(static) if (nchunk >= DS_PARALLEL_MIN_CHUNKS && ds_may_fork())
     for (int c = 0; c < nchunk; c++) {
         int lo = c * DS_CHUNK, hi = lo + DS_CHUNK < n ? lo + DS_CHUNK : n;
         double buf[DS_CHUNK];
