@@ -28,6 +28,9 @@
  * widest one, and a team that switches between 1 and 2 threads every 7
  * steps (SNOWDEM_TEAM=alternate, src/core/team.c), which also mixes the
  * step loop's fused and unfused steps (src/run/step.c), against 1 thread.
+ * The alternating team also splits the work unevenly, 30/70 and 70/30 by
+ * turns (the cuts of team.h that balance a slow core), which must not
+ * change the bits either.
  *
  * A watchdog (alarm) ends the binary with a message if one test takes longer
  * than $SNOWDEM_TEST_TIMEOUT seconds (default 600, well over 10x the idle

@@ -36,6 +36,15 @@ double team_max(int cell)
 
 double team_get0(int cell) { return cells[0].v[cell]; }
 
+int team_cut_size = 0;
+double team_cut[TEAM_MAX + 1];
+
+void team_set_cuts(int t, const double *cut)
+{
+    team_cut_size = cut && t > 1 && t <= TEAM_MAX ? t : 0;
+    for (int r = 0; team_cut_size && r <= t; r++) team_cut[r] = cut[r];
+}
+
 /* ---- team size ------------------------------------------------------------------
  *
  * The run is cut into segments, each run by one team (an `omp parallel`
@@ -49,6 +58,15 @@ double team_get0(int cell) { return cells[0].v[cell]; }
  * takes WALL_CAP times its budget ends early (step.c ends it at the next
  * step).  The other size takes over only if it is SWITCH_GAIN cheaper: under
  * a fluctuating load one lucky probe does not flip the team.
+ *
+ * A segment also ends early once its first RATE_MIN_STEPS steps (or more)
+ * have cost RATE_CAP times the cost per step it was planned with: a probe
+ * that caught a quiet moment (a competing process off the CPU for a few
+ * milliseconds) makes the next segment run the other size, and that segment,
+ * if the moment has passed, stops after a few steps instead of running its
+ * 0.15 s cap at three or four times the cost.  The wall time of the serial
+ * output (T_OUTPUT: files, the same with either size) is left out of both
+ * the costs and the caps, so that an output step does not end a segment.
  *
  * Cost of being wrong, with one competing CPU-bound process on a 2-core
  * machine, where a 2-thread step can cost ten times a 1-thread one: a probe
@@ -68,6 +86,8 @@ double team_get0(int cell) { return cells[0].v[cell]; }
 #define MAX_BACKOFF 64
 #define MIN_STEPS 8
 #define ALTERNATE_STEPS 7
+#define RATE_MIN_STEPS 16
+#define RATE_CAP 2.0
 
 enum { MODE_ADAPTIVE, MODE_FIXED, MODE_ALTERNATE };
 
@@ -86,6 +106,32 @@ void team_plan_init(TeamPlan *tp, int max_threads)
     tp->threads = tp->max_threads;
     tp->best = tp->max_threads > 1;
     tp->backoff = 1;
+    const int t = tp->max_threads < TEAM_MAX ? tp->max_threads : TEAM_MAX;
+    for (int r = 0; r <= t; r++) tp->cut[r] = (double)r / t;
+}
+
+#define BALANCE_MIN_STEPS 16
+
+void team_plan_balance(TeamPlan *tp, int threads, long steps, const double *work)
+{
+    if (threads != tp->max_threads || threads < 2 || threads > TEAM_MAX || steps < BALANCE_MIN_STEPS) return;
+    double speed[TEAM_MAX], total = 0.0;
+    for (int r = 0; r < threads; r++) {
+        if (!(work[r] > 0.0)) return;
+        speed[r] = (tp->cut[r + 1] - tp->cut[r]) / work[r];
+        total += speed[r];
+    }
+    double c = 0.0, floor_share = 0.25 / threads, share[TEAM_MAX], norm = 0.0;
+    for (int r = 0; r < threads; r++) {
+        const double old = tp->cut[r + 1] - tp->cut[r];
+        share[r] = fmax(floor_share, 0.5 * old + 0.5 * speed[r] / total);
+        norm += share[r];
+    }
+    for (int r = 0; r < threads; r++) {
+        tp->cut[r] = c;
+        c += share[r] / norm;
+    }
+    tp->cut[threads] = 1.0;
 }
 
 /* Steps that take about `wall` seconds at the cost last measured for size s. */
@@ -100,25 +146,38 @@ static long steps_for(const TeamPlan *tp, int s, double wall)
 static int plan(TeamPlan *tp, int s, double wall, long *steps)
 {
     tp->threads = s ? tp->max_threads : 1;
+    team_set_cuts(tp->threads, tp->cut);
     *steps = steps_for(tp, s, wall);
     tp->wall_cap = WALL_CAP * wall;
+    tp->rate_cap = tp->measured[s] && tp->cost[s] > 0.0 ? RATE_CAP * tp->cost[s] : INFINITY;
     return tp->threads;
+}
+
+int team_segment_over(const TeamPlan *tp, long steps, double wall)
+{
+    return wall > tp->wall_cap || (steps >= RATE_MIN_STEPS && wall > tp->rate_cap * (double)steps);
 }
 
 int team_plan_next(TeamPlan *tp, long *steps)
 {
     const int mode = team_mode();
     if (tp->max_threads == 1 || mode == MODE_FIXED) return plan(tp, tp->max_threads > 1, SEG_WALL, steps);
-    if (mode == MODE_ALTERNATE) {
+    if (mode == MODE_ALTERNATE) { /* and uneven shares, 30/70 and 70/30 by turns: the results must not change */
         tp->threads = tp->segments % 2 ? 1 : tp->max_threads;
+        double skew[TEAM_MAX + 1];
+        for (int r = 0; r <= tp->max_threads && r <= TEAM_MAX; r++) skew[r] = (double)r / tp->max_threads;
+        skew[1] = tp->segments % 4 ? 0.7 / tp->max_threads * 2.0 : 0.3 / tp->max_threads * 2.0;
+        if (tp->max_threads > 2) skew[1] = 0.5 * (skew[0] + skew[2]);
+        team_set_cuts(tp->threads, skew);
         *steps = ALTERNATE_STEPS;
-        tp->wall_cap = INFINITY;
+        tp->wall_cap = tp->rate_cap = INFINITY;
         return tp->threads;
     }
     for (int s = 1; s >= 0; s--) /* a first trial of each size */
         if (!tp->measured[s]) {
             plan(tp, s, SEG_WALL, steps);
             *steps = TRIAL_STEPS;
+            tp->rate_cap = INFINITY;
             return tp->threads;
         }
     if (tp->since >= tp->backoff) { /* probe the other size */

@@ -4,10 +4,16 @@
  * Shares.  team_share() splits [lo, hi) into one contiguous piece per thread,
  * in thread order, with piece boundaries on multiples of 8 indices (a cache
  * line of doubles, a zmm register): two threads never write the same line, and
- * the same range always splits the same way, so consecutive loops over the
- * grains can run without a barrier between them (each thread touches only the
- * grains it owns in both).  Results never depend on the split: every pair and
- * every grain is computed by itself.
+ * the same range always splits the same way while the cuts stay (they change
+ * only between two teams), so consecutive loops over the grains can run
+ * without a barrier between them (each thread touches only the grains it owns
+ * in both).  Results never depend on the split: every pair and every grain is
+ * computed by itself.  The cuts are even unless team_set_cuts() moved them:
+ * on this 2-core virtual machine one core often runs the same share 20 to 40 %
+ * slower than the other for a whole run (the host's doing: which core is slow
+ * changes from run to run), and the fast thread then waits at every barrier;
+ * the step loop measures each thread's working time and gives the slower
+ * thread less (team_plan_balance).
  *
  * Cells.  A thread writes its partial result (a count, a maximum) into its own
  * cache-line-sized cell; after the next barrier every thread reads all cells
@@ -48,6 +54,14 @@ static inline int team_size(void)
 #endif
 }
 
+/* Thread r's share of a range of n indices starts near team_cut[r] n, for a
+ * team of team_cut_size threads (another size: even shares). */
+extern int team_cut_size;
+extern double team_cut[TEAM_MAX + 1];
+/* Cuts for a team of t threads (cut[0] = 0 < cut[1] < ... < cut[t] = 1), or
+ * even shares (cut NULL); only between two teams, by the thread that forks them. */
+void team_set_cuts(int t, const double *cut);
+
 /* This thread's share [*a, *b) of [lo, hi). */
 static inline void team_share(int lo, int hi, int *a, int *b)
 {
@@ -55,6 +69,13 @@ static inline void team_share(int lo, int hi, int *a, int *b)
     if (t == 1 || n <= 0) {
         *a = lo;
         *b = r == 0 && n > 0 ? hi : lo;
+        return;
+    }
+    if (t == team_cut_size) {
+        const long s = lo + (long)((double)n * team_cut[r]) / TEAM_ALIGN * TEAM_ALIGN;
+        const long e = r == t - 1 ? hi : lo + (long)((double)n * team_cut[r + 1]) / TEAM_ALIGN * TEAM_ALIGN;
+        *a = s < hi ? (int)s : hi;
+        *b = e < hi ? (int)e : hi;
         return;
     }
     int chunk = (n + t - 1) / t;
@@ -84,8 +105,10 @@ typedef struct {
     int best;               /* 0: one thread, 1: max_threads */
     int since, backoff;     /* segments since the last probe of the other size, and before the next */
     double wall_cap;        /* the current segment ends once it has taken this long (s) */
+    double rate_cap;        /* ... or once its steps cost more than this each, on average (s; INFINITY: no cap) */
     long segments, segments_multi; /* segments run, and how many with max_threads */
     long steps, steps_multi;       /* likewise in steps */
+    double cut[TEAM_MAX + 1];      /* share cuts of the max_threads team (team_set_cuts) */
 } TeamPlan;
 
 /* A plan for a run asked to use max_threads (1: always one thread). */
@@ -93,7 +116,17 @@ void team_plan_init(TeamPlan *tp, int max_threads);
 /* Team size and step budget of the next segment (steps >= 1); tp->wall_cap
  * is its wall-time budget. */
 int team_plan_next(TeamPlan *tp, long *steps);
-/* Record the segment just run: its size, steps and wall time. */
+/* Whether a segment of `steps` steps that has taken `wall` seconds so far
+ * should end now (its budgets, tp->wall_cap and tp->rate_cap, exceeded). */
+int team_segment_over(const TeamPlan *tp, long steps, double wall);
+/* A segment of `threads` (= max_threads) threads just ran `steps` steps, in
+ * which thread r worked work[r] seconds (waits at barriers and the serial
+ * output left out): the cuts of the next one give each thread a share in
+ * proportion to its measured speed (moving halfway there; no share below a
+ * quarter of the even one). */
+void team_plan_balance(TeamPlan *tp, int threads, long steps, const double *work);
+/* Record the segment just run: its size, steps and wall time (the time the
+ * serial output took left out: it costs the same with either size). */
 void team_plan_record(TeamPlan *tp, int threads, long steps, double wall);
 
 #endif

@@ -12,11 +12,16 @@
  *    thread reads them: s->gx/gy (gravity ramp) in C, read in D; s->t and
  *    s->step at the end of a fused D+A pass, read after barrier 1.  Between
  *    barrier 2 and barrier 1 threads use a private copy of the time (tl).
+ *  - The primary thread's stop request (an interrupt, the segment's budget
+ *    spent: team.h) goes to its cell before barrier 1 and is read by every
+ *    thread before barrier 2, the earliest the primary thread writes the
+ *    next one.
  */
 #include "step.h"
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "clock.h"
@@ -85,6 +90,7 @@ typedef struct {
     int cut_due;            /* the saw cut reaches a bond in this step */
     double t;               /* time at the start of this step */
     double clock;           /* primary thread: wall clock at the last timer mark */
+    double mark;            /* working since (loop_barrier), or -1 */
 } Private;
 
 /* The primary thread's time since the last mark goes to `timer` (< 0: to
@@ -178,6 +184,7 @@ static void private_init(Sim *s, Private *pv)
 {
     pv->t = s->t;
     pv->clock = wall_clock();
+    pv->mark = pv->clock;
     (void)s;
 }
 
@@ -231,11 +238,40 @@ void step_once(Sim *s)
 typedef struct {
     double t_end;
     long max_steps;         /* steps of this segment */
-    double wall0, wall_cap; /* the segment started at wall0 and ends once it took wall_cap (s) */
+    double wall0;           /* the segment started at wall0 */
+    double out0;            /* s->timer[T_OUTPUT] at wall0 */
+    const TeamPlan *tp;     /* its budgets (team_segment_over) */
     const StepObserver *obs;
     volatile int *interrupt;
     int stopped;            /* shared: the observer stopped the run (written by the primary thread) */
 } Segment;
+
+/* Each thread's working time in a segment (for the balance of the shares,
+ * team_plan_balance) and its waits at barriers 1 and 2 (SNOWDEM_TEAM_TRACE
+ * prints them): the time from leaving one barrier of the loop to reaching
+ * the next counts as work, but for the serial end of a step (S and the
+ * observer) which one thread does while the others wait. */
+typedef struct {
+    _Alignas(64) double work, wait[2];
+} Account;
+static Account account[TEAM_MAX];
+
+/* The loop's barrier `slot` (0: barrier 1, 1: barrier 2, 2: before S), timed
+ * when the team has more than one thread; pv->mark < 0: not working since. */
+static void loop_barrier(Private *pv, int slot)
+{
+    const int r = team_rank();
+    if (team_size() == 1 || r >= TEAM_MAX) {
+#pragma omp barrier
+        return;
+    }
+    const double a = wall_clock();
+    if (pv->mark >= 0.0) account[r].work += a - pv->mark;
+#pragma omp barrier
+    const double b = wall_clock();
+    if (slot < 2) account[r].wait[slot] += b - a;
+    pv->mark = slot < 2 ? b : -1.0;
+}
 
 /* One segment: every thread of the team runs this; returns the steps done. */
 static long segment_steps(Sim *s, Segment *sg)
@@ -251,18 +287,23 @@ static long segment_steps(Sim *s, Segment *sg)
             close_positions(s, &pv);
             timer_mark(s, &pv, T_INTEGRATE);
         }
-#pragma omp barrier
+        if (ON_PRIMARY) { /* an interrupt, or the segment's budget is spent: one decision, read after barrier 1 */
+            const double spent = pv.clock - sg->wall0 - (s->timer[T_OUTPUT] - sg->out0);
+            team_put(CELL_STOP, (sg->interrupt && *sg->interrupt) || team_segment_over(sg->tp, k, spent));
+        }
+        loop_barrier(&pv, 0);
+        /* read before barrier 2: the primary thread writes the next one after it */
+        const int stop_asked = team_get0(CELL_STOP) != 0.0;
         before_forces(s, &pv);
         /* what the end of this step needs, decided on settled state: every
          * thread the same (step.h) */
         const double t_next = pv.t + s->dt;
         const int last = k + 1 >= sg->max_steps || !(t_next < sg->t_end - 0.5 * s->dt);
         const int due = obs ? (obs->due ? obs->due(s, obs->ctx) : OBSERVE_SAMPLE | OBSERVE_SERIAL) : 0;
-        if (ON_PRIMARY) /* an interrupt, or the segment's wall time is up: one decision, after barrier 2 */
-            team_put(CELL_STOP, (sg->interrupt && *sg->interrupt) || pv.clock - sg->wall0 > sg->wall_cap);
+        const int stop = last || stop_asked;
         pair_forces(s, &pv);
-#pragma omp barrier
-        const int failing = failing_bonds(s), stop = last || team_get0(CELL_STOP) != 0.0;
+        loop_barrier(&pv, 1);
+        const int failing = failing_bonds(s);
         k++;
         if (!failing && !stop && !due) {
             /* nobody looks at the end of this step: close it and open the next in one pass */
@@ -279,7 +320,7 @@ static long segment_steps(Sim *s, Segment *sg)
         }
         integrate_pass(s, PASS_GATHER | PASS_KICK2);
         timer_mark(s, &pv, T_GATHER);
-#pragma omp barrier
+        loop_barrier(&pv, 2);
         /* S on the primary thread; the observer's serial part with it unless
          * an analysis sample (all threads) must come first */
         const int sample = due & OBSERVE_SAMPLE;
@@ -295,6 +336,7 @@ static long segment_steps(Sim *s, Segment *sg)
 #pragma omp barrier
         }
         timer_mark(s, &pv, -1);
+        pv.mark = wall_clock(); /* working again: the next A */
         const int halt = stop || sg->stopped;
         pv.t = t_next;
         if (halt) break;
@@ -308,7 +350,8 @@ long step_run(Sim *s, double t_end, long max_steps, const StepObserver *obs, vol
     TeamPlan *tp = &s->team;
     if (tp->max_threads != (s->threads > 1 ? s->threads : 1)) team_plan_init(tp, s->threads);
     long done = 0;
-    Segment sg = {t_end, 0, 0.0, 0.0, obs, interrupt, 0};
+    const int trace = getenv("SNOWDEM_TEAM_TRACE") != NULL;
+    Segment sg = {t_end, 0, 0.0, 0.0, tp, obs, interrupt, 0};
     while ((max_steps < 0 || done < max_steps) && s->t < t_end - 0.5 * s->dt && !(interrupt && *interrupt) && !sg.stopped) {
         long n;
         const int threads = team_plan_next(tp, &n);
@@ -317,14 +360,27 @@ long step_run(Sim *s, double t_end, long max_steps, const StepObserver *obs, vol
         long steps = 0;
         const double w0 = wall_clock();
         sg.wall0 = w0;
-        sg.wall_cap = tp->wall_cap;
+        sg.out0 = s->timer[T_OUTPUT];
 #pragma omp parallel num_threads(threads) if (threads > 1) shared(sg, steps)
         {
             const long k = segment_steps(s, &sg);
 #pragma omp master
             steps = k;
         }
-        team_plan_record(tp, threads, steps, wall_clock() - w0);
+        team_plan_record(tp, threads, steps, wall_clock() - w0 - (s->timer[T_OUTPUT] - sg.out0));
+        if (threads > 1) {
+            double work[TEAM_MAX];
+            for (int r = 0; r < threads && r < TEAM_MAX; r++) work[r] = account[r].work;
+            if (trace) {
+                fprintf(stderr, "   work, waits at barriers 1 and 2 (s), share:");
+                for (int r = 0; r < threads && r < TEAM_MAX; r++)
+                    fprintf(stderr, "  thread %d %.4f %.4f %.4f %.3f", r, account[r].work, account[r].wait[0],
+                            account[r].wait[1], team_cut_size == threads ? team_cut[r + 1] - team_cut[r] : 1.0 / threads);
+                fputc('\n', stderr);
+            }
+            team_plan_balance(tp, threads, steps, work);
+            memset(account, 0, sizeof account);
+        }
         done += steps;
     }
     return done;
