@@ -24,7 +24,7 @@
 #      particle-step at L = 2, 10, 20 m, and params/hard/long_column.ini with
 #      1 and 2 threads while a competing CPU-bound process (started here, and
 #      ended by its pid on every exit path) keeps a core busy.
-# Scenes under 4000 mobile grains run on one thread whatever --threads says
+# Scenes under 1000 mobile grains run on one thread whatever --threads says
 # (README "Threads"): the "used" column is the team size the run reports.
 # Timings are distorted by anything else running: the load average is printed
 # before and after (the benchmark's own runs count in it), and a time whose run
@@ -228,7 +228,7 @@ nsps() { awk -v p="$(pps "$1")" 'BEGIN { if (p > 0) printf "%.2f", 1e9 / p; else
 if want 2; then
     echo
     echo "== 2. slab_500x20: cost per particle-step against column length (same particle-steps per run: t_end = $SLAB_T s x 10 m / L)"
-    echo "   ('used': the team size asked for; under 256 mobile grains pst runs one thread)"
+    echo "   ('used': the team size asked for; under 1000 mobile grains pst runs one thread)"
     printf '%6s %8s %7s | %11s %7s | %4s %11s %7s\n' L_m grains steps ns/ps_1thr vs_L10 used ns/ps_2thr vs_L10
     r1=$(nsps "$(Ldir 10 1)"); r2=$(nsps "$(Ldir 10 2)")
     for L in $LS; do
