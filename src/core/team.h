@@ -9,7 +9,7 @@
  * without a barrier between them (each thread touches only the grains it owns
  * in both).  Results never depend on the split: every pair and every grain is
  * computed by itself.  The cuts are even unless team_set_cuts() moved them:
- * on this 2-core virtual machine one core often runs the same share 20 to 40 %
+ * on this 2-core virtual machine one core has run the same share up to 40 %
  * slower than the other for a whole run (the host's doing: which core is slow
  * changes from run to run), and the fast thread then waits at every barrier;
  * the step loop measures each thread's working time and gives the slower
