@@ -6,20 +6,25 @@
 
 #include "error.h"
 
+/* The grains of the slab's top lattice row (row ny - 1, whatever height it
+ * settled at: a layer that collapses in settling lowers the whole row)
+ * nearest to x = (k + 1/2) spacing, each once. */
 void markers_init(Markers *mk, const Sim *s)
 {
     const Grains *g = &s->g;
-    const double spacing = s->p.output_marker_spacing, r = s->p.slab_grain_radius;
-    const double y_top = s->slab_y1 - r;
+    const SlabLattice *lt = &s->lattice;
+    const double spacing = s->p.output_marker_spacing;
     int cap = (int)(s->column_length / spacing) + 2;
     mk->grain = dem_malloc((size_t)cap * sizeof(int));
     mk->n = 0;
-    for (int k = 0; k < cap; k++) {
+    const int *top = lt->nx > 0 && lt->ny > 0 ? lt->grain + (size_t)(lt->ny - 1) * lt->nx : NULL;
+    for (int k = 0; top && k < cap; k++) {
         double xt = (k + 0.5) * spacing;
         if (xt > s->column_length) break;
         int best = -1;
-        for (int q = 0; q < g->n_mobile; q++) {
-            if (g->layer[q] != LAYER_SLAB || fabs(g->y_ref[q] - y_top) > 0.5 * r) continue;
+        for (int ix = 0; ix < lt->nx; ix++) {
+            const int q = top[ix];
+            if (q < 0 || q >= g->n_mobile) continue;
             if (best < 0 || fabs(g->x_ref[q] - xt) < fabs(g->x_ref[best] - xt)) best = q;
         }
         if (best >= 0 && (mk->n == 0 || mk->grain[mk->n - 1] != best)) mk->grain[mk->n++] = best;

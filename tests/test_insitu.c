@@ -419,6 +419,31 @@ static void test_critical_length(void **state)
 }
 
 /* Elastic slab on an unbreakable weak layer: no onset, no slab fracture. */
+/* A weak layer that collapses in settling (params/hard/weak_collapse.ini:
+ * 50 Pa under 490 Pa of slab) lowers the whole slab before the analyses
+ * start: the markers still sit on the slab's top row (they were looked up at
+ * the nominal height and missed: markers.csv had no rows and the analysis
+ * failed), and the run reports the collapse as a_c = 0. */
+static void test_collapse_in_settling(void **state)
+{
+    (void)state;
+    char *json = run_summary("collapse", ARGS(SHORT_SETS, "--set", "weak_layer.compressive_strength=50", "--set",
+                                              "run.t_end=0.05"));
+    const double ac = need_number(need_member(json, "analysis"), "critical_length_m");
+    print_message("collapse in settling: a_c = %g m\n", ac);
+    assert_true(ac == 0.0);
+    free(json);
+    char path[2 * PATH_LEN];
+    snprintf(path, sizeof path, "%s/collapse/markers.csv", g_dir);
+    char *csv = slurp_file(path);
+    assert_non_null(csv);
+    int rows = 0;
+    for (const char *c = csv; *c; c++) rows += *c == '\n';
+    print_message("markers.csv: %d lines\n", rows);
+    assert_true(rows > 1);
+    free(csv);
+}
+
 static void test_no_propagation(void **state)
 {
     (void)state;
@@ -507,6 +532,7 @@ int main(void)
         cmocka_unit_test(test_speed_twin),
         cmocka_unit_test(test_speed_errors),
         cmocka_unit_test(test_critical_length),
+        cmocka_unit_test(test_collapse_in_settling),
         cmocka_unit_test(test_no_propagation),
         cmocka_unit_test(test_outcome_rule),
     };
