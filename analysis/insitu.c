@@ -253,54 +253,65 @@ static OutcomeInput outcome_input(const Insitu *a, const Sim *s, const Arrest *r
     return in;
 }
 
+/* The slab crack, the outcome's inputs and the outcome they decide, now. */
+typedef struct {
+    Arrest r;
+    OutcomeInput in;
+    Outcome o;
+} Decision;
+
+static Decision decide_outcome(const Insitu *a, const Sim *s)
+{
+    Decision d;
+    d.r = finish_arrest(s);
+    d.in = outcome_input(a, s, &d.r);
+    d.o = outcome_decide(&d.in);
+    return d;
+}
+
 int insitu_settled(const Insitu *a, const Sim *s)
 {
     if (!a->crack || !a->arrest) return 0;
-    const Arrest r = finish_arrest(s);
-    const OutcomeInput in = outcome_input(a, s, &r);
-    const Outcome o = outcome_decide(&in);
-    return outcome_settled(&in, &o);
+    const Decision d = decide_outcome(a, s);
+    return outcome_settled(&d.in, &d.o);
 }
 
 /* END, SF or ARR (docs/MODEL.md section 13, analysis/outcome.h), with where
  * and when; the slab crack is reported whether or not it stopped the crack. */
-static void finish_outcome(const Insitu *a, const Sim *s, json_t *json)
+static void finish_outcome(const Insitu *a, const Decision *d, json_t *json)
 {
-    const Arrest r = finish_arrest(s);
-    const OutcomeInput in = outcome_input(a, s, &r);
-    const Outcome o = outcome_decide(&in);
-    jo_str(json, "outcome", outcome_name(o.outcome));
-    jo_str(json, "outcome_reason", o.why);
-    jo_num(json, "propagation_distance_m", o.l_star_m);
-    jo_num(json, "arrest_distance_m", o.arrest_x_m);
-    jo_num(json, "arrest_time_s", o.arrest_time_s);
-    jo_num(json, "wl_front_end_time_s", in.t_front_end);
-    jo_num(json, "wl_front_max_m", in.front_x);
-    jo_num(json, "wl_front_stop_time_s", in.t_front_stop);
-    jo_num(json, "slab_fracture_x_m", r.l_star);
-    jo_num(json, "slab_fracture_time_s", r.t_fracture);
+    const Arrest *r = &d->r;
+    const OutcomeInput *in = &d->in;
+    const Outcome *o = &d->o;
+    jo_str(json, "outcome", outcome_name(o->outcome));
+    jo_str(json, "outcome_reason", o->why);
+    jo_num(json, "propagation_distance_m", o->l_star_m);
+    jo_num(json, "arrest_distance_m", o->arrest_x_m);
+    jo_num(json, "arrest_time_s", o->arrest_time_s);
+    jo_num(json, "wl_front_end_time_s", in->t_front_end);
+    jo_num(json, "wl_front_max_m", in->front_x);
+    jo_num(json, "wl_front_stop_time_s", in->t_front_stop);
+    jo_num(json, "slab_fracture_x_m", r->l_star);
+    jo_num(json, "slab_fracture_time_s", r->t_fracture);
     /* where the front was when the slab broke: in a column shorter than that
      * the crack would have reached the end first (pst advise --column-length) */
-    jo_num(json, "wl_front_at_slab_fracture_m", isfinite(r.t_fracture) ? series_front_at(&a->ser, r.t_fracture) : NAN);
-    jo_bool(json, "slab_fracture_after_collapse", o.slab_after_end);
-    jo_bool(json, "slab_fracture_after_arrest", o.slab_after_arrest);
-    jo_bool(json, "slab_fracture_before_onset", r.outcome == ARREST_SF && a->onset_found && r.t_fracture < a->t_onset);
-    jo_bool(json, "slab_broke_in_settling", r.outcome == ARREST_SF && r.t_fracture < 0.0);
-    jo_int(json, "slab_cracks", r.n_cracks);
+    jo_num(json, "wl_front_at_slab_fracture_m", isfinite(r->t_fracture) ? series_front_at(&a->ser, r->t_fracture) : NAN);
+    jo_bool(json, "slab_fracture_after_collapse", o->slab_after_end);
+    jo_bool(json, "slab_fracture_after_arrest", o->slab_after_arrest);
+    jo_bool(json, "slab_fracture_before_onset", r->outcome == ARREST_SF && a->onset_found && r->t_fracture < a->t_onset);
+    jo_bool(json, "slab_broke_in_settling", r->outcome == ARREST_SF && r->t_fracture < 0.0);
+    jo_int(json, "slab_cracks", r->n_cracks);
 }
 
 /* In an SF run the slab crack splits the slab in two beams, and the front's
  * speed is fitted under one of them: the stretch with more of the front's
  * advances.  Across the crack the front passes from one beam to the other, or
  * waits at the crack while the block beyond falls, a wait that jumps by tens
- * of ms under micrometre shifts of the saw (docs/ACCURACY.md, stiff scene). */
-static double front_fit_split(const Insitu *a, const Sim *s)
+ * of ms under micrometre shifts of the saw (docs/ACCURACY.md, stiff scene).
+ * d: NULL without the arrest analysis. */
+static double front_fit_split(const Decision *d)
 {
-    if (!a->arrest) return INFINITY;
-    const Arrest r = finish_arrest(s);
-    const OutcomeInput in = outcome_input(a, s, &r);
-    const Outcome o = outcome_decide(&in);
-    return o.outcome == OUTCOME_SF ? o.l_star_m : INFINITY;
+    return d && d->o.outcome == OUTCOME_SF ? d->o.l_star_m : INFINITY;
 }
 
 static void finish_stress(const Insitu *a, json_t *json)
@@ -349,8 +360,11 @@ void insitu_finish(Insitu *a, const Sim *s, const char *dir, json_t *json)
     MarkerRows *m = rows_from_csv(path, err, sizeof err); /* streamed: the run's memory stays flat */
     if (!m) dem_fatal("in-situ analysis: %s", err);
     const double hc = rows_collapse_height(m);
-    if (a->crack) finish_crack(a, s, m, front_fit_split(a, s), dir, json);
-    if (a->arrest) finish_outcome(a, s, json);
+    Decision d;
+    const Decision *dp = NULL; /* decided once: the outcome and the front-speed fit use it */
+    if (a->arrest) d = decide_outcome(a, s), dp = &d;
+    if (a->crack) finish_crack(a, s, m, front_fit_split(dp), dir, json);
+    if (dp) finish_outcome(a, dp, json);
     if (a->stress) finish_stress(a, json);
     if (a->beam) finish_beam(s, hc, json);
     if (a->crack) {

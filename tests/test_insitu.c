@@ -43,6 +43,7 @@
  */
 #include "testutil.h"
 
+#include "crack_speed.h"
 #include "jsontest.h"
 
 #include <dirent.h>
@@ -429,19 +430,19 @@ static void test_collapse_in_settling(void **state)
     (void)state;
     char *json = run_summary("collapse", ARGS(SHORT_SETS, "--set", "weak_layer.compressive_strength=50", "--set",
                                               "run.t_end=0.05"));
-    const double ac = need_number(need_member(json, "analysis"), "critical_length_m");
-    print_message("collapse in settling: a_c = %g m\n", ac);
+    const char *a = need_member(json, "analysis");
+    const double ac = need_number(a, "critical_length_m"), hc = need_number(a, "collapse_height_m");
+    print_message("collapse in settling: a_c = %g m, h_c = %g m\n", ac, hc);
     assert_true(ac == 0.0);
-    free(json);
-    char path[2 * PATH_LEN];
+    /* the markers the summary's h_c came from, read back with the analysis's own reader */
+    char path[2 * PATH_LEN], err[512];
     snprintf(path, sizeof path, "%s/collapse/markers.csv", g_dir);
-    char *csv = slurp_file(path);
-    assert_non_null(csv);
-    int rows = 0;
-    for (const char *c = csv; *c; c++) rows += *c == '\n';
-    print_message("markers.csv: %d lines\n", rows);
-    assert_true(rows > 1);
-    free(csv);
+    MarkerRows *m = rows_from_csv(path, err, sizeof err);
+    if (!m) print_error("%s\n", err);
+    assert_non_null(m);
+    tu_assert_close(rows_collapse_height(m), hc, 1e-7, 0.0);
+    rows_free(m);
+    free(json);
 }
 
 static void test_no_propagation(void **state)
