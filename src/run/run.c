@@ -106,54 +106,6 @@ void run_settle(Sim *s)
     energy_begin(s);
 }
 
-static void timeseries_header(FILE *f)
-{
-    fprintf(f, "t_s,saw_x_m,kinetic_j,bond_elastic_j,contact_elastic_j,gravity_potential_j,"
-               "broken_slab,broken_wl,contacts,saw_force_n,work_gravity_j,work_saw_j,dissipated_j,energy_balance_error\n");
-}
-
-static void timeseries_row(const Sim *s, FILE *f)
-{
-    fprintf(f, "%.6f,%.6f,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%.9g", s->t, s->saw.x_tip, kinetic_energy(s),
-            bond_elastic_energy(s), s->p.effects_contacts ? contact_elastic_energy(s) : 0.0, gravity_potential(s),
-            s->b.n_broken[BOND_SLAB], bonds_broken_weak_layer(&s->b), s->c.n, s->saw.fx_total);
-    if (s->energy.on) {
-        const EnergyReport e = energy_report(s);
-        fprintf(f, ",%.9g,%.9g,%.9g,%.6e\n", e.work_gravity, e.work_saw, e.dissipated, e.balance_error);
-    } else {
-        fprintf(f, ",nan,nan,nan,nan\n");
-    }
-}
-
-static void write_outputs_due(Sim *s, RunStreams *st, const char *dir)
-{
-    const double eps = 0.5 * s->dt;
-    char name[64];
-    if (s->t + eps >= st->next_out) {
-        timeseries_row(s, st->ts.f);
-        markers_write(&st->markers, s, st->mk.f, NULL); /* streamed: the analysis reads the file back */
-        st->next_out += s->p.output_interval;
-    }
-    const TimeList *sn = &s->p.output_snapshot_times;
-    for (double tv; s->t + eps >= (tv = vtk_schedule_next(&st->vtk, &s->p, eps, 0));) {
-        vtk_write_dump(s, dir, tv);
-        vtk_schedule_next(&st->vtk, &s->p, eps, 1);
-    }
-    while (st->next_snap < sn->n && s->t + eps >= sn->t[st->next_snap]) {
-        snprintf(name, sizeof name, "snap_%.3f.csv", sn->t[st->next_snap]);
-        snapshot_write(s, dir, name);
-        insitu_stress_map(&st->ana, s, dir, sn->t[st->next_snap]);
-        st->next_snap++;
-    }
-}
-
-/* A snapshot falls on the step that ends at t. */
-static int snapshot_due(const Sim *s, const RunStreams *st, double t)
-{
-    const TimeList *sn = &s->p.output_snapshot_times;
-    return st->next_snap < sn->n && t + 0.5 * s->dt >= sn->t[st->next_snap];
-}
-
 /* The analyses' results: summary.json's "analysis" object. */
 static json_t *analysis_results(RunStreams *st, const Sim *s, const char *dir)
 {
@@ -253,7 +205,7 @@ typedef struct {
     int checkpoint_failed;
 } PstHook;
 
-static int pst_sample_now(const Sim *s, void *ctx) { return snapshot_due(s, ((PstHook *)ctx)->st, s->t + s->dt); }
+static int pst_sample_now(const Sim *s, void *ctx) { return run_streams_snapshot_due(((PstHook *)ctx)->st, s, s->t + s->dt); }
 
 /* Whether pst_after_step writes anything after the step that ends at
  * s->t + s->dt (the conditions of write_outputs_due and of the checkpoint).
@@ -262,7 +214,7 @@ static int pst_due(const Sim *s, void *ctx)
 {
     RunStreams *st = ((PstHook *)ctx)->st;
     const double t = s->t + s->dt, eps = 0.5 * s->dt;
-    return t + eps >= st->next_out || t + eps >= vtk_schedule_next(&st->vtk, &s->p, eps, 0) || snapshot_due(s, st, t)
+    return t + eps >= st->next_out || t + eps >= vtk_schedule_next(&st->vtk, &s->p, eps, 0) || run_streams_snapshot_due(st, s, t)
            || (st->checkpoint_every > 0.0 && t + eps >= st->next_checkpoint);
 }
 
@@ -273,7 +225,7 @@ static int pst_after_step(Sim *s, void *ctx)
     double t0 = wall_clock();
     /* the crack runs on its own: the observer stops sawing and pulls the saw out */
     if (s->p.saw_stop_at_onset && st->ana.onset_found && !s->saw.withdrawn) saw_withdraw(s);
-    write_outputs_due(s, st, h->dir);
+    run_streams_write_due(st, s, h->dir);
     /* a map of many runs needs the outcome, not the time after it */
     const int settled = s->p.run_stop_at_outcome && s->step % st->ana.interval == 0 && insitu_settled(&st->ana, s);
     if (st->checkpoint_every > 0.0 && s->t + 0.5 * s->dt >= st->next_checkpoint) {
@@ -289,18 +241,6 @@ static int pst_after_step(Sim *s, void *ctx)
         h->last_bar = wall_clock();
     }
     return settled;
-}
-
-void run_streams_init(Sim *s, RunStreams *st)
-{
-    markers_init(&st->markers, s);
-    insitu_init(&st->ana, s);
-}
-
-void run_streams_free(RunStreams *st)
-{
-    markers_free(&st->markers);
-    insitu_free(&st->ana);
 }
 
 /* From the current state to t_end, then every output committed; the exit status. */
@@ -322,8 +262,7 @@ static int run_to_end(Sim *s, const TimestepReport *tr, const RunOptions *opt, R
         st->wall_before = wall;
         hk.checkpoint_failed |= checkpoint_write(dir, s, st) != 0;
     }
-    int ok = atomic_commit(&st->ts) == 0;
-    ok &= atomic_commit(&st->mk) == 0;
+    int ok = run_streams_commit(st) == 0;
     json_t *analysis = analysis_results(st, s, dir);
     RunRecord rec = {st->scene, wall, st->settle_wall, s->step - st->step0, run_interrupted, analysis};
     ok &= record_write_breaks(s, dir) == 0;
@@ -362,10 +301,8 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
     st.next_checkpoint = opt->checkpoint_every;
     snprintf(st.scene, sizeof st.scene, "%s", opt->scene_path ? opt->scene_path : "");
     run_streams_init(s, &st);
-    insitu_open(&st.ana, dir);
-    timeseries_header(atomic_open(&st.ts, dir, "timeseries.csv"));
-    markers_write_header(atomic_open(&st.mk, dir, "markers.csv"));
-    write_outputs_due(s, &st, dir);
+    run_streams_open(&st, dir);
+    run_streams_write_due(&st, s, dir);
     st.wall_before = wall_clock() - wall0;
     return run_to_end(s, tr, opt, &st);
 }

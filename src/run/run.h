@@ -9,12 +9,10 @@
 #ifndef SNOWDEM_RUN_H
 #define SNOWDEM_RUN_H
 
-#include "atomic.h"
 #include "insitu.h"
-#include "markers.h"
 #include "sim.h"
+#include "streams.h"
 #include "timestep.h"
-#include "vtk.h"
 
 typedef struct {
     const char *scene_path;
@@ -22,28 +20,6 @@ typedef struct {
     int progress;           /* 1: progress bar on stderr */
     double checkpoint_every; /* s of simulated time between checkpoints (checkpoint.h); 0: none */
 } RunOptions;
-
-/* A run's output state: the files streamed during the run (committed
- * together at the end), what is due next, and the run's bookkeeping; all of
- * it goes into a checkpoint (checkpoint.h). */
-typedef struct {
-    AtomicFile ts, mk;      /* timeseries.csv, markers.csv */
-    Markers markers;
-    Insitu ana;
-    VtkSchedule vtk;
-    int next_snap;          /* index of the next output.snapshot_times entry */
-    double next_out;        /* time of the next timeseries/markers row (s) */
-    long step0;             /* step at t = 0, the end of the settling */
-    double settle_wall;     /* wall time of the settling (s) */
-    double wall_before;     /* wall time of the run before its last resume (s) */
-    double checkpoint_every; /* s; 0: no checkpoints */
-    double next_checkpoint; /* simulated time of the next checkpoint (s) */
-    char scene[1024];       /* the scene's path, for the record */
-} RunStreams;
-
-/* Markers and analyses of a settled scene (no files opened). */
-void run_streams_init(Sim *s, RunStreams *st);
-void run_streams_free(RunStreams *st);
 
 /* Build the scene and compute the time step; returns 0 or writes a message
  * to err and returns nonzero (bad input: nothing is written). */
