@@ -11,6 +11,8 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
+#include <sys/time.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -44,6 +46,8 @@ typedef struct {
     int status; /* exit status; 128 + signal if killed; -1 if not run */
     char *out, *err;
     double wall_s;
+    double cpu_s;   /* user + system time of the child (and what it waited for) */
+    long maxrss_kb; /* its peak resident memory */
 } Result;
 
 static inline void result_free(Result *r)
@@ -84,14 +88,20 @@ static inline pid_t spawn_child(const char *prog, const char *const *args, const
     return pid;
 }
 
+/* glibc's wait4 (BSD), hidden by _POSIX_C_SOURCE: the one wait that returns
+ * the resource use of one child. */
+extern pid_t wait4(pid_t pid, int *wstatus, int options, struct rusage *rusage);
+
 /* Waits at most timeout_s for pid, then kills it and fails the test with
- * "WHAT did not finish within ... s". */
-static inline int wait_child(pid_t pid, double timeout_s, const char *what)
+ * "WHAT did not finish within ... s"; the child's resource use into *ru
+ * (may be NULL). */
+static inline int wait_child_usage(pid_t pid, double timeout_s, const char *what, struct rusage *ru)
 {
     double t0 = now_s();
     int wstatus;
+    struct rusage own;
     for (;;) {
-        pid_t got = waitpid(pid, &wstatus, WNOHANG);
+        pid_t got = wait4(pid, &wstatus, WNOHANG, ru ? ru : &own);
         if (got == pid) return decode_status(wstatus);
         assert_true(got == 0);
         if (now_s() - t0 > timeout_s) {
@@ -102,6 +112,11 @@ static inline int wait_child(pid_t pid, double timeout_s, const char *what)
         }
         sleep_ms(10);
     }
+}
+
+static inline int wait_child(pid_t pid, double timeout_s, const char *what)
+{
+    return wait_child_usage(pid, timeout_s, what, NULL);
 }
 
 /* prog args... with stdout and stderr captured through dir/stdout.txt and
@@ -115,8 +130,12 @@ static inline Result run_child(const char *prog, const char *const *args, const 
     snprintf(err_path, sizeof err_path, "%s/stderr.txt", dir);
     const double t0 = now_s();
     pid_t pid = spawn_child(prog, args, out_path, err_path);
-    const int status = wait_child(pid, timeout_s, what);
-    Result r = { status, slurp_file(out_path), slurp_file(err_path), now_s() - t0 };
+    struct rusage ru;
+    memset(&ru, 0, sizeof ru);
+    const int status = wait_child_usage(pid, timeout_s, what, &ru);
+    const double cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec + (double)ru.ru_stime.tv_sec +
+                       1e-6 * (double)ru.ru_stime.tv_usec;
+    Result r = { status, slurp_file(out_path), slurp_file(err_path), now_s() - t0, cpu, ru.ru_maxrss };
     assert_non_null(r.out);
     assert_non_null(r.err);
     unlink(out_path);

@@ -354,15 +354,11 @@ unsigned char *checkpoint_payload(const Sim *s, RunStreams *st, size_t *len)
     return b.d;
 }
 
+static int next_any(Checkpoint *ck, char *name, size_t n, const unsigned char **p, uint64_t *size);
+
 /* ---- the file --------------------------------------------------------------------------- */
 
-typedef struct {
-    char magic[16];
-    uint32_t version, pad;
-    uint64_t binary;        /* FNV-1a 64 of /proc/self/exe */
-    uint64_t params_len, payload_len;
-    uint64_t checksum;      /* FNV-1a 64 of the parameters and the payload */
-} Header;
+typedef CheckpointHeader Header;
 
 /* FNV-1a 64 of the running program's file (cached): another build, another hash. */
 static uint64_t binary_hash(void)
@@ -378,6 +374,29 @@ static uint64_t binary_hash(void)
     if (f) fclose(f);
     done = 1;
     return h;
+}
+
+/* ---- images in memory (tests, the fuzz harness) ------------------------------------------ */
+
+long checkpoint_image_field(const unsigned char *img, size_t len, const char *name, uint64_t *size)
+{
+    Checkpoint ck = { (unsigned char *)img, len, sizeof(Header) + sizeof(Params) };
+    char got[256];
+    const unsigned char *p;
+    while (ck.pos <= len && next_any(&ck, got, sizeof got, &p, size))
+        if (!strcmp(got, name)) return (long)(p - img);
+    return -1;
+}
+
+void checkpoint_image_seal(unsigned char *img, size_t len, int what)
+{
+    Header h;
+    if (len < sizeof h) return;
+    memcpy(&h, img, sizeof h);
+    if (what & CK_SEAL_LENGTH) h.payload_len = len - sizeof h - h.params_len;
+    if (what & CK_SEAL_BINARY) h.binary = binary_hash();
+    if (what & CK_SEAL_CHECKSUM) h.checksum = fnv(FNV_OFFSET, img + sizeof h, len - sizeof h);
+    memcpy(img, &h, sizeof h);
 }
 
 int checkpoint_write(const char *dir, const Sim *s, RunStreams *st)

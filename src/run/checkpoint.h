@@ -33,6 +33,7 @@
 #define SNOWDEM_CHECKPOINT_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "streams.h"
 
@@ -67,6 +68,27 @@ unsigned char *checkpoint_payload(const Sim *s, RunStreams *st, size_t *len);
  * With SNOWDEM_KEEP_FINAL_CHECKPOINT=1 in its environment a finished run
  * writes (and keeps) a checkpoint of its final state, for this comparison. */
 int checkpoint_compare(const char *dir_a, const char *dir_b, const char *const *skip, char *diff, size_t len);
+
+/* The file: this header, then the parameters (params_len bytes), then the
+ * payload (payload_len bytes of records: uint32 name length, the name,
+ * uint64 size, the bytes). */
+typedef struct {
+    char magic[16];
+    uint32_t version, pad;
+    uint64_t binary;        /* FNV-1a 64 of /proc/self/exe */
+    uint64_t params_len, payload_len;
+    uint64_t checksum;      /* FNV-1a 64 of the parameters and the payload */
+} CheckpointHeader;
+
+/* For tests and the fuzz harness, which edit checkpoint images (a file's
+ * bytes, in memory): the offset in img of record NAME's bytes (e.g.
+ * "sim.b.i") and their size, or -1; and the header made to match the image
+ * (a checksum is not validation: the reader must refuse an edited image that
+ * has a right checksum): the checksum, the binary's hash (this program's),
+ * the payload length (from the image's length). */
+long checkpoint_image_field(const unsigned char *img, size_t len, const char *name, uint64_t *size);
+enum { CK_SEAL_CHECKSUM = 1, CK_SEAL_BINARY = 2, CK_SEAL_LENGTH = 4 };
+void checkpoint_image_seal(unsigned char *img, size_t len, int what);
 
 /* The tables, for the test that every member of every struct is listed. */
 typedef struct {

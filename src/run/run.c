@@ -203,6 +203,7 @@ typedef struct {
     double wall0, last_bar, t_end;
     double seg0;            /* wall clock since which st->wall_before does not count */
     int checkpoint_failed;
+    int stopped;            /* stop_for_test has stopped the process */
 } PstHook;
 
 static int pst_sample_now(const Sim *s, void *ctx) { return run_streams_snapshot_due(((PstHook *)ctx)->st, s, s->t + s->dt); }
@@ -216,6 +217,17 @@ static int pst_due(const Sim *s, void *ctx)
     const double t = s->t + s->dt, eps = 0.5 * s->dt;
     return t + eps >= st->next_out || t + eps >= vtk_schedule_next(&st->vtk, &s->p, eps, 0) || run_streams_snapshot_due(st, s, t)
            || (st->checkpoint_every > 0.0 && t + eps >= st->next_checkpoint);
+}
+
+/* SNOWDEM_STOP_AT_CHECKPOINT=1 (tests): the process stops itself (SIGSTOP)
+ * once its first periodic checkpoint is on disk, so that a test can signal a
+ * run at a known point whatever the machine's speed, then continue it. */
+static void stop_for_test(PstHook *h)
+{
+    const char *e = getenv("SNOWDEM_STOP_AT_CHECKPOINT");
+    if (h->stopped || !e || strcmp(e, "1")) return;
+    h->stopped = 1;
+    raise(SIGSTOP);
 }
 
 static int pst_after_step(Sim *s, void *ctx)
@@ -234,6 +246,7 @@ static int pst_after_step(Sim *s, void *ctx)
         st->wall_before += wall_clock() - h->seg0;
         h->seg0 = wall_clock();
         h->checkpoint_failed |= checkpoint_write(h->dir, s, st) != 0;
+        stop_for_test(h);
     }
     s->timer[T_OUTPUT] += wall_clock() - t0;
     if (h->opt->progress && wall_clock() - h->last_bar > 0.25) {
@@ -250,7 +263,7 @@ static int run_to_end(Sim *s, const TimestepReport *tr, const RunOptions *opt, R
     const double t_end = s->p.run_t_end;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
-    PstHook hk = {st, dir, opt, wall_clock(), 0.0, t_end, wall_clock(), 0};
+    PstHook hk = {st, dir, opt, wall_clock(), 0.0, t_end, wall_clock(), 0, 0};
     RunHooks hooks = {pst_sample_now, pst_after_step, &hk, pst_due};
     run_until(s, t_end, &st->ana, &hooks);
     if (opt->progress) progress_bar(s, t_end, hk.wall0, 1);
