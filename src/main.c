@@ -402,8 +402,13 @@ static int cmd_resume(int argc, char **argv)
     if (threads > 0) omp_set_num_threads(threads);
 #endif
     TimestepReport tr;
-    const int bad = run_prepare(&sim, &tr, err, sizeof err) || checkpoint_restore(&ck, &sim, &st, dir, err, sizeof err);
+    int bad = run_prepare(&sim, &tr, err, sizeof err);
+    if (!bad) bad = checkpoint_restore(&ck, &sim, &st, dir, err, sizeof err);
     checkpoint_free(&ck);
+    if (bad < 0) {
+        fprintf(stderr, "pst: error: %s\n", err);
+        return DEM_EXIT_RUNTIME;
+    }
     if (bad) return bad_input(err);
     fprintf(stderr, "pst: resuming %s at t = %.6f s (step %ld)\n", dir, sim.t, sim.step);
     RunOptions opt = {st.scene, dir, !cli.quiet && isatty(2), cli.checkpoint_every};

@@ -591,6 +591,82 @@ int params_set(Params *p, const char *assignment, char *err, size_t errlen)
     return status;
 }
 
+/* ---- a Params struct from elsewhere (a checkpoint) ------------------------ */
+
+/* One word-valued field holds one of its words' values. */
+static int word_value_ok(const Word *words, size_t n, int v)
+{
+    for (size_t k = 0; k < n; k++)
+        if (words[k].value == v) return 1;
+    return 0;
+}
+
+/* Field pi of p holds a value its key could have been given; 0 if so, else
+ * the reason appended to why. */
+static int field_invalid(const Params *p, const ParamInfo *pi, Msg *why)
+{
+    const void *f = field_of_const(p, pi);
+    double d;
+    int i;
+    switch (pi->type) {
+    case T_DBL:
+    case T_DBLINF:
+        memcpy(&d, f, sizeof d);
+        if (pi->type == T_DBLINF && d == INFINITY) return 0;
+        if (isfinite(d) && in_range(pi, d)) return 0;
+        msg_add(why, " = %g", d);
+        msg_not(why, pi, "a value in range");
+        return 1;
+    case T_INT:
+        memcpy(&i, f, sizeof i);
+        if (in_range(pi, (double)i)) return 0;
+        msg_add(why, " = %d", i);
+        msg_out_of_range(why, pi);
+        return 1;
+    case T_BOOL:
+    case T_SAWMODE:
+    case T_WLFORM: {
+        memcpy(&i, f, sizeof i);
+        const Word *w = pi->type == T_BOOL ? BOOL_WORDS : pi->type == T_SAWMODE ? SAWMODE_WORDS : WLFORM_WORDS;
+        const size_t n = pi->type == T_BOOL ? sizeof BOOL_WORDS / sizeof BOOL_WORDS[0]
+                         : pi->type == T_SAWMODE ? sizeof SAWMODE_WORDS / sizeof SAWMODE_WORDS[0]
+                                                 : sizeof WLFORM_WORDS / sizeof WLFORM_WORDS[0];
+        if (word_value_ok(w, n, i)) return 0;
+        msg_add(why, " = %d is none of its words' values", i);
+        return 1;
+    }
+    case T_TIMES: {
+        TimeList tl;
+        memcpy(&tl, f, sizeof tl);
+        if (tl.n < 0 || tl.n > PARAM_MAX_TIMES) {
+            msg_add(why, " has %d entries (allowed 0 .. %d)", tl.n, PARAM_MAX_TIMES);
+            return 1;
+        }
+        for (int k = 0; k < tl.n; k++)
+            if (!(isfinite(tl.t[k]) && in_range(pi, tl.t[k]) && (k == 0 || tl.t[k] > tl.t[k - 1]))) {
+                msg_add(why, ": entry %d = %g is not an ascending time in ", k + 1, tl.t[k]);
+                msg_range(why, pi, 1);
+                return 1;
+            }
+        return 0;
+    }
+    }
+    return 1;
+}
+
+int params_validate(const Params *p, char *err, size_t errlen)
+{
+    Msg m = msg_begin(err, errlen);
+    for (size_t k = 0; k < N_PARAMS; k++) {
+        char why_buf[512];
+        Msg why = msg_begin(why_buf, sizeof why_buf);
+        if (!field_invalid(p, &TABLE[k], &why)) continue;
+        msg_add(&m, "%s.%s%s", TABLE[k].section, TABLE[k].key, why_buf);
+        return 1;
+    }
+    return params_check(p, err, errlen);
+}
+
 /* ---- cross-key checks ----------------------------------------------------- */
 
 __attribute__((format(printf, 2, 3)))

@@ -47,6 +47,11 @@ int params_set(Params *p, const char *assignment, char *err, size_t errlen);
 /* Whether "section.key" names a scene key of the table. */
 int params_has_key(const char *name);
 
+/* A Params struct read raw (a checkpoint): every field a value its key
+ * allows (range, finite, word, ascending times), then params_check; nonzero
+ * with "section.key = value is not ..." in err. */
+int params_validate(const Params *p, char *err, size_t errlen);
+
 /* Cross-key consistency checks that need no scene (e.g. D_wl >= 2 r). */
 int params_check(const Params *p, char *err, size_t errlen);
 

@@ -42,19 +42,38 @@
 /* DIR/checkpoint.bin of the current state; 0 on success (else a message on stderr). */
 int checkpoint_write(const char *dir, const Sim *s, RunStreams *st);
 
-/* A checkpoint read and verified (header, binary, checksum), in memory. */
+/* Where a streamed file stood at the checkpoint (its record in the file). */
+typedef struct {
+    int64_t offset;         /* bytes written; -1: not open */
+    uint64_t hash;          /* FNV-1a 64 of those bytes */
+    char name[256];         /* the file's name in the run directory */
+} CheckpointStream;
+
+#define CK_MAX_STREAMS 8
+
+/* A checkpoint read and verified (header, binary, checksum), in memory, and
+ * while it is restored the streams to reopen once every field is checked. */
 typedef struct {
     unsigned char *data;
     size_t len, pos;
+    char path[4200];        /* DIR/checkpoint.bin, for messages */
+    CheckpointStream stream[CK_MAX_STREAMS];
+    AtomicFile *stream_file[CK_MAX_STREAMS];
+    int n_stream;
 } Checkpoint;
 
-/* DIR/checkpoint.bin into ck; nonzero with a message in err (refused). */
+/* DIR/checkpoint.bin into ck: its header's lengths against the file's size
+ * (before anything is allocated), magic, version, binary, checksum; nonzero
+ * with a message in err (refused). */
 int checkpoint_load(const char *dir, Checkpoint *ck, char *err, size_t errlen);
-/* Its parameters (the run's own, --set included). */
+/* Its parameters (the run's own, --set included), validated as a scene's
+ * (params_validate); nonzero with the message. */
 int checkpoint_params(Checkpoint *ck, Params *p, char *err, size_t errlen);
-/* After run_prepare on those parameters: every saved member into s and st,
- * the rebuilt ones rebuilt, the streamed files reopened in DIR after their
- * saved prefix.  Nonzero with a message in err. */
+/* After run_prepare on those parameters: every saved member checked
+ * (checkpoint_checks.h) and restored into s and st, the rebuilt ones
+ * rebuilt, then the streamed files verified and reopened in DIR after their
+ * saved prefix.  1 with a message in err when the checkpoint is refused
+ * (nothing in DIR changed), -1 when the disk fails. */
 int checkpoint_restore(Checkpoint *ck, Sim *s, RunStreams *st, const char *dir, char *err, size_t errlen);
 void checkpoint_free(Checkpoint *ck);
 

@@ -1,0 +1,407 @@
+/* checkpoint_checks.c -- see checkpoint_checks.h. */
+#include "checkpoint_checks.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+
+__attribute__((format(printf, 2, 3))) static int refuse(const CkCtx *c, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(c->why, c->len, fmt, ap);
+    va_end(ap);
+    return 1;
+}
+
+static double dbl_at(const void *data, long k) { return ((const double *)data)[k]; }
+static int int_at(const void *data, long k) { return ((const int *)data)[k]; }
+static long long_at(const void *data) { return *(const long *)data; }
+
+/* Element index in a message: "[k]" for arrays, nothing for one value. */
+static const char *at(long n, long k, char *buf, size_t len)
+{
+    if (n == 1) buf[0] = '\0';
+    else snprintf(buf, len, "[%ld]", k);
+    return buf;
+}
+
+/* A count v of elements of elem bytes each: in [0, hi], and no more than the
+ * bytes left in the file could hold (checked before anything is allocated). */
+static int count_ok(const CkCtx *c, long v, long hi, size_t elem, const char *what)
+{
+    if (v < 0) return refuse(c, " = %ld: a negative count of %s", v, what);
+    if (v > hi) return refuse(c, " = %ld %s: more than this scene can have (%ld)", v, what, hi);
+    if ((unsigned long)v > c->left / elem)
+        return refuse(c, " = %ld %s: more than the %zu bytes left in the file hold", v, what, c->left);
+    return 0;
+}
+
+/* ---- values ---------------------------------------------------------------------- */
+
+int ck_finite(const CkCtx *c, const void *data, long n)
+{
+    char b[32];
+    for (long k = 0; k < n; k++)
+        if (!isfinite(dbl_at(data, k))) return refuse(c, "%s = %g is not finite", at(n, k, b, sizeof b), dbl_at(data, k));
+    return 0;
+}
+
+int ck_measure(const CkCtx *c, const void *data, long n)
+{
+    char b[32];
+    for (long k = 0; k < n; k++)
+        if (isinf(dbl_at(data, k))) return refuse(c, "%s = %g is neither a number nor NaN (not measured)", at(n, k, b, sizeof b), dbl_at(data, k));
+    return 0;
+}
+
+int ck_nonneg(const CkCtx *c, const void *data, long n)
+{
+    char b[32];
+    for (long k = 0; k < n; k++)
+        if (!(isfinite(dbl_at(data, k)) && dbl_at(data, k) >= 0.0))
+            return refuse(c, "%s = %g is not a finite number >= 0", at(n, k, b, sizeof b), dbl_at(data, k));
+    return 0;
+}
+
+int ck_flag(const CkCtx *c, const void *data, long n)
+{
+    char b[32];
+    for (long k = 0; k < n; k++)
+        if (int_at(data, k) != 0 && int_at(data, k) != 1) return refuse(c, "%s = %d is not 0 or 1", at(n, k, b, sizeof b), int_at(data, k));
+    return 0;
+}
+
+int ck_time(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const Sim *s = c->s;
+    const double t = dbl_at(data, 0);
+    if (!(isfinite(t) && t >= 0.0)) return refuse(c, " = %g is not a time of the run (finite, >= 0 s after the settling)", t);
+    if (!(t + 0.5 * s->dt < s->p.run_t_end))
+        return refuse(c, " = %g s: the run had finished (run.t_end = %g s): nothing to resume", t, s->p.run_t_end);
+    return 0;
+}
+
+int ck_step(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const long step = long_at(data);
+    if (step < 0) return refuse(c, " = %ld is not a step count (>= 0)", step);
+    return 0;
+}
+
+static int gravity_is(const CkCtx *c, double g, double full)
+{
+    if (g != full) return refuse(c, " = %g is not the scene's gravity after settling (%g m/s^2)", g, full);
+    return 0;
+}
+
+int ck_gravity_x(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    return gravity_is(c, dbl_at(data, 0), c->s->gx_full);
+}
+
+int ck_gravity_y(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    return gravity_is(c, dbl_at(data, 0), c->s->gy_full);
+}
+
+int ck_damping(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    if (dbl_at(data, 0) != c->s->p.run_damping)
+        return refuse(c, " = %g is not the run's damping (run.damping = %g)", dbl_at(data, 0), c->s->p.run_damping);
+    return 0;
+}
+
+int ck_rebuilds(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const long v = long_at(data);
+    if (v < 0 || v > c->s->step + 1) return refuse(c, " = %ld is not a count of rebuilds in %ld steps", v, c->s->step);
+    return 0;
+}
+
+int ck_energy(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const Energy *e = data;
+    if (e->on != c->s->p.analysis_energy)
+        return refuse(c, ".on = %d, but analysis.energy = %d", e->on, c->s->p.analysis_energy);
+    if (!(isfinite(e->contacts_folded) && isfinite(e->broken) && isfinite(e->e0)))
+        return refuse(c, ": an energy sum is not finite (%g, %g, %g)", e->contacts_folded, e->broken, e->e0);
+    return 0;
+}
+
+int ck_saw_tip(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const double x = dbl_at(data, 0);
+    if (!(isfinite(x) && fabs(x) <= CK_MAX_COORD_M)) return refuse(c, " = %g is not a position near the column", x);
+    return 0;
+}
+
+int ck_saw_stop(const CkCtx *c, const void *data, long n)
+{
+    return dbl_at(data, 0) == INFINITY ? 0 : ck_saw_tip(c, data, n);
+}
+
+int ck_next_cut(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const int v = int_at(data, 0), n_cut = ((const Saw *)c->owner)->n_cut;
+    if (v < 0 || v > n_cut) return refuse(c, " = %d is not an index of the cut's %d bonds (0 .. %d)", v, n_cut, n_cut);
+    return 0;
+}
+
+/* Bonds of kind k (all kinds: k < 0) that are broken. */
+static long broken_bonds(const Bonds *b, int kind)
+{
+    long n = 0;
+    for (int q = 0; q < b->n; q++) n += !b->intact[q] && (kind < 0 || b->kind[q] == kind);
+    return n;
+}
+
+int ck_n_broken(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const Bonds *b = c->owner;
+    for (int k = 0; k < N_BOND_KINDS; k++) {
+        const long want = broken_bonds(b, k);
+        if (int_at(data, k) != want) return refuse(c, "[%d] = %d, but %ld bonds of that kind are broken", k, int_at(data, k), want);
+    }
+    return 0;
+}
+
+int ck_n_log(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const Bonds *b = c->owner;
+    const int v = int_at(data, 0);
+    if (count_ok(c, v, b->n, 3 * sizeof(double), "breaks")) return 1; /* an entry: three doubles and more */
+    const long want = broken_bonds(b, -1);
+    if (v != want) return refuse(c, " = %d breaks logged, but %ld bonds are broken", v, want);
+    return 0;
+}
+
+int ck_n_contacts(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    return count_ok(c, int_at(data, 0), (long)c->s->g.n * CK_MAX_CONTACTS_PER_GRAIN, sizeof(int), "contacts");
+}
+
+int ck_n_contig(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const int v = int_at(data, 0), n_tri = ((const Insitu *)c->owner)->n_tri;
+    if (v < 0 || v > n_tri) return refuse(c, " = %d is not a count of the %d weak-layer forms", v, n_tri);
+    return 0;
+}
+
+int ck_log_seen(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const int v = int_at(data, 0), n_log = c->s->b.n_log;
+    if (v < 0 || v > n_log) return refuse(c, " = %d is not a count of the %d breaks logged", v, n_log);
+    return 0;
+}
+
+int ck_rise_max(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const double v = dbl_at(data, 0);
+    if (!(isfinite(v) || v == -INFINITY)) return refuse(c, " = %g is not a height (or -inf before any)", v);
+    return 0;
+}
+
+int ck_n_samples(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const long v = long_at(data), most = c->s->step + 1;
+    if (v < 0 || v > most) return refuse(c, " = %ld is not a count of samples in %ld steps", v, c->s->step);
+    return 0;
+}
+
+int ck_n_points(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    return count_ok(c, int_at(data, 0), c->st->ana.ser.n, 2 * sizeof(double), "points");
+}
+
+int ck_vtk(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const VtkSchedule *v = data;
+    const Params *p = &c->s->p;
+    const long ticks = p->output_vtk_interval > 0.0 ? (long)(p->run_t_end / p->output_vtk_interval) + 2 : 0;
+    if (v->next_time < 0 || v->next_time > p->output_vtk_times.n)
+        return refuse(c, ".next_time = %d is not an index of output.vtk_times (0 .. %d)", v->next_time, p->output_vtk_times.n);
+    if (v->next_tick < 0 || v->next_tick > ticks)
+        return refuse(c, ".next_tick = %ld is not a dump of output.vtk_interval (0 .. %ld)", v->next_tick, ticks);
+    return 0;
+}
+
+int ck_next_snap(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const int v = int_at(data, 0), most = c->s->p.output_snapshot_times.n;
+    if (v < 0 || v > most) return refuse(c, " = %d is not an index of output.snapshot_times (0 .. %d)", v, most);
+    return 0;
+}
+
+int ck_timers(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    return ck_nonneg(c, data, N_TIMERS);
+}
+
+int ck_next_out(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const double v = dbl_at(data, 0), t = c->s->t, every = c->s->p.output_interval;
+    /* the next row is due at most one interval after t (a row per step at most: it may lag) */
+    if (!(isfinite(v) && v >= 0.0 && v <= t + every + c->s->dt))
+        return refuse(c, " = %g s is not the next output after t = %g s (output.interval %g s)", v, t, every);
+    return 0;
+}
+
+int ck_step0(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const Sim *s = c->s;
+    const long step0 = long_at(data);
+    if (step0 < 0 || step0 > s->step) return refuse(c, " = %ld is not a step before the state's (%ld)", step0, s->step);
+    /* t is the sum of the steps after the settling: rounding of that many sums, no more */
+    const double steps = (double)(s->step - step0), t_steps = steps * s->dt;
+    if (!(fabs(s->t - t_steps) <= 1e-9 * t_steps + 1e-3 * s->dt))
+        return refuse(c, " = %ld: sim.t = %.17g s is not %ld steps of dt = %g s", step0, s->t, s->step - step0, s->dt);
+    return 0;
+}
+
+int ck_every(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const double v = dbl_at(data, 0);
+    if (!(v == 0.0 || (v >= 1e-6 && v <= 1e3))) return refuse(c, " = %g is not 0 or an interval in 1e-6 .. 1000 s", v);
+    return 0;
+}
+
+int ck_scene(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const size_t cap = sizeof c->st->scene;
+    if (!memchr(data, '\0', cap)) return refuse(c, ": the path is not terminated within its %zu bytes", cap);
+    return 0;
+}
+
+/* ---- arrays ---------------------------------------------------------------------- */
+
+int ck_coords(const CkCtx *c, const void *data, long n)
+{
+    for (long k = 0; k < n; k++) {
+        const double x = dbl_at(data, k);
+        if (!(isfinite(x) && fabs(x) <= CK_MAX_COORD_M))
+            return refuse(c, "[%ld] = %g is not a position within %g m of the column", k, x, CK_MAX_COORD_M);
+    }
+    return 0;
+}
+
+int ck_flags8(const CkCtx *c, const void *data, long n)
+{
+    const uint8_t *v = data;
+    for (long k = 0; k < n; k++)
+        if (v[k] > 1) return refuse(c, "[%ld] = %d is not 0 or 1", k, v[k]);
+    return 0;
+}
+
+int ck_bond_modes(const CkCtx *c, const void *data, long n)
+{
+    const uint8_t *mode = data, *intact = ((const Bonds *)c->owner)->intact;
+    for (long k = 0; k < n; k++) {
+        if (intact[k] && mode[k] != BREAK_NONE) return refuse(c, "[%ld] = %d on an intact bond", k, mode[k]);
+        if (!intact[k] && !(mode[k] >= BREAK_TENSION && mode[k] <= BREAK_SAW))
+            return refuse(c, "[%ld] = %d is not a break mode (%d .. %d)", k, mode[k], BREAK_TENSION, BREAK_SAW);
+    }
+    return 0;
+}
+
+int ck_handovers(const CkCtx *c, const void *data, long n)
+{
+    const uint8_t *h = data, *intact = ((const Bonds *)c->owner)->intact;
+    for (long k = 0; k < n; k++)
+        if (h[k] > 1 || (h[k] && intact[k])) return refuse(c, "[%ld] = %d: only a broken bond hands over (0 or 1)", k, h[k]);
+    return 0;
+}
+
+int ck_break_log(const CkCtx *c, const void *data, long n)
+{
+    const BreakEvent *e = data;
+    const Bonds *b = c->owner;
+    for (long k = 0; k < n; k++) {
+        const int q = e[k].bond;
+        if (q < 0 || q >= b->n) return refuse(c, "[%ld].bond = %d is not a bond of the scene (0 .. %d)", k, q, b->n - 1);
+        if (b->intact[q] || e[k].i != b->i[q] || e[k].j != b->j[q] || e[k].kind != b->kind[q] || e[k].mode != b->mode[q])
+            return refuse(c, "[%ld]: bond %d is not broken as the entry says", k, q);
+        if (!(isfinite(e[k].t) && e[k].t == b->t_break[q] && isfinite(e[k].x) && isfinite(e[k].y)))
+            return refuse(c, "[%ld]: bond %d's time or place is not its break's", k, q);
+    }
+    return 0;
+}
+
+static int grain_ok(const CkCtx *c, const char *side, long k, int v)
+{
+    if (v < 0 || v >= c->s->g.n) return refuse(c, "[%ld] = %d is not a grain of the scene (0 .. %d)%s", k, v, c->s->g.n - 1, side);
+    return 0;
+}
+
+int ck_contact_i(const CkCtx *c, const void *data, long n)
+{
+    for (long k = 0; k < n; k++) {
+        if (grain_ok(c, "", k, int_at(data, k))) return 1;
+        if (k > 0 && int_at(data, k) < int_at(data, k - 1)) return refuse(c, "[%ld]: the pairs are not sorted by their first grain", k);
+    }
+    return 0;
+}
+
+int ck_contact_j(const CkCtx *c, const void *data, long n)
+{
+    const int *ci = ((const Contacts *)c->owner)->i;
+    for (long k = 0; k < n; k++) {
+        const int j = int_at(data, k);
+        if (grain_ok(c, "", k, j)) return 1;
+        if (j <= ci[k]) return refuse(c, "[%ld] = %d is not after the pair's first grain %d", k, j, ci[k]);
+        if (k > 0 && ci[k] == ci[k - 1] && j <= int_at(data, k - 1))
+            return refuse(c, "[%ld]: the pairs of grain %d are not sorted by their second grain", k, ci[k]);
+    }
+    return 0;
+}
+
+int ck_contact_first(const CkCtx *c, const void *data, long n)
+{
+    const Contacts *ct = c->owner;
+    /* first[g] = the pairs whose first grain is below g (the pairs are sorted) */
+    long below = 0;
+    for (long g = 0; g < n; g++) {
+        while (below < ct->n && ct->i[below] < g) below++;
+        if (int_at(data, g) != below) return refuse(c, "[%ld] = %d, but %ld pairs come before grain %ld", g, int_at(data, g), below, g);
+    }
+    return 0;
+}
+
+/* ---- streams ------------------------------------------------------------------------ */
+
+int ck_stream_mark(const CkCtx *c, const CheckpointStream *m, const char *name, int required)
+{
+    if (!memchr(m->name, '\0', sizeof m->name)) return refuse(c, ": the stream's name is not terminated within its %zu bytes", sizeof m->name);
+    if (strchr(m->name, '/') || strstr(m->name, ".."))
+        return refuse(c, ": the stream name '%.64s' leaves the run directory", m->name);
+    if (m->offset == -1 && m->name[0] == '\0' && !required) return 0;
+    if (strcmp(m->name, name)) return refuse(c, ": the stream is named '%.64s', not %s", m->name, name);
+    if (m->offset < 0) return refuse(c, ": %s at offset %lld: not a length", name, (long long)m->offset);
+    return 0;
+}
