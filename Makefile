@@ -23,7 +23,7 @@ LIB_OBJ  = $(LIB_SRC:%.c=build/%.o)
 TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=build/tests/%)
 
-.PHONY: all deps run test test-slurm test-asan test-hard bench accuracy reproduce reproduce-quick advise-table clean
+.PHONY: all deps run test test-slurm test-asan test-hard bench accuracy reproduce reproduce-quick advise-table fuzz clean
 all: bin/pst
 
 deps:
@@ -50,6 +50,11 @@ build/tests/%: tests/%.c tests/testutil.h tests/fsutil.h tests/child.h build/lib
 	@mkdir -p build/tests
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< build/libsnowdem.a $(LDLIBS) -lcmocka
 
+# The fuzz harness's reader entry points, with every seed and crash input (fuzz/).
+build/tests/test_fuzz_inputs: tests/test_fuzz_inputs.c fuzz/readers.c fuzz/readers.h tests/testutil.h tests/fsutil.h tests/child.h build/libsnowdem.a
+	@mkdir -p build/tests
+	$(CC) $(CFLAGS) -Itests -Ifuzz $(LDFLAGS) -o $@ $< fuzz/readers.c build/libsnowdem.a $(LDLIBS) -lcmocka
+
 # The default scene, end to end: outputs and pictures in runs/default/.
 run: deps bin/pst
 	bin/pst run params/pst_default.ini --out runs/default
@@ -67,6 +72,12 @@ test-asan:
 	$(MAKE) clean-build-asan
 	$(MAKE) BUILD_ASAN=1 OPT="-O1 -fsanitize=address,undefined -fno-omit-frame-pointer" \
 	        LDFLAGS="-fsanitize=address,undefined -fopenmp" test
+
+# AFL++ campaigns on the file readers, FUZZ_SECONDS each (default 40: the
+# smoke run, about 5 minutes with the build); tools/fuzz.sh, fuzz/README.md.
+fuzz: bin/pst
+	@tools/deps.sh fuzz
+	@tools/fuzz.sh
 
 bench: deps bin/pst
 	@tools/bench.sh

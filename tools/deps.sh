@@ -6,9 +6,11 @@
 #                  libxml2-dev: CAAML snow profiles; parallel: the GNU parallel
 #                  test of emitted sweeps)
 #   deps.sh slurm  those, and slurm-wlm and munge for `make test-slurm`
+#   deps.sh fuzz   those, and afl++ (afl-fuzz, afl-clang-fast) for `make fuzz`
 set -u
 PKGS="build-essential libgsl-dev libinih-dev libcmocka-dev gnuplot-nox libjansson-dev libxml2-dev pkg-config parallel"
 [ "${1:-}" = slurm ] && PKGS="$PKGS slurm-wlm munge"
+[ "${1:-}" = fuzz ] && PKGS="$PKGS afl++"
 missing=""
 for p in $PKGS; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
