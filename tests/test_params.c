@@ -176,7 +176,6 @@ static void test_read_valid_file(void **state)
         "density = 300\n"
         "  thickness = 0.3   ; indented, inline comment\n"
         "tensile_strength = INF\n"
-        "density = 320\n"
         "\n"
         "[saw]\n"
         "mode = cut\n"
@@ -195,7 +194,7 @@ static void test_read_valid_file(void **state)
     int status = read_scene(&p, "valid.ini", scene, err);
     if (status) print_error("%s\n", err);
     assert_int_equal(status, 0);
-    assert_true(p.slab_density == 320); /* the later of two wins */
+    assert_true(p.slab_density == 300); /* a key given twice is refused: test_file_duplicates */
     assert_true(p.slab_thickness == 0.3);
     assert_true(isinf(p.slab_tensile_strength));
     assert_int_equal(p.saw_mode, SAW_CUT);
@@ -292,6 +291,79 @@ static void test_file_long_line(void **state)
     char scene[600];
     snprintf(scene, sizeof scene, "[slab]\ndensity = %0400d\n", 250);
     expect_scene_error("long.ini", scene, 2, "line is longer than", NULL);
+}
+
+static void test_file_duplicates(void **state)
+{
+    (void)state;
+    /* the later value used to win unnoticed */
+    expect_scene_error("dupkey.ini", "[slab]\ndensity = 300\nthickness = 0.3\ndensity = 200\n", 4,
+                       "slab.density is given twice (first at line 2)", NULL);
+    expect_scene_error("dupkey2.ini", "[slab]\ndensity = 300\n  density: 200\n", 3, "slab.density is given twice", NULL);
+    expect_scene_error("dupsec.ini", "[slab]\ndensity = 300\n[saw]\nspeed = 1\n[slab]\nthickness = 0.3\n", 5,
+                       "[slab] is given twice (first at line 1)", "give each section once");
+    /* one key name in two sections is two keys */
+    Params p;
+    char err[ERRLEN] = "";
+    params_defaults(&p);
+    const int st = read_scene(&p, "twosec.ini", "[slab]\nthickness = 0.3\n[weak_layer]\nthickness = 0.05\n", err);
+    if (st) print_error("%s\n", err);
+    assert_int_equal(st, 0);
+    assert_true(p.slab_thickness == 0.3 && p.weak_layer_thickness == 0.05);
+}
+
+/* A NUL byte is reported as such (it used to read as an overlong line). */
+static void test_file_nul_byte(void **state)
+{
+    (void)state;
+    static const char text[] = "[slab]\ndensity = 3\0000\n";
+    char path[512], err[ERRLEN];
+    snprintf(path, sizeof path, "%s/nul.ini", g_dir);
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(text, 1, sizeof text - 1, f), sizeof text - 1);
+    assert_int_equal(fclose(f), 0);
+    Params p;
+    params_defaults(&p);
+    assert_int_not_equal(params_read_file(&p, path, err, sizeof err), 0);
+    tu_assert_contains(err, "nul.ini:2: the line holds a NUL byte");
+    unlink(path);
+}
+
+/* A Params struct from elsewhere (a checkpoint) is checked field by field. */
+static void test_validate_raw(void **state)
+{
+    (void)state;
+    Params p;
+    char err[ERRLEN];
+    params_defaults(&p);
+    assert_int_equal(params_validate(&p, err, sizeof err), 0);
+    p.slab_density = NAN;
+    assert_int_not_equal(params_validate(&p, err, sizeof err), 0);
+    tu_assert_contains(err, "slab.density = nan");
+    params_defaults(&p);
+    p.slab_tensile_strength = INFINITY; /* DBLINF */
+    assert_int_equal(params_validate(&p, err, sizeof err), 0);
+    p.slab_density = INFINITY;
+    assert_int_not_equal(params_validate(&p, err, sizeof err), 0);
+    params_defaults(&p);
+    p.effects_saw = 7;
+    assert_int_not_equal(params_validate(&p, err, sizeof err), 0);
+    tu_assert_contains(err, "effects.saw = 7");
+    params_defaults(&p);
+    p.output_snapshot_times.n = PARAM_MAX_TIMES + 1;
+    assert_int_not_equal(params_validate(&p, err, sizeof err), 0);
+    tu_assert_contains(err, "output.snapshot_times has 33 entries");
+    params_defaults(&p);
+    p.output_snapshot_times.n = 2;
+    p.output_snapshot_times.t[0] = 0.2;
+    p.output_snapshot_times.t[1] = 0.1;
+    assert_int_not_equal(params_validate(&p, err, sizeof err), 0);
+    tu_assert_contains(err, "entry 2 = 0.1 is not an ascending time");
+    params_defaults(&p);
+    p.run_t_end = -1.0;
+    assert_int_not_equal(params_validate(&p, err, sizeof err), 0);
+    tu_assert_contains(err, "run.t_end = -1");
 }
 
 static void test_file_missing(void **state)
@@ -624,6 +696,9 @@ int main(void)
         cmocka_unit_test(test_file_key_outside_section),
         cmocka_unit_test(test_file_syntax_error),
         cmocka_unit_test(test_file_long_line),
+        cmocka_unit_test(test_file_duplicates),
+        cmocka_unit_test(test_file_nul_byte),
+        cmocka_unit_test(test_validate_raw),
         cmocka_unit_test(test_file_missing),
         cmocka_unit_test(test_file_error_keeps_params),
         cmocka_unit_test(test_inf_only_for_dblinf),

@@ -524,6 +524,8 @@ static void test_parse_errors(void **state)
     expect_error("e25.ini", HEAD "[set]\nslab.density = 100\nslab.density = 200\n", 6,
                  "[set] slab.density is given twice (first at line 5)", NULL);
     expect_error("e26.ini", "slab.density = 100\n" HEAD, 1, "key outside any section", NULL);
+    expect_error("e26b.ini", HEAD "[set]\nslab.density = 100\n[vary]\nslab.thickness = 0.2\n[set]\nslab.slope = 3\n", 8,
+                 "section [set] is given twice (first at line 4)", NULL);
     expect_error("e29.ini", HEAD "calibrate_critical_length = 0.15\n[set]\nweak_layer.compressive_strength = 750\n"
                  "[vary]\nslab.density = 100\n", 6, "weak_layer.compressive_strength is calibrated "
                  "(sweep.calibrate_critical_length, line 4) and also fixed in [set]", NULL);

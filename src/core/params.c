@@ -479,17 +479,19 @@ static char *read_line(char *str, int num, void *stream)
     SceneReader *r = stream;
     if (r->failed) return NULL;
     const int got = ini_next_line(&r->in, str, num);
-    if (got == INI_TOO_LONG) {
-        msg_add(r->m, "%s:%d: line is longer than %d characters", r->path, r->in.line, num - 2);
-        reader_fail(r);
-    }
+    if (got == INI_TOO_LONG) msg_add(r->m, "%s:%d: line is longer than %d characters", r->path, r->in.line, num - 2);
+    if (got == INI_NUL) msg_add(r->m, "%s:%d: the line holds a NUL byte (a scene is a text file)", r->path, r->in.line);
+    if (got == INI_DUPLICATE)
+        msg_add(r->m, "%s:%d: %s is given twice (first at line %d); give each %s once", r->path, r->in.line, r->in.dup,
+                r->in.dup_line, r->in.dup[0] == '[' ? "section" : "key");
+    if (got < 0) reader_fail(r);
     if (got != INI_LINE) return NULL;
     if (str[0] == '[') check_section_header(r, str);
     return r->failed ? NULL : str;
 }
 
-/* A key given twice in a file is simply assigned twice: the later one wins,
- * like a --set after the file. */
+/* A key given twice in a file never gets here: the line layer refuses it
+ * (IniLines.unique_keys); a --set after the file does replace it. */
 static int on_entry(void *user, const char *section, const char *name, const char *value)
 {
     SceneReader *r = user;
@@ -547,9 +549,10 @@ int params_read_file(Params *p, const char *path, char *err, size_t errlen)
     }
     /* Parse into a copy so a bad file leaves *p untouched. */
     Params work = *p;
-    SceneReader r = { .in = { .f = f }, .path = path, .p = &work, .m = &m };
+    SceneReader r = { .in = { .f = f, .unique_keys = 1 }, .path = path, .p = &work, .m = &m };
     int ret = ini_parse_stream(read_line, &r, on_entry, &r);
     int status = finish_read(&r, ret);
+    ini_lines_free(&r.in);
     fclose(f);
     if (status == 0) *p = work;
     return status;

@@ -117,11 +117,14 @@ static char *read_line(char *str, int num, void *stream)
     Reader *r = stream;
     if (r->failed) return NULL;
     const int got = ini_next_line(&r->in, str, num);
-    if (got == INI_TOO_LONG) {
+    if (got == INI_TOO_LONG)
         sw_msg_add(r->m, "%s:%d: line is longer than %d characters (split the list over two sweep files, "
                 "or shorten the numbers)", r->path, r->in.line, num - 3);
-        reader_fail(r);
-    }
+    if (got == INI_NUL) sw_msg_add(r->m, "%s:%d: the line holds a NUL byte (a sweep file is a text file)", r->path, r->in.line);
+    if (got == INI_DUPLICATE)
+        sw_msg_add(r->m, "%s:%d: section %s is given twice (first at line %d); give each section once", r->path,
+                   r->in.line, r->in.dup, r->in.dup_line);
+    if (got < 0) reader_fail(r);
     if (got != INI_LINE) return NULL;
     if (str[0] == '[') {
         const char *close = strchr(str, ']');
@@ -612,6 +615,7 @@ int sweep_parse(Sweep *s, const char *path, const char *root, char *err, size_t 
         status = finish_checks(r, root);
     }
     fclose(f);
+    ini_lines_free(&r->in);
     free(r);
     return status;
 }
