@@ -1,18 +1,21 @@
 /* caaml.h -- owns reading CAAML v6 snow profiles (the IACS SnowProfile schema,
  * http://caaml.org/Schemas/SnowProfileIACS/v6.0.x, as SnowPilot, niViz and
  * the warning services write it) with libxml2: the slope, the layers' depths,
- * thicknesses and densities, and every propagation saw test.
+ * thicknesses and densities, and every propagation saw test; and the slab's
+ * density above a failure layer, interpolated between the samples.
  *
  * What is read (local names; elements are matched by name *and* by the
  * document's CAAML v6 namespace, so both the prefixed form <caaml:Layer> and
- * the default-namespace form <Layer xmlns="..."> work):
+ * the default-namespace form <Layer xmlns="..."> work, and the form of some
+ * SnowPilot exports, <SnowProfile xmlns:caaml="..."> with unprefixed elements
+ * in no namespace):
  *
- *   SnowProfile                              the root; its namespace must begin with
- *                                            http://caaml.org/Schemas/SnowProfileIACS/v6
+ *   SnowProfile                              the root; its namespace exactly
+ *                                            http://caaml.org/Schemas/SnowProfileIACS/v6.0.N
  *     locRef/validSlopeAngle/SlopeAnglePosition[@uom=deg]/position   slope (deg), optional
  *     snowProfileResultsOf/SnowProfileMeasurements[@dir]             "top down" (default) only
  *       stratProfile/Layer: depthTop, thickness, density (optional)
- *       densityProfile/Layer: depthTop, thickness, density
+ *       densityProfile/Layer: depthTop, thickness (optional: a sample at one depth), density
  *       stbTests/PropSawTest: failedOn/Layer/depthTop (+ thickness), failedOn/Results/
  *                            fracturePropagation (End, SF, Arr), cutLength, columnLength;
  *                            or noFailure
@@ -22,15 +25,31 @@
  * surface, vertically (the convention of SnowPilot and niViz: a pit wall is
  * vertical), so a slope-normal slab thickness is depth * cos(slope).
  *
+ * Hostile files: the file is read whole if it is a regular file of at most
+ * CAAML_MAX_BYTES and not compressed (gzip, xz, bzip2, zstd, zip: refused;
+ * libxml2 would inflate a gzip file without bound), parsed from memory with
+ * no network and no entity substitution, and refused if it has a DOCTYPE
+ * (no CAAML profile has one; its entities are never expanded); libxml2's
+ * messages are collected, the first one reported, none printed.  A value's
+ * text is read whole (at most CAAML_MAX_TEXT characters, else refused: never
+ * cut) and must be only text; numbers are plain decimals >= 0 ("25", "0.45",
+ * "4.5e1": no sign, no hexadecimal, no inf or nan, nothing after them, no
+ * subnormal); results are exactly End, SF or Arr.  Layers must not overlap;
+ * the stratProfile's must not leave a gap between two layers (the density
+ * samples may).
+ *
  * Every refusal is one message "FILE:LINE: element NAME: why" (or "FILE: ..."
  * when the file is not XML or not a CAAML v6 snow profile); the checks:
- * lengths positive (depths >= 0) and below 50 m, densities in (0, 917]
+ * lengths positive (depths >= 0) and at most 50 m, densities in (0, 917]
  * kg/m^3, the slope in [0, 90) deg, a cut shorter than its column.
  */
 #ifndef SNOWDEM_CAAML_H
 #define SNOWDEM_CAAML_H
 
 #include <stddef.h>
+
+#define CAAML_MAX_BYTES (4 << 20)   /* a profile is kilobytes; a file above 4 MiB is refused */
+#define CAAML_MAX_TEXT 1024         /* characters of one value's text, at most */
 
 typedef struct {
     double depth_top_m, thickness_m;
@@ -61,11 +80,24 @@ typedef struct {
 int caaml_read(const char *path, CaamlProfile *p, char *err, size_t len);
 void caaml_free(CaamlProfile *p);
 
-/* The slab's mean density over the top `depth` m (vertical), weighted by
- * thickness: the densityProfile's layers where it has any, else the
- * stratProfile's.  A part of the slab with no density takes `fill` (kg/m^3;
- * NaN: refused with a message naming the layer, or the depths no layer
- * covers).  Nonzero with the message. */
+/* The slab's density above a failure layer at `depth` m (vertical), and
+ * where it came from.  The samples are the densityProfile's layers where it
+ * has any, else the stratProfile's layers that give a density.  Between two
+ * samples the density is linear in depth (from the bottom of the upper to
+ * the top of the lower); above the first and below the last it is theirs;
+ * within a sample it is the sample's.  `fill` (kg/m^3) is used only when
+ * the profile gives no density at all (NaN: then refused with a message).
+ * Nonzero with the message. */
+typedef struct {
+    double rho;                 /* mean over [0, depth] (kg/m^3) */
+    const char *source;         /* "densityProfile", "stratProfile" or "--density" */
+    int n_samples;              /* density values of the profile used */
+    double measured_m;          /* of the depth: inside samples, */
+    double interpolated_m;      /* between two samples, */
+    double extrapolated_m;      /* above the first or below the last (or all of it, --density) */
+} CaamlDensity;
+int caaml_slab_density_info(const CaamlProfile *p, double depth, double fill, CaamlDensity *d, char *err, size_t len);
+/* Its rho alone (the interface src/advise uses). */
 int caaml_slab_density(const CaamlProfile *p, double depth, double fill, double *rho, char *err, size_t len);
 
 /* The value of --test (pst advise, pst run): which PST of the profile, 1 ..
