@@ -1,5 +1,6 @@
 /* harness.c -- the AFL++ harness: `fuzz_readers READER FILE` (afl-fuzz gives
- * FILE as @@); see fuzz/readers.h and fuzz/README.md. */
+ * FILE as @@); exit 0 when the reader accepted the file, 1 when it refused
+ * it; see fuzz/readers.h and fuzz/README.md. */
 #include <stdio.h>
 #include <string.h>
 
@@ -16,5 +17,6 @@ int main(int argc, char **argv)
 #ifdef __AFL_HAVE_MANUAL_CONTROL
     __AFL_INIT();
 #endif
-    return fuzz_reader(argv[1], argv[2]) < 0 ? 2 : 0;
+    const int r = fuzz_reader(argv[1], argv[2]);
+    return r < 0 ? 2 : r; /* 0 accepted, 1 refused (afl-fuzz looks only for crashes) */
 }

@@ -205,7 +205,7 @@ static int resume_in(const char *dir)
         sim_free(&sim);
         return refused(err);
     }
-    sim.p.run_t_end = fmin(sim.p.run_t_end, sim.t + 8.0 * sim.dt);
+    sim.p.run_t_end = fmin(sim.p.run_t_end, sim.t + 3.5 * sim.dt); /* a few steps: the restored state used */
     sim.p.output_plots = 0;
     RunOptions opt = { st.scene, dir, 0, 0.0 };
     const int status = run_resume(&sim, &tr, &opt, &st);

@@ -6,8 +6,9 @@
 # Builds the library and fuzz/harness.c with afl-clang-fast, address and
 # undefined-behaviour sanitizers on (AFL_USE_ASAN, AFL_USE_UBSAN: a sanitizer
 # report is a crash), without OpenMP (the readers are serial), into
-# build/afl/; makes the checkpoint seed afresh from a tiny run of bin/pst (a
-# checkpoint's layout follows the build); then fuzzes each reader for
+# build/afl/; makes the checkpoint seed again from a tiny run of bin/pst when
+# this build refuses the committed one (a checkpoint's layout follows the
+# build); then fuzzes each reader for
 # FUZZ_SECONDS (default 40: the smoke run, six readers in about 4.5 minutes)
 # under nice, one at a time, and prints per reader the executions, the edges
 # found and the crashes and hangs.  Campaign output goes to runs/fuzz/READER/.
@@ -41,10 +42,10 @@ afl-clang-fast -fsanitize=address,undefined -o "$BUILD/fuzz_readers" "$BUILD"/*.
     { echo "fuzz: link failed" >&2; exit 1; }
 unset AFL_USE_ASAN AFL_USE_UBSAN
 
-# ---- seeds: the repository's, and a checkpoint of this build's layout ----
-SEEDS=$OUT/seeds
-rm -rf "$SEEDS"; mkdir -p "$SEEDS"
-cp -r fuzz/seeds/* "$SEEDS/"
+# ---- seeds: the repository's; the checkpoint seed made again when this
+# build refuses it (a checkpoint's layout follows the structs), in the
+# repository, so that the crash inputs found from it replay in make test ----
+export FUZZ_ROOT=$ROOT FUZZ_CHECKPOINT_DATA=$ROOT/fuzz/data/checkpoint TMPDIR=${TMPDIR:-/tmp}
 make_checkpoint_seed() {
     run=$OUT/seedrun; rm -rf "$run"
     SNOWDEM_STOP_AT_CHECKPOINT=1 bin/pst run params/pst_default.ini --out "$run" --threads 1 --quiet \
@@ -60,22 +61,24 @@ make_checkpoint_seed() {
     done
     kill -INT "$pid" 2>/dev/null; kill -CONT "$pid" 2>/dev/null; wait "$pid"
     [ -f "$run/checkpoint.bin" ] || { echo "fuzz: no checkpoint seed (bin/pst built?)" >&2; return 1; }
-    rm -f "$SEEDS"/checkpoint/*
-    { printf '\003'; cat "$run/checkpoint.bin"; } >"$SEEDS/checkpoint/sealed.bin"
-    { printf '\000'; cat "$run/checkpoint.bin"; } >"$SEEDS/checkpoint/as_written.bin"
+    { printf '\003'; cat "$run/checkpoint.bin"; } >fuzz/seeds/checkpoint/tiny_sealed.bin
+    { printf '\000'; cat "$run/checkpoint.bin"; } >fuzz/seeds/checkpoint/tiny_as_written.bin
+    for f in timeseries.csv markers.csv analysis.csv; do cp "$run/$f" fuzz/data/checkpoint/; done
+    echo "fuzz: the checkpoint seed and fuzz/data/checkpoint/ were made again for this build's layout: commit them" >&2
 }
-case " $READERS " in *" checkpoint "*) make_checkpoint_seed || exit 1 ;; esac
+case " $READERS " in *" checkpoint "*)
+    "$BUILD/fuzz_readers" checkpoint fuzz/seeds/checkpoint/tiny_sealed.bin >/dev/null 2>&1 || make_checkpoint_seed || exit 1 ;;
+esac
 
 # ---- the campaigns ----
 export AFL_NO_UI=1 AFL_SKIP_CPUFREQ=1 AFL_I_DONT_CARE_ABOUT_MISSING_CRASHES=1 AFL_NO_AFFINITY=1
-export FUZZ_ROOT=$ROOT FUZZ_CHECKPOINT_DATA=$OUT/seedrun TMPDIR=${TMPDIR:-/tmp}
 stat_of() { sed -n "s/^$1 *: *//p" "$2" | head -n 1; }
 found=0
 for r in $READERS; do
     rm -rf "${OUT:?}/$r"
     timeout=1000; [ "$r" = checkpoint ] && timeout=5000
     echo "fuzz: $r for $SECONDS_EACH s" >&2
-    nice -n "$NICE" afl-fuzz -V "$SECONDS_EACH" -m none -t "$timeout" -i "$SEEDS/$r" -o "$OUT/$r" \
+    nice -n "$NICE" afl-fuzz -V "$SECONDS_EACH" -m none -t "$timeout" -i "fuzz/seeds/$r" -o "$OUT/$r" \
         -- "$BUILD/fuzz_readers" "$r" @@ >"$OUT/$r.log" 2>&1
     st=$OUT/$r/default/fuzzer_stats
     [ -f "$st" ] || { echo "fuzz: $r: afl-fuzz did not run (runs/fuzz/$r.log)" >&2; tail -5 "$OUT/$r.log" >&2; found=1; continue; }
@@ -87,7 +90,7 @@ for r in $READERS; do
         for f in "$OUT/$r/default/$kind"/id*; do
             [ -f "$f" ] || continue
             mkdir -p "fuzz/crashes/$r"
-            cp "$f" "fuzz/crashes/$r/$(date +%Y%m%d)-$kind-$(basename "$f" | cut -c1-9)"
+            cp "$f" "fuzz/crashes/$r/$(date +%Y%m%d)-$kind-$(basename "$f" | cut -c1-9 | tr : -)"
             found=1
         done
     done

@@ -32,10 +32,12 @@ void cells_free(Cells *c)
 
 int cells_index(const Cells *c, double x, double y)
 {
-    int cx = (int)floor((x - c->x0) / c->size), cy = (int)floor((y - c->y0) / c->size);
-    /* clamping keeps escaped grains searchable: it never separates neighbours */
-    cx = cx < 0 ? 0 : (cx >= c->nx ? c->nx - 1 : cx);
-    cy = cy < 0 ? 0 : (cy >= c->ny ? c->ny - 1 : cy);
+    /* clamping keeps escaped grains searchable: it never separates neighbours;
+     * done in floating point, so that a grain flung far (or a blown-up,
+     * non-finite position) never converts out of int's range */
+    const double fx = floor((x - c->x0) / c->size), fy = floor((y - c->y0) / c->size);
+    const int cx = !(fx > 0.0) ? 0 : fx >= c->nx - 1 ? c->nx - 1 : (int)fx;
+    const int cy = !(fy > 0.0) ? 0 : fy >= c->ny - 1 ? c->ny - 1 : (int)fy;
     return cy * c->nx + cx;
 }
 

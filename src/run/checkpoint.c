@@ -133,7 +133,7 @@ static void reserve_points(void *o, Sim *s)
 static const CkField GRAINS_F[] = {
     CK_SAME(Grains, n), CK_SAME(Grains, n_mobile),
     CK_ARR(Grains, x, n_grains, ck_coords), CK_ARR(Grains, y, n_grains, ck_coords),
-    CK_ARR(Grains, vx, n_grains, ck_finite), CK_ARR(Grains, vy, n_grains, ck_finite),
+    CK_ARR(Grains, vx, n_grains, ck_speeds), CK_ARR(Grains, vy, n_grains, ck_speeds),
     CK_ARR(Grains, th, n_grains, ck_finite), CK_ARR(Grains, om, n_grains, ck_finite),
     CK_ARR(Grains, fx, n_grains, ck_finite), CK_ARR(Grains, fy, n_grains, ck_finite),
     CK_ARR(Grains, tq, n_grains, ck_finite),

@@ -311,6 +311,16 @@ int ck_coords(const CkCtx *c, const void *data, long n)
     return 0;
 }
 
+int ck_speeds(const CkCtx *c, const void *data, long n)
+{
+    for (long k = 0; k < n; k++) {
+        const double v = dbl_at(data, k);
+        if (!(isfinite(v) && fabs(v) <= CK_MAX_SPEED_MPS))
+            return refuse(c, "[%ld] = %g m/s is not a grain's speed (at most %g m/s)", k, v, CK_MAX_SPEED_MPS);
+    }
+    return 0;
+}
+
 int ck_flags8(const CkCtx *c, const void *data, long n)
 {
     const uint8_t *v = data;

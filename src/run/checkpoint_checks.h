@@ -37,6 +37,9 @@ typedef int (*CkCheck)(const CkCtx *c, const void *data, long n);
 /* A grain 10 km from the column is no state a run reaches, and the cell
  * index of a coordinate within it fits an int at any grain size. */
 #define CK_MAX_COORD_M 1e4
+/* Grains of a PST move at metres per second (the elastic waves at hundreds);
+ * a saved speed beyond this is no state a run reaches. */
+#define CK_MAX_SPEED_MPS 1e4
 /* Potential contacts per grain, at most (a disc has a few neighbours; a
  * count beyond this is not a contact list). */
 #define CK_MAX_CONTACTS_PER_GRAIN 32
@@ -74,6 +77,7 @@ int ck_scene(const CkCtx *c, const void *data, long n);         /* RunStreams.sc
 
 /* ---- arrays ---- */
 int ck_coords(const CkCtx *c, const void *data, long n);        /* doubles, finite, |x| <= CK_MAX_COORD_M */
+int ck_speeds(const CkCtx *c, const void *data, long n);        /* doubles, finite, |v| <= CK_MAX_SPEED_MPS */
 int ck_flags8(const CkCtx *c, const void *data, long n);        /* bytes, 0 or 1 */
 int ck_bond_modes(const CkCtx *c, const void *data, long n);    /* Bonds.mode: none while intact, a break mode after */
 int ck_handovers(const CkCtx *c, const void *data, long n);     /* Bonds.handover: 0, or 1 on a broken bond */
