@@ -25,6 +25,7 @@
 #include "error.h"
 #include "jsonio.h"
 #include "ompwait.h"
+#include "outdir.h"
 #include "params.h"
 #include "run.h"
 #include "scene.h"
@@ -234,10 +235,7 @@ static int cmd_calibrate(int argc, char **argv)
     if (load_params(&cli, &p, err, sizeof err)) return bad_input(err);
     if (cli.out) snprintf(out, sizeof out, "%s", cli.out);
     else snprintf(out, sizeof out, "runs/calibrate-%s", what);
-    if (make_dirs(out) != 0) {
-        fprintf(stderr, "pst: error: cannot create output directory '%s'\n", out);
-        return DEM_EXIT_RUNTIME;
-    }
+    if (outdir_prepare(out, OUTDIR_CALIBRATION, err, sizeof err)) return bad_input(err);
 #ifdef _OPENMP
     omp_set_num_threads(1); /* small samples: one thread is fastest */
 #endif
@@ -368,10 +366,7 @@ static int cmd_run(int argc, char **argv)
     }
     if (cli.out) snprintf(out, sizeof out, "%s", cli.out);
     else default_out_dir(cli.scene, out, sizeof out);
-    if (make_dirs(out) != 0) {
-        fprintf(stderr, "pst: error: cannot create output directory '%s'\n", out);
-        return DEM_EXIT_RUNTIME;
-    }
+    if (outdir_prepare(out, OUTDIR_RUN, err, sizeof err)) return bad_input(err);
     RunOptions opt = {cli.scene, out, !cli.quiet && isatty(2), cli.checkpoint_every};
     int status = run_pst(&sim, &tr, &opt);
     sim_free(&sim);

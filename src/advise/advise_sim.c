@@ -21,6 +21,7 @@
 
 #include "error.h"
 #include "jsonio.h"
+#include "outdir.h"
 #include "params.h"
 #include "record.h"
 #include "sweep.h"
@@ -228,6 +229,9 @@ int advise_simulate(const AdviseQuestion *q, const AdviseTable *t, const char *o
     if (out_dir) snprintf(dir, sizeof dir, "%s", out_dir);
     else snprintf(dir, sizeof dir, "runs/advise/rho%g-D%g-psi%g-rc%g-L%g%s%.0d", q->density_kg_m3, q->thickness_m,
                   q->slope_deg, q->cut_length_m, q->column_length_m, test ? "-test" : "", test);
+    char why[1024];
+    if (outdir_check(dir, OUTDIR_SIMULATION, why, sizeof why))
+        return fprintf(stderr, "pst: error: %s\n", why), DEM_EXIT_BADINPUT;
     static Trial trial[SIM_MAX_TRIALS];
     const Trial *lo = NULL, *hi = NULL, *best = NULL;
     double K = first_k(t, q);

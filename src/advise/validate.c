@@ -28,6 +28,7 @@
 #include "atomic.h"
 #include "error.h"
 #include "jsonio.h"
+#include "outdir.h"
 #include "plot.h"
 #include "text.h"
 
@@ -316,6 +317,11 @@ int validate_main(int argc, char **argv)
     base = base ? base + 1 : field;
     if (out) snprintf(dir, sizeof dir, "%s", out);
     else snprintf(dir, sizeof dir, "runs/validate/%.*s", (int)strcspn(base, "."), base);
+    if (outdir_check(dir, OUTDIR_VALIDATION, err, sizeof err)) {
+        free(rows.row);
+        advise_table_free(&t);
+        return fprintf(stderr, "pst: error: %s\n", err), DEM_EXIT_BADINPUT;
+    }
     json_t *summary = scores_json(&s);
     jo_str(summary, "field_file", field);
     jo_str(summary, "table", t.path);

@@ -7,6 +7,7 @@
 #include "atomic.h"
 #include "error.h"
 #include "jsonio.h"
+#include "outdir.h"
 #include "text.h"
 
 #include <errno.h>
@@ -414,9 +415,10 @@ static int runner_prepare(Runner *R, const char *file, const SweepOptions *o, Sw
     if (sweep_keys(s, R->plan, base, pst, err, errlen) || sw_key_prefix(SW_RUN_KEY_TAG, s, base, pst, &R->run_prefix, &m) ||
         sw_plan_calibrations(R, err, errlen))
         return DEM_EXIT_RUNTIME;
-    if (make_dirs(out) != 0) {
-        sw_msg_add(&m, "cannot create output directory '%s': %s", out, strerror(errno));
-        return DEM_EXIT_RUNTIME;
+    char why[1024];
+    if (outdir_prepare(out, OUTDIR_SWEEP, why, sizeof why)) {
+        sw_msg_add(&m, "%s", why);
+        return DEM_EXIT_BADINPUT;
     }
     return 0;
 }
