@@ -146,7 +146,7 @@ void sw_parent_dir(char *path);
 /* results.csv (atomically); DEM_EXIT_BADINPUT, and no file, when a done
  * run's summary.json is not a sound run record (message on stderr). */
 int sw_csv_write(const Runner *R);
-void sw_plan_write(const Runner *R, int quick);
+int sw_plan_write(const Runner *R, int quick); /* 0, or DEM_EXIT_RUNTIME when it cannot be written */
 /* Every job's state from what is on disk: calibrations RS_SKIPPED (done, value
  * read), RS_FAILED (marker) or RS_NOTRUN; runs likewise, with the calibrated
  * strength appended and the key made once the calibration is done. */

@@ -493,7 +493,7 @@ static int run_pool(Runner *R, int quick)
     for (int r = 0; r < R->plan->n; r++)
         if (R->state[r] == RS_PENDING) R->state[r] = RS_NOTRUN;
     const int bad_csv = sw_csv_write(R);
-    sw_plan_write(R, quick);
+    const int bad_plan = sw_plan_write(R, quick);
     const int interrupted = g_interrupted != 0;
     if (R->n_cal > 0)
         fprintf(stderr, "sweep %s: %d calibrations, %d skipped (up to date), %d failed -> %s/\n", s->name, R->n_cal,
@@ -502,8 +502,9 @@ static int run_pool(Runner *R, int quick)
             s->name, R->plan->n, R->n_skipped, R->n_failed, sw_now_s() - t_start, interrupted ? " (interrupted)" : "",
             R->out);
     if (interrupted) return 130;
-    if (bad_csv || R->bad_input) return DEM_EXIT_BADINPUT;
-    return R->runtime_error ? DEM_EXIT_RUNTIME : R->n_failed ? 1 : 0;
+    if (bad_csv == DEM_EXIT_BADINPUT || R->bad_input) return DEM_EXIT_BADINPUT;
+    /* results.csv or plan.txt not written is a run-time failure, not bad input */
+    return R->runtime_error || bad_csv || bad_plan ? DEM_EXIT_RUNTIME : R->n_failed ? 1 : 0;
 }
 
 int sweep_run(const char *file, const SweepOptions *o)

@@ -110,7 +110,7 @@ int sw_csv_write(const Runner *R)
     return atomic_commit(&af) ? DEM_EXIT_RUNTIME : 0;
 }
 
-void sw_plan_write(const Runner *R, int quick)
+int sw_plan_write(const Runner *R, int quick)
 {
     const Sweep *s = R->s;
     AtomicFile af;
@@ -148,7 +148,7 @@ void sw_plan_write(const Runner *R, int quick)
         sw_command_print(f, &c);
         fprintf(f, "\n");
     }
-    atomic_commit(&af);
+    return atomic_commit(&af) ? DEM_EXIT_RUNTIME : 0;
 }
 
 /* ---- gathering ------------------------------------------------------------ */
@@ -217,7 +217,8 @@ int sw_gather(Runner *R)
         n[R->state[r]]++;
     }
     const int bad = sw_csv_write(R);
-    if (bad || R->bad_input) return DEM_EXIT_BADINPUT;
+    if (bad == DEM_EXIT_BADINPUT || R->bad_input) return DEM_EXIT_BADINPUT;
+    if (bad) return DEM_EXIT_RUNTIME;
     char ids[2048];
     fprintf(stderr, "sweep %s: gathered %d runs: %d done, %d failed, %d missing -> %s/results.csv\n", R->s->name,
             R->plan->n, n[RS_OK], n[RS_FAILED], n[RS_NOTRUN], R->out);
