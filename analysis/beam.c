@@ -14,7 +14,12 @@
  *                           GSL's Brent solver (gsl_root_fsolver_brent) to a
  *                           relative tolerance of 1e-12 on the bracket, at most
  *                           200 iterations;
- *   elastic_wave_speed      c^e = sqrt(E / rho) (SPEC Sect. 4).
+ *   elastic_wave_speed      c^e = sqrt(E / rho) (SPEC Sect. 4);
+ *   beam_compliant_sigma_xx the same slab on the layer as it is, a Winkler
+ *                           foundation of stiffness k instead of Eq. 7's clamp
+ *                           (foundation.h): the cut at which its free end has
+ *                           dropped by h_c, and the largest surface stress then,
+ *                           6 M_max / D^2 + rho g l sin psi.
  * g is G_ACCEL = 9.81 m/s^2 from sim.h.  Validity: a thin elastic cantilever
  * under its own weight, static, small deflection; |psi| < 90 degrees.
  *
@@ -48,6 +53,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 
+#include "foundation.h"
 #include "sim.h" /* G_ACCEL */
 
 #define BEAM_REL_TOL 1e-12
@@ -140,4 +146,15 @@ int beam_propagation_distance(double rho, double D, double psi_rad, double sigma
     if (beam_brent(&br, hi, &root) != 0) return -1;
     *l = root;
     return 0;
+}
+
+double beam_compliant_sigma_xx(double rho, double D, double psi_rad, double E, double k, double hc, double *l_touch)
+{
+    if (l_touch) *l_touch = NAN;
+    if (!beam_valid(rho, D, psi_rad) || !(E > 0.0 && k > 0.0 && hc > 0.0)) return NAN;
+    const double q = rho * G_ACCEL * D * cos(psi_rad), EI = slab_rigidity(E, D);
+    double a;
+    if (winkler_touchdown(q, EI, k, hc, &a)) return NAN;
+    if (l_touch) *l_touch = a;
+    return 6.0 * winkler_max_moment(q, EI, k, a) / (D * D) + rho * G_ACCEL * a * sin(psi_rad);
 }

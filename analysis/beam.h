@@ -16,6 +16,10 @@ double beam_touchdown_length(double E, double D, double hc, double rho, double p
 /* Root of sigma_xx^th(l) = sigma_t on [0, l_max]; returns 0 and sets *l,
  * or 1 when sigma_xx^th(l_max) < sigma_t (no fracture within l_max; *l = INFINITY). */
 int beam_propagation_distance(double rho, double D, double psi_rad, double sigma_t, double l_max, double *l);
-double elastic_wave_speed(double E, double rho);                                   /* m/s */
+double elastic_wave_speed(double E, double rho);
+/* Eq. 7-8 on a compliant layer: the slab on a Winkler foundation of stiffness
+ * k (Pa/m) touches down (free-end drop h_c) at a cut *l_touch (m, may be
+ * NULL); returns the largest surface tension then (Pa), NAN for bad input. */
+double beam_compliant_sigma_xx(double rho, double D, double psi_rad, double E, double k, double hc, double *l_touch);                                   /* m/s */
 
 #endif

@@ -777,34 +777,82 @@ static int cmp_dbl(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* h_c: the median final displacement of the markers that collapsed, those
- * whose final dy exceeds a quarter of the 75th percentile of all final dy.
- * (A quarter of the *largest* was the first rule: slab ends that fall off the
- * column then became the reference and h_c came out at 9.5 cm for a 4 cm
- * layer.)  The final displacement is the one at each marker's latest sample. */
+/* The final displacement of each marker (its latest finite sample), NAN
+ * where it has none. */
+static void rows_final(MarkerRows *g, double *last)
+{
+    for (int j = 0; j < g->nx; j++) last[j] = NAN;
+    for (rows_rewind(g); rows_next(g);)
+        for (int j = 0; j < g->nx; j++)
+            if (isfinite(g->row[j])) last[j] = g->row[j];
+}
+
+/* The markers that collapsed: final dy above a quarter of the 75th percentile
+ * of all final dy (a quarter of the *largest* was the first rule: slab ends
+ * that fall off the column then became the reference and h_c came out at
+ * 9.5 cm for a 4 cm layer).  Sets collapsed[j]; returns the median final dy
+ * of those markers (NAN if none). */
+static double rows_collapsed(MarkerRows *g, const double *last, int *collapsed)
+{
+    double *v = dem_malloc((size_t)(g->nx ? g->nx : 1) * sizeof(double));
+    int n_fin = 0;
+    for (int j = 0; j < g->nx; j++)
+        if (isfinite(last[j])) v[n_fin++] = last[j];
+    qsort(v, (size_t)n_fin, sizeof(double), cmp_dbl);
+    const double ref = n_fin ? v[(3 * (n_fin - 1)) / 4] : NAN;
+    int n = 0;
+    for (int j = 0; j < g->nx; j++) {
+        collapsed[j] = ref > 0.0 && isfinite(last[j]) && last[j] > 0.25 * ref;
+        if (collapsed[j]) v[n++] = last[j];
+    }
+    qsort(v, (size_t)n, sizeof(double), cmp_dbl);
+    const double h = n == 0 ? NAN : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    free(v);
+    return h;
+}
+
+static double median_in_place(double *v, int n)
+{
+    qsort(v, (size_t)n, sizeof(double), cmp_dbl);
+    return n == 0 ? NAN : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* h_c, read as the paper reads Fig. 8: the displacement at which the slab
+ * rests once the whole layer has collapsed ("after 0.32 s, the entire WL has
+ * collapsed leading to a constant vertical displacement of the slab
+ * approximately equal to 1.8 cm"), not the last sample of the run, while the
+ * debris goes on compacting under an undamped slab (2.03 cm at 0.32-0.35 s,
+ * 2.34 cm at 0.6 s on issue 10's default scene).  The slab is down once every
+ * collapsed marker has passed half of their median final dy (t_down); each
+ * marker's plateau is its mean dy over CS_LANDING_WINDOW from CS_LANDING_DELAY
+ * after t_down (the fall's end and first bounce skipped), or its last sample
+ * if the run ended before; h_c is the median of the plateaus. */
 double rows_collapse_height(MarkerRows *g)
 {
     if (g->nx == 0) return NAN;
-    double *last = dem_malloc((size_t)g->nx * sizeof(double));
-    for (int j = 0; j < g->nx; j++) last[j] = NAN;
-    int any = 0;
-    for (rows_rewind(g); rows_next(g); any = 1)
+    double *last = dem_malloc((size_t)g->nx * sizeof(double)), *sum = dem_calloc((size_t)g->nx, sizeof(double));
+    int *collapsed = dem_malloc((size_t)g->nx * sizeof(int)), *cnt = dem_calloc((size_t)g->nx, sizeof(int));
+    rows_final(g, last);
+    const double h_final = rows_collapsed(g, last, collapsed);
+    /* t_down: the latest first passage of h_final / 2 */
+    double t_down = -INFINITY;
+    int *passed = dem_calloc((size_t)g->nx, sizeof(int));
+    for (rows_rewind(g); isfinite(h_final) && rows_next(g);)
         for (int j = 0; j < g->nx; j++)
-            if (isfinite(g->row[j])) last[j] = g->row[j];
-    int n_fin = 0;
-    for (int j = 0; any && j < g->nx; j++)
-        if (isfinite(last[j])) last[n_fin++] = last[j];
-    qsort(last, (size_t)n_fin, sizeof(double), cmp_dbl);
-    const double ref = n_fin ? last[(3 * (n_fin - 1)) / 4] : NAN;
+            if (collapsed[j] && !passed[j] && g->row[j] >= 0.5 * h_final) passed[j] = 1, t_down = g->t;
+    const double t0 = t_down + CS_LANDING_DELAY, t1 = t0 + CS_LANDING_WINDOW;
+    for (rows_rewind(g); isfinite(h_final) && rows_next(g) && g->t <= t1;)
+        for (int j = 0; j < g->nx; j++)
+            if (collapsed[j] && isfinite(g->row[j]) && g->t >= t0) sum[j] += g->row[j], cnt[j]++;
     int n = 0;
-    for (int j = 0; j < n_fin; j++)
-        if (ref > 0.0 && last[j] > 0.25 * ref) last[n++] = last[j];
-    double h = NAN;
-    if (n > 0) {
-        qsort(last, (size_t)n, sizeof(double), cmp_dbl);
-        h = n % 2 ? last[n / 2] : 0.5 * (last[n / 2 - 1] + last[n / 2]);
-    }
+    for (int j = 0; j < g->nx; j++)
+        if (collapsed[j]) last[n++] = cnt[j] ? sum[j] / cnt[j] : last[j];
+    const double h = median_in_place(last, n);
     free(last);
+    free(sum);
+    free(collapsed);
+    free(cnt);
+    free(passed);
     return h;
 }
 

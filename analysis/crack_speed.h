@@ -53,8 +53,14 @@ void crack_default_thresholds(double s_min, double s_max, int n, double *thr);
  * a message when no threshold gives a usable fit. */
 int crack_speed(const MarkerTracks *m, const double *thr, int n_thr, CrackSpeed *out, char *err, size_t errlen);
 
-/* Collapse height h_c (m): median final displacement of the markers that
- * collapsed (final dy > a quarter of the largest); NAN if none moved. */
+/* Collapse height h_c (m), the plateau of Fig. 8 once the whole layer has
+ * collapsed: over the markers that collapsed (final dy above a quarter of the
+ * 75th percentile of final dy), the median of each one's mean dy over
+ * CS_LANDING_WINDOW starting CS_LANDING_DELAY after the last of them first
+ * passed half their median final dy (its last dy if the run ended before);
+ * NAN if none moved. */
+#define CS_LANDING_DELAY 0.025  /* s: the end of the fall and the first bounce, skipped */
+#define CS_LANDING_WINDOW 0.05  /* s: the plateau read (Fig. 8 reads it over 0.32 .. 0.45 s) */
 double tracks_collapse_height(const MarkerTracks *m);
 /* The default thresholds, CS_AUTO_THRESHOLDS from 0.1 h_c to 0.8 h_c, the same
  * for the in-run module and `pst speed`; returns their count (0 if h_c is

@@ -29,6 +29,17 @@ double winkler_length(double EI, double k);
 double winkler_sawn_deflection(double q, double EI, double k, double a, double x);
 /* Foundation stress (Pa) at the saw's tip, q (1 + lambda a)^2. */
 double winkler_tip_stress(double q, double EI, double k, double a);
+/* Drop (m) of the free end below the uncut rest deflection q/k, as the
+ * markers measure it: A (1 + lambda a) - lambda B a + q a^4 / (8 EI). */
+double winkler_sawn_drop(double q, double EI, double k, double a);
+/* Largest hogging moment (N m per m, tension at the top) of the sawn slab:
+ * in the supported part at lambda (x - a) = atan(1 / (1 + lambda a)), slightly
+ * beyond the cut's end; it exceeds the clamped root's q a^2 / 2. */
+double winkler_max_moment(double q, double EI, double k, double a);
+/* The cut a (m) at which the free end has dropped by hc (the slab touches
+ * the collapsed layer: Eq. 8's l_0 on a compliant foundation; GSL Brent);
+ * 0 and *a, or 1 (*a = NAN) for non-positive inputs. */
+int winkler_touchdown(double q, double EI, double k, double hc, double *a);
 /* Cut length (m) at which the tip stress reaches sigma_c (stress criterion);
  * 0 when the uncut layer is already overloaded (q >= sigma_c). */
 double winkler_critical_cut(double q, double EI, double k, double sigma_c);

@@ -337,6 +337,17 @@ static void finish_suspended(Insitu *a, const Sim *s, MarkerRows *m, double hc, 
     jo_int(json, "suspended_length_samples", sp.n_rows);
 }
 
+double insitu_foundation_stiffness(const Sim *s)
+{
+    const SlabLattice *lt = &s->lattice;
+    if (!lt->grain || lt->nx == 0) return NAN;
+    double sink = 0.0;
+    for (int ix = 0; ix < lt->nx; ix++) sink += lt->y0 - s->g.y_ref[lt->grain[ix]];
+    sink /= lt->nx;
+    const double q = s->p.slab_density * G_ACCEL * s->slab_thickness * cos(s->p.geometry_slope_deg * M_PI / 180.0);
+    return sink > 0.0 ? q / sink : NAN;
+}
+
 static void finish_beam(const Sim *s, double hc, json_t *json)
 {
     const Params *p = &s->p;
@@ -349,6 +360,13 @@ static void finish_beam(const Sim *s, double hc, json_t *json)
     jo_num(beam, "sigma_xx_max_pa", beam_sigma_xx(rho, D, psi, l0));
     /* "inf": no fracture within 1 km (sigma_t above any cantilever stress) */
     jo_num_inf(beam, "propagation_distance_m", none == 1 ? INFINITY : none == 0 ? lstar : NAN);
+    /* the same slab on the layer's measured stiffness instead of a clamp */
+    const double k = insitu_foundation_stiffness(s);
+    double l_touch;
+    const double sc = beam_compliant_sigma_xx(rho, D, psi, p->slab_youngs_modulus, k, hc, &l_touch);
+    jo_num(beam, "foundation_stiffness_pa_per_m", k);
+    jo_num(beam, "compliant_touchdown_length_m", l_touch);
+    jo_num(beam, "compliant_sigma_xx_max_pa", sc);
     jo_set(json, "beam_theory", beam);
 }
 

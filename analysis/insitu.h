@@ -71,4 +71,12 @@ void insitu_finish(Insitu *a, const Sim *s, const char *dir, json_t *json);
  * reads the bond table, so call it at analysis samples only. */
 int insitu_settled(const Insitu *a, const Sim *s);
 
+/* The weak layer's stiffness under the slab at rest (Pa/m): the slab's load
+ * rho g D cos psi over how far its bottom row sank in settling (built lattice
+ * row 0 against the rest positions), the foundation a beam theory on a
+ * compliant layer needs.  The slab's own shortening under its weight is above
+ * row 0 and so not counted.  NAN when the scene has no lattice or the row did
+ * not sink. */
+double insitu_foundation_stiffness(const Sim *s);
+
 #endif

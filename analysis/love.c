@@ -122,18 +122,33 @@ void love_stress(const Sim *s, double *sxx, double *syy, double *sxy)
 
 /* ---- surface maximum ---------------------------------------------------------- */
 
-/* The top row of the slab is lattice row ny-1 (the grains whose reference y
- * is that row's, within r/2).  x is the grain's reference lattice x, the
- * coordinate of markers and crack tips.  Ties: the smallest x wins.  NAN
- * (and *x_at = NAN) when no grain qualifies or the scene has no lattice. */
+/* sigma_xx at the slab's surface above lattice column ix: the top row's grain
+ * centres lie r below the surface and a grain's Love stress is the mean over
+ * its cell, so the surface value is extrapolated linearly through the two top
+ * rows (half a row pitch beyond the top row).  The paper reads sigma_xx^m "at
+ * the top surface of the slab" (Sect. 3.4); for pure bending of a D = 20 cm
+ * slab of r = 1 cm grains the top row alone reads 0.9 of it.  A slab of one
+ * row has no gradient to extrapolate: its row is its surface. */
+double love_surface_sxx(const SlabLattice *lt, const double *sxx, int ix)
+{
+    const double top = sxx[lt->grain[(lt->ny - 1) * lt->nx + ix]];
+    if (lt->ny < 2) return top;
+    const double below = sxx[lt->grain[(lt->ny - 2) * lt->nx + ix]];
+    return top + 0.5 * (top - below);
+}
+
+/* x is the column's reference lattice x, the coordinate of markers and crack
+ * tips.  Ties: the smallest x wins.  NAN (and *x_at = NAN) when no column
+ * qualifies or the scene has no lattice. */
 double love_surface_max(const Sim *s, const double *sxx, double x_from, double *x_at)
 {
     const SlabLattice *lt = &s->lattice;
     double best = NAN, x_best = NAN;
     for (int ix = 0; lt->grain && ix < lt->nx; ix++) {
         const double x = lt->x0 + ix * lt->pitch;
-        const double v = sxx[lt->grain[(lt->ny - 1) * lt->nx + ix]];
-        if (x < x_from || !(isnan(best) || v > best)) continue;
+        if (x < x_from) continue;
+        const double v = love_surface_sxx(lt, sxx, ix);
+        if (!(isnan(best) || v > best)) continue;
         best = v;
         x_best = x;
     }

@@ -16,8 +16,11 @@
  * May be called by every thread of a parallel region (orphaned omp for). */
 void love_stress(const Sim *s, double *sxx, double *syy, double *sxy);
 
-/* Maximum sigma_xx over the slab's top-row grains (reference y within r/2 of
- * the top row) with x >= x_from; returns the value (Pa) and its x (m). */
+/* sigma_xx (Pa) at the slab's top surface above lattice column ix:
+ * extrapolated linearly through the two top rows (love.c says why). */
+double love_surface_sxx(const SlabLattice *lt, const double *sxx, int ix);
+/* Maximum surface sigma_xx (love_surface_sxx) over the lattice columns with
+ * x >= x_from; returns the value (Pa) and its x (m). */
 double love_surface_max(const Sim *s, const double *sxx, double x_from, double *x_at);
 
 /* sigma_xx of the slab on a regular grid (nx_grid x ny_grid points spanning

@@ -22,7 +22,9 @@
  */
 #include "testutil.h"
 
+#include "beam.h"
 #include "foundation.h"
+#include "insitu.h"
 #include "lab.h"
 #include "love.h"
 #include "micro.h"
@@ -73,6 +75,48 @@ static void test_formulas(void **state)
 }
 
 /* ---- cantilever --------------------------------------------------------------- */
+
+/* The slab on a compliant layer at touchdown (issue 18 item 3): the drop of
+ * the free end is the deflection formula's; the largest moment is the largest
+ * EI w'' of the deflection (central differences on a 0.1 mm grid); a stiff
+ * layer gives back Eq. 7-8's clamp, a soft one touches down at a shorter cut
+ * with a lower stress. */
+static void test_touchdown(void **state)
+{
+    (void)state;
+    const double rho = 100.0, E = 0.83e6, D = 0.2, hc = 0.02, q = rho * G * D, EI = slab_rigidity(E, D);
+    const double k = 2.0e6;
+    double a;
+    assert_int_equal(winkler_touchdown(q, EI, k, hc, &a), 0);
+    tu_assert_close(winkler_sawn_drop(q, EI, k, a), hc, 1e-9, 0.0);
+    tu_assert_close(winkler_sawn_deflection(q, EI, k, a, 0.0) - q / k, hc, 1e-9, 0.0);
+    const double h = 1e-4;
+    double m_fd = 0.0;
+    for (double x = a + h; x < a + 2.0; x += h) {
+        const double w2 = (winkler_sawn_deflection(q, EI, k, a, x + h) - 2.0 * winkler_sawn_deflection(q, EI, k, a, x) +
+                           winkler_sawn_deflection(q, EI, k, a, x - h)) / (h * h);
+        m_fd = fmax(m_fd, EI * w2);
+    }
+    const double m = winkler_max_moment(q, EI, k, a);
+    tu_assert_close(m, m_fd, 1e-4, 0.0);
+    assert_true(m > 0.5 * q * a * a);
+    const double l0 = beam_touchdown_length(E, D, hc, rho, 0.0), clamp = beam_sigma_xx(rho, D, 0.0, l0);
+    double lt;
+    const double soft = beam_compliant_sigma_xx(rho, D, 0.0, E, k, hc, &lt);
+    tu_assert_close(lt, a, 1e-12, 0.0);
+    tu_assert_close(soft, 6.0 * m / (D * D), 1e-12, 0.0);
+    assert_true(lt < l0 && soft < clamp);
+    const double stiff = beam_compliant_sigma_xx(rho, D, 0.0, E, 1e16, hc, &lt); /* 1/lambda 0.7 mm */
+    tu_assert_close(lt, l0, 2e-3, 0.0);
+    tu_assert_close(stiff, clamp, 5e-3, 0.0);
+    /* on a slope the downslope pull of the overhang adds rho g l sin psi */
+    const double psi = 0.4, sl = beam_compliant_sigma_xx(rho, D, psi, E, k, hc, &lt);
+    double a_psi;
+    assert_int_equal(winkler_touchdown(q * cos(psi), EI, k, hc, &a_psi), 0);
+    tu_assert_close(sl, 6.0 * winkler_max_moment(q * cos(psi), EI, k, a_psi) / (D * D) + rho * G * a_psi * sin(psi), 1e-12, 0.0);
+    print_message("touchdown on k = %.3g Pa/m: cut %.3f m (clamped l0 %.3f m), surface stress %.4g Pa = %.3f of Eq. 7-8\n",
+                  k, a, l0, soft, soft / clamp);
+}
 
 static void test_cantilever(void **state)
 {
@@ -156,6 +200,13 @@ static void test_sawn_pst_on_foundation(void **state)
     TimestepReport tr;
     if (run_prepare(&s, &tr, err, sizeof err)) fail_msg("%s", err);
     run_settle(&s);
+    /* the layer's stiffness as a run measures it, from the slab's sinking in
+     * settling: the secant under the slab's load, against the lab's slope
+     * between 10 and 50 % of the peak */
+    const double k_run = insitu_foundation_stiffness(&s);
+    print_message("foundation stiffness: lab %.4g Pa/m, settled run %.4g Pa/m (%+.1f %%)\n", k, k_run,
+                  100.0 * (k_run / k - 1.0));
+    assert_true(fabs(k_run / k - 1.0) < 0.05);
     /* the saw reaches its stop at 0.25 s; 0.2 s more of damped relaxation
      * (five periods of the slab on the layer: the profile moves < 1 % after) */
     const long n = (long)ceil(0.45 / s.dt);
@@ -183,6 +234,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_formulas),
+        cmocka_unit_test(test_touchdown),
         cmocka_unit_test(test_cantilever),
         cmocka_unit_test(test_sawn_pst_on_foundation),
     };

@@ -328,6 +328,39 @@ static void test_collapse_height_hand_made(void **state)
     tracks_free(&m);
 }
 
+/* The plateau of Fig. 8, not the last sample: three markers land (A at 20 mm,
+ * B at 18 mm after a bounce to 14 mm, C at 22 mm) and then creep by 6, 6 and
+ * 5.5 mm from 0.2 s to 0.4 s, the debris compacting; D only bends (2 mm).
+ * Finals 26, 24, 27.5, 2 mm: D is out, their median 26 mm, half 13 mm, first
+ * passed at 0.116, 0.128, 0.132 s on the 4 ms grid: t_down = 0.132 s.  The
+ * window [0.157, 0.207] s holds the samples 0.160 .. 0.204 s: 11 on the
+ * plateau and one 0.004 s into the creep (+0.12, +0.12, +0.11 mm), so A's
+ * mean is 20 + 0.12/12 mm, B's 18.01, C's 22.0092: h_c = 20.01 mm. */
+static double plateau_dy(double t, double t0, double h, double creep)
+{
+    if (t <= t0) return 0.0;
+    if (t < t0 + 0.02) return h * (t - t0) / 0.02;
+    return t <= 0.2 ? h : h + creep * (t - 0.2) / 0.2;
+}
+
+static void test_collapse_height_plateau(void **state)
+{
+    (void)state;
+    MarkerTracks m;
+    tracks_init(&m);
+    for (int k = 0; k <= 100; k++) {
+        const double t = 0.004 * k;
+        double b = plateau_dy(t, 0.11, 18e-3, 6e-3);
+        if (t > 0.13 && t < 0.15) b = 14e-3; /* the bounce */
+        tracks_add(&m, 0.00, t, plateau_dy(t, 0.10, 20e-3, 6e-3));
+        tracks_add(&m, 0.05, t, b);
+        tracks_add(&m, 0.10, t, plateau_dy(t, 0.12, 22e-3, 5.5e-3));
+        tracks_add(&m, 0.15, t, 2e-3 * t / 0.4);
+    }
+    tu_assert_close(tracks_collapse_height(&m), 20e-3 + 0.12e-3 / 12.0, 1e-9, 0.0);
+    tracks_free(&m);
+}
+
 /* No collapse: nothing moved (h_c NAN, no thresholds), a slab that rose
  * (negative displacements: NAN), empty tracks (NAN), and the 1 mm floor
  * (CS_MIN_COLLAPSE) on both sides. */
@@ -638,6 +671,7 @@ int main(void)
         cmocka_unit_test(test_default_thresholds_evenly_spaced),
         cmocka_unit_test(test_tip_series_hand_made_three_markers),
         cmocka_unit_test(test_collapse_height_hand_made),
+        cmocka_unit_test(test_collapse_height_plateau),
         cmocka_unit_test(test_rebound_hand_made),
         cmocka_unit_test(test_suspension_hand_made),
         cmocka_unit_test(test_collapse_height_none),

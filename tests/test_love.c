@@ -360,8 +360,10 @@ static void test_threads(void **state)
 /* ---- surface maximum ------------------------------------------------------------- */
 
 /* Synthetic field: zero except 9 at top column 3, 5 at top column 7, 100 in
- * the row below the top.  From x_from just left of column 5 the answer is
- * column 7; from -inf column 3; beyond the last column nothing (NAN). */
+ * the row below the top at column 12.  The surface value extrapolates the two
+ * top rows half a pitch beyond the top: 13.5 at column 3, 7.5 at column 7,
+ * -50 at column 12.  From x_from just left of column 5 the answer is column 7;
+ * from -inf column 3; beyond the last column nothing (NAN). */
 static void test_surface_max_synthetic(void **state)
 {
     (void)state;
@@ -371,12 +373,30 @@ static void test_surface_max_synthetic(void **state)
     sxx[lat(7, NY - 1)] = 5.0;
     sxx[lat(12, NY - 2)] = 100.0;
     double x;
-    assert_true(love_surface_max(&s, sxx, X0 + 5 * P - 1e-9, &x) == 5.0);
+    assert_true(love_surface_max(&s, sxx, X0 + 5 * P - 1e-9, &x) == 7.5);
     tu_assert_close(x, X0 + 7 * P, 1e-15, 0.0);
-    assert_true(love_surface_max(&s, sxx, -INFINITY, &x) == 9.0);
+    assert_true(love_surface_max(&s, sxx, -INFINITY, &x) == 13.5);
     tu_assert_close(x, X0 + 3 * P, 1e-15, 0.0);
+    assert_true(love_surface_sxx(&s.lattice, sxx, 12) == -50.0);
     assert_true(isnan(love_surface_max(&s, sxx, X0 + NX * P, &x)) && isnan(x));
-    assert_true(love_surface_max(&s, sxx, X0 + 7 * P, NULL) == 5.0); /* x_from on a column counts it */
+    assert_true(love_surface_max(&s, sxx, X0 + 7 * P, NULL) == 7.5); /* x_from on a column counts it */
+}
+
+/* Pure bending: sigma_xx linear through the depth, zero at mid-depth, so that
+ * each row's value is its centre's; the surface (half a pitch above the top
+ * row's centres) reads the linear profile there: (ny / (ny - 1)) times the top
+ * row for a lattice of ny rows. */
+static void test_surface_linear_profile(void **state)
+{
+    (void)state;
+    love_defaults();
+    build_lattice(NX, NY, P, 1);
+    const double slope = 3.0e5; /* Pa/m */
+    for (int iy = 0; iy < NY; iy++)
+        for (int ix = 0; ix < NX; ix++) sxx[lat(ix, iy)] = slope * (iy - 0.5 * (NY - 1)) * P;
+    const double surface = slope * 0.5 * NY * P;
+    tu_assert_close(love_surface_sxx(&s.lattice, sxx, 4), surface, 1e-12, 0.0);
+    tu_assert_close(love_surface_sxx(&s.lattice, sxx, 4) / sxx[lat(4, NY - 1)], (double)NY / (NY - 1), 1e-12, 0.0);
 }
 
 /* The strained packing: the maximum is E eps, at an interior top grain. */
@@ -575,6 +595,7 @@ int main(void)
         cmocka_unit_test_teardown(test_pair_identity, teardown),
         cmocka_unit_test_teardown(test_threads, teardown),
         cmocka_unit_test_teardown(test_surface_max_synthetic, teardown),
+        cmocka_unit_test_teardown(test_surface_linear_profile, teardown),
         cmocka_unit_test_teardown(test_surface_max_strained, teardown),
         cmocka_unit_test_teardown(test_map_bilinear, teardown),
         cmocka_unit_test_teardown(test_map_strained, teardown),

@@ -100,6 +100,7 @@ static json_t *micro_json(const Sim *s)
     jo_num(o, "slab_grain_density_kg_m3", micro_slab_grain_density(&s->p));
     jo_num(o, "contact_kn_n_per_m", s->law.kn);
     jo_num(o, "contact_damping_ratio", s->law.damp_ratio);
+    jo_num(o, "slab_fracture_energy_j_m2", micro_slab_fracture_energy(&s->p));
     jo_set(o, "slab_bond", bond_kind_json(&s->b.kp[BOND_SLAB]));
     jo_set(o, "wl_bond", bond_kind_json(&s->b.kp[BOND_WL]));
     jo_set(o, "interface_bond", bond_kind_json(&s->b.kp[BOND_INTERFACE]));

@@ -41,6 +41,20 @@ static BondKindParams bond_kind(const Params *p, double kbar_n, double rb)
     return k;
 }
 
+/* A lattice bond across a crack owns 2 r d of its surface; softening to zero
+ * at u_f times its peak stretch 2 r sigma_t / E it takes u_f r sigma_t^2 / E
+ * per unit area, so u_f = l / r gives G_f = l sigma_t^2 / E at any r. */
+double micro_slab_bond_softening(const Params *p)
+{
+    return fmax(1.0, p->slab_fracture_length / p->slab_grain_radius);
+}
+
+double micro_slab_fracture_energy(const Params *p)
+{
+    const double st = p->slab_tensile_strength;
+    return isinf(st) ? INFINITY : micro_slab_bond_softening(p) * p->slab_grain_radius * st * st / p->slab_youngs_modulus;
+}
+
 BondKindParams micro_slab_bond(const Params *p)
 {
     const double kbar = micro_slab_bond_stiffness(p);
@@ -48,6 +62,7 @@ BondKindParams micro_slab_bond(const Params *p)
     const double share = kbar / (kbar + micro_contact_stiffness(p)); /* the bond's part of the chain force */
     k.sig_t = isinf(p->slab_tensile_strength) ? INFINITY : p->slab_tensile_strength * share;
     k.sig_s = k.sig_t / p->slab_strength_ratio;
+    k.u_fail = micro_slab_bond_softening(p);
     return k;
 }
 
