@@ -23,7 +23,7 @@ LIB_OBJ  = $(LIB_SRC:%.c=build/%.o)
 TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=build/tests/%)
 
-.PHONY: all deps run test test-slurm test-asan test-hard bench accuracy reproduce reproduce-quick advise-table clean
+.PHONY: all deps run test golden test-slurm test-asan test-hard bench accuracy reproduce reproduce-quick advise-table clean
 all: bin/pst
 
 deps:
@@ -46,9 +46,14 @@ bin/pst: build/src/main.o build/libsnowdem.a
 	@mkdir -p bin
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
-build/tests/%: tests/%.c tests/testutil.h tests/fsutil.h tests/child.h build/libsnowdem.a
+build/tests/%: tests/%.c tests/testutil.h tests/fsutil.h tests/child.h tests/golden.h build/libsnowdem.a
 	@mkdir -p build/tests
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< build/libsnowdem.a $(LDLIBS) -lcmocka
+
+# The default scene's golden run (tests/golden.h): rerun it and rewrite
+# tests/golden/default/, for a change that moves the outputs on purpose.
+golden: deps bin/pst build/tests/golden_tool
+	@build/tests/golden_tool
 
 # The default scene, end to end: outputs and pictures in runs/default/.
 run: deps bin/pst

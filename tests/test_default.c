@@ -14,6 +14,8 @@
  * 8005 / 7974 / 7819 / 7772 Pa, rebound 0.63 / 1.24 / 0.95 / 0.54 h_c,
  * outcome END / END / SF 0.88 m / SF 0.98 m.  The outcome sits on the SF / END boundary: END with a
  * slab broken after the collapse, or SF with l* near the far end.
+ * test_golden holds every output file of the same run byte for byte against
+ * tests/golden/default/ (golden.h; `make golden` regenerates it).
  * About 22 s of CPU time.
  */
 #include "testutil.h"
@@ -27,6 +29,7 @@
 #define PATH_LEN 4096
 #include "fsutil.h"
 #include "child.h"
+#include "golden.h"
 #define CHILD_TIMEOUT_S 900.0 /* 40x the idle time: the machine may be shared */
 
 static char g_pst[PATH_LEN], g_root[PATH_LEN - 64], g_out[PATH_LEN];
@@ -40,10 +43,8 @@ static int run_default(void **state)
     char scene[PATH_LEN];
     snprintf(scene, sizeof scene, "%s/params/pst_default.ini", g_root);
     snprintf(g_out, sizeof g_out, "%s/default", g_dir);
-    Result r = run_child(g_pst,
-                         ARGS("run", scene, "--out", g_out, "--threads", "1", "--quiet", "--set", "output.plots=off", "--set",
-                              "output.vtk_times=", "--set", "output.snapshot_times=", "--set", "analysis.energy=on"),
-                         g_dir, CHILD_TIMEOUT_S, "bin/pst run (default scene)");
+    Result r = run_child(g_pst, ARGS("run", scene, "--out", g_out, GOLDEN_RUN_OPTIONS), g_dir, CHILD_TIMEOUT_S,
+                         "bin/pst run (default scene)");
     fprintf(stderr, "test_default: default scene, status %d, %.1f s wall\n", r.status, r.wall_s);
     if (r.status != 0) fprintf(stderr, "%s\n", r.err);
     const int status = r.status;
@@ -148,6 +149,20 @@ static void test_outcome(void **state)
     }
 }
 
+/* Every output of the run byte for byte as tests/golden/default/ has it
+ * (golden.h: summary.json less wall times, rate, timers, threads; `make
+ * golden` regenerates it when a change moves the outputs on purpose). */
+static void test_golden(void **state)
+{
+    (void)state;
+    char golden[PATH_LEN + 64];
+    static char report[16384];
+    snprintf(golden, sizeof golden, "%s/%s", g_root, GOLDEN_DIR);
+    const int bad = golden_compare(g_out, golden, report, sizeof report);
+    if (bad) print_error("%d file(s) differ from the golden run (make golden regenerates it):\n%s", bad, report);
+    assert_int_equal(bad, 0);
+}
+
 int main(void)
 {
     g_dir = make_temp_dir("default");
@@ -158,6 +173,7 @@ int main(void)
         cmocka_unit_test(test_slab_response),
         cmocka_unit_test(test_energy_balance),
         cmocka_unit_test(test_outcome),
+        cmocka_unit_test(test_golden),
     };
     const int failed = cmocka_run_group_tests_name("default_scene", tests, run_default, NULL);
     free(g_summary);
