@@ -101,11 +101,11 @@ static void test_onset_and_speeds(void **state)
 static void test_slab_response(void **state)
 {
     (void)state;
-    near("analysis.collapse_height_m", 0.0234, 0.02);
-    near("analysis.crack_length_at_touchdown_m", 1.65, 0.02);
-    near("analysis.suspended_length_m", 1.64, 0.01);
-    near("analysis.sigma_xx_max_pa", 7.9e3, 0.02);
-    near("analysis.beam_theory.sigma_xx_max_pa", 51.8e3, 0.02);
+    near("analysis.collapse_height_m", 0.0216, 0.02); /* the plateau once the layer is down (Fig. 8), issue 18 */
+    near("analysis.crack_length_at_touchdown_m", 1.56, 0.02);
+    near("analysis.suspended_length_m", 1.51, 0.01);
+    near("analysis.sigma_xx_max_pa", 8.99e3, 0.02); /* at the surface, issue 18 */
+    near("analysis.beam_theory.sigma_xx_max_pa", 49.8e3, 0.02);
     /* the rebound is chaotic: 0.54 .. 1.24 h_c under the shifts */
     const double rebound = num("analysis.rebound_over_hc");
     print_message("  largest rebound %.3g h_c (documented 0.5 .. 1.3 h_c)\n", rebound);
@@ -119,7 +119,7 @@ static void test_slab_response(void **state)
     const double free_fall = c * sqrt(2.0 * hc / 9.81);
     print_message("  suspended length %.4g m, front speed x sqrt(2 h_c / g) = %.4g m\n", num("analysis.suspended_length_m"),
                   free_fall);
-    tu_assert_close(num("analysis.suspended_length_m"), free_fall, 0.03, 0.0);
+    tu_assert_close(num("analysis.suspended_length_m"), free_fall, 0.06, 0.0); /* -5 % with the plateau h_c */
 }
 
 /* The energy balance of the whole run (docs/MODEL.md sections 8 and 14:
