@@ -9,7 +9,7 @@ CSTD     = -std=c11 -D_POSIX_C_SOURCE=200809L
 WARN     = -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter
 XML_CFLAGS ?= $(shell pkg-config --cflags libxml-2.0 2>/dev/null || echo -I/usr/include/libxml2)
 XML_LIBS   ?= -lxml2
-CFLAGS  += $(CSTD) $(WARN) $(OPT) -g -ffp-contract=off -fno-math-errno -fno-trapping-math -fopenmp-simd -Isrc $(addprefix -I,$(wildcard src/*/)) -Ianalysis $(XML_CFLAGS) -MMD -MP
+CFLAGS  += $(CSTD) $(WARN) $(OPT) -g -ffp-contract=off -fno-math-errno -fno-trapping-math -fopenmp-simd -Isrc -I. $(XML_CFLAGS) -MMD -MP
 LDLIBS  += -linih -ljansson $(XML_LIBS) $(GSL_LIBS) -lm
 ifeq ($(OPENMP),1)
 CFLAGS  += -fopenmp
@@ -23,7 +23,7 @@ LIB_OBJ  = $(LIB_SRC:%.c=build/%.o)
 TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=build/tests/%)
 
-.PHONY: all deps run test golden test-slurm test-asan test-hard bench accuracy reproduce reproduce-quick advise-table clean
+.PHONY: all deps run test golden circles test-slurm test-asan test-hard bench accuracy reproduce reproduce-quick advise-table clean
 all: bin/pst
 
 deps:
@@ -49,6 +49,10 @@ bin/pst: build/src/main.o build/libsnowdem.a
 build/tests/%: tests/%.c tests/testutil.h tests/fsutil.h tests/child.h tests/golden.h build/libsnowdem.a
 	@mkdir -p build/tests
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< build/libsnowdem.a $(LDLIBS) -lcmocka
+
+# Call circles between object files (A -> B when A uses a symbol B defines).
+circles: $(LIB_OBJ) build/src/main.o
+	@tools/circles.sh $^
 
 # The default scene's golden run (tests/golden.h): rerun it and rewrite
 # tests/golden/default/, for a change that moves the outputs on purpose.

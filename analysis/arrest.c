@@ -35,13 +35,13 @@
  *              finite and > 0: END as above but n_cracks = -1.
  * Cost O(nx ny) time, 2 (nx - 1) bytes of scratch.
  */
-#include "arrest.h"
+#include "analysis/arrest.h"
 
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
 
-#include "error.h"
+#include "core/error.h"
 
 #define ARREST_ROW_EPS 1e-9
 

@@ -40,7 +40,7 @@
  *   - should the solver not converge in 200 iterations (or a function value
  *     not be finite), it returns -1 with *l = NAN rather than a rough value.
  */
-#include "beam.h"
+#include "analysis/beam.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -48,7 +48,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 
-#include "sim.h" /* G_ACCEL */
+#include "core/sim.h" /* G_ACCEL */
 
 #define BEAM_REL_TOL 1e-12
 #define BEAM_MAX_ITER 200

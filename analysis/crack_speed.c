@@ -59,11 +59,11 @@
  * The straight-run search costs O(n^3) in the number of markers in the worst
  * case (nothing straight); n is a few tens for a PST.
  */
-#include "crack_speed.h"
+#include "analysis/crack_speed.h"
 
-#include "error.h"
-#include "jsonio.h"
-#include "sorted.h"
+#include "core/error.h"
+#include "core/sorted.h"
+#include "io/jsonio.h"
 
 #include <gsl/gsl_fit.h>
 #include <gsl/gsl_statistics_double.h>

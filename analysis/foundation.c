@@ -1,5 +1,5 @@
 /* foundation.c -- see foundation.h for the formulas and their conventions. */
-#include "foundation.h"
+#include "analysis/foundation.h"
 
 #include <math.h>
 

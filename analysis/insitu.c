@@ -1,18 +1,18 @@
 /* insitu.c -- scheduling and bookkeeping of the in-situ analyses.  See insitu.h. */
-#include "insitu.h"
+#include "analysis/insitu.h"
 
 #include <gsl/gsl_fit.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "arrest.h"
-#include "atomic.h"
-#include "beam.h"
-#include "error.h"
-#include "jsonio.h"
-#include "love.h"
-#include "outcome.h"
+#include "analysis/arrest.h"
+#include "analysis/beam.h"
+#include "analysis/love.h"
+#include "analysis/outcome.h"
+#include "core/error.h"
+#include "io/atomic.h"
+#include "io/jsonio.h"
 
 /* ---- set-up ------------------------------------------------------------- */
 

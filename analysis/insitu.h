@@ -27,9 +27,9 @@
 #include <jansson.h>
 #include <stdio.h>
 
-#include "crack_speed.h"
-#include "series.h"
-#include "sim.h"
+#include "analysis/crack_speed.h"
+#include "analysis/series.h"
+#include "core/sim.h"
 
 typedef struct Insitu {
     int any;                /* at least one analysis named */

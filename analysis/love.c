@@ -42,7 +42,7 @@
  * reference lattice positions (x0 + ix pitch, y0 + iy pitch), is interpolated
  * bilinearly (GSL interp2d) on a regular grid spanning the lattice.
  */
-#include "love.h"
+#include "analysis/love.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -50,8 +50,8 @@
 
 #include <gsl/gsl_interp2d.h>
 
-#include "atomic.h"
-#include "error.h"
+#include "core/error.h"
+#include "io/atomic.h"
 
 /* ---- per-grain stress -------------------------------------------------------- */
 

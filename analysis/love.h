@@ -10,7 +10,7 @@
 #ifndef SNOWDEM_LOVE_H
 #define SNOWDEM_LOVE_H
 
-#include "sim.h"
+#include "core/sim.h"
 
 /* Per-grain stress (Pa) of the mobile grains [0, n_mobile); arrays sized n.
  * May be called by every thread of a parallel region (orphaned omp for). */

@@ -1,10 +1,10 @@
 /* markers.c -- see markers.h.  Reads the state, never writes it. */
-#include "markers.h"
+#include "analysis/markers.h"
 
 #include <math.h>
 #include <stdlib.h>
 
-#include "error.h"
+#include "core/error.h"
 
 /* The grains of the slab's top lattice row (row ny - 1, whatever height it
  * settled at: a layer that collapses in settling lowers the whole row)

@@ -14,8 +14,8 @@
 
 #include <stdio.h>
 
-#include "crack_speed.h"
-#include "sim.h"
+#include "analysis/crack_speed.h"
+#include "core/sim.h"
 
 typedef struct {
     int n;

@@ -1,6 +1,6 @@
 /* outcome.c -- see outcome.h: END, SF, ARR or NONE from the times of the
  * front and of the slab crack. */
-#include "outcome.h"
+#include "analysis/outcome.h"
 
 #include <math.h>
 #include <string.h>

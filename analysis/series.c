@@ -1,11 +1,11 @@
 /* series.c -- see series.h. */
-#include "series.h"
+#include "analysis/series.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "error.h"
+#include "core/error.h"
 
 static void points_add(Points *p, double t, double x)
 {

@@ -17,7 +17,7 @@
 #ifndef SNOWDEM_SERIES_H
 #define SNOWDEM_SERIES_H
 
-#include "atomic.h"
+#include "io/atomic.h"
 
 typedef struct {
     double *t, *x;

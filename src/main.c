@@ -14,21 +14,21 @@
 #include <omp.h>
 #endif
 
-#include "advise.h"
-#include "atomic.h"
-#include "caaml.h"
-#include "calibrate.h"
-#include "checkpoint.h"
-#include "cli.h"
-#include "crack_speed.h"
-#include "critical.h"
-#include "error.h"
-#include "jsonio.h"
-#include "ompwait.h"
-#include "params.h"
-#include "run.h"
-#include "scene.h"
-#include "sweep.h"
+#include "advise/advise.h"
+#include "analysis/crack_speed.h"
+#include "core/cli.h"
+#include "core/error.h"
+#include "core/ompwait.h"
+#include "core/params.h"
+#include "io/atomic.h"
+#include "io/caaml.h"
+#include "io/jsonio.h"
+#include "lab/calibrate.h"
+#include "run/checkpoint.h"
+#include "run/critical.h"
+#include "run/run.h"
+#include "scene/scene.h"
+#include "sweep/sweep.h"
 
 static void usage(FILE *f)
 {

@@ -35,9 +35,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "atomic.h" /* make_dirs */
-#include "jsonio.h"
-#include "sweep.h" /* sweep_fnv1a */
+#include "io/atomic.h" /* make_dirs */
+#include "io/jsonio.h"
+#include "sweep/sweep.h" /* sweep_fnv1a */
 
 #define GOLDEN_DIR "tests/golden/default"
 #define GOLDEN_SCENE "params/pst_default.ini"

@@ -6,7 +6,7 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "jsonio.h"
+#include "io/jsonio.h"
 
 /* The number at a dotted path of a JSON text (element k of an array there when
  * k >= 0); NAN for null, a missing member or text that is not JSON. */

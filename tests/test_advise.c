@@ -43,9 +43,9 @@
  */
 #include "testutil.h"
 
-#include "advise.h"
-#include "jsonio.h"
-#include "sweep.h"
+#include "advise/advise.h"
+#include "io/jsonio.h"
+#include "sweep/sweep.h"
 
 #include <fcntl.h>
 #include <math.h>

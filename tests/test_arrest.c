@@ -12,7 +12,7 @@
  */
 #include "testutil.h"
 
-#include "arrest.h"
+#include "analysis/arrest.h"
 
 #include <math.h>
 

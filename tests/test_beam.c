@@ -10,7 +10,7 @@
  */
 #include "testutil.h"
 
-#include "beam.h"
+#include "analysis/beam.h"
 
 #include <math.h>
 

@@ -35,8 +35,8 @@
  */
 #include "testutil.h"
 
-#include "advise.h"
-#include "caaml.h"
+#include "advise/advise.h"
+#include "io/caaml.h"
 
 #include <math.h>
 

@@ -18,8 +18,8 @@
  */
 #include "testutil.h"
 
-#include "checkpoint.h"
-#include "jsonio.h"
+#include "io/jsonio.h"
+#include "run/checkpoint.h"
 
 #include <dirent.h>
 #include <signal.h>

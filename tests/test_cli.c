@@ -44,7 +44,7 @@ static char *g_dir;           /* mkdtemp directory of this test binary */
 /* Number of keys in params.def, for the --list-keys row count. */
 static const char *const ALL_KEYS[] = {
 #define PARAM(sec, key, type, def, lo, hi, unit, doc) #sec "." #key,
-#include "params.def"
+#include "core/params.def"
 #undef PARAM
 };
 #define N_KEYS (sizeof ALL_KEYS / sizeof ALL_KEYS[0])
@@ -432,7 +432,7 @@ static void test_tiny_run(void **state)
     for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) tu_assert_contains(json, keys[k]);
     tu_assert_contains(json, "\"interrupted\": false");
     /* a scene this small runs on one thread whatever the machine has
-     * (src/run/run.c, RUN_PARALLEL_MIN_GRAINS), and the record says so */
+     * (src/run/drive.c, RUN_PARALLEL_MIN_GRAINS), and the record says so */
     tu_assert_close(json_get_number(json, "threads"), 1.0, 0.0, 0.0);
     /* docs/MODEL.md section 1: the square packing's porosity is 1 - pi/4 */
     tu_assert_close(json_get_number(json, "porosity.slab"), 1.0 - M_PI / 4.0, 1e-12, 0.0);

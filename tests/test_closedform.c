@@ -22,16 +22,16 @@
  */
 #include "testutil.h"
 
-#include "foundation.h"
-#include "lab.h"
-#include "love.h"
-#include "micro.h"
-#include "rig.h"
-#include "run.h"
-#include "saw.h"
-#include "scene.h"
-#include "step.h"
-#include "timestep.h"
+#include "analysis/foundation.h"
+#include "analysis/love.h"
+#include "engine/step.h"
+#include "integrate/timestep.h"
+#include "lab/lab.h"
+#include "run/run.h"
+#include "scene/micro.h"
+#include "scene/scene.h"
+#include "wall/rig.h"
+#include "wall/saw.h"
 
 #ifdef _OPENMP
 #include <omp.h>

@@ -1,4 +1,4 @@
-/* test_conservation.c -- conservation laws of the assembled time step (src/run/step.c).
+/* test_conservation.c -- conservation laws of the assembled time step (src/engine/step.c).
  *
  * Verifies on a free 6 x 6 square-packed cluster of slab grains (every grain
  * bonded to its 4 neighbours, no damping, no fracture, contacts on), given
@@ -35,7 +35,7 @@
  */
 #include "testutil.h"
 
-#include "micro.h"
+#include "scene/micro.h"
 
 #ifdef _OPENMP
 #include <omp.h>

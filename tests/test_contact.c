@@ -32,7 +32,7 @@
  */
 #include "testutil.h"
 
-#include "micro.h"
+#include "scene/micro.h"
 
 #define R 0.01 /* slab grain radius of the defaults (m) */
 /* Hand values of the defaults, independent of the engine's formulas:

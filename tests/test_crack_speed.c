@@ -18,7 +18,7 @@
  */
 #include "testutil.h"
 
-#include "crack_speed.h"
+#include "analysis/crack_speed.h"
 
 #include <math.h>
 #include <unistd.h>

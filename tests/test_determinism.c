@@ -12,8 +12,8 @@
  *     the dissipation sums), the contact list with its tangential histories
  *     and dissipation, the break log, the saw and the energy accounts.
  * The scene is the default PST on a 4.2 m column under a 0.4 m slab: 4690
- * mobile grains, above the 4000 below which run_until keeps one thread
- * (src/run/run.c), so the 2-thread runs really share the work (asserted).
+ * mobile grains, above the 1000 below which run_team_size keeps one thread
+ * (src/run/drive.c), so the 2-thread runs really share the work (asserted).
  * Its weak layer (compressive_strength = 0.3 x the slab load) fails at once,
  * so breakage, contacts and the stress maps are exercised; both saw modes
  * (blade and cut) are checked.  About 3 s on an idle 2-core machine.
@@ -26,8 +26,8 @@
  * The same comparisons cover what else must not change the bits: the kernel
  * path (scalar, AVX2 and AVX-512 vector code, src/core/simd.h) against the
  * widest one, and a team that switches between 1 and 2 threads every 7
- * steps (SNOWDEM_TEAM=alternate, src/core/team.c), which also mixes the
- * step loop's fused and unfused steps (src/run/step.c), against 1 thread.
+ * steps (SNOWDEM_TEAM=alternate, src/engine/schedule.c), which also mixes the
+ * step loop's fused and unfused steps (src/engine/step.c), against 1 thread.
  * The alternating team also splits the work unevenly, 30/70 and 70/30 by
  * turns (the cuts of team.h that balance a slow core), which must not
  * change the bits either.
@@ -39,15 +39,15 @@
  */
 #include "testutil.h"
 
-#include "jsonio.h"
+#include "io/jsonio.h"
 
 #include "fsutil.h"
-#include "ompwait.h"
-#include "params.h"
-#include "run.h"
-#include "scene.h"
-#include "sim.h"
-#include "simd.h"
+#include "core/ompwait.h"
+#include "core/params.h"
+#include "core/sim.h"
+#include "core/simd.h"
+#include "run/run.h"
+#include "scene/scene.h"
 
 #include <signal.h>
 #include <unistd.h>
@@ -57,7 +57,7 @@
 #endif
 
 #define ERRLEN 2048
-#define MIN_PARALLEL_GRAINS 1000 /* RUN_PARALLEL_MIN_GRAINS of src/run/run.c */
+#define MIN_PARALLEL_GRAINS 1000 /* RUN_PARALLEL_MIN_GRAINS of src/run/drive.c */
 
 /* Two states compared directly; zeroed before every build. */
 static Sim g_sims[2];
@@ -202,7 +202,7 @@ static void compare_states(const Sim *a, const Sim *b)
 
 /* Top-level summary.json members that measure the run, not the model
  * (parameters.run.threads, deeper, stays); "team" is what the team did, by
- * the wall clock (src/core/team.h), "kernel_path" the vector code used. */
+ * the wall clock (src/engine/schedule.h), "kernel_path" the vector code used. */
 static const char *const RUN_MEASURES[] = {"wall_time_s", "settle_wall_time_s", "particle_steps_per_second", "threads",
                                            "timers_s", "team", "kernel_path"};
 #define N_RUN_MEASURES ((int)(sizeof RUN_MEASURES / sizeof RUN_MEASURES[0]))

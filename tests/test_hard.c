@@ -21,9 +21,9 @@
  */
 #include "testutil.h"
 
-#include "energy.h"
-#include "record.h"
-#include "run.h"
+#include "integrate/energy.h"
+#include "run/record.h"
+#include "run/run.h"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -81,7 +81,7 @@ static void run_case(const char *name, double dt_factor, double tol)
     assert_int_equal(run_team_size(&s), 1);
     run_settle(&s);
     Watch w = {-INFINITY, 0.0, 0};
-    RunHooks hooks = {NULL, watch_after_step, &w};
+    RunHooks hooks = {NULL, watch_after_step, &w, NULL};
     run_until(&s, s.p.run_t_end, NULL, &hooks);
     int nonfinite, outside;
     record_health(&s, &nonfinite, &outside);

@@ -43,7 +43,7 @@
  */
 #include "testutil.h"
 
-#include "crack_speed.h"
+#include "analysis/crack_speed.h"
 #include "jsontest.h"
 
 #include <dirent.h>

@@ -1,5 +1,5 @@
 /* test_jsonio.c -- unit tests of src/io/jsonio.c (JSON through jansson) and of
- * record_read_summary (src/io/record.c).
+ * record_read_summary (src/run/record.c).
  *
  * Covers:
  *   - writing: numbers shortest and exact (0.2, 250, 1e-05 read back equal,
@@ -15,8 +15,8 @@
  */
 #include "testutil.h"
 
-#include "jsonio.h"
-#include "record.h"
+#include "io/jsonio.h"
+#include "run/record.h"
 
 #include <math.h>
 #include <unistd.h>

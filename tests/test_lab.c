@@ -58,12 +58,12 @@
 
 #include <time.h>
 
-#include "calibrate.h"
+#include "lab/calibrate.h"
 #include "jsontest.h"
-#include "lab.h"
-#include "micro.h"
-#include "params.h"
-#include "run.h"
+#include "core/params.h"
+#include "lab/lab.h"
+#include "run/run.h"
+#include "scene/micro.h"
 
 #include "fsutil.h"
 #include "child.h"

@@ -27,8 +27,8 @@
 
 #include <unistd.h>
 
-#include "love.h"
-#include "micro.h"
+#include "analysis/love.h"
+#include "scene/micro.h"
 
 #define R 0.01        /* slab grain radius of the defaults (m) */
 #define P (2.0 * R)   /* lattice pitch (m) */

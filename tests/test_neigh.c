@@ -21,7 +21,7 @@
  */
 #include "testutil.h"
 
-#include "micro.h"
+#include "scene/micro.h"
 
 #define R 0.01 /* slab grain radius of the defaults (m); WL grains have R/2 */
 

@@ -8,8 +8,8 @@
 #include "testutil.h"
 #include "fsutil.h"
 
-#include "jsonio.h"
-#include "params.h"
+#include "core/params.h"
+#include "io/jsonio.h"
 
 #include <errno.h>
 #include <math.h>
@@ -22,7 +22,7 @@ static char *g_dir; /* temporary directory for scene files */
 /* Every key assigned its own default, as a --set argument. */
 static const char *const DEFAULT_SETS[] = {
 #define PARAM(sec, key, type, def, lo, hi, unit, doc) #sec "." #key "=" def,
-#include "params.def"
+#include "core/params.def"
 #undef PARAM
 };
 #define N_KEYS (sizeof DEFAULT_SETS / sizeof DEFAULT_SETS[0])

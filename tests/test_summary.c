@@ -44,9 +44,9 @@
 #include "testutil.h"
 
 #include "fsutil.h"
-#include "insitu.h"
+#include "analysis/insitu.h"
 #include "jsontest.h"
-#include "run.h"
+#include "run/run.h"
 
 #ifdef _OPENMP
 #include <omp.h>

@@ -32,7 +32,7 @@
  */
 #include "testutil.h"
 
-#include "sweep.h"
+#include "sweep/sweep.h"
 
 #include <dirent.h>
 #include <errno.h>

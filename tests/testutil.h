@@ -105,17 +105,17 @@ static inline void tu_assert_contains_(const char *text, const char *needle, con
  */
 #include <math.h>
 
-#include "bond.h"
-#include "builder.h"
-#include "contact.h"
-#include "energy.h"
-#include "integrate.h"
-#include "neigh.h"
-#include "saw.h"
-#include "scene.h"
-#include "sim.h"
-#include "step.h"
-#include "timestep.h"
+#include "bond/bond.h"
+#include "contact/contact.h"
+#include "core/sim.h"
+#include "engine/step.h"
+#include "integrate/energy.h"
+#include "integrate/integrate.h"
+#include "integrate/timestep.h"
+#include "neigh/neigh.h"
+#include "scene/builder.h"
+#include "scene/scene.h"
+#include "wall/saw.h"
 
 /* Zeroed Sim with the table defaults, then no gravity, no damping, no saw. */
 static inline void tu_sim_defaults(Sim *s)

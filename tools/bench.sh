@@ -48,7 +48,7 @@
 #   BENCH_LAMMPS   auto | off (table 6's LAMMPS run)
 #   BENCH_SHIPPED_SET  extra --set arguments of table 6's default PST (none: as shipped)
 # Two threads are the team pst runs by default, 1 or 2 per segment of the run
-# as measured (src/core/team.h); the summary's team.steps_multi says how many
+# as measured (src/engine/schedule.h); the summary's team.steps_multi says how many
 # steps the 2-thread team ran ("2-thr share" columns).
 set -u
 cd "$(dirname "$0")/.." || exit 1

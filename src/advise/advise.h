@@ -49,7 +49,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#include "outcome.h" /* OUTCOME_END, _SF, _ARR, _NONE */
+#include "analysis/outcome.h" /* OUTCOME_END, _SF, _ARR, _NONE */
 
 /* One simulated PST of the table. */
 typedef struct {

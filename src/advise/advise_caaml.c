@@ -1,13 +1,13 @@
 /* advise_caaml.c -- owns turning a CAAML v6 profile's PSTs into questions
  * (pst advise --caaml) and into a scene (pst run --caaml), and printing the
  * observation beside the prediction.  The profile is read by src/io/caaml.c. */
-#include "advise_internal.h"
+#include "advise/advise_internal.h"
 
-#include "caaml.h"
-#include "error.h"
-#include "jsonio.h"
-#include "sweep.h"
-#include "text.h"
+#include "core/error.h"
+#include "core/text.h"
+#include "io/caaml.h"
+#include "io/jsonio.h"
+#include "sweep/sweep.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -2,12 +2,12 @@
  * (from the options or from a CAAML profile's tests), and the answers from
  * the table or by simulation (advise_sim.c), printed with the observation
  * beside them when a profile gave one. */
-#include "advise_internal.h"
+#include "advise/advise_internal.h"
 
-#include "caaml.h"
-#include "cli.h"
-#include "error.h"
-#include "jsonio.h"
+#include "core/cli.h"
+#include "core/error.h"
+#include "io/caaml.h"
+#include "io/jsonio.h"
 
 #include <math.h>
 #include <stdio.h>

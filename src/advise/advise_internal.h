@@ -11,8 +11,8 @@
 #ifndef SNOWDEM_ADVISE_INTERNAL_H
 #define SNOWDEM_ADVISE_INTERNAL_H
 
-#include "advise.h"
-#include "cli.h" /* cli_fail: a message, then 1 */
+#include "advise/advise.h"
+#include "core/cli.h" /* cli_fail: a message, then 1 */
 
 #include <stddef.h>
 

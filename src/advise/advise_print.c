@@ -1,7 +1,7 @@
 /* advise_print.c -- owns the printed answer of pst advise: text and JSON. */
-#include "advise_internal.h"
+#include "advise/advise_internal.h"
 
-#include "jsonio.h"
+#include "io/jsonio.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -17,7 +17,7 @@
  * need the corners anyway (their outcomes vote, NaN a_c bounds the strength
  * axis, and every PST used is printed).
  */
-#include "advise_internal.h"
+#include "advise/advise_internal.h"
 
 #include <math.h>
 #include <stdio.h>

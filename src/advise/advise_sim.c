@@ -17,13 +17,13 @@
  * Not `pst calibrate critical-length`: its trials saw to L/2 and need a run
  * of their own for the outcome; here the trial is the answer.
  */
-#include "advise_internal.h"
+#include "advise/advise_internal.h"
 
-#include "error.h"
-#include "jsonio.h"
-#include "params.h"
-#include "record.h"
-#include "sweep.h"
+#include "core/error.h"
+#include "core/params.h"
+#include "io/jsonio.h"
+#include "run/record.h"
+#include "sweep/sweep.h"
 
 #include <errno.h>
 #include <math.h>

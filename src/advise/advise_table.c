@@ -2,13 +2,13 @@
  * rows; one "FILE:LINE: column NAME: ..." message per error) and the grid it
  * fills (unique slab values, the strengths of each slab in ascending K, one
  * slot per point, completeness); advise.h documents the format. */
-#include "advise_internal.h"
+#include "advise/advise_internal.h"
 
-#include "cli.h"
+#include "core/cli.h"
 
-#include "error.h"
-#include "sorted.h"
-#include "text.h"
+#include "core/error.h"
+#include "core/sorted.h"
+#include "core/text.h"
 
 #include <ctype.h>
 #include <errno.h>

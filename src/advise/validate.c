@@ -23,13 +23,13 @@
  * to DIR (--out, default runs/validate/<name>): validation.csv (a row per
  * test), confusion.csv, validation.json, validation.png (plots/validate.gp).
  */
-#include "advise_internal.h"
+#include "advise/advise_internal.h"
 
-#include "atomic.h"
-#include "error.h"
-#include "jsonio.h"
-#include "plot.h"
-#include "text.h"
+#include "core/error.h"
+#include "core/text.h"
+#include "io/atomic.h"
+#include "io/jsonio.h"
+#include "io/plot.h"
 
 #include <errno.h>
 #include <math.h>

@@ -1,15 +1,15 @@
 /* bond.c -- parallel-bond table, bond force kernel, two-phase breakage.  See bond.h. */
-#include "bond.h"
+#include "bond/bond.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "error.h"
-#include "grains.h"
-#include "simd.h"
-#include "team.h"
-#include "variants.h"
+#include "core/error.h"
+#include "core/grains.h"
+#include "core/simd.h"
+#include "core/team.h"
+#include "core/variants.h"
 
 void bonds_alloc(Bonds *b, int cap)
 {

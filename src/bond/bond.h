@@ -16,7 +16,7 @@
 #ifndef SNOWDEM_BOND_H
 #define SNOWDEM_BOND_H
 
-#include "sim.h"
+#include "core/sim.h"
 
 /* Softening: once a bond's peak utilisation u = max(sigma / sigma_t^b,
  * tau / sigma_s^b) has passed 1, its springs carry the fraction

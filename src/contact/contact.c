@@ -5,11 +5,11 @@
  * gather them later (src/integrate/integrate.c).  Pairs that do not overlap get
  * zero force and lose their tangential history.
  */
-#include "contact.h"
+#include "contact/contact.h"
 
-#include "simd.h"
-#include "team.h"
-#include "variants.h"
+#include "core/simd.h"
+#include "core/team.h"
+#include "core/variants.h"
 
 /* The arrays one contact lane reads and writes. */
 typedef struct {

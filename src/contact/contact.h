@@ -20,8 +20,8 @@
 
 #include <math.h>
 
-#include "grains.h"
-#include "sim.h"
+#include "core/grains.h"
+#include "core/sim.h"
 
 /* Damping ratio xi from the restitution coefficient e (0 < e <= 1). */
 static inline double contact_damping_ratio(double e)

@@ -3,7 +3,7 @@
  * Owns the memory of the Grains struct of arrays and the Incidence lists
  * through which each grain gathers the forces of its pairs.
  */
-#include "grains.h"
+#include "core/grains.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -12,7 +12,7 @@
 #include <omp.h>
 #endif
 
-#include "error.h"
+#include "core/error.h"
 
 #define DS_CHUNK 1024
 /* Fewer chunks are summed by the calling thread: a team forked for a few

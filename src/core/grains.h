@@ -2,7 +2,7 @@
 #ifndef SNOWDEM_GRAINS_H
 #define SNOWDEM_GRAINS_H
 
-#include "sim.h"
+#include "core/sim.h"
 
 void grains_alloc(Grains *g, int n);
 void grains_free(Grains *g);

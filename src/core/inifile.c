@@ -1,5 +1,5 @@
 /* inifile.c -- see inifile.h. */
-#include "inifile.h"
+#include "core/inifile.h"
 
 #include <ctype.h>
 #include <errno.h>

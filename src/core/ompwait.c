@@ -1,5 +1,5 @@
 /* ompwait.c -- see ompwait.h. */
-#include "ompwait.h"
+#include "core/ompwait.h"
 
 #include <stdlib.h>
 #include <unistd.h>

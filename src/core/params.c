@@ -6,12 +6,12 @@
  * returned as one-line messages and never exit: the caller chooses the exit
  * status (DEM_EXIT_BADINPUT) and makes sure no output is written.
  */
-#include "params.h"
+#include "core/params.h"
 
-#include "jsonio.h"
-#include "error.h"
-#include "inifile.h"
-#include "text.h"
+#include "core/error.h"
+#include "core/inifile.h"
+#include "core/text.h"
+#include "io/jsonio.h"
 
 #include <ini.h>
 
@@ -47,7 +47,7 @@ typedef struct {
 static const ParamInfo TABLE[] = {
 #define PARAM(sec, key, type, def, lo, hi, unit, doc) \
     { #sec, #key, T_##type, def, lo, hi, unit, doc, offsetof(Params, sec##_##key) },
-#include "params.def"
+#include "core/params.def"
 #undef PARAM
 };
 #define N_PARAMS (sizeof TABLE / sizeof TABLE[0])

@@ -30,7 +30,7 @@ typedef struct {
 
 typedef struct {
 #define PARAM(sec, key, type, def, lo, hi, unit, doc) PT_##type sec##_##key;
-#include "params.def"
+#include "core/params.def"
 #undef PARAM
 } Params;
 

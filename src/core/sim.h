@@ -17,8 +17,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "params.h"
-#include "team.h"
+#include "core/params.h"
+#include "engine/schedule.h" /* TeamPlan, the engine's state in Sim */
 
 #define G_ACCEL 9.81 /* m/s^2 */
 #ifndef M_SQRT2
@@ -198,7 +198,7 @@ typedef struct {
 typedef struct Sim Sim;
 typedef void (*StageFn)(Sim *s);
 
-/* The time step a scene needs (step_assemble, src/run/step.h): the kernel
+/* The time step a scene needs (step_assemble, src/engine/step.h): the kernel
  * variants for the effects it names, and which optional parts it has. */
 typedef struct {
     StageFn contacts;       /* contact kernel, NULL without contacts */
@@ -242,7 +242,7 @@ struct Sim {
     int n_rigs;
     Energy energy;
     StepPlan plan;          /* the assembled step */
-    TeamPlan team;          /* team sizes tried and their cost per step (team.h) */
+    TeamPlan team;          /* team sizes tried and their cost per step (engine/schedule.h) */
     double timer[N_TIMERS];
 };
 

@@ -1,5 +1,5 @@
 /* simd.c -- which kernel path this process runs.  See simd.h. */
-#include "simd.h"
+#include "core/simd.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,10 +1,10 @@
 /* sorted.c -- see sorted.h. */
-#include "sorted.h"
+#include "core/sorted.h"
 
 #include <math.h>
 #include <stdlib.h>
 
-#include "error.h"
+#include "core/error.h"
 
 int sorted_cmp_double(const void *a, const void *b)
 {

@@ -1,7 +1,7 @@
 /* text.c -- see text.h. */
-#include "text.h"
+#include "core/text.h"
 
-#include "error.h"
+#include "core/error.h"
 
 #include <ctype.h>
 #include <stdio.h>

@@ -6,8 +6,8 @@
 #ifndef SNOWDEM_VARIANTS_H
 #define SNOWDEM_VARIANTS_H
 
-#include "sim.h"
-#include "simd.h"
+#include "core/sim.h"
+#include "core/simd.h"
 
 #define STAGE_VARIANT_(kernel, a, b, c) \
     static void kernel##_##a##b##c(Sim *s) { kernel(s, a, b, c); }

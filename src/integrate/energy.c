@@ -1,15 +1,15 @@
 /* energy.c -- see energy.h. */
-#include "energy.h"
+#include "integrate/energy.h"
 
-#include "jsonio.h"
+#include "io/jsonio.h"
 
 #include <math.h>
 #include <string.h>
 
-#include "bond.h"
-#include "contact.h"
-#include "grains.h"
-#include "integrate.h"
+#include "bond/bond.h"
+#include "contact/contact.h"
+#include "core/grains.h"
+#include "integrate/integrate.h"
 
 static double pot0; /* potential energy at t = 0 (J) */
 

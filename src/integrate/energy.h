@@ -17,7 +17,7 @@
 
 #include <jansson.h>
 
-#include "sim.h"
+#include "core/sim.h"
 
 typedef struct {
     double kinetic, elastic, potential;      /* J, now */

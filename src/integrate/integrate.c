@@ -1,13 +1,13 @@
 /* integrate.c -- force gather and velocity-Verlet integration.  See integrate.h. */
-#include "integrate.h"
+#include "integrate/integrate.h"
 
 #include <math.h>
 
-#include "error.h"
-#include "grains.h"
-#include "simd.h"
-#include "team.h"
-#include "variants.h"
+#include "core/error.h"
+#include "core/grains.h"
+#include "core/simd.h"
+#include "core/team.h"
+#include "core/variants.h"
 
 /* Sum of the pair results incident to grain q, in incidence order.  The
  * side bit of an entry picks the sign and the torque: f - p is f + (-p) in

@@ -11,7 +11,7 @@
  * (integrate_pass): gather the pair forces, add the blade, gravity and local
  * damping, the second half kick of a step, the first half kick of the next,
  * the drift and the displacement since the last neighbour rebuild.  Between
- * two steps whose end nobody looks at, the step loop (src/run/step.c) does all
+ * two steps whose end nobody looks at, the step loop (src/engine/step.c) does all
  * of it in one pass: v += a dt/2 twice in a row, with the same a, is exactly
  * the two separate kicks of velocity Verlet, so the bits do not change; only
  * the grain arrays are read once instead of twice.
@@ -19,7 +19,7 @@
 #ifndef SNOWDEM_INTEGRATE_H
 #define SNOWDEM_INTEGRATE_H
 
-#include "sim.h"
+#include "core/sim.h"
 
 /* What one pass does to each grain of the thread's share, in this order. */
 enum {

@@ -1,10 +1,10 @@
 /* timestep.c -- Gershgorin bound of the highest frequency.  See timestep.h. */
-#include "timestep.h"
+#include "integrate/timestep.h"
 
 #include <math.h>
 #include <stdlib.h>
 
-#include "error.h"
+#include "core/error.h"
 
 #define Z_MAX_CONTACTS 6
 

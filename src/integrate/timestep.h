@@ -12,7 +12,7 @@
 #ifndef SNOWDEM_TIMESTEP_H
 #define SNOWDEM_TIMESTEP_H
 
-#include "sim.h"
+#include "core/sim.h"
 
 typedef struct {
     double dt_crit;         /* stable bound with damping (s) */

@@ -1,12 +1,12 @@
 /* atomic.c -- see atomic.h. */
-#include "atomic.h"
+#include "io/atomic.h"
 
 #include <errno.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "error.h"
+#include "core/error.h"
 
 FILE *atomic_open(AtomicFile *a, const char *dir, const char *name)
 {

@@ -1,6 +1,6 @@
 /* caaml.c -- see caaml.h.  A libxml2 tree walk: the root checked, then the
  * few elements we need found by local name in the document's namespace. */
-#include "caaml.h"
+#include "io/caaml.h"
 
 #include <libxml/parser.h>
 #include <libxml/tree.h>
@@ -10,10 +10,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include "error.h"
-#include "outcome.h"
-#include "text.h"
+#include "analysis/outcome.h"
+#include "core/cli.h"
+#include "core/error.h"
+#include "core/text.h"
 
 #define CAAML_NS_PREFIX "http://caaml.org/Schemas/SnowProfileIACS/v6"
 #define CAAML_MAX_LENGTH_M 50.0

@@ -1,14 +1,14 @@
 /* jsonio.c -- see jsonio.h. */
-#include "jsonio.h"
+#include "io/jsonio.h"
 
 #include <ctype.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "atomic.h"
-#include "error.h"
-#include "text.h"
+#include "core/error.h"
+#include "core/text.h"
+#include "io/atomic.h"
 
 /* jansson returns NULL only when out of memory (or for a NaN real, which
  * jo_number never passes): fail loudly rather than drop a key. */

@@ -1,5 +1,5 @@
 /* plot.c -- see plot.h. */
-#include "plot.h"
+#include "io/plot.h"
 
 #include <stdio.h>
 #include <stdlib.h>

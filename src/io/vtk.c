@@ -6,13 +6,13 @@
  * printed with %.9g and z = 0 (the model is 2D).  Every file goes through
  * atomic_open()/atomic_commit(), so a reader never sees a half-written file.
  */
-#include "vtk.h"
+#include "io/vtk.h"
 
 #include <math.h>
 
 #include <stdio.h>
 
-#include "atomic.h"
+#include "io/atomic.h"
 
 /* Header and POINTS block shared by both polydata files: the grain centres. */
 static void write_header_points(FILE *f, const Sim *s, const char *what)

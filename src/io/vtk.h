@@ -3,7 +3,7 @@
 #ifndef SNOWDEM_VTK_H
 #define SNOWDEM_VTK_H
 
-#include "sim.h"
+#include "core/sim.h"
 
 /* DIR/NAME: points = grain centres; point data radius (m), layer, velocity
  * (m/s), displacement from the rest position (m), angular velocity (rad/s). */

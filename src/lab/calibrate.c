@@ -1,5 +1,5 @@
 /* calibrate.c -- see calibrate.h. */
-#include "calibrate.h"
+#include "lab/calibrate.h"
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
@@ -8,12 +8,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "atomic.h"
-#include "jsonio.h"
-#include "clock.h"
-#include "lab.h"
-#include "micro.h"
-#include "plot.h"
+#include "core/clock.h"
+#include "io/atomic.h"
+#include "io/jsonio.h"
+#include "io/plot.h"
+#include "lab/lab.h"
+#include "scene/micro.h"
 
 #define ROOT_REL_TOL CALIBRATE_ROOT_REL_TOL
 #define ROOT_MAX_ITER 40

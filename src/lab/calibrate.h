@@ -14,7 +14,7 @@
 #ifndef SNOWDEM_CALIBRATE_H
 #define SNOWDEM_CALIBRATE_H
 
-#include "params.h"
+#include "core/params.h"
 
 typedef struct {
     int slab_nx, slab_ny;   /* slab sample size in grains */

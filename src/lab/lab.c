@@ -1,20 +1,20 @@
 /* lab.c -- quasi-static slab and weak-layer tests.  See lab.h. */
-#include "lab.h"
+#include "lab/lab.h"
 
 #include <gsl/gsl_fit.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "clock.h"
-#include "error.h"
-#include "integrate.h"
-#include "micro.h"
-#include "rig.h"
-#include "saw.h"
-#include "scene.h"
-#include "step.h"
-#include "timestep.h"
+#include "core/clock.h"
+#include "core/error.h"
+#include "engine/step.h"
+#include "integrate/integrate.h"
+#include "integrate/timestep.h"
+#include "scene/micro.h"
+#include "scene/scene.h"
+#include "wall/rig.h"
+#include "wall/saw.h"
 
 #define SAMPLES_PER_TEST 400
 #define LAB_DT_FACTOR 0.5

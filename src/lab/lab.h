@@ -10,7 +10,7 @@
 #ifndef SNOWDEM_LAB_H
 #define SNOWDEM_LAB_H
 
-#include "params.h"
+#include "core/params.h"
 
 typedef struct {
     int n, cap;

@@ -1,12 +1,12 @@
 /* neigh.c -- cell list and potential-contact list with history merge.  See neigh.h. */
-#include "neigh.h"
+#include "neigh/neigh.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "error.h"
-#include "grains.h"
+#include "core/error.h"
+#include "core/grains.h"
 
 void cells_init(Cells *c, double x0, double x1, double y0, double y1, double size)
 {

@@ -10,7 +10,7 @@
 #ifndef SNOWDEM_NEIGH_H
 #define SNOWDEM_NEIGH_H
 
-#include "sim.h"
+#include "core/sim.h"
 
 /* Set up the cell grid for the domain [x0,x1] x [y0,y1] (m) with margin. */
 void cells_init(Cells *c, double x0, double x1, double y0, double y1, double size);
@@ -28,7 +28,7 @@ void neigh_rebuild(Sim *s);
  * than skin/2 (max_move2: the largest squared displacement since the last build). */
 int neigh_rebuild_due(const Sim *s, int need_rebuild, double max_move2);
 /* Measure the displacements and rebuild if due (the step loop measures
- * them in its drift pass instead, src/run/step.c). */
+ * them in its drift pass instead, src/engine/step.c). */
 void neigh_update(Sim *s);
 /* Brute-force list of the same pairs, for tests: returns count, fills pairs (2 ints each). */
 int neigh_brute_force(const Sim *s, int *pairs, int cap);

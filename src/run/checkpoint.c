@@ -11,7 +11,7 @@
  * of grown arrays before they are read, rebuilding derived lists after).
  * Tables list counts before the arrays they size: restoring goes in order.
  */
-#include "checkpoint.h"
+#include "run/checkpoint.h"
 
 #include <errno.h>
 #include <stdint.h>
@@ -20,10 +20,10 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "error.h"
-#include "grains.h"
-#include "neigh.h"
-#include "step.h"
+#include "core/error.h"
+#include "core/grains.h"
+#include "engine/step.h"
+#include "neigh/neigh.h"
 
 #define CK_MAGIC "snowdem checkpt\n" /* 16 bytes */
 #define CK_VERSION 1u

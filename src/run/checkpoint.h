@@ -34,7 +34,7 @@
 
 #include <stddef.h>
 
-#include "run.h"
+#include "run/run.h"
 
 #define CHECKPOINT_FILE "checkpoint.bin"
 

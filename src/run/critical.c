@@ -1,16 +1,16 @@
 /* critical.c -- see critical.h. */
-#include "critical.h"
+#include "run/critical.h"
 
-#include "jsonio.h"
+#include "io/jsonio.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "insitu.h"
-#include "run.h"
-#include "scene.h"
+#include "analysis/insitu.h"
+#include "run/drive.h"
+#include "scene/scene.h"
 
 #define CRIT_SPEED_MIN 10.0  /* m/s: the slowest crack we wait for to cross the column */
 

@@ -13,7 +13,7 @@
 #ifndef SNOWDEM_CRITICAL_H
 #define SNOWDEM_CRITICAL_H
 
-#include "params.h"
+#include "core/params.h"
 
 /* One trial cut; returns 1 if the crack propagates, 0 if not.  *front: the WL
  * front at the end (m); *ac_inrun: the in-run onset estimate (NAN if none). */

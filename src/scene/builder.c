@@ -1,12 +1,12 @@
 /* builder.c -- see builder.h. */
-#include "builder.h"
+#include "scene/builder.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-#include "bond.h"
-#include "error.h"
-#include "grains.h"
+#include "bond/bond.h"
+#include "core/error.h"
+#include "core/grains.h"
 
 void builder_init(Builder *b) { memset(b, 0, sizeof *b); }
 

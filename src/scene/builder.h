@@ -6,7 +6,7 @@
 #ifndef SNOWDEM_BUILDER_H
 #define SNOWDEM_BUILDER_H
 
-#include "sim.h"
+#include "core/sim.h"
 
 typedef struct {
     int n, cap;

@@ -3,8 +3,8 @@
 #ifndef SNOWDEM_LAYOUT_H
 #define SNOWDEM_LAYOUT_H
 
-#include "builder.h"
-#include "sim.h"
+#include "core/sim.h"
+#include "scene/builder.h"
 
 #define SUB_MARGIN 20       /* substratum grains beyond each column end, in slab grains */
 

@@ -1,9 +1,9 @@
 /* micro.c -- see micro.h for the relations and their derivation. */
-#include "micro.h"
+#include "scene/micro.h"
 
 #include <math.h>
 
-#include "contact.h"
+#include "contact/contact.h"
 
 double micro_depth(const Params *p) { return M_PI * p->slab_grain_radius; }
 

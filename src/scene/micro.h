@@ -13,7 +13,7 @@
 #ifndef SNOWDEM_MICRO_H
 #define SNOWDEM_MICRO_H
 
-#include "sim.h"
+#include "core/sim.h"
 
 double micro_depth(const Params *p);                 /* m */
 /* Springs (contact k_n, the WL bond) are given at the reference depth pi x

@@ -8,21 +8,21 @@
  *    bonded to the substratum and whose top grains to the slab grain above;
  *  - slab, y in [D_wl, D_wl + D]: square packing, bonds to the 4 neighbours.
  */
-#include "scene.h"
+#include "scene/scene.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "bond.h"
-#include "builder.h"
-#include "error.h"
-#include "grains.h"
-#include "micro.h"
-#include "neigh.h"
-#include "rig.h"
-#include "layout.h"
-#include "saw.h"
+#include "bond/bond.h"
+#include "core/error.h"
+#include "core/grains.h"
+#include "neigh/neigh.h"
+#include "scene/builder.h"
+#include "scene/layout.h"
+#include "scene/micro.h"
+#include "wall/rig.h"
+#include "wall/saw.h"
 
 
 /* Rig grains (rigid plates) are fixed grains of layer LAYER_RIG moved by

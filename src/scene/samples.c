@@ -3,11 +3,11 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "error.h"
-#include "layout.h"
-#include "micro.h"
-#include "rig.h"
-#include "scene.h"
+#include "core/error.h"
+#include "scene/layout.h"
+#include "scene/micro.h"
+#include "scene/scene.h"
+#include "wall/rig.h"
 
 static int *plate_column(const SlabLattice *lt, int ix)
 {

@@ -7,7 +7,7 @@
 #ifndef SNOWDEM_SCENE_H
 #define SNOWDEM_SCENE_H
 
-#include "sim.h"
+#include "core/sim.h"
 
 /* Build the PST described by s->p into s (s->p must be validated). */
 void scene_build_pst(Sim *s);

@@ -16,8 +16,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "error.h"
-#include "layout.h"
+#include "core/error.h"
+#include "scene/layout.h"
 
 static int template_site(WlTemplate *t, double u, double y)
 {

@@ -1,9 +1,9 @@
 /* sweep_child.c -- owns the commands of the sweep's children: the argv of a
  * run and of a calibration, their shell text (plan.txt), their keys, and
  * fork/exec with the output redirected. */
-#include "sweep_internal.h"
+#include "sweep/sweep_internal.h"
 
-#include "text.h"
+#include "core/text.h"
 
 #include <errno.h>
 #include <math.h>

@@ -1,9 +1,9 @@
 /* sweep_cli.c -- owns the `pst sweep` command line (sweep_main): options,
  * several files, usage. */
-#include "sweep_internal.h"
+#include "sweep/sweep_internal.h"
 
-#include "cli.h"
-#include "error.h"
+#include "core/cli.h"
+#include "core/error.h"
 
 #include <errno.h>
 #include <math.h>

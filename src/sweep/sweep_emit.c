@@ -24,13 +24,13 @@
  * "What the default scene shows today"), for slower or shared cluster cores.
  */
 #define _DEFAULT_SOURCE /* realpath */
-#include "sweep_internal.h"
+#include "sweep/sweep_internal.h"
 
-#include "atomic.h"
-#include "error.h"
-#include "scene.h"
-#include "text.h"
-#include "timestep.h"
+#include "core/error.h"
+#include "core/text.h"
+#include "integrate/timestep.h"
+#include "io/atomic.h"
+#include "scene/scene.h"
 
 #include <errno.h>
 #include <limits.h>

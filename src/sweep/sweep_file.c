@@ -3,12 +3,12 @@
  * [set]/[vary]/[derive] entry against the parameter table, pst sweep --set,
  * the empirical relations of SPEC 5, and the expansion into runs
  * (sweep_parse, sweep_add_set, sweep_expand; sweep.h). */
-#include "sweep_internal.h"
+#include "sweep/sweep_internal.h"
 
-#include "error.h"
-#include "foundation.h"
-#include "inifile.h"
-#include "text.h"
+#include "analysis/foundation.h"
+#include "core/error.h"
+#include "core/inifile.h"
+#include "core/text.h"
 
 #include <ini.h>
 

@@ -12,8 +12,8 @@
 #ifndef SNOWDEM_SWEEP_INTERNAL_H
 #define SNOWDEM_SWEEP_INTERNAL_H
 
-#include "params.h"
-#include "sweep.h"
+#include "core/params.h"
+#include "sweep/sweep.h"
 
 #include <stdint.h>
 #include <stdio.h>

@@ -1,10 +1,10 @@
 /* sweep_keys.c -- owns the keys that decide whether a run or a calibration is up
  * to date (FNV-1a 64 of the base scene, the arguments and the program's size
  * and mtime), the up-to-date check and key.txt (sweep.h, "Running"). */
-#include "sweep_internal.h"
+#include "sweep/sweep_internal.h"
 
-#include "atomic.h"
-#include "text.h"
+#include "core/text.h"
+#include "io/atomic.h"
 
 #include <errno.h>
 #include <math.h>

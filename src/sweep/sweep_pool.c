@@ -2,12 +2,12 @@
  * this process (at most `jobs` at once, calibrations first, a run waiting
  * only for its own calibration), their outcomes, SIGINT, and sweep_run. */
 #define _DEFAULT_SOURCE /* flock */
-#include "sweep_internal.h"
+#include "sweep/sweep_internal.h"
 
-#include "atomic.h"
-#include "error.h"
-#include "jsonio.h"
-#include "text.h"
+#include "core/error.h"
+#include "core/text.h"
+#include "io/atomic.h"
+#include "io/jsonio.h"
 
 #include <errno.h>
 #include <math.h>

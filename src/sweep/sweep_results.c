@@ -1,13 +1,13 @@
 /* sweep_results.c -- owns what a sweep reports: the quantities read from each
  * run's summary.json, results.csv (one row per run, with its status) and
  * plan.txt (every key and command). */
-#include "sweep_internal.h"
+#include "sweep/sweep_internal.h"
 
-#include "atomic.h"
-#include "error.h"
-#include "jsonio.h"
-#include "record.h"
-#include "text.h"
+#include "core/error.h"
+#include "core/text.h"
+#include "io/atomic.h"
+#include "io/jsonio.h"
+#include "run/record.h"
 
 #include <errno.h>
 #include <math.h>

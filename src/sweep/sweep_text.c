@@ -1,6 +1,6 @@
 /* sweep_text.c -- owns the sweep's message buffer (Msg: one-line errors built
  * piece by piece) and its path and text helpers (sweep_internal.h). */
-#include "sweep_internal.h"
+#include "sweep/sweep_internal.h"
 
 #include <errno.h>
 #include <math.h>

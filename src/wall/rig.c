@@ -1,10 +1,10 @@
 /* rig.c -- see rig.h. */
-#include "rig.h"
+#include "wall/rig.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-#include "error.h"
+#include "core/error.h"
 
 int rig_add(Sim *s, const int *grains, int n, double vx, double vy)
 {

@@ -8,7 +8,7 @@
 #ifndef SNOWDEM_RIG_H
 #define SNOWDEM_RIG_H
 
-#include "sim.h"
+#include "core/sim.h"
 
 /* Add a plate made of the given grains (they must be fixed); returns its index. */
 int rig_add(Sim *s, const int *grains, int n, double vx, double vy);

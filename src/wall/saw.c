@@ -1,14 +1,14 @@
 /* saw.c -- see saw.h. */
-#include "saw.h"
+#include "wall/saw.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "bond.h"
-#include "contact.h"
-#include "error.h"
-#include "neigh.h"
+#include "bond/bond.h"
+#include "contact/contact.h"
+#include "core/error.h"
+#include "neigh/neigh.h"
 
 double saw_tip(const Sim *s, double t)
 {

@@ -14,7 +14,7 @@
 #ifndef SNOWDEM_SAW_H
 #define SNOWDEM_SAW_H
 
-#include "sim.h"
+#include "core/sim.h"
 
 void saw_init(Sim *s);
 /* The observer stops sawing and withdraws the saw (saw.stop_at_onset): the
@@ -22,7 +22,7 @@ void saw_init(Sim *s);
  * springs' energy counts as dissipated), a cut removes no more bonds. */
 void saw_withdraw(Sim *s);
 void saw_free(Saw *w);
-/* Serial parts of the step (one thread, src/run/step.c): the blade's
+/* Serial parts of the step (one thread, src/engine/step.c): the blade's
  * contacts of this step, left in bfx/bfy/btq/bhit for the gather; the cut up
  * to the tip's position at t + dt (bonds it passes break); whether the cut
  * reaches a bond in the step that starts at t. */

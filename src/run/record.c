@@ -1,19 +1,19 @@
 /* record.c -- see record.h. */
-#include "record.h"
-#include "simd.h"
+#include "core/simd.h"
+#include "run/record.h"
 
-#include "outcome.h"
+#include "analysis/outcome.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 
-#include "atomic.h"
-#include "jsonio.h"
-#include "bond.h"
-#include "energy.h"
-#include "micro.h"
-#include "step.h"
+#include "bond/bond.h"
+#include "engine/step.h"
+#include "integrate/energy.h"
+#include "io/atomic.h"
+#include "io/jsonio.h"
+#include "scene/micro.h"
 
 static const char *bond_kind_name(int k)
 {

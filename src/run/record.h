@@ -6,8 +6,8 @@
 
 #include <jansson.h>
 
-#include "sim.h"
-#include "timestep.h"
+#include "core/sim.h"
+#include "integrate/timestep.h"
 
 typedef struct {
     const char *scene_path;

@@ -17,23 +17,23 @@
  *    thread before barrier 2, the earliest the primary thread writes the
  *    next one.
  */
-#include "step.h"
+#include "engine/step.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "clock.h"
+#include "core/clock.h"
 
-#include "bond.h"
-#include "contact.h"
-#include "error.h"
-#include "integrate.h"
-#include "neigh.h"
-#include "rig.h"
-#include "saw.h"
-#include "team.h"
+#include "bond/bond.h"
+#include "contact/contact.h"
+#include "core/error.h"
+#include "core/team.h"
+#include "integrate/integrate.h"
+#include "neigh/neigh.h"
+#include "wall/rig.h"
+#include "wall/saw.h"
 
 void step_assemble(Sim *s, int settling)
 {

@@ -28,7 +28,7 @@
 #ifndef SNOWDEM_STEP_H
 #define SNOWDEM_STEP_H
 
-#include "sim.h"
+#include "core/sim.h"
 
 /* settling = 1: no saw, local damping on, gravity ramped (step_set_ramp). */
 void step_assemble(Sim *s, int settling);
@@ -59,7 +59,7 @@ typedef struct {
  * (< 0: no limit), or *interrupt becomes nonzero, or serial() returns 1.
  * serial() also runs at every step that breaks a bond and at the last one.
  * The run is cut into segments, each run by a team of 1 or s->threads
- * threads, whichever costs less per step as measured so far (team.h).
+ * threads, whichever costs less per step as measured so far (schedule.h).
  * Returns the steps done. */
 long step_run(Sim *s, double t_end, long max_steps, const StepObserver *obs, volatile int *interrupt);
 
