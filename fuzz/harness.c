@@ -4,7 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "readers.h"
+#include "fuzz/readers.h"
 
 int main(int argc, char **argv)
 {

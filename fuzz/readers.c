@@ -1,5 +1,5 @@
 /* readers.c -- see readers.h. */
-#include "readers.h"
+#include "fuzz/readers.h"
 
 #include <dirent.h>
 #include <math.h>
@@ -9,17 +9,17 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "advise.h"
-#include "atomic.h"
-#include "caaml.h"
-#include "checkpoint.h"
-#include "crack_speed.h"
-#include "jsonio.h"
-#include "params.h"
-#include "record.h"
-#include "run.h"
-#include "scene.h"
-#include "sweep.h"
+#include "advise/advise.h"
+#include "analysis/crack_speed.h"
+#include "core/params.h"
+#include "io/atomic.h"
+#include "io/caaml.h"
+#include "io/jsonio.h"
+#include "run/checkpoint.h"
+#include "run/record.h"
+#include "run/run.h"
+#include "scene/scene.h"
+#include "sweep/sweep.h"
 
 const char *const FUZZ_READERS[] = { "scene", "sweep", "markers", "caaml", "json", "checkpoint", NULL };
 

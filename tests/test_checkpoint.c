@@ -37,9 +37,9 @@
  */
 #include "testutil.h"
 
-#include "checkpoint.h"
-#include "jsonio.h"
-#include "params.h"
+#include "core/params.h"
+#include "io/jsonio.h"
+#include "run/checkpoint.h"
 
 #include <dirent.h>
 #include <math.h>

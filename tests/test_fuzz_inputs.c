@@ -21,7 +21,7 @@
 #define PATH_LEN 4096
 #include "fsutil.h"
 #include "child.h"
-#include "readers.h"
+#include "fuzz/readers.h"
 
 #define INPUT_TIMEOUT_S 30
 #define REFUSED 10 /* the child's status for a refused input (a sanitizer report exits 1) */

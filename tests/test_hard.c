@@ -21,9 +21,9 @@
  */
 #include "testutil.h"
 
-#include "energy.h"
-#include "record.h"
-#include "run.h"
+#include "integrate/energy.h"
+#include "run/record.h"
+#include "run/run.h"
 
 #ifdef _OPENMP
 #include <omp.h>

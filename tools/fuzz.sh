@@ -28,7 +28,7 @@ command -v afl-fuzz >/dev/null 2>&1 && command -v afl-clang-fast >/dev/null 2>&1
 
 # ---- the instrumented harness ----
 XML_CFLAGS=$(pkg-config --cflags libxml-2.0 2>/dev/null || echo -I/usr/include/libxml2)
-INC="-Isrc $(for d in src/*/; do printf -- '-I%s ' "$d"; done) -Ianalysis -Ifuzz $XML_CFLAGS"
+INC="-Isrc -I. $XML_CFLAGS"
 CFLAGS="-std=c11 -D_POSIX_C_SOURCE=200809L -O1 -g -ffp-contract=off -fno-math-errno -fno-trapping-math -fopenmp-simd -Wno-unknown-pragmas -Wno-pass-failed"
 mkdir -p "$BUILD" "$OUT"
 export AFL_USE_ASAN=1 AFL_USE_UBSAN=1 AFL_QUIET=1

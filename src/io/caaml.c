@@ -3,7 +3,7 @@
  * errors collected, not printed), the root checked, then the few elements
  * we need found by local name in the document's namespace and their text
  * read in full (bounded; never cut) and parsed strictly. */
-#include "caaml.h"
+#include "io/caaml.h"
 
 #include <float.h>
 #include <libxml/parser.h>
@@ -16,10 +16,10 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "cli.h"
-#include "error.h"
-#include "outcome.h"
-#include "text.h"
+#include "analysis/outcome.h"
+#include "core/cli.h"
+#include "core/error.h"
+#include "core/text.h"
 
 #define CAAML_NS_PREFIX "http://caaml.org/Schemas/SnowProfileIACS/v6.0."
 #define CAAML_MAX_LENGTH_M 50.0

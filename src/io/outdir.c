@@ -1,5 +1,5 @@
 /* outdir.c -- see outdir.h. */
-#include "outdir.h"
+#include "io/outdir.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -9,8 +9,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "atomic.h"
-#include "cli.h"
+#include "io/atomic.h"
+#include "core/cli.h"
 
 #ifndef NAME_MAX
 #define NAME_MAX 255

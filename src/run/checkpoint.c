@@ -21,7 +21,7 @@
  * checked whole (names, lengths, hashes) before any of them is reopened, so
  * that a refused checkpoint leaves the run directory as it was.
  */
-#include "checkpoint.h"
+#include "run/checkpoint.h"
 
 #include <errno.h>
 #include <stdint.h>
@@ -31,12 +31,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "checkpoint_checks.h"
-#include "error.h"
-#include "grains.h"
-#include "neigh.h"
-#include "params.h"
-#include "step.h"
+#include "core/error.h"
+#include "core/grains.h"
+#include "core/params.h"
+#include "engine/step.h"
+#include "neigh/neigh.h"
+#include "run/checkpoint_checks.h"
 
 #define CK_MAGIC "snowdem checkpt\n" /* 16 bytes */
 #define CK_VERSION 1u

@@ -35,7 +35,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "streams.h"
+#include "run/streams.h"
 
 #define CHECKPOINT_FILE "checkpoint.bin"
 

@@ -1,5 +1,5 @@
 /* checkpoint_checks.c -- see checkpoint_checks.h. */
-#include "checkpoint_checks.h"
+#include "run/checkpoint_checks.h"
 
 #include <math.h>
 #include <stdarg.h>

@@ -20,7 +20,7 @@
 
 #include <stddef.h>
 
-#include "checkpoint.h"
+#include "run/checkpoint.h"
 
 typedef struct {
     const Sim *s;           /* the state being restored: the scene as built, the fields restored so far */

@@ -1,13 +1,13 @@
 /* streams.c -- see streams.h. */
-#include "streams.h"
+#include "run/streams.h"
 
 #include <stdio.h>
 
-#include "bond.h"
-#include "contact.h"
-#include "energy.h"
-#include "integrate.h"
-#include "record.h"
+#include "bond/bond.h"
+#include "contact/contact.h"
+#include "integrate/energy.h"
+#include "integrate/integrate.h"
+#include "run/record.h"
 
 static void timeseries_header(FILE *f)
 {

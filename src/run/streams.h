@@ -10,11 +10,11 @@
 #ifndef SNOWDEM_STREAMS_H
 #define SNOWDEM_STREAMS_H
 
-#include "atomic.h"
-#include "insitu.h"
-#include "markers.h"
-#include "sim.h"
-#include "vtk.h"
+#include "io/atomic.h"
+#include "analysis/insitu.h"
+#include "analysis/markers.h"
+#include "core/sim.h"
+#include "io/vtk.h"
 
 typedef struct {
     AtomicFile ts, mk;      /* timeseries.csv, markers.csv */
