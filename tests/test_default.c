@@ -1,22 +1,27 @@
 /* test_default.c -- the default scene as README.md ("What the default scene
- * shows today") and docs/MODEL.md section 16 describe it.
+ * shows today") and docs/MODEL.md section 16 describe it, run as shipped.
  *
- * Runs `bin/pst run params/pst_default.ini` unchanged (one thread; plots, VTK
- * and snapshots off and the energy accounting on, which do not touch the
- * physics: the same markers.csv and breaks.csv, byte for byte) and holds each number
- * the documentation gives for it.  Counts and the step are exact.  The
- * weak layer's answers are held within the scatter that shifting the saw's
- * start by 1, 2 and 3 micrometres gives (docs/ACCURACY.md, "noise"): a
- * physically irrelevant change of the initial state, so no documented digit
- * is finer than that.  Measured (0 / 1 / 2 / 3 um): a_c 0.2254 / 0.2258 /
- * 0.2261 / 0.2215 m, front 23.96 / 24.05 / 24.14 / 24.16 m/s, markers 24.24 /
- * 24.13 / 23.54 / 24.37 m/s, h_c 2.340 / 2.299 / 2.326 / 2.374 cm, sigma_xx^m
- * 8005 / 7974 / 7819 / 7772 Pa, rebound 0.63 / 1.24 / 0.95 / 0.54 h_c,
- * outcome END / END / SF 0.88 m / SF 0.98 m.  The outcome sits on the SF / END boundary: END with a
- * slab broken after the collapse, or SF with l* near the far end.
- * test_golden holds every output file of the same run byte for byte against
- * tests/golden/default/ (golden.h; `make golden` regenerates it).
- * About 22 s of CPU time.
+ * Two runs of params/pst_default.ini, side by side (one thread each):
+ *   - shipped: `bin/pst run params/pst_default.ini` as `make run` runs it
+ *     (plots, snapshots and VTK dumps on, the energy accounting off, its
+ *     default), --threads 1 --quiet being the only options: every documented
+ *     number of the default scene is held on this run, and every output the
+ *     README's table lists is there;
+ *   - golden: the same scene with the energy accounting on and the pictures,
+ *     snapshots and VTK dumps off (GOLDEN_RUN_OPTIONS, golden.h): its energy
+ *     balance is held at the documented figure, and every output file is
+ *     compared byte for byte with tests/golden/default/ (test_golden).
+ * The two are compared: the accounting and the extra outputs change nothing
+ * of the physics (docs/MODEL.md sections 8 and 14): markers.csv, breaks.csv,
+ * crack_speed.csv and crack_tip.csv byte for byte, and summary.json's whole
+ * "analysis" object value for value.
+ *
+ * Every tolerance is the band the documentation states (README: "in
+ * brackets: how far each number moves when the saw's start is shifted by 1,
+ * 2 or 3 um", docs/ACCURACY.md "noise"), or its printed digits where it
+ * states none; counts are exact.  The figures follow the analysis
+ * definitions of issue 18 (the lead's; README and this file change together:
+ * DOC below names each figure's place in the README).  About 16 s of CPU.
  */
 #include "testutil.h"
 
@@ -32,125 +37,236 @@
 #include "golden.h"
 #define CHILD_TIMEOUT_S 900.0 /* 40x the idle time: the machine may be shared */
 
-static char g_pst[PATH_LEN], g_root[PATH_LEN - 64], g_out[PATH_LEN];
-static char *g_dir, *g_summary;
+static char g_pst[PATH_LEN], g_root[PATH_LEN - 64], g_shipped[PATH_LEN], g_golden[PATH_LEN];
+static char *g_dir, *g_summary, *g_summary_golden;
 
-/* The run, once: its summary.json text. */
+static char *read_summary(const char *dir)
+{
+    char path[2 * PATH_LEN];
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    return slurp_file(path);
+}
+
+/* Both runs, side by side: their summary.json texts. */
 static int run_default(void **state)
 {
     (void)state;
     if (find_pst("test_default", 0, g_root, sizeof g_root, g_pst, sizeof g_pst)) return -1;
-    char scene[PATH_LEN];
+    char scene[PATH_LEN], out[2][PATH_LEN + 16], err[2][PATH_LEN + 16];
     snprintf(scene, sizeof scene, "%s/params/pst_default.ini", g_root);
-    snprintf(g_out, sizeof g_out, "%s/default", g_dir);
-    Result r = run_child(g_pst, ARGS("run", scene, "--out", g_out, GOLDEN_RUN_OPTIONS), g_dir, CHILD_TIMEOUT_S,
-                         "bin/pst run (default scene)");
-    fprintf(stderr, "test_default: default scene, status %d, %.1f s wall\n", r.status, r.wall_s);
-    if (r.status != 0) fprintf(stderr, "%s\n", r.err);
-    const int status = r.status;
-    result_free(&r);
-    if (status != 0) return -1;
-    char path[2 * PATH_LEN];
-    snprintf(path, sizeof path, "%s/summary.json", g_out);
-    g_summary = slurp_file(path);
-    return g_summary ? 0 : -1;
+    snprintf(g_shipped, sizeof g_shipped, "%s/shipped", g_dir);
+    snprintf(g_golden, sizeof g_golden, "%s/golden", g_dir);
+    for (int k = 0; k < 2; k++) {
+        snprintf(out[k], sizeof out[k], "%s/run%d.out", g_dir, k);
+        snprintf(err[k], sizeof err[k], "%s/run%d.err", g_dir, k);
+    }
+    const double t0 = now_s();
+    const pid_t shipped = spawn_child(g_pst, ARGS("run", scene, "--out", g_shipped, "--threads", "1", "--quiet"), out[0], err[0]);
+    const pid_t golden = spawn_child(g_pst, ARGS("run", scene, "--out", g_golden, GOLDEN_RUN_OPTIONS), out[1], err[1]);
+    const int st_shipped = wait_child(shipped, CHILD_TIMEOUT_S, "bin/pst run (default scene, as shipped)");
+    const int st_golden = wait_child(golden, CHILD_TIMEOUT_S, "bin/pst run (default scene, golden options)");
+    fprintf(stderr, "test_default: default scene twice, status %d and %d, %.1f s wall\n", st_shipped, st_golden, now_s() - t0);
+    for (int k = 0; k < 2; k++) {
+        char *text = slurp_file(err[k]);
+        if ((k ? st_golden : st_shipped) != 0 && text) fprintf(stderr, "%s\n", text);
+        free(text);
+    }
+    if (st_shipped != 0 || st_golden != 0) return -1;
+    g_summary = read_summary(g_shipped);
+    g_summary_golden = read_summary(g_golden);
+    return g_summary && g_summary_golden ? 0 : -1;
 }
 
-static double num(const char *path)
+static double num_in(const char *summary, const char *path)
 {
-    const double v = json_get_number(g_summary, path);
+    const double v = json_get_number(summary, path);
     if (isnan(v)) print_error("summary.json: %s is not a number\n", path);
     assert_false(isnan(v));
     return v;
 }
 
-/* value at path within rel of the documented figure */
-static void near(const char *path, double documented, double rel)
+static double num(const char *path) { return num_in(g_summary, path); }
+
+/* value at path within rel of the documented figure (README: where). */
+static void near(const char *path, double documented, double rel, const char *where)
 {
     const double v = num(path);
-    print_message("  %-44s %-12.6g documented %-10g (%+.2f %%, allowed %.1f %%)\n", path, v, documented,
-                  100.0 * (v - documented) / documented, 100.0 * rel);
+    print_message("  %-44s %-12.6g documented %-10g (%+.2f %%, allowed %.1f %%; %s)\n", path, v, documented,
+                  100.0 * (v - documented) / documented, 100.0 * rel, where);
     tu_assert_close(v, documented, rel, 0.0);
 }
 
-/* Counts and the time step (README): exact. */
+/* value at path in [lo, hi] (a documented range). */
+static void within(const char *path, double lo, double hi, const char *where)
+{
+    const double v = num(path);
+    print_message("  %-44s %-12.6g documented %g .. %g (%s)\n", path, v, lo, hi, where);
+    assert_true(v >= lo && v <= hi);
+}
+
+/* Grains of each layer in a snapshot (column "layer" of snap_T.csv). */
+static void count_layers(const char *path, int count[4])
+{
+    char *text = slurp_file(path);
+    assert_non_null(text);
+    count[0] = count[1] = count[2] = count[3] = 0;
+    for (char *line = strchr(text, '\n'); line && line[1]; line = strchr(line + 1, '\n')) {
+        double x, y, r;
+        int layer;
+        if (sscanf(line + 1, "%lf,%lf,%lf,%d", &x, &y, &r, &layer) == 4 && layer >= 0 && layer < 4) count[layer]++;
+    }
+    free(text);
+}
+
+/* The scene (README's first paragraph): 1660 grains, 2168 bonds, 1221 mobile
+ * (a 99 x 10 slab and 33 forms of 7 grains) and 439 fixed, dt 3.53 us = 0.1
+ * of the bound 35.3 us, 170 140 steps of 0.1 s settling and 0.6 s. */
 static void test_scene_counts(void **state)
 {
     (void)state;
     assert_int_equal((int)num("particles"), 1660);
     assert_int_equal((int)num("bonds_initial"), 2168);
-    assert_int_equal((int)num("steps"), 170140);
+    assert_int_equal((int)num("particles_mobile"), 1221);
     assert_int_equal((int)num("geometry.weak_layer_forms"), 33);
-    near("dt_s", 3.53e-6, 0.002);
-    near("dt_crit_s", 3.53e-5, 0.002);
-    near("porosity.weak_layer", 0.771, 0.001);
+    char snap[PATH_LEN + 32];
+    snprintf(snap, sizeof snap, "%s/snap_0.100.csv", g_shipped);
+    int layer[4];
+    count_layers(snap, layer);
+    print_message("  grains: %d slab, %d weak layer, %d substratum\n", layer[2], layer[1], layer[0]);
+    assert_int_equal(layer[2], 99 * 10);
+    assert_int_equal(layer[1], 33 * 7);
+    assert_int_equal(layer[0], 439);
+    assert_int_equal((int)num("steps"), 170140);
+    near("dt_s", 3.53e-6, 0.0015, "3.53 us, printed digits");
+    near("dt_crit_s", 3.53e-5, 0.0015, "35.3 us, printed digits");
+    tu_assert_close(num("dt_s") / num("dt_crit_s"), 0.1, 1e-12, 0);
+    near("settle_time_s", 0.1, 1e-12, "0.1 s of settling");
+    tu_assert_close(num("t_end_s"), 0.6, 0, num("dt_s")); /* then 0.6 s: the run ends on the step past it */
+    near("porosity.weak_layer", 0.771, 0.001, "MODEL section 16");
 }
 
-/* Onset and propagation (README; docs/MODEL.md section 16). */
+/* The sequence: the saw at the column at 0.1 s, onset after a_c 0.225 m (+-2 %)
+ * at 0.215 s (+-1 %), the saw pulled out, the front at 24.0 m/s (+-1 %), the
+ * markers' 24.2 m/s (+-3 %), the far end at 0.28 s. */
 static void test_onset_and_speeds(void **state)
 {
     (void)state;
-    near("analysis.critical_length_m", 0.225, 0.02);
-    near("analysis.onset_time_s", 0.215, 0.02);
-    near("analysis.crack_speed_wl_front_mps", 24.0, 0.01);
-    near("analysis.crack_speed_mps", 24.2, 0.03);
+    const double start = num("parameters.saw.start_x"), speed = num("parameters.saw.speed");
+    print_message("  the saw reaches the column at %.4g s (documented 0.1 s)\n", -start / speed);
+    tu_assert_close(-start / speed, 0.1, 1e-12, 0);
+    near("analysis.critical_length_m", 0.225, 0.02, "a_c = 0.225 m (+-2 %)");
+    near("analysis.onset_time_s", 0.215, 0.01, "0.215 s (+-1 %)");
     assert_true(json_true_at(g_summary, "saw.withdrawn"));
+    near("analysis.crack_speed_wl_front_mps", 24.0, 0.01, "24.0 m/s (+-1 %)");
+    near("analysis.crack_speed_mps", 24.2, 0.03, "24.2 m/s (+-3 %)");
+    within("analysis.wl_front_end_time_s", 0.275, 0.285, "the far end at 0.28 s, printed digits");
 }
 
-/* The slab: collapse, touchdown, stress, rebound. */
+/* The slab: the collapse h_c (+-2 %), where it first lies on the collapsed
+ * layer, the length hanging behind the front (+-1 %) = front speed x the
+ * free-fall time of h_c, sigma_xx^m at the surface and beam theory's. */
 static void test_slab_response(void **state)
 {
     (void)state;
-    near("analysis.collapse_height_m", 0.0216, 0.02); /* the plateau once the layer is down (Fig. 8), issue 18 */
-    near("analysis.crack_length_at_touchdown_m", 1.56, 0.02);
-    near("analysis.suspended_length_m", 1.51, 0.01);
-    near("analysis.sigma_xx_max_pa", 8.99e3, 0.02); /* at the surface, issue 18 */
-    near("analysis.beam_theory.sigma_xx_max_pa", 49.8e3, 0.02);
-    /* the rebound is chaotic: 0.54 .. 1.24 h_c under the shifts */
-    const double rebound = num("analysis.rebound_over_hc");
-    print_message("  largest rebound %.3g h_c (documented 0.5 .. 1.3 h_c)\n", rebound);
-    assert_true(rebound >= 0.5 && rebound <= 1.3);
-    const double rise = num("analysis.max_height_above_surface_m");
-    print_message("  highest grain above the surface: %.4g m (documented: below one slab grain diameter, 2 cm)\n", rise);
-    assert_true(rise < 0.02);
-    /* the slab falls nearly freely behind the front (docs/MODEL.md section 16):
-     * suspended length = front speed x free-fall time of h_c */
+    near("analysis.collapse_height_m", 0.0216, 0.02, "h_c, the plateau once the layer is down (issue 18) (+-2 %)");
+    near("analysis.crack_length_at_touchdown_m", 1.56, 0.02, "touchdown, read at 0.9 h_c (issue 18)");
+    near("analysis.suspended_length_m", 1.51, 0.01, "suspended length (+-1 %)");
+    near("analysis.sigma_xx_max_pa", 8.99e3, 0.02, "sigma_xx^m at the surface (issue 18)");
+    near("analysis.beam_theory.sigma_xx_max_pa", 49.8e3, 0.02, "beam theory, Eq. 7 with the plateau h_c");
+    /* the slab falls nearly freely behind the front (docs/MODEL.md section 16) */
     const double hc = num("analysis.collapse_height_m"), c = num("analysis.crack_speed_wl_front_mps");
     const double free_fall = c * sqrt(2.0 * hc / 9.81);
-    print_message("  suspended length %.4g m, front speed x sqrt(2 h_c / g) = %.4g m\n", num("analysis.suspended_length_m"),
-                  free_fall);
-    tu_assert_close(num("analysis.suspended_length_m"), free_fall, 0.06, 0.0); /* -5 % with the plateau h_c */
+    print_message("  suspended length %.4g m, front speed x sqrt(2 h_c / g) = %.4g m (documented within 6 %%)\n",
+                  num("analysis.suspended_length_m"), free_fall);
+    tu_assert_close(num("analysis.suspended_length_m"), free_fall, 0.06, 0.0);
+}
+
+/* After the front's arrival: the largest rebound 0.5 .. 1.3 h_c, no grain
+ * more than 6 mm above the surface, the slab in blocks (6 .. 8 cracks), the
+ * first 0.66 m from the left end, after the collapse: END. */
+static void test_after_arrival(void **state)
+{
+    (void)state;
+    within("analysis.rebound_over_hc", 0.5, 1.3, "the largest rebound 0.5 .. 1.3 h_c");
+    within("analysis.max_height_above_surface_m", 0.0, 0.006, "no grain more than 6 mm above the surface");
+    within("analysis.slab_cracks", 6, 8, "6 .. 8 cracks");
+    within("analysis.slab_fracture_x_m", 0.65, 0.67, "the first crack 0.66 m from the left end (half a grain)");
+    char outcome[8] = "";
+    assert_int_equal(json_string_at(g_summary, "analysis.outcome", outcome, sizeof outcome), 0);
+    print_message("  outcome %s (documented END with the default start)\n", outcome);
+    assert_string_equal(outcome, "END");
+    assert_true(json_true_at(g_summary, "analysis.slab_fracture_after_collapse"));
 }
 
 /* The energy balance of the whole run (docs/MODEL.md sections 8 and 14:
- * -0.009 % of the work at dt_factor 0.1, "within 0.01 %"). */
+ * -0.009 % of the work at dt_factor 0.1, "within 0.01 %"), on the run with
+ * the accounting on. */
 static void test_energy_balance(void **state)
 {
     (void)state;
-    const double e = num("energy.balance_error");
-    print_message("  energy balance error %.3g of the work (documented: within 1e-4)\n", e);
+    const double e = num_in(g_summary_golden, "energy.balance_error");
+    print_message("  energy balance error %.3g of the work (documented: -0.009 %%, within 1e-4)\n", e);
     assert_true(fabs(e) <= 1e-4);
+    assert_true(json_true_at(g_summary_golden, "parameters.analysis.energy"));
+    assert_false(json_true_at(g_summary, "parameters.analysis.energy")); /* the shipped scene keeps it off */
 }
 
-/* Outcome: END with the fallen slab broken after the collapse, or (the same
- * scene within micrometres) SF with l* near the far end. */
-static void test_outcome(void **state)
+/* The accounting on and the pictures off change no bit of the physics. */
+static void test_energy_on_off(void **state)
 {
     (void)state;
-    char outcome[8] = "";
-    assert_int_equal(json_string_at(g_summary, "analysis.outcome", outcome, sizeof outcome), 0);
-    const double x = num("analysis.slab_fracture_x_m");
-    print_message("  outcome %s, first slab crack at %.3g m, %d cracks\n", outcome, x, (int)num("analysis.slab_cracks"));
-    if (!strcmp(outcome, "END")) {
-        assert_true(json_true_at(g_summary, "analysis.slab_fracture_after_collapse"));
-    } else {
-        assert_string_equal(outcome, "SF");
-        assert_true(num("analysis.propagation_distance_m") > 0.85);
+    static const char *const same[] = { "markers.csv", "breaks.csv", "crack_speed.csv", "crack_tip.csv" };
+    for (size_t k = 0; k < sizeof same / sizeof same[0]; k++) {
+        char a[PATH_LEN + 64], b[PATH_LEN + 64];
+        snprintf(a, sizeof a, "%s/%s", g_shipped, same[k]);
+        snprintf(b, sizeof b, "%s/%s", g_golden, same[k]);
+        char *ta = slurp_file(a), *tb = slurp_file(b);
+        assert_non_null(ta);
+        assert_non_null(tb);
+        if (strcmp(ta, tb)) fail_msg("%s differs between the energy accounting off (shipped) and on", same[k]);
+        print_message("  %-16s identical with the accounting off and on (%zu bytes)\n", same[k], strlen(ta));
+        free(ta);
+        free(tb);
     }
+    char err[256];
+    json_t *a = ji_loads(g_summary, "shipped summary.json", err, sizeof err), *b = ji_loads(g_summary_golden, "golden", err, sizeof err);
+    assert_non_null(a);
+    assert_non_null(b);
+    if (!json_equal(json_object_get(a, "analysis"), json_object_get(b, "analysis")))
+        fail_msg("summary.json's analysis differs between the energy accounting off (shipped) and on");
+    json_decref(a);
+    json_decref(b);
 }
 
-/* Every output of the run byte for byte as tests/golden/default/ has it
- * (golden.h: summary.json less wall times, rate, timers, threads; `make
+/* The outputs of README's table, as shipped: pictures, snapshots, VTK dumps
+ * and their collections, stress maps. */
+static void test_shipped_outputs(void **state)
+{
+    (void)state;
+    static const char *const files[] = {
+        "summary.json", "timeseries.csv", "markers.csv", "breaks.csv", "analysis.csv", "crack_speed.csv",
+        "crack_tip.csv", "fig7_snapshots.png", "fig8_markers.png", "figA1_speed.png", "fig_analysis.png",
+        "grains.pvd", "bonds.pvd",
+    };
+    static const char *const times[] = { "0.100", "0.260", "0.280", "0.450" }; /* output.snapshot_times = vtk_times */
+    char path[PATH_LEN + 64];
+    struct stat sb;
+    for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) {
+        snprintf(path, sizeof path, "%s/%s", g_shipped, files[k]);
+        if (stat(path, &sb) != 0 || sb.st_size == 0) fail_msg("the shipped run wrote no %s", files[k]);
+    }
+    static const char *const per_time[] = { "snap_%s.csv", "stress_%s.csv", "grains_%s.vtk", "bonds_%s.vtk", "fig14_stress_%s.png" };
+    for (size_t t = 0; t < sizeof times / sizeof times[0]; t++)
+        for (size_t k = 0; k < sizeof per_time / sizeof per_time[0]; k++) {
+            char name[64];
+            snprintf(name, sizeof name, per_time[k], times[t]);
+            snprintf(path, sizeof path, "%s/%s", g_shipped, name);
+            if (stat(path, &sb) != 0 || sb.st_size == 0) fail_msg("the shipped run wrote no %s", name);
+        }
+}
+
+/* Every output of the golden run byte for byte as tests/golden/default/ has
+ * it (golden.h: summary.json less wall times, rate, timers, threads; `make
  * golden` regenerates it when a change moves the outputs on purpose). */
 static void test_golden(void **state)
 {
@@ -158,7 +274,7 @@ static void test_golden(void **state)
     char golden[PATH_LEN + 64];
     static char report[16384];
     snprintf(golden, sizeof golden, "%s/%s", g_root, GOLDEN_DIR);
-    const int bad = golden_compare(g_out, golden, report, sizeof report);
+    const int bad = golden_compare(g_golden, golden, report, sizeof report);
     if (bad) print_error("%d file(s) differ from the golden run (make golden regenerates it):\n%s", bad, report);
     assert_int_equal(bad, 0);
 }
@@ -168,15 +284,13 @@ int main(void)
     g_dir = make_temp_dir("default");
     if (!g_dir) return 1;
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_scene_counts),
-        cmocka_unit_test(test_onset_and_speeds),
-        cmocka_unit_test(test_slab_response),
-        cmocka_unit_test(test_energy_balance),
-        cmocka_unit_test(test_outcome),
-        cmocka_unit_test(test_golden),
+        cmocka_unit_test(test_scene_counts),  cmocka_unit_test(test_onset_and_speeds), cmocka_unit_test(test_slab_response),
+        cmocka_unit_test(test_after_arrival), cmocka_unit_test(test_energy_balance),   cmocka_unit_test(test_energy_on_off),
+        cmocka_unit_test(test_shipped_outputs), cmocka_unit_test(test_golden),
     };
     const int failed = cmocka_run_group_tests_name("default_scene", tests, run_default, NULL);
     free(g_summary);
+    free(g_summary_golden);
     remove_tree(g_dir);
     return failed;
 }
