@@ -319,11 +319,18 @@ static void check_mode(int saw_mode)
     assert_true(one->b.n_broken[BOND_WL] > 0);
     assert_true(one->c.n > 0);
     assert_true(one->energy.on);
+    /* SNOWDEM_TEAM=fixed: both threads at every step (the adaptive team may
+     * keep one thread for most of a run on a busy machine: 112 of 1985 steps
+     * on two in one measured run), asserted from the run's team record */
+    setenv("SNOWDEM_TEAM", "fixed", 1);
     for (int r = 0; r < N_TWO; r++) {
         snprintf(name, sizeof name, "%s_2_%d", mode, r);
         build_and_run(two, 2, saw_mode, name, out_two, sizeof out_two);
+        print_message("    %s, 2 threads: %ld of %ld steps on two threads\n", name, two->team.steps_multi, two->team.steps);
+        assert_true(two->team.steps > 0 && two->team.steps_multi == two->team.steps);
         same_run(one, out_one, two, out_two);
     }
+    unsetenv("SNOWDEM_TEAM");
     sim_free(one);
     memset(one, 0, sizeof *one);
 }
@@ -465,6 +472,7 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     (void)state;
+    unsetenv("SNOWDEM_TEAM");
     alarm(0);
     for (int k = 0; k < 2; k++) sim_free(&g_sims[k]);
     memset(g_sims, 0, sizeof g_sims);
