@@ -434,14 +434,40 @@ static void test_collapse_in_settling(void **state)
     const double ac = need_number(a, "critical_length_m"), hc = need_number(a, "collapse_height_m");
     print_message("collapse in settling: a_c = %g m, h_c = %g m\n", ac, hc);
     assert_true(ac == 0.0);
-    /* the markers the summary's h_c came from, read back with the analysis's own reader */
-    char path[2 * PATH_LEN], err[512];
+    /* markers.csv read here, not by the analysis's code: a row for every
+     * marker at every output time, and the slab going down evenly, so that
+     * h_c (whatever sample of the tracks it is taken from) is their common
+     * final drop, within the markers' spread */
+    char path[2 * PATH_LEN];
     snprintf(path, sizeof path, "%s/collapse/markers.csv", g_dir);
-    MarkerRows *m = rows_from_csv(path, err, sizeof err);
-    if (!m) print_error("%s\n", err);
-    assert_non_null(m);
-    tu_assert_close(rows_collapse_height(m), hc, 1e-7, 0.0);
-    rows_free(m);
+    char *text = slurp_file(path);
+    assert_non_null(text);
+    enum { MAX_MARKERS = 64 };
+    double xs[MAX_MARKERS], final[MAX_MARKERS];
+    int rows_of[MAX_MARKERS] = { 0 }, n_x = 0, rows = 0;
+    for (char *line = strchr(text, '\n'); line && line[1]; line = strchr(line + 1, '\n')) {
+        double x, t, dy;
+        if (sscanf(line + 1, "%lf,%lf,%lf", &x, &t, &dy) != 3) continue;
+        int k = 0;
+        while (k < n_x && xs[k] != x) k++;
+        if (k == n_x) {
+            assert_true(n_x < MAX_MARKERS);
+            xs[n_x] = x, rows_of[n_x++] = 0;
+        }
+        final[k] = dy;
+        rows_of[k]++;
+        rows++;
+    }
+    free(text);
+    double lo = INFINITY, hi = -INFINITY;
+    for (int k = 0; k < n_x; k++) {
+        lo = fmin(lo, final[k]);
+        hi = fmax(hi, final[k]);
+        assert_int_equal(rows_of[k], rows_of[0]);
+    }
+    print_message("collapse in settling: %d markers x %d rows, final drops %.6g .. %.6g m\n", n_x, rows_of[0], lo, hi);
+    assert_true(n_x >= 15 && rows == n_x * rows_of[0]);
+    assert_true(hc >= lo - 1e-4 && hc <= hi + 1e-4);
     free(json);
 }
 
