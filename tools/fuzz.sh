@@ -31,6 +31,7 @@ XML_CFLAGS=$(pkg-config --cflags libxml-2.0 2>/dev/null || echo -I/usr/include/l
 INC="-Isrc -I. $XML_CFLAGS"
 CFLAGS="-std=c11 -D_POSIX_C_SOURCE=200809L -O1 -g -ffp-contract=off -fno-math-errno -fno-trapping-math -fopenmp-simd -Wno-unknown-pragmas -Wno-pass-failed"
 mkdir -p "$BUILD" "$OUT"
+rm -f "$BUILD"/*.o # sources move between folders: no stale object may be linked
 export AFL_USE_ASAN=1 AFL_USE_UBSAN=1 AFL_QUIET=1
 SRCS=$(ls src/*/*.c analysis/*.c fuzz/readers.c fuzz/harness.c)
 echo "fuzz: building the harness with afl-clang-fast (ASan + UBSan) in build/afl" >&2
