@@ -32,7 +32,8 @@
  *   - issue 21's hostile files, through bin/pst advise --caaml: exit 2 with
  *     one line on stderr (libxml2 prints nothing), within 1 s of CPU and 100
  *     MB: a 100 kB entity used 20,000 times, billion laughs, an external
- *     entity, a gzip file, a file over 4 MiB, a directory, text after a
+ *     entity, a gzip file, a file over 1 MiB, the most nodes 1 MiB holds, a
+ *     directory, text after a
  *     number or a result (it used to be cut off), -0, 0x1p4, +25, 1e-320,
  *     inf, nan, "", "25 25", "25,5", markup inside a value, overlapping
  *     layers, namespaces that only begin like CAAML v6's; and a 300-digit
@@ -442,7 +443,7 @@ static void expect_refused_profile(const char *path, const char *what, const cha
     const char *nl = strchr(r.err, '\n');
     if (!nl || nl[1]) fail_msg("%s: more than one line on stderr:\n%s", what, r.err);
     assert_true(r.cpu_s < 1.0);
-    assert_true(r.maxrss_kb < 100L * 1024L);
+    assert_true(r.maxrss_kb < TU_MEMORY_SCALE * 100L * 1024L);
     result_free(&r);
 }
 
@@ -506,12 +507,23 @@ static void test_hostile_profiles(void **state)
     assert_int_equal(system(cmd), 0);
     assert_int_equal(chdir(cwd), 0);
     expect_refused_profile(gz, "a gzip file", "a gzip-compressed file: decompress it first");
-    /* larger than any profile; not a file */
-    char *huge = repeat("<!-- padding -->", 300000);
+    /* larger than any profile; a tree of a million nodes within the bound
+     * (143 MB and 1 s at a 4 MiB bound); not a file */
+    char *huge = repeat("<!-- padding -->", 70000);
     path = tu_write_temp(g_dir, "huge.xml", huge);
-    expect_refused_profile(path, "a 4.8 MB file", "larger than any snow profile");
+    expect_refused_profile(path, "a 1.1 MB file", "larger than any snow profile");
     free(path);
     free(huge);
+    char *nodes = repeat("<a/>x", (CAAML_MAX_BYTES - 200) / 5);
+    const size_t nn = strlen(nodes) + 256;
+    char *doc = malloc(nn);
+    assert_non_null(doc);
+    snprintf(doc, nn, "<?xml version=\"1.0\"?>\n<caaml:SnowProfile xmlns:caaml=\"" NS_V6 "\">%s</caaml:SnowProfile>\n", nodes);
+    path = tu_write_temp(g_dir, "nodes.xml", doc);
+    expect_refused_profile(path, "420,000 elements and texts in 1 MiB", "has no snowProfileResultsOf");
+    free(path);
+    free(doc);
+    free(nodes);
     expect_refused_profile(g_dir, "a directory", "not a regular file");
     /* text cut before parsing used to hide what followed */
     char *spaces = repeat(" ", 200), to[512];

@@ -66,7 +66,7 @@ static char *g_dir;
 
 /* The refusals' bounds (issue 21): CPU time and peak memory of pst resume. */
 #define REFUSAL_CPU_S 1.0
-#define REFUSAL_RSS_KB (100L * 1024L)
+#define REFUSAL_RSS_KB (TU_MEMORY_SCALE * 100L * 1024L)
 
 /* ---- layouts ------------------------------------------------------------------- */
 

@@ -20,6 +20,15 @@
 #include <omp.h>
 #endif
 
+/* Peak memory bounds of children (the 100 MB of issue 21) are the build's:
+ * under make test-asan the children carry ASan's redzones and shadow
+ * memory, so the bound is TU_MEMORY_SCALE times larger there. */
+#if defined(__SANITIZE_ADDRESS__)
+#define TU_MEMORY_SCALE 4
+#else
+#define TU_MEMORY_SCALE 1
+#endif
+
 /* cmocka group setup: the tests of the group run on one thread (the suite
  * runs binaries side by side; tests/README.md). */
 static inline int tu_setup_one_thread(void **state)

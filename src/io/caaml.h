@@ -48,7 +48,8 @@
 
 #include <stddef.h>
 
-#define CAAML_MAX_BYTES (4 << 20)   /* a profile is kilobytes; a file above 4 MiB is refused */
+#define CAAML_MAX_BYTES (1 << 20)   /* a profile is kilobytes; a file above 1 MiB is refused (its tree
+                                     * could take 50 times its size) */
 #define CAAML_MAX_TEXT 1024         /* characters of one value's text, at most */
 
 typedef struct {
