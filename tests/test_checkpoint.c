@@ -393,6 +393,13 @@ static void edit_scene_unterminated(Image *im)
 static void edit_front_index(Image *im) { put_i32(im, "run.ana.n_contig", 0, 1 << 20); }
 static void edit_next_cut(Image *im) { put_i32(im, "sim.saw.next_cut", 0, -3); }
 static void edit_snapshot_index(Image *im) { put_i32(im, "run.next_snap", 0, 99); }
+static void edit_snapshot_behind(Image *im) { put_i32(im, "run.next_snap", 0, 0); }
+static void edit_next_checkpoint(Image *im) { put_f64(im, "run.next_checkpoint", 0, -1e300); }
+static void edit_vtk_behind(Image *im)
+{
+    const int64_t tick = 0; /* VtkSchedule: int next_time, (pad), long next_tick */
+    put(im, "run.vtk", 1, &tick, sizeof tick);
+}
 static void edit_density(Image *im)
 {
     const double v = -1.0;
@@ -449,6 +456,9 @@ static const Hostile HOSTILE[] = {
     { "a weak-layer front beyond the forms", edit_front_index, CK_SEAL_CHECKSUM, "run.ana.n_contig" },
     { "the saw's next cut -3", edit_next_cut, CK_SEAL_CHECKSUM, "sim.saw.next_cut" },
     { "snapshot 99 of 2 next", edit_snapshot_index, CK_SEAL_CHECKSUM, "run.next_snap" },
+    { "snapshot 0 of 2 next at t = 0.025 s", edit_snapshot_behind, CK_SEAL_CHECKSUM, "run.next_snap" },
+    { "the next checkpoint at -1e300 s (a hang)", edit_next_checkpoint, CK_SEAL_CHECKSUM, "run.next_checkpoint" },
+    { "VTK dumps due since t = 0 again", edit_vtk_behind, CK_SEAL_CHECKSUM, "run.vtk" },
     { "slab.density = -1 in the parameters", edit_density, CK_SEAL_CHECKSUM, "slab.density" },
     { "1000 snapshot times in the parameters", edit_times, CK_SEAL_CHECKSUM, "output.snapshot_times" },
     { "a stream named /../victim.txt", edit_victim, CK_SEAL_CHECKSUM, "run.ts" },

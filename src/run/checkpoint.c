@@ -260,7 +260,7 @@ static const CkField STREAMS_F[] = {
     CK_VAL(RunStreams, vtk, ck_vtk), CK_VAL(RunStreams, next_snap, ck_next_snap),
     CK_VAL(RunStreams, next_out, ck_next_out), CK_VAL(RunStreams, step0, ck_step0),
     CK_VAL(RunStreams, settle_wall, ck_nonneg), CK_VAL(RunStreams, wall_before, ck_nonneg),
-    CK_VAL(RunStreams, checkpoint_every, ck_every), CK_VAL(RunStreams, next_checkpoint, ck_finite),
+    CK_VAL(RunStreams, checkpoint_every, ck_every), CK_VAL(RunStreams, next_checkpoint, ck_next_checkpoint),
     CK_VAL(RunStreams, scene, ck_scene),
 };
 static const CkTable STREAMS_T = CK_TABLE(RunStreams, STREAMS_F);

@@ -233,24 +233,44 @@ int ck_n_points(const CkCtx *c, const void *data, long n)
     return count_ok(c, int_at(data, 0), c->st->ana.ser.n, 2 * sizeof(double), "points");
 }
 
+/* Entries of a time list before t - dt, and up to t + dt: an output due
+ * within a step of the state's time may or may not be written yet. */
+static void times_around(const TimeList *tl, double t, double dt, int *done, int *due)
+{
+    *done = *due = 0;
+    for (int k = 0; k < tl->n; k++) {
+        *done += tl->t[k] < t - dt;
+        *due += tl->t[k] <= t + dt;
+    }
+}
+
 int ck_vtk(const CkCtx *c, const void *data, long n)
 {
     (void)n;
     const VtkSchedule *v = data;
     const Params *p = &c->s->p;
-    const long ticks = p->output_vtk_interval > 0.0 ? (long)(p->run_t_end / p->output_vtk_interval) + 2 : 0;
-    if (v->next_time < 0 || v->next_time > p->output_vtk_times.n)
-        return refuse(c, ".next_time = %d is not an index of output.vtk_times (0 .. %d)", v->next_time, p->output_vtk_times.n);
-    if (v->next_tick < 0 || v->next_tick > ticks)
-        return refuse(c, ".next_tick = %ld is not a dump of output.vtk_interval (0 .. %ld)", v->next_tick, ticks);
+    const double t = c->s->t, dt = c->s->dt, every = p->output_vtk_interval;
+    int done, due;
+    times_around(&p->output_vtk_times, t, dt, &done, &due);
+    if (v->next_time < done || v->next_time > due)
+        return refuse(c, ".next_time = %d: at t = %g s the dumps of output.vtk_times done are %d .. %d", v->next_time, t, done, due);
+    /* ticks k every: those at or before t - dt are done, none after t + dt */
+    long lo = every > 0.0 ? (long)floor((t - dt) / every) + 1 : 0;
+    const long hi = every > 0.0 ? (long)floor((t + dt) / every) + 1 : 0;
+    lo = lo > 0 ? lo : 0;
+    if (v->next_tick < lo || v->next_tick > hi)
+        return refuse(c, ".next_tick = %ld: at t = %g s the next dump of output.vtk_interval is %ld .. %ld", v->next_tick, t, lo, hi);
     return 0;
 }
 
 int ck_next_snap(const CkCtx *c, const void *data, long n)
 {
     (void)n;
-    const int v = int_at(data, 0), most = c->s->p.output_snapshot_times.n;
-    if (v < 0 || v > most) return refuse(c, " = %d is not an index of output.snapshot_times (0 .. %d)", v, most);
+    const int v = int_at(data, 0);
+    int done, due;
+    times_around(&c->s->p.output_snapshot_times, c->s->t, c->s->dt, &done, &due);
+    if (v < done || v > due)
+        return refuse(c, " = %d: at t = %g s the snapshots done are %d .. %d of output.snapshot_times", v, c->s->t, done, due);
     return 0;
 }
 
@@ -288,6 +308,17 @@ int ck_every(const CkCtx *c, const void *data, long n)
     (void)n;
     const double v = dbl_at(data, 0);
     if (!(v == 0.0 || (v >= 1e-6 && v <= 1e3))) return refuse(c, " = %g is not 0 or an interval in 1e-6 .. 1000 s", v);
+    return 0;
+}
+
+int ck_next_checkpoint(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const double v = dbl_at(data, 0), every = c->st->checkpoint_every, t = c->s->t, dt = c->s->dt;
+    if (!isfinite(v)) return refuse(c, " = %g s is not a time", v);
+    /* the next one is due within one interval after t (else the catching-up loop would not end) */
+    if (every > 0.0 && !(v >= t - every - dt && v <= t + every + dt))
+        return refuse(c, " = %g s is not within one interval (%g s) of t = %g s", v, every, t);
     return 0;
 }
 

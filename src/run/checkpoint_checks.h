@@ -68,11 +68,12 @@ int ck_log_seen(const CkCtx *c, const void *data, long n);      /* Insitu.log_se
 int ck_rise_max(const CkCtx *c, const void *data, long n);      /* Insitu.rise_max: -inf before any */
 int ck_n_samples(const CkCtx *c, const void *data, long n);     /* Series.n */
 int ck_n_points(const CkCtx *c, const void *data, long n);      /* Points.n */
-int ck_vtk(const CkCtx *c, const void *data, long n);           /* RunStreams.vtk */
-int ck_next_snap(const CkCtx *c, const void *data, long n);     /* RunStreams.next_snap */
+int ck_vtk(const CkCtx *c, const void *data, long n);           /* RunStreams.vtk: the dumps done up to t */
+int ck_next_snap(const CkCtx *c, const void *data, long n);     /* RunStreams.next_snap: the snapshots done up to t */
 int ck_next_out(const CkCtx *c, const void *data, long n);      /* RunStreams.next_out */
 int ck_step0(const CkCtx *c, const void *data, long n);         /* RunStreams.step0, and t against the steps */
 int ck_every(const CkCtx *c, const void *data, long n);         /* RunStreams.checkpoint_every */
+int ck_next_checkpoint(const CkCtx *c, const void *data, long n); /* RunStreams.next_checkpoint */
 int ck_scene(const CkCtx *c, const void *data, long n);         /* RunStreams.scene: a terminated string */
 
 /* ---- arrays ---- */
