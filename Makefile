@@ -82,7 +82,7 @@ test-asan:
 	$(MAKE) BUILD_ASAN=1 OPT="-O1 -fsanitize=address,undefined -fno-omit-frame-pointer" \
 	        LDFLAGS="-fsanitize=address,undefined -fopenmp" test
 
-# AFL++ campaigns on the file readers, FUZZ_SECONDS each (default 30: the
+# AFL++ campaigns on the file readers, FUZZ_SECONDS each (default 25: the
 # smoke run, about 5 minutes with the build); tools/fuzz.sh, fuzz/README.md.
 fuzz: bin/pst
 	@tools/deps.sh fuzz

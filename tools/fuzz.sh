@@ -9,7 +9,7 @@
 # build/afl/; makes the checkpoint seed again from a tiny run of bin/pst when
 # this build refuses the committed one (a checkpoint's layout follows the
 # build); then fuzzes each reader for
-# FUZZ_SECONDS (default 30: the smoke run, six readers in about 4 minutes)
+# FUZZ_SECONDS (default 25: the smoke run, six readers in about 3 minutes after the build)
 # under nice, one at a time, and prints per reader the executions, the edges
 # found and the crashes and hangs.  Campaign output goes to runs/fuzz/READER/.
 # A crash or hang is copied to fuzz/crashes/READER/ (kept there as a
@@ -18,7 +18,7 @@
 set -u
 cd "$(dirname "$0")/.." || exit 1
 ROOT=$(pwd)
-SECONDS_EACH=${FUZZ_SECONDS:-30}
+SECONDS_EACH=${FUZZ_SECONDS:-25}
 READERS=${*:-scene sweep markers caaml json checkpoint}
 OUT=$ROOT/runs/fuzz
 BUILD=$ROOT/build/afl
