@@ -233,6 +233,8 @@ static int cmd_calibrate(int argc, char **argv)
     if (parse_cli(argc, argv, 3, &cli, err, sizeof err)) return bad_input(err);
     static Params p;
     if (load_params(&cli, &p, err, sizeof err)) return bad_input(err);
+    /* the path as given is checked (a copy could cut an overlong one) */
+    if (cli.out && outdir_check(cli.out, OUTDIR_CALIBRATION, err, sizeof err)) return bad_input(err);
     if (cli.out) snprintf(out, sizeof out, "%s", cli.out);
     else snprintf(out, sizeof out, "runs/calibrate-%s", what);
     if (outdir_prepare(out, OUTDIR_CALIBRATION, err, sizeof err)) return bad_input(err);
@@ -364,6 +366,7 @@ static int cmd_run(int argc, char **argv)
         scene_error(&cli, err, sizeof err);
         return bad_input(err);
     }
+    if (cli.out && outdir_check(cli.out, OUTDIR_RUN, err, sizeof err)) return bad_input(err);
     if (cli.out) snprintf(out, sizeof out, "%s", cli.out);
     else default_out_dir(cli.scene, out, sizeof out);
     if (outdir_prepare(out, OUTDIR_RUN, err, sizeof err)) return bad_input(err);

@@ -8,7 +8,7 @@
  *   - 0 for a call that works;
  *   - 2 for bad input, with every unusable --out of issue 21 for each
  *     command that writes (an existing file, a path under a file, "",
- *     /proc/self, a 5000-byte path, /, a non-empty directory that holds no
+ *     /proc/self, a 100 kB path, /, a non-empty directory that holds no
  *     output of the command): each refused before anything is written (the
  *     directory given is left as it was);
  *   - 3 for a run-time failure: the output files cannot be written (the
@@ -128,7 +128,7 @@ static int status_stopped(const char *const *args)
 
 /* ---- unusable output directories ------------------------------------------------ */
 
-static char g_file[PATH_LEN + 64], g_under[PATH_LEN + 64], g_stranger[PATH_LEN + 64], g_long[5001];
+static char g_file[PATH_LEN + 64], g_under[PATH_LEN + 64], g_stranger[PATH_LEN + 64], g_long[100001];
 
 static void make_bad_outs(void)
 {

@@ -404,6 +404,11 @@ static int runner_prepare(Runner *R, const char *file, const SweepOptions *o, Sw
     const char *base = s->base_path;
     Params *scene = sw_read_scene(s, &m);
     if (!scene) return DEM_EXIT_BADINPUT;
+    char why[1024];
+    if (o->out_dir && outdir_check(o->out_dir, OUTDIR_SWEEP, why, sizeof why)) { /* as given: a copy could cut it */
+        sw_msg_add(&m, "%s", why);
+        return DEM_EXIT_BADINPUT;
+    }
     if (o->out_dir) sw_copy_text(out, PATHLEN, o->out_dir);
     else snprintf(out, PATHLEN, "runs/sweeps/%.200s%s", s->name, o->quick ? "-quick" : "");
     *R = (Runner){ .s = s, .plan = R->plan, .pst = pst, .calibrator = calibrator, .base = base, .out = out,
@@ -415,7 +420,6 @@ static int runner_prepare(Runner *R, const char *file, const SweepOptions *o, Sw
     if (sweep_keys(s, R->plan, base, pst, err, errlen) || sw_key_prefix(SW_RUN_KEY_TAG, s, base, pst, &R->run_prefix, &m) ||
         sw_plan_calibrations(R, err, errlen))
         return DEM_EXIT_RUNTIME;
-    char why[1024];
     if (outdir_prepare(out, OUTDIR_SWEEP, why, sizeof why)) {
         sw_msg_add(&m, "%s", why);
         return DEM_EXIT_BADINPUT;
