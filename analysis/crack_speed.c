@@ -1,23 +1,11 @@
 /* crack_speed.c -- crack-tip tracking and propagation speed from marker tracks
  * (Gaume et al. 2015, Appendix A; van Herwijnen and Jamieson 2005).
  *
- * Owns everything crack_speed.h declares: the MarkerTracks container, its CSV
- * reader, the tip series x_s(t), the default thresholds and the speed c(s)
- * with its plateau mean.  The same code serves the in-run module and
- * `pst speed MARKERS.csv` on field tracks.
- *
- * Reader.  A header line names the columns (x_m, t_s, dy_m required, in any
- * order; other columns ignored; a UTF-8 BOM and CRLF endings accepted); blank
- * lines and lines starting with '#' are skipped anywhere; every data line must
- * have the header's number of fields and finite numbers in the required ones.
- * Errors are one line, "FILE:LINE: ...".  Rows are appended to the tracks;
- * after an error the tracks keep only the rows they had before.
- *
- * Data.  Rows (x, t, dy) in any order are put on a grid: the distinct marker
- * positions x_j and the distinct sample times t_k (exact values, sorted); a
- * (x, t) pair given twice keeps the later row; a pair with no row counts as
- * "not exceeding", as does a non-finite dy; rows with a non-finite x or t
- * are ignored.  dy is positive toward the substratum.
+ * Owns the Appendix-A method: the default and automatic thresholds, the
+ * crack-tip series x_s(t), the speed c(s) with its plateau mean, and their
+ * outputs (crack_tip.csv rows, the summary's members).  The same code serves
+ * the in-run analysis and `pst speed MARKERS.csv` on field tracks; the rows
+ * it walks are marker_rows.h's.
  *
  * Tip.  For threshold s, x_s(t_k) is the largest x_j with dy(x_j, t_k) > s
  * (strictly), NAN when no marker exceeds s at t_k.
@@ -61,20 +49,19 @@
  */
 #include "analysis/crack_speed.h"
 
+#include "analysis/marker_metrics.h"
 #include "core/error.h"
+#include "core/text.h"
 #include "core/sorted.h"
 #include "io/jsonio.h"
 
 #include <gsl/gsl_fit.h>
 #include <gsl/gsl_statistics_double.h>
 
-#include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/types.h>
 
 #define CS_MIN_FIT 4                  /* fewest arrival points in a fit */
 static const double CS_TRIM = 0.10;   /* fraction of the reach dropped at each end */
@@ -82,419 +69,13 @@ static const double CS_STRAIGHT = 0.5; /* allowed residual, in marker spacings *
 static const double CS_PLATEAU_TOL = 0.02; /* spread tolerance for wider plateaus */
 #define CS_PLATEAU_MIN 3
 
-__attribute__((format(printf, 3, 4)))
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (!err || errlen == 0) return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
+/* ---- thresholds and tips --------------------------------------------------- */
 
-/* ---- tracks --------------------------------------------------------------- */
-
-void tracks_init(MarkerTracks *m)
-{
-    m->n = m->cap = 0;
-    m->x = m->t = m->dy = NULL;
-}
-
-void tracks_free(MarkerTracks *m)
-{
-    free(m->x);
-    free(m->t);
-    free(m->dy);
-    tracks_init(m);
-}
-
-void tracks_add(MarkerTracks *m, double x, double t, double dy)
-{
-    if (m->n == m->cap) {
-        int cap = m->cap ? 2 * m->cap : 256;
-        m->x = dem_realloc(m->x, (size_t)cap * sizeof *m->x);
-        m->t = dem_realloc(m->t, (size_t)cap * sizeof *m->t);
-        m->dy = dem_realloc(m->dy, (size_t)cap * sizeof *m->dy);
-        m->cap = cap;
-    }
-    m->x[m->n] = x;
-    m->t[m->n] = t;
-    m->dy[m->n] = dy;
-    m->n++;
-}
-
-/* ---- CSV reader ----------------------------------------------------------- */
-
-enum { COL_X, COL_T, COL_DY, N_REQUIRED };
-static const char *const REQUIRED[N_REQUIRED] = { "x_m", "t_s", "dy_m" };
-
-typedef struct {
-    const char *path;
-    int line;
-    int n_cols;
-    int col[N_REQUIRED]; /* field index of each required column, -1 if absent */
-    char *err;
-    size_t errlen;
-    char *buf;          /* getline's line */
-    size_t cap;
-    int have_header, rows;
-} CsvReader;
-
-/* Strips leading and trailing blanks (and the CR of CRLF files) in place. */
-static char *trim(char *s)
-{
-    s += strspn(s, " \t");
-    size_t n = strlen(s);
-    while (n > 0 && strchr(" \t\r\n", s[n - 1])) s[--n] = '\0';
-    return s;
-}
-
-/* Splits s at the next comma: returns the field (trimmed), *rest the text
- * after the comma or NULL after the last field. */
-static char *next_field(char *s, char **rest)
-{
-    char *comma = strchr(s, ',');
-    if (comma) {
-        *comma = '\0';
-        *rest = comma + 1;
-    } else {
-        *rest = NULL;
-    }
-    return trim(s);
-}
-
-static int csv_header(CsvReader *r, char *line)
-{
-    for (int c = 0; c < N_REQUIRED; c++) r->col[c] = -1;
-    r->n_cols = 0;
-    for (char *rest = line; rest; r->n_cols++) {
-        char *name = next_field(rest, &rest);
-        for (int c = 0; c < N_REQUIRED; c++) {
-            if (strcmp(name, REQUIRED[c]) != 0) continue;
-            if (r->col[c] >= 0) {
-                set_err(r->err, r->errlen, "%s:%d: column '%s' appears twice in the header",
-                        r->path, r->line, name);
-                return 1;
-            }
-            r->col[c] = r->n_cols;
-        }
-    }
-    for (int c = 0; c < N_REQUIRED; c++) {
-        if (r->col[c] >= 0) continue;
-        set_err(r->err, r->errlen, "%s:%d: header has no column '%s' (need x_m, t_s, dy_m)",
-                r->path, r->line, REQUIRED[c]);
-        return 1;
-    }
-    return 0;
-}
-
-static int parse_number(CsvReader *r, const char *text, const char *column, double *v)
-{
-    char *end;
-    errno = 0;
-    *v = strtod(text, &end);
-    if (text[0] == '\0' || *end != '\0') {
-        set_err(r->err, r->errlen, "%s:%d: column '%s': not a number: '%s'", r->path, r->line,
-                column, text);
-        return 1;
-    }
-    if (!isfinite(*v) || errno == ERANGE) {
-        set_err(r->err, r->errlen, "%s:%d: column '%s': not a finite number: '%s'", r->path,
-                r->line, column, text);
-        return 1;
-    }
-    return 0;
-}
-
-static int csv_row(CsvReader *r, char *line, double v[N_REQUIRED])
-{
-    int k = 0;
-    for (char *rest = line; rest; k++) {
-        char *field = next_field(rest, &rest);
-        for (int c = 0; c < N_REQUIRED; c++)
-            if (k == r->col[c] && parse_number(r, field, REQUIRED[c], &v[c])) return 1;
-    }
-    if (k != r->n_cols) {
-        set_err(r->err, r->errlen, "%s:%d: %d columns, but the header has %d", r->path, r->line,
-                k, r->n_cols);
-        return 1;
-    }
-    return 0;
-}
-
-/* Blank lines and lines whose first non-blank character is '#'. */
-static int skip_line(const char *s)
-{
-    s += strspn(s, " \t\r\n");
-    return *s == '\0' || *s == '#';
-}
-
-static void drop_bom(char *s)
-{
-    size_t n = strlen(s);
-    if (n >= 3 && strncmp(s, "\xEF\xBB\xBF", 3) == 0) memmove(s, s + 3, n - 2);
-}
-
-/* The next data row of f into v: 1, 0 at the end of the file, -1 with the
- * message set (r->line counts lines; the header is read on the way). */
-static int csv_next(CsvReader *r, FILE *f, double v[N_REQUIRED])
-{
-    while (getline(&r->buf, &r->cap, f) >= 0) {
-        r->line++;
-        if (r->line == 1) drop_bom(r->buf);
-        if (skip_line(r->buf)) continue;
-        if (!r->have_header) {
-            if (csv_header(r, r->buf)) return -1;
-            r->have_header = 1;
-            continue;
-        }
-        if (csv_row(r, r->buf, v)) return -1;
-        r->rows++;
-        return 1;
-    }
-    if (ferror(f)) {
-        set_err(r->err, r->errlen, "cannot read '%s': %s", r->path, strerror(errno));
-        return -1;
-    }
-    if (!r->have_header) {
-        set_err(r->err, r->errlen, "%s: no header line (need x_m, t_s, dy_m)", r->path);
-        return -1;
-    }
-    if (r->rows == 0) {
-        set_err(r->err, r->errlen, "%s: no data rows after the header", r->path);
-        return -1;
-    }
-    return 0;
-}
-
-/* Reads every line of f into m; 0 or 1 with the message set. */
-static int csv_lines(CsvReader *r, FILE *f, MarkerTracks *m)
-{
-    double v[N_REQUIRED] = { 0 };
-    int got;
-    while ((got = csv_next(r, f, v)) == 1) tracks_add(m, v[COL_X], v[COL_T], v[COL_DY]);
-    return got < 0;
-}
-
-/* Rows are appended to m (initialised by the caller); on error m keeps the
- * rows it had before. */
-int tracks_read_csv(const char *path, MarkerTracks *m, char *err, size_t errlen)
-{
-    set_err(err, errlen, "%s", "");
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        set_err(err, errlen, "cannot open '%s': %s", path, strerror(errno));
-        return 1;
-    }
-    CsvReader r = { .path = path, .err = err, .errlen = errlen };
-    int n0 = m->n;
-    int status = csv_lines(&r, f, m);
-    free(r.buf);
-    fclose(f);
-    if (status) m->n = n0;
-    return status;
-}
-
-/* ---- marker rows by sample time -------------------------------------------- */
-
-/* The data seen as a grid: the distinct marker positions x_j, and for each
- * distinct sample time t_k (ascending) a row of dy at every x_j (NAN where
- * no row).  Every computation below walks the rows in time order, holding
- * the current row and the one before: from tracks in memory (the grid is
- * built, any row order), or streamed from a CSV whose times never decrease
- * (a run's markers.csv), with memory for two rows whatever its length. */
-struct MarkerRows {
-    int nx;
-    double *x;              /* distinct marker positions, ascending */
-    double t, t_prev;       /* times of the current and the previous row */
-    const double *row, *prev; /* dy of the current and the previous row (prev NULL at the first) */
-    /* in memory */
-    int nt, k;
-    double *gt, *gdy;       /* distinct times; dy[k * nx + j] */
-    /* streamed */
-    FILE *f;
-    CsvReader rd;
-    double *buf[2];
-    int have_next, ended;
-    double next[N_REQUIRED]; /* the row read ahead (of the next time) */
-};
-
-static MarkerRows *rows_alloc(void) { return dem_calloc(1, sizeof(MarkerRows)); }
-
-MarkerRows *rows_from_tracks(const MarkerTracks *m)
-{
-    MarkerRows *r = rows_alloc();
-    r->gt = sorted_distinct(m->t, m->n, &r->nt);
-    r->x = sorted_distinct(m->x, m->n, &r->nx);
-    size_t cells = (size_t)r->nt * (size_t)r->nx;
-    r->gdy = dem_malloc((cells ? cells : 1) * sizeof *r->gdy);
-    for (size_t c = 0; c < cells; c++) r->gdy[c] = NAN;
-    for (int i = 0; i < m->n; i++) { /* rows with a non-finite x or t are left out */
-        int k = sorted_index(r->gt, r->nt, m->t[i]), j = sorted_index(r->x, r->nx, m->x[i]);
-        if (k >= 0 && j >= 0) r->gdy[(size_t)k * (size_t)r->nx + (size_t)j] = m->dy[i];
-    }
-    r->k = -1;
-    return r;
-}
-
-void rows_free(MarkerRows *r)
-{
-    if (!r) return;
-    if (r->f) fclose(r->f);
-    free(r->rd.buf);
-    free(r->x);
-    free(r->gt);
-    free(r->gdy);
-    free(r->buf[0]);
-    free(r->buf[1]);
-    free(r);
-}
-
-/* Adds x to the ascending distinct set r->x (capacity *cap). */
-static void distinct_insert(MarkerRows *r, int *cap, double x)
-{
-    int lo = 0, hi = r->nx;
-    while (lo < hi) {
-        const int mid = (lo + hi) / 2;
-        if (r->x[mid] < x) lo = mid + 1;
-        else hi = mid;
-    }
-    if (lo < r->nx && r->x[lo] == x) return;
-    if (r->nx == *cap) {
-        *cap = *cap ? 2 * *cap : 64;
-        r->x = dem_realloc(r->x, (size_t)*cap * sizeof *r->x);
-    }
-    memmove(r->x + lo + 1, r->x + lo, (size_t)(r->nx - lo) * sizeof *r->x);
-    r->x[lo] = x;
-    r->nx++;
-}
-
-static void rows_rewind(MarkerRows *r)
-{
-    r->row = r->prev = NULL;
-    if (!r->f) {
-        r->k = -1;
-        return;
-    }
-    rewind(r->f);
-    r->rd.line = r->rd.rows = r->rd.have_header = 0;
-    r->have_next = r->ended = 0;
-}
-
-/* The next data row of the stream with a finite x and t (the grid's rule). */
-static int stream_read(MarkerRows *r, double v[N_REQUIRED])
-{
-    int got;
-    while ((got = csv_next(&r->rd, r->f, v)) == 1)
-        if (isfinite(v[COL_X]) && isfinite(v[COL_T])) return 1;
-    return got;
-}
-
-/* Advances to the next row; 0 after the last. */
-static int rows_next(MarkerRows *r)
-{
-    r->prev = r->row;
-    r->t_prev = r->t;
-    if (!r->f) {
-        if (++r->k >= r->nt) return 0;
-        r->t = r->gt[r->k];
-        r->row = r->gdy + (size_t)r->k * (size_t)r->nx;
-        return 1;
-    }
-    if (!r->have_next && (r->ended || stream_read(r, r->next) != 1)) {
-        r->ended = 1;
-        return 0;
-    }
-    double *row = r->buf[r->row == r->buf[0]]; /* not the one prev now points at */
-    for (int j = 0; j < r->nx; j++) row[j] = NAN;
-    r->t = r->next[COL_T];
-    do { /* a (x, t) given twice keeps the later row, as in the grid */
-        const int j = sorted_index(r->x, r->nx, r->next[COL_X]);
-        if (j >= 0) row[j] = r->next[COL_DY];
-        r->have_next = stream_read(r, r->next) == 1;
-    } while (r->have_next && r->next[COL_T] == r->t);
-    r->ended = !r->have_next;
-    r->row = row;
-    return 1;
-}
-
-MarkerRows *rows_from_csv(const char *path, char *err, size_t errlen)
-{
-    set_err(err, errlen, "%s", "");
-    MarkerRows *r = rows_alloc();
-    r->f = fopen(path, "r");
-    if (!r->f) {
-        set_err(err, errlen, "cannot open '%s': %s", path, strerror(errno));
-        rows_free(r);
-        return NULL;
-    }
-    r->rd = (CsvReader){ .path = path, .err = err, .errlen = errlen };
-    /* first pass: the markers, and whether the times never decrease */
-    double v[N_REQUIRED] = { 0 }, t_last = -INFINITY;
-    int cap = 0, got, ordered = 1;
-    while ((got = stream_read(r, v)) == 1) {
-        distinct_insert(r, &cap, v[COL_X]);
-        ordered &= v[COL_T] >= t_last;
-        t_last = v[COL_T];
-    }
-    if (got < 0) {
-        rows_free(r);
-        return NULL;
-    }
-    if (ordered) {
-        r->buf[0] = dem_malloc(((size_t)r->nx + 1) * sizeof(double));
-        r->buf[1] = dem_malloc(((size_t)r->nx + 1) * sizeof(double));
-        rows_rewind(r);
-        return r;
-    }
-    /* rows in any order (a field file): the whole grid in memory */
-    rows_free(r);
-    MarkerTracks m;
-    tracks_init(&m);
-    if (tracks_read_csv(path, &m, err, errlen)) {
-        tracks_free(&m);
-        return NULL;
-    }
-    r = rows_from_tracks(&m);
-    tracks_free(&m);
-    return r;
-}
-
-/* x_s of the current row: the largest x_j with dy > s, NAN when none. */
-static double row_tip(const MarkerRows *r, double s)
-{
-    for (int j = r->nx - 1; j >= 0; j--)
-        if (r->row[j] > s) return r->x[j];
-    return NAN;
-}
-
-/* Number of rows (one pass). */
-static int rows_count(MarkerRows *r)
-{
-    int n = 0;
-    for (rows_rewind(r); rows_next(r);) n++;
-    return n;
-}
-
-void crack_tip_series(const MarkerTracks *m, double s, double **times, double **tips, int *n)
-{
-    MarkerRows *r = rows_from_tracks(m);
-    *n = rows_count(r);
-    *times = dem_malloc(((size_t)*n + 1) * sizeof **times);
-    *tips = dem_malloc(((size_t)*n + 1) * sizeof **tips);
-    int k = 0;
-    for (rows_rewind(r); rows_next(r); k++) {
-        (*times)[k] = r->t;
-        (*tips)[k] = row_tip(r, s);
-    }
-    rows_free(r);
-}
-
-void rows_write_tips(MarkerRows *r, const double *thr, int n_thr, FILE *f)
+void crack_tips_write(MarkerRows *r, const double *thr, int n_thr, FILE *f)
 {
     for (int i = 0; i < n_thr; i++)
         for (rows_rewind(r); rows_next(r);) {
-            const double x = row_tip(r, thr[i]);
+            const double x = rows_tip(r, thr[i]);
             if (isfinite(x)) fprintf(f, "%.6g,%.6g,%.6g\n", r->t, thr[i], x);
         }
 }
@@ -502,6 +83,14 @@ void rows_write_tips(MarkerRows *r, const double *thr, int n_thr, FILE *f)
 void crack_default_thresholds(double s_min, double s_max, int n, double *thr)
 {
     for (int i = 0; i < n; i++) thr[i] = n > 1 ? s_min + (s_max - s_min) * i / (n - 1) : s_min;
+}
+
+int crack_auto_thresholds(MarkerRows *r, double *thr)
+{
+    const double h = marker_collapse_height(r);
+    if (!(h >= CS_MIN_COLLAPSE)) return 0; /* elastic deflection only: no crack to time */
+    crack_default_thresholds(0.1 * h, 0.8 * h, CS_AUTO_THRESHOLDS, thr);
+    return CS_AUTO_THRESHOLDS;
 }
 
 /* ---- arrival points ------------------------------------------------------- */
@@ -523,7 +112,7 @@ static int arrivals(MarkerRows *r, double s, double *ta)
     int n = 0;
     double reach = -INFINITY; /* running maximum of x_s up to the current row */
     for (rows_rewind(r); n < r->nx && rows_next(r);) {
-        const double tip = row_tip(r, s);
+        const double tip = rows_tip(r, s);
         if (tip > reach) reach = tip;
         for (; n < r->nx && reach >= r->x[n]; n++) ta[n] = refined_arrival(r, n, s);
     }
@@ -697,32 +286,23 @@ static void result_clear(CrackSpeed *out, const double *thr, int n_thr)
 static int check_thresholds(const double *thr, int n_thr, char *err, size_t errlen)
 {
     if (n_thr < 1 || n_thr > CS_MAX_THRESHOLDS) {
-        set_err(err, errlen, "crack speed: %d thresholds given, need 1 to %d", n_thr,
+        text_error(err, errlen, "crack speed: %d thresholds given, need 1 to %d", n_thr,
                 CS_MAX_THRESHOLDS);
         return 1;
     }
     for (int i = 0; i < n_thr; i++) {
         if (!(thr[i] > 0.0) || !isfinite(thr[i])) {
-            set_err(err, errlen, "crack speed: threshold %d is %g m; thresholds must be positive",
+            text_error(err, errlen, "crack speed: threshold %d is %g m; thresholds must be positive",
                     i + 1, thr[i]);
             return 1;
         }
         if (i > 0 && !(thr[i] > thr[i - 1])) {
-            set_err(err, errlen, "crack speed: thresholds must be ascending (%g m after %g m)",
+            text_error(err, errlen, "crack speed: thresholds must be ascending (%g m after %g m)",
                     thr[i], thr[i - 1]);
             return 1;
         }
     }
     return 0;
-}
-
-static double max_dy(MarkerRows *r)
-{
-    double mx = -INFINITY;
-    for (rows_rewind(r); rows_next(r);)
-        for (int j = 0; j < r->nx; j++)
-            if (r->row[j] > mx) mx = r->row[j];
-    return mx;
 }
 
 static void plateau_stats(CrackSpeed *out)
@@ -734,14 +314,14 @@ static void plateau_stats(CrackSpeed *out)
     out->speed_std = w > 1 ? gsl_stats_sd(v, 1, w) : 0.0;
 }
 
-int rows_crack_speed(MarkerRows *g, const double *thr, int n_thr, CrackSpeed *out, char *err, size_t errlen)
+int crack_speed(MarkerRows *g, const double *thr, int n_thr, CrackSpeed *out, char *err, size_t errlen)
 {
-    set_err(err, errlen, "%s", "");
+    text_error(err, errlen, "%s", "");
     result_clear(out, thr, n_thr);
     if (check_thresholds(thr, n_thr, err, errlen)) return 1;
     const int nt = rows_count(g);
     if (g->nx < 2 || nt < 2) {
-        set_err(err, errlen, "crack speed: need at least 2 markers and 2 sample times (have %d and %d)",
+        text_error(err, errlen, "crack speed: need at least 2 markers and 2 sample times (have %d and %d)",
                 g->nx, nt);
         return 1;
     }
@@ -751,136 +331,14 @@ int rows_crack_speed(MarkerRows *g, const double *thr, int n_thr, CrackSpeed *ou
     for (int i = 0; i < n_thr; i++) usable += speed_for_threshold(g, thr[i], dx, ta, out, i);
     free(ta);
     if (usable == 0) {
-        set_err(err, errlen,
+        text_error(err, errlen,
                 "crack speed: no threshold gives a usable fit (no straight run of %d marker "
                 "arrivals in the middle of the tip's reach); largest dy %.3g m, thresholds %.3g to %.3g m",
-                CS_MIN_FIT, max_dy(g), thr[0], thr[n_thr - 1]);
+                CS_MIN_FIT, rows_max_dy(g), thr[0], thr[n_thr - 1]);
         return 1;
     }
     plateau_stats(out);
     return 0;
-}
-
-int crack_speed(const MarkerTracks *m, const double *thr, int n_thr, CrackSpeed *out, char *err, size_t errlen)
-{
-    MarkerRows *r = rows_from_tracks(m);
-    const int st = rows_crack_speed(r, thr, n_thr, out, err, errlen);
-    rows_free(r);
-    return st;
-}
-
-/* ---- collapse height ---------------------------------------------------- */
-
-static int cmp_dbl(const void *a, const void *b)
-{
-    const double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-/* h_c: the median final displacement of the markers that collapsed, those
- * whose final dy exceeds a quarter of the 75th percentile of all final dy.
- * (A quarter of the *largest* was the first rule: slab ends that fall off the
- * column then became the reference and h_c came out at 9.5 cm for a 4 cm
- * layer.)  The final displacement is the one at each marker's latest sample. */
-double rows_collapse_height(MarkerRows *g)
-{
-    if (g->nx == 0) return NAN;
-    double *last = dem_malloc((size_t)g->nx * sizeof(double));
-    for (int j = 0; j < g->nx; j++) last[j] = NAN;
-    int any = 0;
-    for (rows_rewind(g); rows_next(g); any = 1)
-        for (int j = 0; j < g->nx; j++)
-            if (isfinite(g->row[j])) last[j] = g->row[j];
-    int n_fin = 0;
-    for (int j = 0; any && j < g->nx; j++)
-        if (isfinite(last[j])) last[n_fin++] = last[j];
-    qsort(last, (size_t)n_fin, sizeof(double), cmp_dbl);
-    const double ref = n_fin ? last[(3 * (n_fin - 1)) / 4] : NAN;
-    int n = 0;
-    for (int j = 0; j < n_fin; j++)
-        if (ref > 0.0 && last[j] > 0.25 * ref) last[n++] = last[j];
-    double h = NAN;
-    if (n > 0) {
-        qsort(last, (size_t)n, sizeof(double), cmp_dbl);
-        h = n % 2 ? last[n / 2] : 0.5 * (last[n / 2 - 1] + last[n / 2]);
-    }
-    free(last);
-    return h;
-}
-
-Rebound rows_rebound(MarkerRows *g, double hc)
-{
-    Rebound out = {0.0, NAN, NAN};
-    if (g->nx == 0 || !(hc > 0.0)) return out;
-    /* per marker: the highest dy since it first reached 0.9 h_c, and the
-     * largest fall below it after that */
-    double *top = dem_malloc((size_t)g->nx * sizeof(double));
-    for (int j = 0; j < g->nx; j++) top[j] = NAN;
-    for (rows_rewind(g); rows_next(g);)
-        for (int j = 0; j < g->nx; j++) {
-            const double dy = g->row[j];
-            if (!isfinite(dy)) continue;
-            if (isnan(top[j])) {
-                if (dy >= 0.9 * hc) top[j] = dy;
-                continue;
-            }
-            top[j] = fmax(top[j], dy);
-            if (top[j] - dy > out.drop_m) {
-                out.drop_m = top[j] - dy;
-                out.x_m = g->x[j];
-                out.t_s = g->t;
-            }
-        }
-    free(top);
-    return out;
-}
-
-Suspension rows_suspension(MarkerRows *g, double hc, double (*front_at)(double t, void *ctx), void *ctx, double x_end)
-{
-    Suspension out = {NAN, NAN, NAN, 0};
-    double sum = 0.0;
-    for (rows_rewind(g); hc > 0.0 && rows_next(g);) {
-        const double front = front_at(g->t, ctx);
-        if (!(front > 0.0)) continue;
-        /* touchdown: the furthest marker behind the front lying on the layer */
-        double x_td = NAN;
-        for (int j = 0; j < g->nx && g->x[j] < front; j++)
-            if (isfinite(g->row[j]) && g->row[j] >= 0.9 * hc) x_td = g->x[j];
-        if (isnan(x_td)) continue;
-        if (isnan(out.t_touchdown_s)) {
-            out.t_touchdown_s = g->t;
-            out.crack_at_touchdown_m = front;
-        }
-        if (front >= x_end) break; /* the front has reached the far end: no longer a running crack */
-        sum += front - x_td;
-        out.n_rows++;
-    }
-    out.suspended_mean_m = out.n_rows ? sum / out.n_rows : NAN;
-    return out;
-}
-
-double tracks_collapse_height(const MarkerTracks *m)
-{
-    MarkerRows *r = rows_from_tracks(m);
-    const double h = rows_collapse_height(r);
-    rows_free(r);
-    return h;
-}
-
-int rows_auto_thresholds(MarkerRows *r, double *thr)
-{
-    const double h = rows_collapse_height(r);
-    if (!(h >= CS_MIN_COLLAPSE)) return 0; /* elastic deflection only: no crack to time */
-    crack_default_thresholds(0.1 * h, 0.8 * h, CS_AUTO_THRESHOLDS, thr);
-    return CS_AUTO_THRESHOLDS;
-}
-
-int crack_auto_thresholds(const MarkerTracks *m, double *thr)
-{
-    MarkerRows *r = rows_from_tracks(m);
-    const int n = rows_auto_thresholds(r, thr);
-    rows_free(r);
-    return n;
 }
 
 /* ---- JSON --------------------------------------------------------------- */

@@ -1,9 +1,10 @@
-/* insitu.h -- the in-situ analyses of a PST run, scheduled every
- * analysis.interval steps inside the time-step loop (SPEC section 6).
+/* insitu.h -- the in-situ sampler: the analyses of a PST run, sampled every
+ * analysis.interval steps inside the time-step loop (SPEC section 6); their
+ * results at the end are analysis/summary.h's.
  *
  * Reads the live grain, bond and contact arrays (never writes them):
- *  - crack: the weak-layer front (furthest x up to which every Lambda form
- *    has a broken bond, counted from the saw's end), the critical cut length
+ *  - crack: the weak-layer front (furthest x up to which every form has a
+ *    broken bond, counted from the saw's end), the critical cut length
  *    a_c (see below), and at the end the crack speed c(s) of the Appendix-A
  *    method from the surface markers (analysis/crack_speed.c, the same code as
  *    `pst speed`) and the speed of the WL front;
@@ -18,16 +19,14 @@
  *  - beam: Eqs. 7, 8 with the measured collapse height (analysis/beam.c).
  * Critical length: self-propagation starts when the WL front first leads the
  * saw tip by more than analysis.onset_gap; a_c is the saw travel (tip x) at
- * the last sample before that when the front was within one Lambda pitch of
+ * the last sample before that when the front was within one form pitch of
  * the tip (the crack was still attached to the saw).
  */
 #ifndef SNOWDEM_INSITU_H
 #define SNOWDEM_INSITU_H
 
-#include <jansson.h>
-#include <stdio.h>
-
-#include "analysis/crack_speed.h"
+#include "analysis/arrest.h"
+#include "analysis/outcome.h"
 #include "analysis/series.h"
 #include "core/sim.h"
 
@@ -36,10 +35,10 @@ typedef struct Insitu {
     int crack, stress, arrest, beam, interval;
     double onset_gap_m;
     /* WL front */
-    int n_tri;
-    double pitch;           /* Lambda pitch (m) */
-    int *bond_tri;          /* Lambda index of each WL bond, -1 for others */
-    uint8_t *tri_failed;
+    int n_forms;
+    double pitch;           /* spacing of the weak layer's forms (m) */
+    int *bond_form;         /* form of each WL bond, -1 for others */
+    uint8_t *form_failed;   /* the form has a broken bond */
     int n_contig, log_seen;
     /* critical length */
     int onset_found;
@@ -62,13 +61,18 @@ void insitu_sample(Insitu *a, const Sim *s);
 /* sigma_xx map at a snapshot time (stress analysis), DIR/stress_T.csv, from
  * the stresses of the last sample (the run samples at every snapshot step). */
 void insitu_stress_map(Insitu *a, const Sim *s, const char *dir, double t_snap);
-/* Results: CSV files in dir (the crack analysis reads DIR/markers.csv,
- * which must be complete), and the members of summary.json's "analysis"
- * object added to json (jsonio.h: one jo_num(json, "key", value) per key). */
-void insitu_finish(Insitu *a, const Sim *s, const char *dir, json_t *json);
 /* 1 once the run's outcome (END, SF, ARR) is settled (outcome.h): what
  * run.stop_at_outcome stops on.  Needs the crack and arrest analyses (else 0);
  * reads the bond table, so call it at analysis samples only. */
 int insitu_settled(const Insitu *a, const Sim *s);
+
+/* The slab crack, the outcome's inputs and the outcome they decide, now. */
+typedef struct {
+    Arrest r;
+    OutcomeInput in;
+    Outcome o;
+} Decision;
+
+Decision insitu_decide(const Insitu *a, const Sim *s);
 
 #endif

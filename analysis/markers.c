@@ -40,17 +40,11 @@ void markers_free(Markers *mk)
 
 void markers_write_header(FILE *f) { fprintf(f, "x_m,t_s,dy_m,dx_m\n"); }
 
-void markers_write(const Markers *mk, const Sim *s, FILE *f, MarkerTracks *tracks)
+void markers_write(const Markers *mk, const Sim *s, FILE *f)
 {
     const Grains *g = &s->g;
-    char row[160];
     for (int m = 0; m < mk->n; m++) {
         int q = mk->grain[m];
-        snprintf(row, sizeof row, "%.6f,%.6f,%.9g,%.9g\n", g->x_ref[q], s->t, g->y_ref[q] - g->y[q], g->x[q] - g->x_ref[q]);
-        fputs(row, f);
-        if (!tracks) continue;
-        char *end;
-        const double x = strtod(row, &end), t = strtod(end + 1, &end), dy = strtod(end + 1, &end);
-        tracks_add(tracks, x, t, dy);
+        fprintf(f, "%.6f,%.6f,%.9g,%.9g\n", g->x_ref[q], s->t, g->y_ref[q] - g->y[q], g->x[q] - g->x_ref[q]);
     }
 }

@@ -14,7 +14,6 @@
 
 #include <stdio.h>
 
-#include "analysis/crack_speed.h"
 #include "core/sim.h"
 
 typedef struct {
@@ -25,9 +24,8 @@ typedef struct {
 void markers_init(Markers *mk, const Sim *s);
 void markers_free(Markers *mk);
 void markers_write_header(FILE *f);
-/* Append the current displacements to f and, as written (the same rounded
- * values, so that `pst speed markers.csv` repeats the in-run result
- * exactly), to tracks (may be NULL). */
-void markers_write(const Markers *mk, const Sim *s, FILE *f, MarkerTracks *tracks);
+/* Append the current displacements to f (the analyses read them back, as
+ * written, so that `pst speed markers.csv` repeats the in-run result exactly). */
+void markers_write(const Markers *mk, const Sim *s, FILE *f);
 
 #endif

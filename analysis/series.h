@@ -5,7 +5,7 @@
  * need from it, kept as the samples pass instead of every row in memory
  * (a run's memory stays flat however long it runs, issue #12):
  *   - the latest WL front (critical.c stops a trial on it);
- *   - the front's advances (a front only grows: at most one per Lambda form),
+ *   - the front's advances (a front only grows: at most one per weak-layer form),
  *     for the front's position at any time (snapshot plots) and its speed;
  *   - the points of the front-speed fit: samples at or after the onset with
  *     the front between 10 % and 90 % of the column, one per front value;

@@ -16,6 +16,7 @@
 
 #include "advise/advise.h"
 #include "analysis/crack_speed.h"
+#include "analysis/marker_metrics.h"
 #include "core/cli.h"
 #include "core/error.h"
 #include "core/ompwait.h"
@@ -303,18 +304,14 @@ static int cmd_speed(int argc, char **argv)
         }
     }
     if (!path) return bad_input("pst speed needs a marker file (columns x_m, t_s, dy_m; see README)");
-    MarkerTracks m;
-    tracks_init(&m);
-    if (tracks_read_csv(path, &m, err, sizeof err)) {
-        tracks_free(&m);
-        return bad_input(err);
-    }
-    const double hc = tracks_collapse_height(&m);
-    if (n_thr == 0) n_thr = crack_auto_thresholds(&m, thr);
+    MarkerRows *m = rows_from_csv(path, err, sizeof err);
+    if (!m) return bad_input(err);
+    const double hc = marker_collapse_height(m);
+    if (n_thr == 0) n_thr = crack_auto_thresholds(m, thr);
     CrackSpeed cs;
     memset(&cs, 0, sizeof cs);
     cs.speed_mean = cs.speed_std = NAN;
-    int bad = n_thr == 0 || crack_speed(&m, thr, n_thr, &cs, err, sizeof err);
+    int bad = n_thr == 0 || crack_speed(m, thr, n_thr, &cs, err, sizeof err);
     if (n_thr == 0) snprintf(err, sizeof err, "%s: no marker moved: no thresholds, no speed", path);
     if (json) {
         json_t *o = jo_object();
@@ -325,7 +322,7 @@ static int cmd_speed(int argc, char **argv)
         json_decref(o);
     } else if (!bad) print_speed_text(path, &cs, hc);
     if (bad) fprintf(stderr, "pst: %s\n", err);
-    tracks_free(&m);
+    rows_free(m);
     return bad ? DEM_EXIT_RUNTIME : 0;
 }
 

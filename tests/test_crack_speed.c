@@ -1,4 +1,5 @@
-/* test_crack_speed.c -- unit tests of analysis/crack_speed.c.
+/* test_crack_speed.c -- unit tests of analysis/crack_speed.c, marker_rows.c
+ * and marker_metrics.c's collapse height.
  *
  * Covers: the speed recovered from synthetic fronts with a known speed (clean,
  * noisy, with a slow saw-driven onset and an arrested end, fast), the plateau
@@ -19,6 +20,7 @@
 #include "testutil.h"
 
 #include "analysis/crack_speed.h"
+#include "analysis/marker_metrics.h"
 
 #include <math.h>
 #include <unistd.h>
@@ -33,6 +35,31 @@ static const double DT = 0.001;   /* sampling interval (s) */
 static const double T_END = 0.5;  /* last sample time (s) */
 
 static char *g_dir; /* temporary directory for CSV files */
+
+/* The analyses walk marker rows (marker_rows.h): the test's tracks seen as rows. */
+static int speed_of(const MarkerTracks *m, const double *thr, int n_thr, CrackSpeed *cs, char *err, size_t len)
+{
+    MarkerRows *r = rows_from_tracks(m);
+    const int status = crack_speed(r, thr, n_thr, cs, err, len);
+    rows_free(r);
+    return status;
+}
+
+static double collapse_of(const MarkerTracks *m)
+{
+    MarkerRows *r = rows_from_tracks(m);
+    const double h = marker_collapse_height(r);
+    rows_free(r);
+    return h;
+}
+
+static int auto_thresholds_of(const MarkerTracks *m, double *thr)
+{
+    MarkerRows *r = rows_from_tracks(m);
+    const int n = crack_auto_thresholds(r, thr);
+    rows_free(r);
+    return n;
+}
 
 /* ---- synthetic fronts ------------------------------------------------------ */
 
@@ -141,7 +168,7 @@ static void expect_front_speed(const Front *f, const char *what, double expected
     crack_default_thresholds(0.1 * HC, 0.8 * HC, 8, thr);
     CrackSpeed cs;
     char err[ERRLEN] = "";
-    int status = crack_speed(&m, thr, 8, &cs, err, sizeof err);
+    int status = speed_of(&m, thr, 8, &cs, err, sizeof err);
     if (status) print_error("%s\n", err);
     assert_int_equal(status, 0);
     print_result(what, &cs);
@@ -227,7 +254,7 @@ static void test_plateau_excludes_thresholds_on_faster_precursor(void **state)
     crack_default_thresholds(0.1 * HC, 0.8 * HC, 8, thr);
     CrackSpeed cs;
     char err[ERRLEN];
-    assert_int_equal(crack_speed(&m, thr, 8, &cs, err, sizeof err), 0);
+    assert_int_equal(speed_of(&m, thr, 8, &cs, err, sizeof err), 0);
     print_result("precursor 25 % at 40 m/s, collapse at 20 m/s", &cs);
     tu_assert_close(cs.speed[0], 40.0, 0.02, 0.0);
     assert_int_equal(cs.plateau_lo, 2);
@@ -248,7 +275,7 @@ static void test_plateau_skips_thresholds_above_collapse(void **state)
     crack_default_thresholds(0.2 * HC, 1.2 * HC, 6, thr);
     CrackSpeed cs;
     char err[ERRLEN];
-    assert_int_equal(crack_speed(&m, thr, 6, &cs, err, sizeof err), 0);
+    assert_int_equal(speed_of(&m, thr, 6, &cs, err, sizeof err), 0);
     print_result("thresholds 0.2..1.2 h_c", &cs);
     for (int i = 4; i < 6; i++) {
         assert_true(isnan(cs.speed[i]));
@@ -305,9 +332,9 @@ static void test_collapse_height_hand_made(void **state)
     MarkerTracks m;
     hand_tracks(&m, final, 8);
     assert_int_equal(m.n, 32);
-    tu_assert_close(tracks_collapse_height(&m), 0.0185, 1e-12, 0.0);
+    tu_assert_close(collapse_of(&m), 0.0185, 1e-12, 0.0);
     double thr[CS_MAX_THRESHOLDS];
-    assert_int_equal(crack_auto_thresholds(&m, thr), CS_AUTO_THRESHOLDS);
+    assert_int_equal(auto_thresholds_of(&m, thr), CS_AUTO_THRESHOLDS);
     assert_int_equal(CS_AUTO_THRESHOLDS, 8);
     for (int k = 0; k < 8; k++) tu_assert_close(thr[k], 0.00185 * (k + 1), 1e-12, 0.0);
     tracks_free(&m);
@@ -320,11 +347,11 @@ static void test_collapse_height_hand_made(void **state)
     static const double final2[] = {0.019, 0.005, NAN, 0.0051, 0.021};
     hand_tracks(&m, final2, 5);
     assert_int_equal(m.n, 19);
-    tu_assert_close(tracks_collapse_height(&m), 0.0195, 1e-12, 0.0);
+    tu_assert_close(collapse_of(&m), 0.0195, 1e-12, 0.0);
     tracks_free(&m);
     static const double final3[] = {0.019, 0.0051, 0.021};
     hand_tracks(&m, final3, 3); /* reference index 1: 19 mm; all three count; median 19 mm */
-    tu_assert_close(tracks_collapse_height(&m), 0.019, 1e-12, 0.0);
+    tu_assert_close(collapse_of(&m), 0.019, 1e-12, 0.0);
     tracks_free(&m);
 }
 
@@ -338,22 +365,22 @@ static void test_collapse_height_none(void **state)
     MarkerTracks m;
     static const double still[] = {0.0, 0.0, 0.0}, rose[] = {-0.002, -0.001, -0.003};
     hand_tracks(&m, still, 3);
-    assert_true(isnan(tracks_collapse_height(&m)));
-    assert_int_equal(crack_auto_thresholds(&m, thr), 0);
+    assert_true(isnan(collapse_of(&m)));
+    assert_int_equal(auto_thresholds_of(&m, thr), 0);
     tracks_free(&m);
     hand_tracks(&m, rose, 3);
-    assert_true(isnan(tracks_collapse_height(&m)));
+    assert_true(isnan(collapse_of(&m)));
     tracks_free(&m);
     tracks_init(&m);
-    assert_true(isnan(tracks_collapse_height(&m)));
-    assert_int_equal(crack_auto_thresholds(&m, thr), 0);
+    assert_true(isnan(collapse_of(&m)));
+    assert_int_equal(auto_thresholds_of(&m, thr), 0);
     static const double below[] = {0.00099, 0.00099, 0.00099}, at[] = {0.001, 0.001, 0.001};
     hand_tracks(&m, below, 3);
-    tu_assert_close(tracks_collapse_height(&m), 0.00099, 1e-12, 0.0);
-    assert_int_equal(crack_auto_thresholds(&m, thr), 0);
+    tu_assert_close(collapse_of(&m), 0.00099, 1e-12, 0.0);
+    assert_int_equal(auto_thresholds_of(&m, thr), 0);
     tracks_free(&m);
     hand_tracks(&m, at, 3);
-    assert_int_equal(crack_auto_thresholds(&m, thr), CS_AUTO_THRESHOLDS);
+    assert_int_equal(auto_thresholds_of(&m, thr), CS_AUTO_THRESHOLDS);
     tu_assert_close(thr[0], 1e-4, 1e-12, 0.0);
     tu_assert_close(thr[7], 8e-4, 1e-12, 0.0);
     tracks_free(&m);
@@ -377,12 +404,12 @@ static void test_rebound_hand_made(void **state)
         tracks_add(&m, 0.8, ta[k], fmin(1.0, ta[k] / 0.03) * h);
     }
     MarkerRows *r = rows_from_tracks(&m);
-    const Rebound rb = rows_rebound(r, h);
+    const Rebound rb = marker_rebound(r, h);
     tu_assert_close(rb.drop_m, 0.4 * h, 1e-12, 0.0);
     tu_assert_close(rb.x_m, 0.3, 0.0, 0.0);
     tu_assert_close(rb.t_s, 0.04, 1e-12, 0.0);
     /* no marker reached 0.9 h_c: no rebound */
-    assert_true(rows_rebound(r, 2.0 * h).drop_m == 0.0);
+    assert_true(marker_rebound(r, 2.0 * h).drop_m == 0.0);
     rows_free(r);
     tracks_free(&m);
 }
@@ -409,7 +436,7 @@ static void test_suspension_hand_made(void **state)
             tracks_add(&m, x, t, t >= x / c + tau - 1e-12 ? hc : 0.0);
         }
     MarkerRows *r = rows_from_tracks(&m);
-    const Suspension sp = rows_suspension(r, hc, front_20mps, NULL, 2.9);
+    const Suspension sp = marker_suspension(r, hc, front_20mps, NULL, 2.9);
     print_message("    touchdown at %.4f s with the crack at %.4f m; suspended length %.4f m over %d rows\n", sp.t_touchdown_s,
                   sp.crack_at_touchdown_m, sp.suspended_mean_m, sp.n_rows);
     tu_assert_close(sp.t_touchdown_s, 0.025 / c + tau, 0.0, dt);
@@ -436,21 +463,24 @@ static void test_tip_series_hand_made_three_markers(void **state)
     tracks_init(&m);
     for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++)
         tracks_add(&m, rows[i][0], rows[i][1], rows[i][2]);
-    double *times = NULL, *tips = NULL;
+    MarkerRows *r = rows_from_tracks(&m);
+    double times[4], tips[4], tips_low[4];
     int n = 0;
-    crack_tip_series(&m, 0.5, &times, &tips, &n);
+    for (rows_rewind(r); rows_next(r); n++) {
+        assert_true(n < 4);
+        times[n] = r->t;
+        tips[n] = rows_tip(r, 0.5);
+        tips_low[n] = rows_tip(r, 0.05);
+    }
     assert_int_equal(n, 4);
+    assert_int_equal(rows_count(r), 4);
     for (int k = 0; k < 4; k++) assert_true(times[k] == (double)k);
     assert_true(isnan(tips[0]));
     assert_true(tips[1] == 0.0);
     assert_true(tips[2] == 0.2);
     assert_true(tips[3] == 0.0);
-    free(times);
-    free(tips);
-    crack_tip_series(&m, 0.05, &times, &tips, &n);
-    assert_true(tips[0] == 0.0 && tips[1] == 0.2 && tips[2] == 0.2 && tips[3] == 0.2);
-    free(times);
-    free(tips);
+    assert_true(tips_low[0] == 0.0 && tips_low[1] == 0.2 && tips_low[2] == 0.2 && tips_low[3] == 0.2);
+    rows_free(r);
     tracks_free(&m);
 }
 
@@ -575,7 +605,7 @@ static void test_no_propagation_is_error_with_nan_speed(void **state)
     crack_default_thresholds(0.1 * HC, 0.8 * HC, 8, thr);
     CrackSpeed cs;
     char err[ERRLEN] = "";
-    assert_int_not_equal(crack_speed(&m, thr, 8, &cs, err, sizeof err), 0);
+    assert_int_not_equal(speed_of(&m, thr, 8, &cs, err, sizeof err), 0);
     printf("    %s\n", err);
     tu_assert_contains(err, "no threshold gives a usable fit");
     assert_true(isnan(cs.speed_mean));
@@ -593,14 +623,14 @@ static void test_bad_thresholds_are_errors(void **state)
     CrackSpeed cs;
     char err[ERRLEN];
     const double neg[] = { -0.001, 0.002 }, desc[] = { 0.003, 0.002 }, zero[] = { 0.0 };
-    assert_int_not_equal(crack_speed(&m, neg, 2, &cs, err, sizeof err), 0);
+    assert_int_not_equal(speed_of(&m, neg, 2, &cs, err, sizeof err), 0);
     tu_assert_contains(err, "positive");
-    assert_int_not_equal(crack_speed(&m, zero, 1, &cs, err, sizeof err), 0);
+    assert_int_not_equal(speed_of(&m, zero, 1, &cs, err, sizeof err), 0);
     tu_assert_contains(err, "positive");
-    assert_int_not_equal(crack_speed(&m, desc, 2, &cs, err, sizeof err), 0);
+    assert_int_not_equal(speed_of(&m, desc, 2, &cs, err, sizeof err), 0);
     tu_assert_contains(err, "ascending");
-    assert_int_not_equal(crack_speed(&m, desc, 0, &cs, err, sizeof err), 0);
-    assert_int_not_equal(crack_speed(&m, desc, CS_MAX_THRESHOLDS + 1, &cs, err, sizeof err), 0);
+    assert_int_not_equal(speed_of(&m, desc, 0, &cs, err, sizeof err), 0);
+    assert_int_not_equal(speed_of(&m, desc, CS_MAX_THRESHOLDS + 1, &cs, err, sizeof err), 0);
     assert_true(isnan(cs.speed_mean));
     tracks_free(&m);
 }
@@ -613,7 +643,7 @@ static void test_empty_tracks_are_error(void **state)
     CrackSpeed cs;
     char err[ERRLEN];
     const double thr[] = { 0.002 };
-    assert_int_not_equal(crack_speed(&m, thr, 1, &cs, err, sizeof err), 0);
+    assert_int_not_equal(speed_of(&m, thr, 1, &cs, err, sizeof err), 0);
     tu_assert_contains(err, "at least 2 markers");
     assert_true(isnan(cs.speed_mean));
 }

@@ -43,7 +43,7 @@
  */
 #include "testutil.h"
 
-#include "analysis/crack_speed.h"
+#include "analysis/marker_metrics.h"
 #include "jsontest.h"
 
 #include <dirent.h>
@@ -440,7 +440,7 @@ static void test_collapse_in_settling(void **state)
     MarkerRows *m = rows_from_csv(path, err, sizeof err);
     if (!m) print_error("%s\n", err);
     assert_non_null(m);
-    tu_assert_close(rows_collapse_height(m), hc, 1e-7, 0.0);
+    tu_assert_close(marker_collapse_height(m), hc, 1e-7, 0.0);
     rows_free(m);
     free(json);
 }

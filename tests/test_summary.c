@@ -1,11 +1,11 @@
 /* test_summary.c -- summary.json's "analysis" object on a constructed run
- * whose every answer is known (analysis/insitu.c, insitu_finish).
+ * whose every answer is known (analysis/summary.c, summary_analysis).
  *
  * The default PST scene on a 0.9 m column is built at rest, unloaded (no
  * settling: every bond at its rest length, so the Love stress is zero).  The
  * run is then written by hand, the way the engine's stages would leave it,
  * and fed to the analyses through their public calls (insitu_sample,
- * insitu_finish).  With P the form pitch and N the forms (6 cm and 15 with
+ * summary_analysis).  With P the form pitch and N the forms (6 cm and 15 with
  * today's weak layer; read from the analysis, so that a new layout keeps
  * the test):
  *   - the saw tip at 2 m/s, sampled every 5 ms; the weak-layer front (forms
@@ -45,6 +45,8 @@
 
 #include "fsutil.h"
 #include "analysis/insitu.h"
+#include "analysis/marker_rows.h"
+#include "analysis/summary.h"
 #include "jsontest.h"
 #include "run/run.h"
 
@@ -101,8 +103,8 @@ static void build(void)
     assert_true(s.p.analysis_onset_gap == ONSET_GAP);
     tracks_init(&tracks);
     insitu_init(&ana, &s);
-    assert_true(ana.n_tri >= 8); /* enough forms for a front after the onset */
-    tu_assert_close(ana.n_tri * ana.pitch, s.column_length, 1e-9, 0.0);
+    assert_true(ana.n_forms >= 8); /* enough forms for a front after the onset */
+    tu_assert_close(ana.n_forms * ana.pitch, s.column_length, 1e-9, 0.0);
 }
 
 /* Form of weak-layer bond k: form m spans [m, m+1) P of the column, by the
@@ -144,7 +146,7 @@ static void run_attached(void)
     for (; 0.01 * k <= L + 1e-9; k++) sample(0.005 * k, 0.01 * k, (int)floor(0.01 * k / P + 1e-9));
     known.a_c = known.t_onset = known.front_speed = known.t_front_end = NAN;
     known.t_last = 0.005 * (k - 1);
-    known.x_stop = s.wl_x0 + ana.n_tri * P;
+    known.x_stop = s.wl_x0 + ana.n_forms * P;
     known.t_stop = NAN;
 }
 
@@ -165,7 +167,7 @@ static void run_timeline(void)
     known.t_onset = 0.005 * (k + 1);
     const double tip_on = 0.01 * (k + 1);
     const int m0 = (int)floor((tip_on + ONSET_GAP) / P) + 1; /* more than the gap ahead */
-    const int m_end = g_case.stop_forms > 0 ? g_case.stop_forms : ana.n_tri;
+    const int m_end = g_case.stop_forms > 0 ? g_case.stop_forms : ana.n_forms;
     known.crack_gap = g_case.crack_x > 0.0 ? (int)floor((g_case.crack_x - s.lattice.x0) / s.lattice.pitch) : s.lattice.nx / 2;
     known.x_crack = s.lattice.x0 + (known.crack_gap + 0.5) * s.lattice.pitch;
     /* with a stall: run up to the form under the slab crack, wait, then all at once */
@@ -188,7 +190,7 @@ static void run_timeline(void)
     for (int q = 0; q < g_case.tail; q++, j++) sample(known.t_onset + 0.002 * j, tip_on + 0.004 * j, m_end);
     known.t_last = known.t_onset + 0.002 * (j - 1);
     print_message("    forms of %.3g m, %d; a_c %.3g m, onset %.3g s, front %.3g m/s to the end at %.3g s; crack at %.3g m\n",
-                  P, ana.n_tri, known.a_c, known.t_onset, known.front_speed, known.t_front_end, known.x_crack);
+                  P, ana.n_forms, known.a_c, known.t_onset, known.front_speed, known.t_front_end, known.x_crack);
 }
 
 /* Markers every 5 cm, sampled every 0.5 ms to the last sample, dropping by
@@ -229,7 +231,7 @@ enum { CRACK_BEFORE_ARRIVAL, CRACK_AFTER_ARRIVAL, CRACK_IN_SETTLING, CRACK_NONE,
        CRACK_AT_ONSET };
 #define ARREST_WAIT 0.05 /* analysis.arrest_wait of the defaults (s) */
 
-/* The tracks as a run's markers.csv in g_dir (insitu_finish reads it back). */
+/* The tracks as a run's markers.csv in g_dir (summary_analysis reads it back). */
 static void write_markers(void)
 {
     char path[4200];
@@ -261,7 +263,7 @@ static char *analysis_of(int crack, double *t_crack)
     s.t = known.t_last;
     write_markers();
     json_t *obj = jo_object();
-    insitu_finish(&ana, &s, g_dir, obj);
+    summary_analysis(&ana, &s, g_dir, obj);
     char *buf = jo_dumps(obj);
     json_decref(obj);
     insitu_free(&ana);

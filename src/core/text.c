@@ -47,3 +47,13 @@ int text_vappend_error(char *err, size_t len, int at, const char *fmt, va_list a
     if (at >= 0 && (size_t)at < len) vsnprintf(err + at, len - (size_t)at, fmt, ap);
     return 1;
 }
+
+int text_error(char *err, size_t len, const char *fmt, ...)
+{
+    if (!err || len == 0) return 1;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, len, fmt, ap);
+    va_end(ap);
+    return 1;
+}

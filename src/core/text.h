@@ -1,5 +1,6 @@
-/* text.h -- small text helpers shared by the scene reader (params.c),
- * the sweep (src/sweep/) and the advisor (src/advise/). */
+/* text.h -- small text helpers shared by the scene reader (params.c), the
+ * marker reader (analysis/), the sweep (src/sweep/) and the advisor
+ * (src/advise/). */
 #ifndef SNOWDEM_TEXT_H
 #define SNOWDEM_TEXT_H
 
@@ -21,5 +22,7 @@ char *text_read_file(const char *path);
  * characters (snprintf's return); appends fmt with ap after them when they fit
  * (a truncated prefix stays as it is).  Returns 1, for `return ...`. */
 int text_vappend_error(char *err, size_t len, int at, const char *fmt, va_list ap);
+/* The message fmt into err[len] (nothing when err is NULL or len 0); returns 1. */
+__attribute__((format(printf, 3, 4))) int text_error(char *err, size_t len, const char *fmt, ...);
 
 #endif

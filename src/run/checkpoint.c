@@ -76,7 +76,7 @@ static long n_breaks(const void *o, const Sim *s) { (void)s; return ((const Bond
 static long n_contacts(const void *o, const Sim *s) { (void)s; return ((const Contacts *)o)->n; }
 static long n_cuts(const void *o, const Sim *s) { (void)s; return ((const Saw *)o)->n_cut; }
 static long n_blade(const void *o, const Sim *s) { return ((const Saw *)o)->ft ? s->g.n : 0; }
-static long n_forms(const void *o, const Sim *s) { (void)s; return ((const Insitu *)o)->n_tri; }
+static long n_forms(const void *o, const Sim *s) { (void)s; return ((const Insitu *)o)->n_forms; }
 static long n_stress(const void *o, const Sim *s) { return ((const Insitu *)o)->sxx ? s->g.n : 0; }
 static long n_points(const void *o, const Sim *s) { (void)s; return ((const Points *)o)->n; }
 
@@ -205,9 +205,9 @@ static const CkTable SERIES_T = CK_TABLE(Series, SERIES_F);
 
 static const CkField INSITU_F[] = {
     CK_SAME(Insitu, any), CK_SAME(Insitu, crack), CK_SAME(Insitu, stress), CK_SAME(Insitu, arrest),
-    CK_SAME(Insitu, beam), CK_SAME(Insitu, interval), CK_SAME(Insitu, onset_gap_m), CK_SAME(Insitu, n_tri),
-    CK_SAME(Insitu, pitch), CK_NOT(Insitu, bond_tri, "insitu_init, from the rest positions"),
-    CK_ARR(Insitu, tri_failed, n_forms), CK_VAL(Insitu, n_contig), CK_VAL(Insitu, log_seen),
+    CK_SAME(Insitu, beam), CK_SAME(Insitu, interval), CK_SAME(Insitu, onset_gap_m), CK_SAME(Insitu, n_forms),
+    CK_SAME(Insitu, pitch), CK_NOT(Insitu, bond_form, "insitu_init, from the rest positions"),
+    CK_ARR(Insitu, form_failed, n_forms), CK_VAL(Insitu, n_contig), CK_VAL(Insitu, log_seen),
     CK_VAL(Insitu, onset_found), CK_VAL(Insitu, t_attached), CK_VAL(Insitu, saw_attached), CK_VAL(Insitu, t_onset),
     CK_VAL(Insitu, a_c), CK_ARR(Insitu, sxx, n_stress), CK_ARR(Insitu, syy, n_stress), CK_ARR(Insitu, sxy, n_stress),
     CK_VAL(Insitu, rise_max), CK_VAL(Insitu, rise_x), CK_VAL(Insitu, rise_t), CK_VAL(Insitu, surface_y),

@@ -10,6 +10,7 @@
 
 #include "analysis/insitu.h"
 #include "analysis/markers.h"
+#include "analysis/summary.h"
 #include "bond/bond.h"
 #include "contact/contact.h"
 #include "core/clock.h"
@@ -48,7 +49,7 @@ static void write_outputs_due(Sim *s, RunStreams *st, const char *dir)
     char name[64];
     if (s->t + eps >= st->next_out) {
         timeseries_row(s, st->ts.f);
-        markers_write(&st->markers, s, st->mk.f, NULL); /* streamed: the analysis reads the file back */
+        markers_write(&st->markers, s, st->mk.f); /* streamed: the analysis reads the file back */
         st->next_out += s->p.output_interval;
     }
     const TimeList *sn = &s->p.output_snapshot_times;
@@ -75,7 +76,7 @@ static int snapshot_due(const Sim *s, const RunStreams *st, double t)
 static json_t *analysis_results(RunStreams *st, const Sim *s, const char *dir)
 {
     json_t *o = jo_object();
-    if (st->ana.any) insitu_finish(&st->ana, s, dir, o);
+    if (st->ana.any) summary_analysis(&st->ana, s, dir, o);
     return o;
 }
 
