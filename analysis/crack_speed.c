@@ -54,6 +54,7 @@
 #include "core/text.h"
 #include "core/sorted.h"
 #include "io/jsonio.h"
+#include "io/outputs.h"
 
 #include <gsl/gsl_fit.h>
 #include <gsl/gsl_statistics_double.h>
@@ -345,17 +346,17 @@ int crack_speed(MarkerRows *g, const double *thr, int n_thr, CrackSpeed *out, ch
 
 void crack_speed_json(json_t *obj, const CrackSpeed *cs)
 {
-    jo_num(obj, "crack_speed_mps", cs->speed_mean);
-    jo_num(obj, "crack_speed_std_mps", cs->speed_std);
+    out_num(obj, O_analysis_crack_speed_mps, cs->speed_mean);
+    out_num(obj, O_analysis_crack_speed_std_mps, cs->speed_std);
     json_t *list = jo_array();
     for (int k = 0; k < cs->n_thr; k++) {
         json_t *one = jo_object();
-        jo_num(one, "threshold_m", cs->thr[k]);
-        jo_num(one, "speed_mps", cs->speed[k]);
-        jo_num(one, "r2", cs->r2[k]);
-        jo_int(one, "points", cs->n_fit[k]);
-        jo_bool(one, "plateau", cs->plateau_lo >= 0 && k >= cs->plateau_lo && k <= cs->plateau_hi);
+        out_num(one, O_threshold_threshold_m, cs->thr[k]);
+        out_num(one, O_threshold_speed_mps, cs->speed[k]);
+        out_num(one, O_threshold_r2, cs->r2[k]);
+        out_int(one, O_threshold_points, cs->n_fit[k]);
+        out_bool(one, O_threshold_plateau, cs->plateau_lo >= 0 && k >= cs->plateau_lo && k <= cs->plateau_hi);
         jo_append(list, one);
     }
-    jo_set(obj, "crack_speed_by_threshold", list);
+    out_set(obj, O_analysis_crack_speed_by_threshold, list);
 }

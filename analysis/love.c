@@ -52,6 +52,7 @@
 
 #include "core/error.h"
 #include "io/atomic.h"
+#include "io/outputs.h"
 
 /* ---- per-grain stress -------------------------------------------------------- */
 
@@ -196,7 +197,7 @@ static void love_rows(FILE *f, const SlabLattice *lt, gsl_interp2d *ip, const do
     const int ngx = love_grid_count(span_x, dx_grid), ngy = love_grid_count(span_y, dx_grid);
     gsl_interp_accel *ax = gsl_interp_accel_alloc(), *ay = gsl_interp_accel_alloc();
     DEM_CHECK(ax && ay, "love: cannot allocate interpolation accelerators");
-    fprintf(f, "x_m,y_m,sxx_pa\n");
+    out_csv_header(f, OG_stress_map);
     for (int jy = 0; jy < ngy; jy++) {
         const double y = love_grid_coord(lt->y0, span_y, ngy, jy);
         if (jy) fputc('\n', f);

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 
 #include "core/error.h"
+#include "io/outputs.h"
 
 /* The grains of the slab's top lattice row (row ny - 1, whatever height it
  * settled at: a layer that collapses in settling lowers the whole row)
@@ -38,7 +39,7 @@ void markers_free(Markers *mk)
     mk->n = 0;
 }
 
-void markers_write_header(FILE *f) { fprintf(f, "x_m,t_s,dy_m,dx_m\n"); }
+void markers_write_header(FILE *f) { out_csv_header(f, OG_markers); }
 
 void markers_write(const Markers *mk, const Sim *s, FILE *f)
 {

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "core/error.h"
+#include "io/outputs.h"
 
 static void points_add(Points *p, double t, double x)
 {
@@ -35,7 +36,7 @@ void series_init(Series *r)
 void series_open(Series *r, const char *dir)
 {
     FILE *f = atomic_open(&r->out, dir, "analysis.csv");
-    fprintf(f, "t_s,saw_x_m,wl_front_x_m,sigma_xx_max_pa,sigma_xx_max_x_m,sigma_xx_beam_pa\n");
+    out_csv_header(f, OG_series);
 }
 
 void series_add(Series *r, const SeriesSample *s, int after_onset, double L, double end_gap)

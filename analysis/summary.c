@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "io/atomic.h"
 #include "io/jsonio.h"
+#include "io/outputs.h"
 
 /* Speed of the WL front: least squares over the samples after the onset
  * while the front is between 10 % and 90 % of the column, one point per
@@ -40,13 +41,13 @@ static void write_speed_files(const CrackSpeed *cs, MarkerRows *m, const char *d
 {
     AtomicFile af;
     FILE *f = atomic_open(&af, dir, "crack_speed.csv");
-    fprintf(f, "threshold_m,speed_mps,r2,n_fit,plateau\n");
+    out_csv_header(f, OG_speeds);
     for (int k = 0; k < cs->n_thr; k++)
         fprintf(f, "%.6g,%.6g,%.6g,%d,%d\n", cs->thr[k], cs->speed[k], cs->r2[k], cs->n_fit[k],
                 k >= cs->plateau_lo && k <= cs->plateau_hi && cs->plateau_lo >= 0);
     atomic_commit(&af);
     f = atomic_open(&af, dir, "crack_tip.csv");
-    fprintf(f, "t_s,threshold_m,x_m\n");
+    out_csv_header(f, OG_tips);
     crack_tips_write(m, cs->thr, cs->n_thr, f);
     atomic_commit(&af);
 }
@@ -64,8 +65,8 @@ static void finish_crack(Insitu *a, const Sim *s, MarkerRows *m, double fit_spli
     memset(&cs, 0, sizeof cs);
     cs.speed_mean = NAN;
     if (n_thr > 0 && crack_speed(m, thr, n_thr, &cs, err, sizeof err) == 0) write_speed_files(&cs, m, dir);
-    jo_num(json, "critical_length_m", a->a_c);
-    jo_num(json, "onset_time_s", a->t_onset);
+    out_num(json, O_analysis_critical_length_m, a->a_c);
+    out_num(json, O_analysis_onset_time_s, a->t_onset);
     crack_speed_json(json, &cs);
     if (n_thr == 0) snprintf(err, sizeof err, "no collapse (h_c below %g m): no crack speed", CS_MIN_COLLAPSE);
     const double ce = sqrt(p->slab_youngs_modulus / p->slab_density);
@@ -74,9 +75,9 @@ static void finish_crack(Insitu *a, const Sim *s, MarkerRows *m, double fit_spli
     if (!err[0] && cs.speed_mean > ce)
         snprintf(err, sizeof err, "c = %.0f m/s exceeds the elastic wave speed %.0f m/s: the markers did not see a crack-like "
                  "front (simultaneous collapse or broken slab); use crack_speed_wl_front_mps", cs.speed_mean, ce);
-    jo_bool(json, "crack_speed_valid", !err[0] && isfinite(cs.speed_mean));
-    if (err[0]) jo_str(json, "crack_speed_note", err);
-    jo_num(json, "crack_speed_wl_front_mps", front_speed(a, fit_split));
+    out_bool(json, O_analysis_crack_speed_valid, !err[0] && isfinite(cs.speed_mean));
+    if (err[0]) out_str(json, O_analysis_crack_speed_note, err);
+    out_num(json, O_analysis_crack_speed_wl_front_mps, front_speed(a, fit_split));
 }
 
 /* END, SF or ARR (docs/MODEL.md section 13, analysis/outcome.h), with where
@@ -86,24 +87,24 @@ static void finish_outcome(const Insitu *a, const Decision *d, json_t *json)
     const Arrest *r = &d->r;
     const OutcomeInput *in = &d->in;
     const Outcome *o = &d->o;
-    jo_str(json, "outcome", outcome_name(o->outcome));
-    jo_str(json, "outcome_reason", o->why);
-    jo_num(json, "propagation_distance_m", o->l_star_m);
-    jo_num(json, "arrest_distance_m", o->arrest_x_m);
-    jo_num(json, "arrest_time_s", o->arrest_time_s);
-    jo_num(json, "wl_front_end_time_s", in->t_front_end);
-    jo_num(json, "wl_front_max_m", in->front_x);
-    jo_num(json, "wl_front_stop_time_s", in->t_front_stop);
-    jo_num(json, "slab_fracture_x_m", r->l_star);
-    jo_num(json, "slab_fracture_time_s", r->t_fracture);
+    out_str(json, O_analysis_outcome, outcome_name(o->outcome));
+    out_str(json, O_analysis_outcome_reason, o->why);
+    out_num(json, O_analysis_propagation_distance_m, o->l_star_m);
+    out_num(json, O_analysis_arrest_distance_m, o->arrest_x_m);
+    out_num(json, O_analysis_arrest_time_s, o->arrest_time_s);
+    out_num(json, O_analysis_wl_front_end_time_s, in->t_front_end);
+    out_num(json, O_analysis_wl_front_max_m, in->front_x);
+    out_num(json, O_analysis_wl_front_stop_time_s, in->t_front_stop);
+    out_num(json, O_analysis_slab_fracture_x_m, r->l_star);
+    out_num(json, O_analysis_slab_fracture_time_s, r->t_fracture);
     /* where the front was when the slab broke: in a column shorter than that
      * the crack would have reached the end first (pst advise --column-length) */
-    jo_num(json, "wl_front_at_slab_fracture_m", isfinite(r->t_fracture) ? series_front_at(&a->ser, r->t_fracture) : NAN);
-    jo_bool(json, "slab_fracture_after_collapse", o->slab_after_end);
-    jo_bool(json, "slab_fracture_after_arrest", o->slab_after_arrest);
-    jo_bool(json, "slab_fracture_before_onset", r->outcome == ARREST_SF && a->onset_found && r->t_fracture < a->t_onset);
-    jo_bool(json, "slab_broke_in_settling", r->outcome == ARREST_SF && r->t_fracture < 0.0);
-    jo_int(json, "slab_cracks", r->n_cracks);
+    out_num(json, O_analysis_wl_front_at_slab_fracture_m, isfinite(r->t_fracture) ? series_front_at(&a->ser, r->t_fracture) : NAN);
+    out_bool(json, O_analysis_slab_fracture_after_collapse, o->slab_after_end);
+    out_bool(json, O_analysis_slab_fracture_after_arrest, o->slab_after_arrest);
+    out_bool(json, O_analysis_slab_fracture_before_onset, r->outcome == ARREST_SF && a->onset_found && r->t_fracture < a->t_onset);
+    out_bool(json, O_analysis_slab_broke_in_settling, r->outcome == ARREST_SF && r->t_fracture < 0.0);
+    out_int(json, O_analysis_slab_cracks, r->n_cracks);
 }
 
 /* In an SF run the slab crack splits the slab in two beams, and the front's
@@ -119,9 +120,9 @@ static double front_fit_split(const Decision *d)
 
 static void finish_stress(const Insitu *a, json_t *json)
 {
-    jo_num(json, "sigma_xx_max_pa", a->ser.sxx_best);
-    jo_num(json, "sigma_xx_max_x_m", a->ser.sxx_best_x);
-    jo_num(json, "sigma_xx_max_time_s", a->ser.sxx_best_t);
+    out_num(json, O_analysis_sigma_xx_max_pa, a->ser.sxx_best);
+    out_num(json, O_analysis_sigma_xx_max_x_m, a->ser.sxx_best_x);
+    out_num(json, O_analysis_sigma_xx_max_time_s, a->ser.sxx_best_t);
 }
 
 static double series_front(double t, void *ctx) { return series_front_at(ctx, t); }
@@ -132,12 +133,12 @@ static double series_front(double t, void *ctx) { return series_front_at(ctx, t)
 static void finish_suspended(Insitu *a, const Sim *s, MarkerRows *m, double hc, double l0, json_t *json)
 {
     const Suspension sp = marker_suspension(m, hc, series_front, &a->ser, s->column_length - a->onset_gap_m);
-    jo_num(json, "touchdown_time_s", sp.t_touchdown_s);
-    jo_num(json, "crack_length_at_touchdown_m", sp.crack_at_touchdown_m);
-    jo_num(json, "crack_length_at_touchdown_over_l0", sp.crack_at_touchdown_m / l0);
-    jo_num(json, "suspended_length_m", sp.suspended_mean_m);
-    jo_num(json, "suspended_length_over_l0", sp.suspended_mean_m / l0);
-    jo_int(json, "suspended_length_samples", sp.n_rows);
+    out_num(json, O_analysis_touchdown_time_s, sp.t_touchdown_s);
+    out_num(json, O_analysis_crack_length_at_touchdown_m, sp.crack_at_touchdown_m);
+    out_num(json, O_analysis_crack_length_at_touchdown_over_l0, sp.crack_at_touchdown_m / l0);
+    out_num(json, O_analysis_suspended_length_m, sp.suspended_mean_m);
+    out_num(json, O_analysis_suspended_length_over_l0, sp.suspended_mean_m / l0);
+    out_int(json, O_analysis_suspended_length_samples, sp.n_rows);
 }
 
 static void finish_beam(const Sim *s, double hc, json_t *json)
@@ -148,11 +149,11 @@ static void finish_beam(const Sim *s, double hc, json_t *json)
     double lstar = NAN;
     const int none = beam_propagation_distance(rho, D, psi, p->slab_tensile_strength, 1e3, &lstar);
     json_t *beam = jo_object();
-    jo_num(beam, "l0_m", l0);
-    jo_num(beam, "sigma_xx_max_pa", beam_sigma_xx(rho, D, psi, l0));
+    out_num(beam, O_beam_theory_l0_m, l0);
+    out_num(beam, O_beam_theory_sigma_xx_max_pa, beam_sigma_xx(rho, D, psi, l0));
     /* "inf": no fracture within 1 km (sigma_t above any cantilever stress) */
-    jo_num_inf(beam, "propagation_distance_m", none == 1 ? INFINITY : none == 0 ? lstar : NAN);
-    jo_set(json, "beam_theory", beam);
+    out_num(beam, O_beam_theory_propagation_distance_m, none == 1 ? INFINITY : none == 0 ? lstar : NAN);
+    out_set(json, O_analysis_beam_theory, beam);
 }
 
 void summary_analysis(Insitu *a, const Sim *s, const char *dir, json_t *json)
@@ -176,15 +177,15 @@ void summary_analysis(Insitu *a, const Sim *s, const char *dir, json_t *json)
                                                 p->geometry_slope_deg * M_PI / 180.0);
         finish_suspended(a, s, m, hc, l0, json);
         const Rebound rb = marker_rebound(m, hc);
-        jo_num(json, "rebound_m", rb.drop_m);
-        jo_num(json, "rebound_over_hc", rb.drop_m / hc);
-        jo_num(json, "rebound_x_m", rb.x_m);
-        jo_num(json, "rebound_time_s", rb.t_s);
-        jo_num(json, "max_height_above_surface_m", a->rise_max);
-        jo_num(json, "max_height_above_surface_x_m", a->rise_x);
-        jo_num(json, "max_height_above_surface_time_s", a->rise_t);
+        out_num(json, O_analysis_rebound_m, rb.drop_m);
+        out_num(json, O_analysis_rebound_over_hc, rb.drop_m / hc);
+        out_num(json, O_analysis_rebound_x_m, rb.x_m);
+        out_num(json, O_analysis_rebound_time_s, rb.t_s);
+        out_num(json, O_analysis_max_height_above_surface_m, a->rise_max);
+        out_num(json, O_analysis_max_height_above_surface_x_m, a->rise_x);
+        out_num(json, O_analysis_max_height_above_surface_time_s, a->rise_t);
     }
-    jo_num(json, "collapse_height_m", hc);
-    jo_num(json, "elastic_wave_speed_mps", sqrt(s->p.slab_youngs_modulus / s->p.slab_density));
+    out_num(json, O_analysis_collapse_height_m, hc);
+    out_num(json, O_analysis_elastic_wave_speed_mps, sqrt(s->p.slab_youngs_modulus / s->p.slab_density));
     rows_free(m);
 }

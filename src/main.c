@@ -24,6 +24,7 @@
 #include "io/atomic.h"
 #include "io/caaml.h"
 #include "io/jsonio.h"
+#include "io/outputs.h"
 #include "lab/calibrate.h"
 #include "run/checkpoint.h"
 #include "run/critical.h"
@@ -55,6 +56,8 @@ static void usage(FILE *f)
             "       pst validate FIELD.csv [--table FILE] [--out DIR] [--json]\n"
             "                            the table's predictions against field PSTs: confusion matrix, agreement\n"
             "       pst --list-keys      all scene keys with defaults, ranges and units (Markdown)\n"
+            "       pst --list-outputs   every member of summary.json and column of the run's CSV files, with\n"
+            "                            type, unit and meaning (Markdown, docs/OUTPUTS.md)\n"
             "       pst --help\n\n"
             "Runs a numerical propagation saw test (2D DEM after Gaume et al. 2015) described by\n"
             "an INI scene (see params/README.md).  Outputs go to DIR (default runs/<scene name>):\n"
@@ -418,6 +421,10 @@ int main(int argc, char **argv)
     }
     if (!strcmp(argv[1], "--list-keys")) {
         params_write_markdown(stdout);
+        return 0;
+    }
+    if (!strcmp(argv[1], "--list-outputs")) {
+        out_write_markdown(stdout);
         return 0;
     }
     if (!strcmp(argv[1], "run")) return cmd_run(argc, argv);

@@ -92,8 +92,8 @@ static inline char *golden_summary(const char *raw, char *err, size_t len)
     return text;
 }
 
-/* The manifest of a large file's text: its counts, one line per block, and
- * the whole file's hash last (so that the first differing line of two
+/* The manifest of a large file's text: its counts, its first line (a CSV's
+ * header), one line per block, and the whole file's hash last (so that the first differing line of two
  * manifests names the counts or the block). */
 static inline char *golden_manifest(const char *name, const char *text)
 {
@@ -101,7 +101,7 @@ static inline char *golden_manifest(const char *name, const char *text)
     char *m = NULL;
     const size_t bytes = strlen(text);
     for (const char *p = text; *p; p++) lines += *p == '\n';
-    golden_cat(&m, &n, "%s: %zu lines, %zu bytes\n", name, lines, bytes);
+    golden_cat(&m, &n, "%s: %zu lines, %zu bytes\nheader: %.*s\n", name, lines, bytes, (int)strcspn(text, "\n"), text);
     const char *p = text;
     for (size_t first = 1; *p; first += GOLDEN_BLOCK_LINES) {
         const char *q = p;

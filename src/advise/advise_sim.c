@@ -22,6 +22,7 @@
 #include "core/error.h"
 #include "core/params.h"
 #include "io/jsonio.h"
+#include "io/outputs.h"
 #include "run/record.h"
 #include "sweep/sweep.h"
 
@@ -119,11 +120,11 @@ static int read_trial(Trial *t, char *err, size_t len)
     snprintf(path, sizeof path, "%s/summary.json", t->dir);
     json_t *doc = record_read_summary(path, err, len);
     if (!doc) return 1;
-    const int bad = ji_string(doc, "analysis.outcome", outcome, sizeof outcome, path, err, len) ||
-                    ji_number(doc, "analysis.critical_length_m", 0, &t->a_c, path, err, len) ||
-                    ji_number(doc, "analysis.propagation_distance_m", 0, &t->l_star, path, err, len) ||
-                    ji_number(doc, "analysis.arrest_distance_m", 0, &t->arrest, path, err, len) ||
-                    ji_number(doc, "analysis.crack_speed_wl_front_mps", 0, &t->speed, path, err, len);
+    const int bad = out_string(doc, O_analysis_outcome, outcome, sizeof outcome, path, err, len) ||
+                    out_number(doc, O_analysis_critical_length_m, &t->a_c, path, err, len) ||
+                    out_number(doc, O_analysis_propagation_distance_m, &t->l_star, path, err, len) ||
+                    out_number(doc, O_analysis_arrest_distance_m, &t->arrest, path, err, len) ||
+                    out_number(doc, O_analysis_crack_speed_wl_front_mps, &t->speed, path, err, len);
     json_decref(doc);
     if (bad) return 1;
     t->outcome = outcome_from_name(outcome);

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/sorted.h"
 #include "core/text.h"
+#include "io/outputs.h"
 
 #include <ctype.h>
 #include <errno.h>
@@ -51,9 +52,10 @@ static const struct {
     int required;
 } COLUMN[N_COLS] = {
     { "slope_deg", 1 },          { "density_kg_m3", 1 },     { "thickness_m", 1 },
-    { "wl_strength_over_load", 1 }, { "outcome", 1 },        { "critical_length_m", 1 },
-    { "propagation_distance_m", 1 }, { "arrest_distance_m", 1 }, { "crack_speed_mps", 1 },
-    { "wl_front_at_slab_fracture_m", 0 }, { "wl_front_max_m", 0 }, { "column_length_m", 0 },
+    { "wl_strength_over_load", 1 }, { OUT_KEY(analysis, outcome), 1 }, { OUT_KEY(analysis, critical_length_m), 1 },
+    { OUT_KEY(analysis, propagation_distance_m), 1 }, { OUT_KEY(analysis, arrest_distance_m), 1 },
+    { "crack_speed_mps", 1 }, /* the table's: the weak-layer front's speed (tools/advise_table.sh) */
+    { OUT_KEY(analysis, wl_front_at_slab_fracture_m), 0 }, { OUT_KEY(analysis, wl_front_max_m), 0 }, { "column_length_m", 0 },
     { "wl_compressive_strength_pa", 0 },
 };
 static const char REQUIRED[] = "slope_deg, density_kg_m3, thickness_m, wl_strength_over_load, outcome, "

@@ -2,6 +2,7 @@
 #include "integrate/energy.h"
 
 #include "io/jsonio.h"
+#include "io/outputs.h"
 
 #include <math.h>
 #include <string.h>
@@ -56,15 +57,15 @@ EnergyReport energy_report(const Sim *s)
 json_t *energy_json(const EnergyReport *e)
 {
     json_t *o = jo_object();
-    jo_num(o, "kinetic_j", e->kinetic);
-    jo_num(o, "elastic_j", e->elastic);
-    jo_num(o, "work_gravity_j", e->work_gravity);
-    jo_num(o, "work_saw_j", e->work_saw);
-    jo_num(o, "dissipated_contacts_j", e->diss_contacts);
-    jo_num(o, "dissipated_bonds_j", e->diss_bonds);
-    jo_num(o, "broken_bonds_j", e->broken);
-    jo_num(o, "dissipated_blade_j", e->diss_blade);
-    jo_num(o, "dissipated_j", e->dissipated);
-    jo_num(o, "balance_error", e->balance_error);
+    out_num(o, O_energy_kinetic_j, e->kinetic);
+    out_num(o, O_energy_elastic_j, e->elastic);
+    out_num(o, O_energy_work_gravity_j, e->work_gravity);
+    out_num(o, O_energy_work_saw_j, e->work_saw);
+    out_num(o, O_energy_dissipated_contacts_j, e->diss_contacts);
+    out_num(o, O_energy_dissipated_bonds_j, e->diss_bonds);
+    out_num(o, O_energy_broken_bonds_j, e->broken);
+    out_num(o, O_energy_dissipated_blade_j, e->diss_blade);
+    out_num(o, O_energy_dissipated_j, e->dissipated);
+    out_num(o, O_energy_balance_error, e->balance_error);
     return o;
 }

@@ -11,7 +11,8 @@
  *     jansson prints %.17g, which the dump then shortens to the shortest
  *     text that reads back to the same double, text.h's format_exact);
  *   - two-space indent, one member per line, keys in insertion order.
- * Adding a summary.json key is one line: jo_num(obj, "my_key_m", value).
+ * A run's outputs are written through the output table (outputs.h), which
+ * calls these with the table's keys.
  *
  * Reading.  ji_load() parses strictly (RFC 8259, duplicate keys refused, no
  * trailing text, numbers that overflow refused) and names the file, line

@@ -13,6 +13,7 @@
 #include <stdio.h>
 
 #include "io/atomic.h"
+#include "io/outputs.h"
 
 /* Header and POINTS block shared by both polydata files: the grain centres. */
 static void write_header_points(FILE *f, const Sim *s, const char *what)
@@ -91,7 +92,7 @@ void snapshot_write(const Sim *s, const char *dir, const char *name)
     AtomicFile a;
     FILE *f = atomic_open(&a, dir, name);
 
-    fprintf(f, "x_m,y_m,r_m,layer,dx_m,dy_m\n");
+    out_csv_header(f, OG_snapshot);
     for (int k = 0; k < g->n; k++)
         fprintf(f, "%.9g,%.9g,%.9g,%d,%.9g,%.9g\n", g->x[k], g->y[k], g->r[k], (int)g->layer[k],
                 g->x[k] - g->x_ref[k], g->y[k] - g->y_ref[k]);

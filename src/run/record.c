@@ -13,6 +13,7 @@
 #include "integrate/energy.h"
 #include "io/atomic.h"
 #include "io/jsonio.h"
+#include "io/outputs.h"
 #include "scene/micro.h"
 
 static const char *bond_kind_name(int k)
@@ -43,22 +44,24 @@ void record_effects(const Params *p, char *buf, size_t len)
 static json_t *bond_kind_json(const BondKindParams *k)
 {
     json_t *o = jo_object();
-    jo_num(o, "kbar_n_n_per_m", k->kn);
-    jo_num(o, "kbar_s_n_per_m", k->ks);
-    jo_num(o, "k_m_nm_per_rad", k->km);
-    jo_num(o, "radius_m", k->rb);
-    jo_num(o, "area_m2", k->area);
-    jo_num(o, "inertia_m4", k->inertia);
-    jo_num_inf(o, "tensile_strength_pa", k->sig_t);
-    jo_num_inf(o, "shear_strength_pa", isinf(k->sig_t) ? INFINITY : k->sig_s);
+    out_num(o, O_bond_kbar_n_n_per_m, k->kn);
+    out_num(o, O_bond_kbar_s_n_per_m, k->ks);
+    out_num(o, O_bond_k_m_nm_per_rad, k->km);
+    out_num(o, O_bond_radius_m, k->rb);
+    out_num(o, O_bond_area_m2, k->area);
+    out_num(o, O_bond_inertia_m4, k->inertia);
+    out_num(o, O_bond_tensile_strength_pa, k->sig_t);
+    out_num(o, O_bond_shear_strength_pa, isinf(k->sig_t) ? INFINITY : k->sig_s);
     return o;
 }
 
+/* The timers in enum Timer's order, which is the table's. */
+_Static_assert(O_timers_output - O_timers_neighbours == N_TIMERS - 1 && T_NEIGH == 0, "timers: enum Timer and outputs.def");
+
 static json_t *timers_json(const Sim *s)
 {
-    static const char *names[N_TIMERS] = {"neighbours", "contacts", "bonds", "saw", "gather", "integrate", "breaks", "output"};
     json_t *o = jo_object();
-    for (int k = 0; k < N_TIMERS; k++) jo_num(o, names[k], s->timer[k]);
+    for (int k = 0; k < N_TIMERS; k++) out_num(o, (OutputId)(O_timers_neighbours + k), s->timer[k]);
     return o;
 }
 
@@ -97,25 +100,25 @@ static json_t *effects_json(const Params *p)
 static json_t *micro_json(const Sim *s)
 {
     json_t *o = jo_object();
-    jo_num(o, "slab_grain_density_kg_m3", micro_slab_grain_density(&s->p));
-    jo_num(o, "contact_kn_n_per_m", s->law.kn);
-    jo_num(o, "contact_damping_ratio", s->law.damp_ratio);
-    jo_set(o, "slab_bond", bond_kind_json(&s->b.kp[BOND_SLAB]));
-    jo_set(o, "wl_bond", bond_kind_json(&s->b.kp[BOND_WL]));
-    jo_set(o, "interface_bond", bond_kind_json(&s->b.kp[BOND_INTERFACE]));
+    out_num(o, O_micro_slab_grain_density_kg_m3, micro_slab_grain_density(&s->p));
+    out_num(o, O_micro_contact_kn_n_per_m, s->law.kn);
+    out_num(o, O_micro_contact_damping_ratio, s->law.damp_ratio);
+    out_set(o, O_micro_slab_bond, bond_kind_json(&s->b.kp[BOND_SLAB]));
+    out_set(o, O_micro_wl_bond, bond_kind_json(&s->b.kp[BOND_WL]));
+    out_set(o, O_micro_interface_bond, bond_kind_json(&s->b.kp[BOND_INTERFACE]));
     return o;
 }
 
 static json_t *geometry_json(const Sim *s)
 {
     json_t *o = jo_object();
-    jo_num(o, "column_length_m", s->column_length);
-    jo_num(o, "slab_thickness_m", s->slab_thickness);
-    jo_num(o, "weak_layer_thickness_m", s->wl_y1 - s->wl_y0);
-    jo_int(o, "weak_layer_forms", s->wl_n_forms);
-    jo_num(o, "weak_layer_form_pitch_m", s->wl_pitch);
-    jo_bool(o, "weak_layer_tops_under_slab_grains", s->wl_aligned);
-    jo_num(o, "depth_m", s->depth);
+    out_num(o, O_geometry_column_length_m, s->column_length);
+    out_num(o, O_geometry_slab_thickness_m, s->slab_thickness);
+    out_num(o, O_geometry_weak_layer_thickness_m, s->wl_y1 - s->wl_y0);
+    out_int(o, O_geometry_weak_layer_forms, s->wl_n_forms);
+    out_num(o, O_geometry_weak_layer_form_pitch_m, s->wl_pitch);
+    out_bool(o, O_geometry_weak_layer_tops_under_slab_grains, s->wl_aligned);
+    out_num(o, O_geometry_depth_m, s->depth);
     return o;
 }
 
@@ -123,39 +126,39 @@ static json_t *geometry_json(const Sim *s)
 static void summary_run(json_t *o, const Sim *s, const TimestepReport *tr, const RunRecord *rec)
 {
     const Params *p = &s->p;
-    jo_str(o, "program", "snowdem pst");
-    jo_str(o, "scene", rec->scene_path);
-    jo_bool(o, "interrupted", rec->interrupted);
-    jo_int(o, "particles", s->g.n);
-    jo_int(o, "particles_mobile", s->g.n_mobile);
-    jo_int(o, "bonds_initial", s->b.n);
-    jo_int(o, "bonds_broken", s->b.n_broken[BOND_SLAB] + bonds_broken_weak_layer(&s->b));
-    jo_int(o, "bonds_broken_slab", s->b.n_broken[BOND_SLAB]);
-    jo_int(o, "bonds_broken_weak_layer", bonds_broken_weak_layer(&s->b));
-    jo_int(o, "steps", rec->steps_run);
-    jo_num(o, "dt_s", s->dt);
-    jo_num_inf(o, "dt_crit_s", tr->dt_crit);
-    jo_num_inf(o, "dt_translation_bound_s", tr->dt_trans);
-    jo_num_inf(o, "dt_rotation_bound_s", tr->dt_rot);
-    jo_num(o, "dt_damping_factor", tr->damping_factor);
-    jo_num_inf(o, "dt_paper_estimate_s", tr->dt_paper);
-    jo_num(o, "t_end_s", s->t);
-    jo_num(o, "settle_time_s", p->run_settle_time);
-    jo_num(o, "wall_time_s", rec->wall_time_s);
-    jo_num(o, "settle_wall_time_s", rec->settle_wall_s);
-    jo_num(o, "particle_steps_per_second",
+    out_str(o, O_run_program, "snowdem pst");
+    out_str(o, O_run_scene, rec->scene_path);
+    out_bool(o, O_run_interrupted, rec->interrupted);
+    out_int(o, O_run_particles, s->g.n);
+    out_int(o, O_run_particles_mobile, s->g.n_mobile);
+    out_int(o, O_run_bonds_initial, s->b.n);
+    out_int(o, O_run_bonds_broken, s->b.n_broken[BOND_SLAB] + bonds_broken_weak_layer(&s->b));
+    out_int(o, O_run_bonds_broken_slab, s->b.n_broken[BOND_SLAB]);
+    out_int(o, O_run_bonds_broken_weak_layer, bonds_broken_weak_layer(&s->b));
+    out_int(o, O_run_steps, rec->steps_run);
+    out_num(o, O_run_dt_s, s->dt);
+    out_num(o, O_run_dt_crit_s, tr->dt_crit);
+    out_num(o, O_run_dt_translation_bound_s, tr->dt_trans);
+    out_num(o, O_run_dt_rotation_bound_s, tr->dt_rot);
+    out_num(o, O_run_dt_damping_factor, tr->damping_factor);
+    out_num(o, O_run_dt_paper_estimate_s, tr->dt_paper);
+    out_num(o, O_run_t_end_s, s->t);
+    out_num(o, O_run_settle_time_s, p->run_settle_time);
+    out_num(o, O_run_wall_time_s, rec->wall_time_s);
+    out_num(o, O_run_settle_wall_time_s, rec->settle_wall_s);
+    out_num(o, O_run_particle_steps_per_second,
            rec->wall_time_s > 0 ? (double)s->g.n_mobile * (double)s->step / rec->wall_time_s : 0.0);
-    jo_int(o, "threads", s->threads);
+    out_int(o, O_run_threads, s->threads);
     /* what the team did (team.h): steps run by s->threads threads, the rest by one */
     const TeamPlan *tp = &s->team;
     json_t *team = jo_object();
-    jo_int(team, "segments", tp->segments);
-    jo_int(team, "steps", tp->steps);
-    jo_int(team, "steps_multi", tp->steps_multi);
-    jo_num(team, "cost_per_step_1_s", tp->measured[0] ? tp->cost[0] : NAN);
-    jo_num(team, "cost_per_step_multi_s", tp->measured[1] ? tp->cost[1] : NAN);
-    jo_set(o, "team", team);
-    jo_str(o, "kernel_path", simd_path_name(simd_path()));
+    out_int(team, O_team_segments, tp->segments);
+    out_int(team, O_team_steps, tp->steps);
+    out_int(team, O_team_steps_multi, tp->steps_multi);
+    out_num(team, O_team_cost_per_step_1_s, tp->measured[0] ? tp->cost[0] : NAN);
+    out_num(team, O_team_cost_per_step_multi_s, tp->measured[1] ? tp->cost[1] : NAN);
+    out_set(o, O_run_team, team);
+    out_str(o, O_run_kernel_path, simd_path_name(simd_path()));
 }
 
 int record_write_summary(const Sim *s, const TimestepReport *tr, const RunRecord *rec, const char *dir)
@@ -164,35 +167,35 @@ int record_write_summary(const Sim *s, const TimestepReport *tr, const RunRecord
     char buf[1024];
     json_t *o = jo_object();
     summary_run(o, s, tr, rec);
-    jo_set(o, "effects", effects_json(p));
+    out_set(o, O_run_effects, effects_json(p));
     step_describe(s, buf, sizeof buf);
-    jo_str(o, "stages", buf);
-    jo_int(o, "neighbour_rebuilds", s->n_rebuilds);
+    out_str(o, O_run_stages, buf);
+    out_int(o, O_run_neighbour_rebuilds, s->n_rebuilds);
     int nonfinite, outside;
     record_health(s, &nonfinite, &outside);
-    jo_int(o, "grains_nonfinite", nonfinite);
-    jo_int(o, "grains_outside_domain", outside);
+    out_int(o, O_run_grains_nonfinite, nonfinite);
+    out_int(o, O_run_grains_outside_domain, outside);
     json_t *por = jo_object();
-    jo_num(por, "slab", s->porosity_slab);
-    jo_num(por, "weak_layer", s->porosity_wl);
-    jo_set(o, "porosity", por);
-    jo_set(o, "geometry", geometry_json(s));
+    out_num(por, O_porosity_slab, s->porosity_slab);
+    out_num(por, O_porosity_weak_layer, s->porosity_wl);
+    out_set(o, O_run_porosity, por);
+    out_set(o, O_run_geometry, geometry_json(s));
     if (p->effects_saw) {
         /* where the saw ended: at saw.stop_x, or pulled out at the onset (saw.stop_at_onset) */
         json_t *w = jo_object();
-        jo_num(w, "tip_m", s->saw.x_tip);
-        jo_bool(w, "withdrawn", s->saw.withdrawn);
-        jo_set(o, "saw", w);
+        out_num(w, O_saw_tip_m, s->saw.x_tip);
+        out_bool(w, O_saw_withdrawn, s->saw.withdrawn);
+        out_set(o, O_run_saw, w);
     }
-    jo_set(o, "micro", micro_json(s));
-    jo_num(o, "elastic_wave_speed_mps", sqrt(p->slab_youngs_modulus / p->slab_density));
-    jo_set(o, "timers_s", timers_json(s));
+    out_set(o, O_run_micro, micro_json(s));
+    out_num(o, O_run_elastic_wave_speed_mps, sqrt(p->slab_youngs_modulus / p->slab_density));
+    out_set(o, O_run_timers_s, timers_json(s));
     if (s->energy.on) {
         const EnergyReport e = energy_report(s);
-        jo_set(o, "energy", energy_json(&e));
+        out_set(o, O_run_energy, energy_json(&e));
     }
-    jo_set(o, "parameters", params_json(p));
-    jo_set(o, "analysis", rec->analysis ? json_incref(rec->analysis) : jo_object());
+    out_set(o, O_run_parameters, params_json(p));
+    out_set(o, O_run_analysis, rec->analysis ? json_incref(rec->analysis) : jo_object());
     const int status = jo_write(o, dir, "summary.json");
     json_decref(o);
     return status;
@@ -202,7 +205,7 @@ int record_write_breaks(const Sim *s, const char *dir)
 {
     AtomicFile af;
     FILE *f = atomic_open(&af, dir, "breaks.csv");
-    fprintf(f, "t_s,bond,i,j,kind,mode,x_m,y_m\n");
+    out_csv_header(f, OG_breaks);
     for (int k = 0; k < s->b.n_log; k++) {
         const BreakEvent *e = &s->b.log[k];
         fprintf(f, "%.6f,%d,%d,%d,%s,%s,%.6f,%.6f\n", e->t, e->bond, e->i, e->j, bond_kind_name(e->kind),
@@ -215,8 +218,10 @@ json_t *record_read_summary(const char *path, char *err, size_t len)
 {
     json_t *doc = ji_load(path, err, len);
     if (!doc) return NULL;
-    const json_t *program = ji_path(doc, "program"), *analysis = ji_path(doc, "analysis");
-    const json_t *outcome = ji_path(doc, "analysis.outcome");
+    char where[128];
+    out_path(O_analysis_outcome, where, sizeof where);
+    const json_t *program = json_object_get(doc, OUT_KEY(run, program));
+    const json_t *analysis = json_object_get(doc, OUT_KEY(run, analysis)), *outcome = ji_path(doc, where);
     const char *why = NULL;
     if (!json_is_object(doc)) why = "not a JSON object";
     else if (!json_is_string(program) || strcmp(json_string_value(program), "snowdem pst"))

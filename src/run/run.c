@@ -18,6 +18,7 @@
 #include "integrate/integrate.h"
 #include "io/atomic.h"
 #include "io/jsonio.h"
+#include "io/outputs.h"
 #include "io/plot.h"
 #include "io/vtk.h"
 #include "run/checkpoint.h"
@@ -26,8 +27,7 @@
 
 static void timeseries_header(FILE *f)
 {
-    fprintf(f, "t_s,saw_x_m,kinetic_j,bond_elastic_j,contact_elastic_j,gravity_potential_j,"
-               "broken_slab,broken_wl,contacts,saw_force_n,work_gravity_j,work_saw_j,dissipated_j,energy_balance_error\n");
+    out_csv_header(f, OG_timeseries);
 }
 
 static void timeseries_row(const Sim *s, FILE *f)

@@ -21,15 +21,29 @@
 #include <string.h>
 #include <strings.h>
 
-/* Quantities read from summary.json's "analysis" object (a dot descends). */
-const char *const SW_QUANTITIES[] = {
-    "critical_length_m", "crack_speed_mps", "crack_speed_wl_front_mps", "outcome",
-    "propagation_distance_m", "sigma_xx_max_pa", "beam_theory.sigma_xx_max_pa",
-    "beam_theory.propagation_distance_m", "collapse_height_m", "elastic_wave_speed_mps",
-    "wl_front_end_time_s", "slab_fracture_x_m", "slab_fracture_time_s",
-    "arrest_distance_m", "arrest_time_s", "wl_front_max_m", "wl_front_at_slab_fracture_m",
+/* Quantities of results.csv: members of summary.json's "analysis" object
+ * (io/outputs.def), in column order. */
+const OutputId SW_QUANTITIES[] = {
+    O_analysis_critical_length_m, O_analysis_crack_speed_mps, O_analysis_crack_speed_wl_front_mps, O_analysis_outcome,
+    O_analysis_propagation_distance_m, O_analysis_sigma_xx_max_pa, O_beam_theory_sigma_xx_max_pa,
+    O_beam_theory_propagation_distance_m, O_analysis_collapse_height_m, O_analysis_elastic_wave_speed_mps,
+    O_analysis_wl_front_end_time_s, O_analysis_slab_fracture_x_m, O_analysis_slab_fracture_time_s,
+    O_analysis_arrest_distance_m, O_analysis_arrest_time_s, O_analysis_wl_front_max_m, O_analysis_wl_front_at_slab_fracture_m,
 };
 const size_t SW_N_QUANTITIES = sizeof SW_QUANTITIES / sizeof SW_QUANTITIES[0];
+
+const char *sw_quantity_name(size_t q)
+{
+    static char name[sizeof SW_QUANTITIES / sizeof SW_QUANTITIES[0]][128];
+    static const char below[] = "analysis.";
+    if (!name[q][0]) {
+        char path[128];
+        out_path(SW_QUANTITIES[q], path, sizeof path);
+        DEM_CHECK(!strncmp(path, below, sizeof below - 1), "sweep quantity %s is not below analysis", path);
+        snprintf(name[q], sizeof name[q], "%s", path + sizeof below - 1);
+    }
+    return name[q];
+}
 
 
 /* ---- empirical relations (SPEC 5) ----------------------------------------- */
@@ -220,10 +234,10 @@ static int on_sweep_key(Reader *r, const char *name, const char *value)
     case 4: {
         r->line_measure = r->in.line;
         for (size_t q = 0; q < SW_N_QUANTITIES; q++)
-            if (!strcmp(value, SW_QUANTITIES[q])) return store_text(r, s->measure, sizeof s->measure, name, value);
+            if (!strcmp(value, sw_quantity_name(q))) return store_text(r, s->measure, sizeof s->measure, name, value);
         char known[512];
         Msg m = sw_msg_begin(known, sizeof known);
-        for (size_t q = 0; q < SW_N_QUANTITIES; q++) sw_msg_add(&m, "%s%s", q ? ", " : "", SW_QUANTITIES[q]);
+        for (size_t q = 0; q < SW_N_QUANTITIES; q++) sw_msg_add(&m, "%s%s", q ? ", " : "", sw_quantity_name(q));
         return fail_here(r, "sweep.measure = %s is not a quantity of results.csv (allowed %s)",
                          value[0] ? value : "(empty)", known);
     }

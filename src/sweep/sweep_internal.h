@@ -13,6 +13,7 @@
 #define SNOWDEM_SWEEP_INTERNAL_H
 
 #include "core/params.h"
+#include "io/outputs.h"
 #include "sweep/sweep.h"
 
 #include <stdint.h>
@@ -38,9 +39,12 @@ int sw_path_join(char *out, size_t n, const char *dir, const char *name);
 void sw_copy_text(char *dst, size_t n, const char *src);
 
 /* ---- sweep_file.c: expansion helpers */
-/* Quantities read from summary.json's "analysis" object (a dot descends). */
-extern const char *const SW_QUANTITIES[];
+/* Quantities of results.csv, read from summary.json's "analysis" object
+ * through the output table, and their column names (the path below
+ * "analysis": "beam_theory.l0_m"). */
+extern const OutputId SW_QUANTITIES[];
 extern const size_t SW_N_QUANTITIES;
+const char *sw_quantity_name(size_t q);
 /* The value text of key in assignment "key=value", or NULL. */
 const char *sw_assigned_value(const char *assignment, const char *key);
 /* This run's value of key as bin/pst will see it (its list, then the sweep's --set); NULL if none. */

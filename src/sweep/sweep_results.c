@@ -22,19 +22,16 @@ static const char *const STATUS_NAME[] = { "missing", "skipped", "missing", "ok"
 
 /* Quantity q of a run record as results.csv text: a number with %.8g,
  * "inf" / "-inf", "nan" for null or a missing member, the outcome as
- * written (record_read_summary checked it is SF or END). */
-static int quantity_text(const json_t *doc, const char *q, char *out, size_t n, const char *path, char *err,
-                         size_t len)
+ * written (record_read_summary checked it is one of outcome.h's). */
+static int quantity_text(const json_t *doc, OutputId q, char *out, size_t n, const char *path, char *err, size_t len)
 {
-    char key[96];
-    snprintf(key, sizeof key, "analysis.%s", q);
-    if (!strcmp(q, "outcome")) {
-        if (ji_string(doc, key, out, n, path, err, len)) return 1;
+    if (OUTPUTS[q].type == OT_OUTCOME) {
+        if (out_string(doc, q, out, n, path, err, len)) return 1;
         if (!out[0]) snprintf(out, n, "nan");
         return 0;
     }
     double x;
-    if (ji_number(doc, key, 1, &x, path, err, len)) return 1;
+    if (out_number(doc, q, &x, path, err, len)) return 1;
     if (isfinite(x)) snprintf(out, n, "%.8g", x);
     else snprintf(out, n, isinf(x) ? (x > 0 ? "inf" : "-inf") : "nan");
     return 0;
@@ -87,7 +84,7 @@ int sw_csv_write(const Runner *R)
     for (int a = 0; a < s->n_axes; a++) fprintf(f, ",%s", s->axis[a].key);
     if (plan->n > 0)
         for (int d = 0; d < plan->run[0].n_derived; d++) fprintf(f, ",%s", plan->run[0].derived_key[d]);
-    for (size_t q = 0; q < SW_N_QUANTITIES; q++) fprintf(f, ",%s", SW_QUANTITIES[q]);
+    for (size_t q = 0; q < SW_N_QUANTITIES; q++) fprintf(f, ",%s", sw_quantity_name(q));
     fprintf(f, ",status,wl_compressive_strength_pa,message\n");
     int bad = 0;
     for (int r = 0; r < plan->n && !bad; r++) {
