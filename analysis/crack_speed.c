@@ -51,8 +51,8 @@
 
 #include "analysis/marker_metrics.h"
 #include "core/error.h"
-#include "core/text.h"
 #include "core/sorted.h"
+#include "core/text.h"
 #include "io/jsonio.h"
 #include "io/outputs.h"
 

@@ -202,3 +202,14 @@ int insitu_settled(const Insitu *a, const Sim *s)
     const Decision d = insitu_decide(a, s);
     return outcome_settled(&d.in, &d.o);
 }
+
+double insitu_foundation_stiffness(const Sim *s)
+{
+    const SlabLattice *lt = &s->lattice;
+    if (!lt->grain || lt->nx == 0) return NAN;
+    double sink = 0.0;
+    for (int ix = 0; ix < lt->nx; ix++) sink += lt->y0 - s->g.y_ref[lt->grain[ix]];
+    sink /= lt->nx;
+    const double q = s->p.slab_density * G_ACCEL * s->slab_thickness * cos(s->p.geometry_slope_deg * M_PI / 180.0);
+    return sink > 0.0 ? q / sink : NAN;
+}

@@ -7,9 +7,14 @@
 
 #include "analysis/marker_rows.h"
 
-/* Collapse height h_c (m): the median final displacement of the markers that
- * collapsed (final dy above a quarter of the 75th percentile of all final
- * dy); NAN if none moved. */
+/* Collapse height h_c (m), the plateau of Fig. 8 once the whole layer has
+ * collapsed: over the markers that collapsed (final dy above a quarter of the
+ * 75th percentile of final dy), the median of each one's mean dy over
+ * CS_LANDING_WINDOW starting CS_LANDING_DELAY after the last of them first
+ * passed half their median final dy (its last dy if the run ended before);
+ * NAN if none moved. */
+#define CS_LANDING_DELAY 0.025  /* s: the end of the fall and the first bounce, skipped */
+#define CS_LANDING_WINDOW 0.05  /* s: the plateau read (Fig. 8 reads it over 0.32 .. 0.45 s) */
 double marker_collapse_height(MarkerRows *r);
 /* Rebound after the collapse (Fig. 8): the largest fall of a marker below
  * the highest dy it reached since it first reached 0.9 h_c, with its x and t. */

@@ -3,8 +3,8 @@
 #include "analysis/marker_rows.h"
 
 #include "core/error.h"
-#include "core/text.h"
 #include "core/sorted.h"
+#include "core/text.h"
 
 #include <errno.h>
 #include <math.h>

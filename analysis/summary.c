@@ -153,6 +153,13 @@ static void finish_beam(const Sim *s, double hc, json_t *json)
     out_num(beam, O_beam_theory_sigma_xx_max_pa, beam_sigma_xx(rho, D, psi, l0));
     /* "inf": no fracture within 1 km (sigma_t above any cantilever stress) */
     out_num(beam, O_beam_theory_propagation_distance_m, none == 1 ? INFINITY : none == 0 ? lstar : NAN);
+    /* the same slab on the layer's measured stiffness instead of a clamp */
+    const double k = insitu_foundation_stiffness(s);
+    double l_touch;
+    const double sc = beam_compliant_sigma_xx(rho, D, psi, p->slab_youngs_modulus, k, hc, &l_touch);
+    out_num(beam, O_beam_theory_foundation_stiffness_pa_per_m, k);
+    out_num(beam, O_beam_theory_compliant_touchdown_length_m, l_touch);
+    out_num(beam, O_beam_theory_compliant_sigma_xx_max_pa, sc);
     out_set(json, O_analysis_beam_theory, beam);
 }
 

@@ -1256,7 +1256,7 @@ static void test_emit_slurm(void **state)
     free(tu_write_temp(run1, "summary.json", "{\"program\": \"snowdem pst\", \"analysis\": {\"critical_length_m\": \"0.1\"}}"));
     r = run_mode(file, out, SWEEP_GATHER, 0);
     assert_int_equal(r.status, 2);
-    tu_assert_contains(r.err, "analysis.critical_length_m: expected a number, \"inf\" or null, found a string \"0.1\"");
+    tu_assert_contains(r.err, "analysis.critical_length_m: expected a number or null, found a string \"0.1\"");
     free(r.err);
     free(summary);
     /* a calibration file that is not one: refused, not recomputed over */

@@ -103,6 +103,7 @@ static json_t *micro_json(const Sim *s)
     out_num(o, O_micro_slab_grain_density_kg_m3, micro_slab_grain_density(&s->p));
     out_num(o, O_micro_contact_kn_n_per_m, s->law.kn);
     out_num(o, O_micro_contact_damping_ratio, s->law.damp_ratio);
+    out_num(o, O_micro_slab_fracture_energy_j_m2, micro_slab_fracture_energy(&s->p));
     out_set(o, O_micro_slab_bond, bond_kind_json(&s->b.kp[BOND_SLAB]));
     out_set(o, O_micro_wl_bond, bond_kind_json(&s->b.kp[BOND_WL]));
     out_set(o, O_micro_interface_bond, bond_kind_json(&s->b.kp[BOND_INTERFACE]));
