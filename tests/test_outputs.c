@@ -156,6 +156,18 @@ static int ends_with(const char *s, const char *tail)
     return n >= m && !strcmp(s + n - m, tail);
 }
 
+/* The header line at `header` of file `name` is group g's columns. */
+static void check_header(const char *name, const char *header, int g)
+{
+    char want[2048];
+    FILE *m = fmemopen(want, sizeof want, "w");
+    assert_non_null(m);
+    out_csv_header(m, (OutputGroup)g);
+    fclose(m);
+    if (strncmp(header, want, strlen(want)))
+        fail_msg("%s: header '%.*s' is not the table's '%s'", name, (int)strcspn(header, "\n"), header, want);
+}
+
 static void test_tiny_run_summary(void **state)
 {
     (void)state;
@@ -178,16 +190,11 @@ static void test_tiny_run_files(void **state)
         const int g = group_of_file(name);
         if (g < 0) fail_msg("%s/%s: a file the output table does not name", g_run, name);
         if (!ends_with(name, ".csv")) continue;
-        char file[PATH_LEN + 300], want[2048];
+        char file[PATH_LEN + 300];
         snprintf(file, sizeof file, "%s/%s", g_run, name);
         char *text = slurp_file(file);
         assert_non_null(text);
-        FILE *m = fmemopen(want, sizeof want, "w");
-        assert_non_null(m);
-        out_csv_header(m, (OutputGroup)g);
-        fclose(m);
-        if (strncmp(text, want, strlen(want)))
-            fail_msg("%s: header '%.*s' is not the table's '%s'", name, (int)strcspn(text, "\n"), text, want);
+        check_header(name, text, g);
         free(text);
         csv++;
     }
@@ -219,7 +226,7 @@ static void test_golden_files(void **state)
     assert_non_null(d);
     int csv = 0;
     for (struct dirent *e; (e = readdir(d)) != NULL;) {
-        char name[256], file[PATH_LEN + 400], want[2048];
+        char name[256], file[PATH_LEN + 400];
         snprintf(name, sizeof name, "%s", e->d_name);
         if (name[0] == '.') continue;
         const int manifest = ends_with(name, ".manifest");
@@ -233,10 +240,7 @@ static void test_golden_files(void **state)
         const char *header = manifest ? strstr(text, "\nheader: ") : text;
         assert_non_null(header);
         if (manifest) header += strlen("\nheader: ");
-        FILE *m = fmemopen(want, sizeof want, "w");
-        out_csv_header(m, (OutputGroup)g);
-        fclose(m);
-        if (strncmp(header, want, strlen(want))) fail_msg("%s: header is not the table's '%s'", e->d_name, want);
+        check_header(e->d_name, header, g);
         free(text);
         csv++;
     }
