@@ -20,7 +20,7 @@
  *                           (foundation.h): the cut at which its free end has
  *                           dropped by h_c, and the largest surface stress then,
  *                           6 M_max / D^2 + rho g l sin psi.
- * g is G_ACCEL = 9.81 m/s^2 from sim.h.  Validity: a thin elastic cantilever
+ * g is G_ACCEL = 9.81 m/s^2 from core/snow.h.  Validity: a thin elastic cantilever
  * under its own weight, static, small deflection; |psi| < 90 degrees.
  *
  * Inputs and their checks (any failed check gives NAN; NaN arguments fail):
@@ -54,7 +54,7 @@
 #include <gsl/gsl_roots.h>
 
 #include "analysis/foundation.h"
-#include "core/sim.h" /* G_ACCEL */
+#include "core/snow.h" /* G_ACCEL, snow_slab_load */
 
 #define BEAM_REL_TOL 1e-12
 #define BEAM_MAX_ITER 200
@@ -152,7 +152,7 @@ double beam_compliant_sigma_xx(double rho, double D, double psi_rad, double E, d
 {
     if (l_touch) *l_touch = NAN;
     if (!beam_valid(rho, D, psi_rad) || !(E > 0.0 && k > 0.0 && hc > 0.0)) return NAN;
-    const double q = rho * G_ACCEL * D * cos(psi_rad), EI = slab_rigidity(E, D);
+    const double q = snow_slab_load(rho, D, psi_rad), EI = slab_rigidity(E, D);
     double a;
     if (winkler_touchdown(q, EI, k, hc, &a)) return NAN;
     if (l_touch) *l_touch = a;

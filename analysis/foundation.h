@@ -16,19 +16,14 @@
 #ifndef SNOWDEM_FOUNDATION_H
 #define SNOWDEM_FOUNDATION_H
 
-/* Flexural rigidity per unit width of a slab of thickness D: E D^3 / 12 (N m).
- * The square packing has no Poisson coupling (nu = 0), so no plane-strain factor. */
-double slab_rigidity(double E, double D);
+#include "core/snow.h" /* slab_rigidity, winkler_length, winkler_tip_stress */
+
 
 double cantilever_deflection(double q, double EI, double l, double x);
 double cantilever_surface_stress(double q, double D, double l, double x);
 
-/* Characteristic length 1/lambda of the beam on the foundation (m). */
-double winkler_length(double EI, double k);
 /* Deflection (m) at x of the sawn slab on the foundation (cut length a). */
 double winkler_sawn_deflection(double q, double EI, double k, double a, double x);
-/* Foundation stress (Pa) at the saw's tip, q (1 + lambda a)^2. */
-double winkler_tip_stress(double q, double EI, double k, double a);
 /* Drop (m) of the free end below the uncut rest deflection q/k, as the
  * markers measure it: A (1 + lambda a) - lambda B a + q a^4 / (8 EI). */
 double winkler_sawn_drop(double q, double EI, double k, double a);

@@ -11,6 +11,7 @@
 #include "analysis/love.h"
 #include "analysis/outcome.h"
 #include "core/error.h"
+#include "core/snow.h"
 
 /* ---- set-up ------------------------------------------------------------- */
 
@@ -210,6 +211,6 @@ double insitu_foundation_stiffness(const Sim *s)
     double sink = 0.0;
     for (int ix = 0; ix < lt->nx; ix++) sink += lt->y0 - s->g.y_ref[lt->grain[ix]];
     sink /= lt->nx;
-    const double q = s->p.slab_density * G_ACCEL * s->slab_thickness * cos(s->p.geometry_slope_deg * M_PI / 180.0);
+    const double q = snow_slab_load(s->p.slab_density, s->slab_thickness, snow_rad(s->p.geometry_slope_deg));
     return sink > 0.0 ? q / sink : NAN;
 }

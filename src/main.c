@@ -195,8 +195,10 @@ static int scene_error(const Cli *cli, char *err, size_t len)
 /* A --set of the command line gives the weak layer's strength. */
 static int sets_strength(const Cli *cli)
 {
+    const char *key = PARAM_KEY(weak_layer, compressive_strength);
+    const size_t n = strlen(key);
     for (int k = 0; k < cli->n_sets; k++)
-        if (!strncmp(cli->sets[k], "weak_layer.compressive_strength=", 32)) return 1;
+        if (!strncmp(cli->sets[k], key, n) && cli->sets[k][n] == '=') return 1;
     return 0;
 }
 

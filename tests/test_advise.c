@@ -562,7 +562,7 @@ static void test_simulate_search(void **state)
     const char *e = strstr(args, "slab.youngs_modulus="), *sc = strstr(args, "weak_layer.compressive_strength=");
     assert_non_null(e);
     assert_non_null(sc);
-    tu_assert_close(strtod(e + 20, NULL), sweep_youngs_from_density(250), 1e-12, 0);
+    tu_assert_close(strtod(e + 20, NULL), snow_youngs_modulus(250), 1e-12, 0);
     tu_assert_close(strtod(sc + 32, NULL), json_get_number(out, "wl_compressive_strength_pa"), 1e-12, 0);
     tu_assert_close(strtod(sc + 32, NULL), 1.6 * 250 * 9.81 * 0.4 * cos(30 * M_PI / 180), 1e-5, 0);
     tu_assert_contains(args, "slab.tensile_strength=");

@@ -6,7 +6,7 @@
  * sqrt(sigma_t D / (3 rho g)); sloped: the positive root of the quadratic),
  * the edge cases (no root within l_max, sigma_t = 0 and infinite, infinite
  * l_max, root exactly at l_max) and invalid input, and the elastic wave speeds
- * quoted in SPEC Sect. 4.  g = 9.81 m/s^2 (G_ACCEL of sim.h).
+ * quoted in SPEC Sect. 4.  g = 9.81 m/s^2 (G_ACCEL of core/snow.h).
  */
 #include "testutil.h"
 

@@ -39,7 +39,7 @@
 #include <omp.h>
 #endif
 
-#define G 9.81
+#define G G_ACCEL /* core/snow.h */
 
 
 /* ---- the formulas ----------------------------------------------------------- */

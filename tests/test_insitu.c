@@ -304,7 +304,7 @@ static void test_summary_analysis(void **state)
 
     /* closed forms at the defaults (rho 250, E 7.8 MPa, D 0.2 m, sigma_t 10 kPa,
      * psi 0); the JSON carries 8 significant digits */
-    const double rho = 250.0, E = 7.8e6, D = 0.2, g = 9.81, sig_t = 1e4;
+    const double rho = 250.0, E = 7.8e6, D = 0.2, g = G_ACCEL, sig_t = 1e4;
     tu_assert_close(need_number(a, "elastic_wave_speed_mps"), sqrt(E / rho), 1e-7, 0.0);
     tu_assert_close(need_number(beam, "propagation_distance_m"), sqrt(sig_t * D / (3.0 * rho * g)), 1e-7, 0.0);
     const double hc = need_number(a, "collapse_height_m"), l0 = pow(2.0 * E * D * D * hc / (3.0 * rho * g), 0.25);

@@ -75,7 +75,7 @@
 #define SLAB_NX 20       /* slab sample, grains along the load */
 #define SLAB_NY 10       /* slab sample, grains across */
 #define WL_TRIANGLES 6   /* weak-layer sample, as pst calibrate weak-layer */
-#define G 9.81           /* m/s^2, as the engine */
+#define G G_ACCEL          /* m/s^2 (core/snow.h) */
 #define ERRLEN 2048
 /* README's figures for `pst calibrate slab` (measured: see the top) */
 #define SLAB_E_TOL 0.0045

@@ -301,7 +301,7 @@ static void want_flag(const char *json, const char *key, int want)
 /* The answers that do not depend on the slab crack. */
 static void check_common(const char *json)
 {
-    const double rho = 250.0, E = 7.8e6, D = 0.2, g = 9.81, sig_t = 1e4;
+    const double rho = 250.0, E = 7.8e6, D = 0.2, g = G_ACCEL, sig_t = 1e4;
     tu_assert_close(number(json, "critical_length_m"), known.a_c, 1e-7, 0.0);
     tu_assert_close(number(json, "onset_time_s"), known.t_onset, 1e-7, 0.0);
     tu_assert_close(number(json, "crack_speed_mps"), C_MARKERS, 0.01, 0.0);

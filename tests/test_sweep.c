@@ -284,7 +284,7 @@ static void test_derive_from_density(void **state)
     assert_string_equal(run->derived_key[0], "slab.youngs_modulus");
     assert_string_equal(run->derived_key[1], "slab.tensile_strength");
     tu_assert_close(strtod(plan.run[0].derived[0], NULL), 0.83e6, 5e-3, 0.0); /* E(100) = 0.83 MPa */
-    tu_assert_close(sweep_youngs_from_density(300.0), 16.3e6, 5e-3, 0.0);
+    tu_assert_close(snow_youngs_modulus(300.0), 16.3e6, 5e-3, 0.0);
     sweep_plan_free(&plan);
 
     /* E only (a purely elastic slab keeps its sigma_t = inf from [set]) */
@@ -395,7 +395,7 @@ static void test_derive_wl_strength(void **state)
     parse_expand("load4.ini", text, 0, &s, &plan);
     assert_int_equal(plan.n, 2);
     tu_assert_close(strtod(plan.run[1].derived[0], NULL), 264.87, 1e-12, 0.0);
-    tu_assert_close(sweep_wl_strength_over_load(1.5, 120.0, 0.3, 60.0), 264.87, 1e-12, 0.0);
+    tu_assert_close(snow_wl_strength(1.5, 120.0, 0.3, snow_rad(60.0)), 264.87, 1e-12, 0.0);
     sweep_plan_free(&plan);
     unlink(scene);
     free(scene);
@@ -423,7 +423,7 @@ static void test_extra_sets(void **state)
     assert_string_equal(run->arg[0], "slab.density=100");
     assert_string_equal(run->arg[1], "slab.thickness=0.3");
     assert_int_equal(strncmp(run->arg[2], "slab.youngs_modulus=", 20), 0);
-    tu_assert_close(strtod(run->arg[2] + 20, NULL), sweep_youngs_from_density(250.0), 1e-12, 0.0);
+    tu_assert_close(strtod(run->arg[2] + 20, NULL), snow_youngs_modulus(250.0), 1e-12, 0.0);
     assert_string_equal(run->arg[3], "run.t_end=0.4");
     assert_string_equal(run->arg[4], "run.t_end=0.2");
     assert_string_equal(run->arg[5], "slab.density=250");

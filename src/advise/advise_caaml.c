@@ -4,17 +4,17 @@
 #include "advise/advise_internal.h"
 
 #include "core/error.h"
+#include "core/params.h"
+#include "core/snow.h"
 #include "core/text.h"
 #include "io/caaml.h"
 #include "io/jsonio.h"
-#include "sweep/sweep.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180.0)
 
 /* Test k (0-based) of the profile as a question. */
 static int case_of(const CaamlProfile *p, int k, double fill, double psi, AdviseCase *c, char *err, size_t len)
@@ -24,7 +24,7 @@ static int case_of(const CaamlProfile *p, int k, double fill, double psi, Advise
     if (caaml_slab_density(p, t->depth_top_m, fill, &rho, err, len)) return 1;
     c->q.density_kg_m3 = rho;
     c->q.slope_deg = psi;
-    c->q.thickness_m = t->depth_top_m * cos(psi * DEG); /* vertical depth to slope-normal thickness */
+    c->q.thickness_m = t->depth_top_m * cos(snow_rad(psi)); /* vertical depth to slope-normal thickness */
     c->q.cut_length_m = t->cut_length_m;
     c->q.column_length_m = t->column_length_m;
     c->test = k + 1;
@@ -73,8 +73,8 @@ int adv_question_sets(const AdviseQuestion *q, char set[][96])
     adv_set_num(set[n++], "slab.density", q->density_kg_m3);
     adv_set_num(set[n++], "slab.thickness", q->thickness_m);
     adv_set_num(set[n++], "geometry.slope_deg", q->slope_deg);
-    adv_set_num(set[n++], "slab.youngs_modulus", sweep_youngs_from_density(q->density_kg_m3));
-    adv_set_num(set[n++], "slab.tensile_strength", sweep_tensile_from_density(q->density_kg_m3));
+    adv_set_num(set[n++], "slab.youngs_modulus", snow_youngs_modulus(q->density_kg_m3));
+    adv_set_num(set[n++], "slab.tensile_strength", snow_tensile_strength(q->density_kg_m3));
     adv_set_num(set[n++], "geometry.column_length", q->column_length_m);
     return n;
 }
@@ -98,14 +98,14 @@ int advise_caaml_run_sets(const char *path, int test, double fill_density, int h
         Advice a;
         memset(&t, 0, sizeof t);
         const int bad = advise_read_default_table(NULL, &t, err, len) || advise_query(&t, q, &a, err, len);
-        if (!bad) adv_set_num(set[n++], "weak_layer.compressive_strength", a.wl_compressive_strength_pa);
+        if (!bad) adv_set_num(set[n++], PARAM_KEY(weak_layer, compressive_strength), a.wl_compressive_strength_pa);
         if (t.point) advise_table_free(&t);
         if (bad) {
             free(cases);
             char why[1536];
             snprintf(why, sizeof why, "%.1400s", err);
-            cli_fail(err, len, "%s (the weak layer's strength for the cut length; or give --set "
-                     "weak_layer.compressive_strength=PA)", why);
+            cli_fail(err, len, "%s (the weak layer's strength for the cut length; or give --set %s=PA)", why,
+                     PARAM_KEY(weak_layer, compressive_strength));
             return -1;
         }
     }

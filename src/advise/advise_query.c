@@ -19,12 +19,13 @@
  */
 #include "advise/advise_internal.h"
 
+#include "core/snow.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#define G_ACCEL 9.81
 
 /* The grid values bracketing v: one (weight 1) at a tabulated value, else
  * two with linear weights. */
@@ -224,8 +225,7 @@ int advise_query(const AdviseTable *t, const AdviseQuestion *q, Advice *out, cha
                 k_sum += w * ((1.0 - f) * col[m].strength_over_load + f * col[m + 1].strength_over_load);
             }
     a.strength_over_load = k_sum;
-    a.wl_compressive_strength_pa = k_sum * q->density_kg_m3 * G_ACCEL * q->thickness_m *
-                                   cos(q->slope_deg * 3.14159265358979323846 / 180.0);
+    a.wl_compressive_strength_pa = snow_wl_strength(k_sum, q->density_kg_m3, q->thickness_m, snow_rad(q->slope_deg));
     tally(&a, t->onset_gap_m);
     *out = a;
     return 0;

@@ -21,6 +21,7 @@
 
 #include "core/error.h"
 #include "core/params.h"
+#include "core/snow.h"
 #include "io/jsonio.h"
 #include "io/outputs.h"
 #include "run/record.h"
@@ -42,7 +43,6 @@
 #define SIM_MAX_TRIALS 8
 #define SIM_STEP 1.3          /* bracketing factor on K */
 #define SIM_NONE_WAIT 0.3     /* s after the saw stops: a late onset (outcome.h waits 0.2 s) */
-#define DEG (3.14159265358979323846 / 180.0)
 
 static const char *g_program; /* NULL: /proc/self/exe */
 
@@ -104,10 +104,10 @@ static int run_child(const char *pst, const char *base, const char *dir, int thr
  * the column, the saw's stop and the end of the run. */
 static int trial_sets(const AdviseQuestion *q, const Params *base, double K, char set[][96])
 {
-    const double q_n = q->density_kg_m3 * SWEEP_G * q->thickness_m * cos(q->slope_deg * DEG);
+    const double q_n = snow_slab_load(q->density_kg_m3, q->thickness_m, snow_rad(q->slope_deg));
     const double stop = fmin(q->cut_length_m + SIM_PAST_CUT, q->column_length_m - base->analysis_onset_gap);
     int n = adv_question_sets(q, set);
-    adv_set_num(set[n++], "weak_layer.compressive_strength", K * q_n);
+    adv_set_num(set[n++], PARAM_KEY(weak_layer, compressive_strength), K * q_n);
     adv_set_num(set[n++], "saw.stop_x", stop);
     adv_set_num(set[n++], "run.t_end", (stop - base->saw_start_x) / base->saw_speed + SIM_NONE_WAIT);
     return n;
@@ -137,7 +137,7 @@ static int run_trial(const char *pst, const char *base_path, const Params *base,
     char set[16][96], err[2048];
     memset(t, 0, sizeof *t);
     t->K = K;
-    t->sigma_c = K * q->density_kg_m3 * SWEEP_G * q->thickness_m * cos(q->slope_deg * DEG);
+    t->sigma_c = snow_wl_strength(K, q->density_kg_m3, q->thickness_m, snow_rad(q->slope_deg));
     snprintf(t->dir, sizeof t->dir, "%s/trial-%d", dir, k);
     const int n = trial_sets(q, base, K, set);
     fprintf(stderr, "pst advise: trial %d: sigma_c^WL = %.0f Pa (K = %.4g) -> %s\n", k, t->sigma_c, K, t->dir);

@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/inifile.h"
+#include "core/snow.h"
 #include "core/text.h"
 #include "io/jsonio.h"
 
@@ -26,8 +27,6 @@
 #include <strings.h>
 #include <sys/types.h>
 
-/* M_PI is not part of C11 or plain POSIX. */
-static const double PARAMS_PI = 3.14159265358979323846;
 
 /* ---- the table ------------------------------------------------------------ */
 
@@ -610,7 +609,7 @@ int params_check(const Params *p, char *err, size_t errlen)
     double r = p->slab_grain_radius;
     /* the contact spring scales with the slice depth pi r from the reference
      * depth pi x 1 cm (src/scene/micro.c), so its modulus does not depend on r */
-    double e_min = p->contact_normal_stiffness / (PARAMS_PI * 0.01);
+    double e_min = p->contact_normal_stiffness / (M_PI * 0.01);
     const double rw = p->weak_layer_grain_radius > 0.0 ? p->weak_layer_grain_radius : 0.5 * r;
     if (p->weak_layer_present && !(p->weak_layer_thickness >= (2.0 + sqrt(3.0)) * rw * (1.0 - 1e-9)))
         return check_failed(&m, "weak_layer.thickness = %g m must be >= (2 + sqrt 3) * r_wl = %g m "

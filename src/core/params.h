@@ -34,6 +34,17 @@ typedef struct {
 #undef PARAM
 } Params;
 
+/* The row of every key, and the key's "section.key" text for code that names
+ * a key (a --set it writes): PARAM_KEY(slab, density) does not compile for a
+ * key the table lacks. */
+enum {
+#define PARAM(sec, key, type, def, lo, hi, unit, doc) P_##sec##_##key,
+#include "core/params.def"
+#undef PARAM
+    N_PARAMS
+};
+#define PARAM_KEY(sec, key) (#sec "." #key + 0 * sizeof(char[1 + P_##sec##_##key]))
+
 /* Set every field to its table default. */
 void params_defaults(Params *p);
 

@@ -18,15 +18,9 @@
 #include <stdint.h>
 
 #include "core/params.h"
+#include "core/snow.h" /* g, pi */
 #include "engine/schedule.h" /* TeamPlan, the engine's state in Sim */
 
-#define G_ACCEL 9.81 /* m/s^2 */
-#ifndef M_SQRT2
-#define M_SQRT2 1.41421356237309504880
-#endif
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 enum Layer { LAYER_SUBSTRATUM = 0, LAYER_WL = 1, LAYER_SLAB = 2, LAYER_RIG = 3, N_LAYERS = 4 };
 

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "analysis/insitu.h"
+#include "core/snow.h"
 #include "run/drive.h"
 #include "scene/scene.h"
 
@@ -128,7 +129,8 @@ int critical_calibrate(const Params *p, const char *scene, double target, double
     /* The bracket follows the slab's weight per area as well as the scene's
      * strength: a layer at its overburden collapses (a_c = 0), one at 10x it
      * holds; 0.2x..5x of 750 Pa alone misses heavy slabs (2.2 kPa at 0.8 m). */
-    const double sc0 = p->weak_layer_compressive_strength, load = p->slab_density * G_ACCEL * p->slab_thickness;
+    const double sc0 = p->weak_layer_compressive_strength;
+    const double load = snow_slab_load(p->slab_density, p->slab_thickness, 0.0); /* the weight per area: a bracket */
     double lo = fmin(0.2 * sc0, load), hi = fmax(5.0 * sc0, 10.0 * load);
     double a_lo = inrun_ac(p, lo), a_hi = inrun_ac(p, hi);
     int runs = 2;

@@ -185,22 +185,6 @@ int sweep_add_set(Sweep *s, const char *assignment, char *err, size_t errlen);
 int sweep_expand(const Sweep *s, int quick, SweepPlan *plan, char *err, size_t errlen);
 void sweep_plan_free(SweepPlan *plan);
 
-/* K rho g D cos(psi) (Pa): [derive] wl_strength_over_load, the weak layer's
- * strength as K times the slab's normal load (rho kg/m^3, D m, psi deg). */
-#define SWEEP_G 9.81
-double sweep_wl_strength_over_load(double k, double rho, double d, double psi_deg);
-/* [derive] wl_strength_for_cut: the strength (Pa) at which the Winkler stress
- * criterion puts the critical cut at a (m), q (K0 - 1 + (1 + a / l)^2) with q =
- * rho g D cos(psi), l the beam-on-foundation length of a slab of modulus E
- * (Pa) on a foundation of stiffness k (Pa/m), K0 the collapse ratio (1 on
- * the flat). */
-double sweep_wl_strength_for_cut(double a, double E, double k, double k0, double rho, double d, double psi_deg);
-
-/* The derived values of SPEC 5: E = 1.873e5 exp(0.0149 rho) Pa and
- * sigma_t = 2.4e5 (rho / 917)^2.44 Pa. */
-double sweep_youngs_from_density(double rho);
-double sweep_tensile_from_density(double rho);
-
 /* FNV-1a 64 of n bytes, continuing from h (start with SWEEP_FNV_OFFSET). */
 #define SWEEP_FNV_OFFSET 0xcbf29ce484222325ULL
 uint64_t sweep_fnv1a(uint64_t h, const void *data, size_t n);

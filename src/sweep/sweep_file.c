@@ -5,9 +5,9 @@
  * (sweep_parse, sweep_add_set, sweep_expand; sweep.h). */
 #include "sweep/sweep_internal.h"
 
-#include "analysis/foundation.h"
 #include "core/error.h"
 #include "core/inifile.h"
+#include "core/snow.h"
 #include "core/text.h"
 
 #include <ini.h>
@@ -45,23 +45,6 @@ const char *sw_quantity_name(size_t q)
     return name[q];
 }
 
-
-/* ---- empirical relations (SPEC 5) ----------------------------------------- */
-
-double sweep_youngs_from_density(double rho) { return 1.873e5 * exp(0.0149 * rho); }
-
-double sweep_tensile_from_density(double rho) { return 2.4e5 * pow(rho / 917.0, 2.44); }
-
-double sweep_wl_strength_over_load(double k, double rho, double d, double psi_deg)
-{
-    return k * rho * SWEEP_G * d * cos(psi_deg * 3.14159265358979323846 / 180.0);
-}
-
-double sweep_wl_strength_for_cut(double a, double E, double k, double k0, double rho, double d, double psi_deg)
-{
-    const double q = sweep_wl_strength_over_load(1.0, rho, d, psi_deg);
-    return (k0 - 1.0) * q + winkler_tip_stress(q, slab_rigidity(E, d), k, a);
-}
 
 /* ---- the reader ----------------------------------------------------------- */
 
@@ -760,7 +743,7 @@ static double run_wl_strength(const Sweep *s, const SweepRun *run, const Params 
     const double rho = run_number(s, run, "slab.density", scene->slab_density);
     const double d = run_number(s, run, "slab.thickness", scene->slab_thickness);
     const double psi = run_number(s, run, "geometry.slope_deg", scene->geometry_slope_deg);
-    return sweep_wl_strength_over_load(s->wl_strength_over_load, rho, d, psi);
+    return snow_wl_strength(s->wl_strength_over_load, rho, d, snow_rad(psi));
 }
 
 /* [derive] wl_strength_for_cut, value i_cut, for this run (Pa): E is the
@@ -771,8 +754,8 @@ static double run_wl_strength_for_cut(const Sweep *s, const SweepRun *run, const
     const double d = run_number(s, run, "slab.thickness", scene->slab_thickness);
     const double psi = run_number(s, run, "geometry.slope_deg", scene->geometry_slope_deg);
     const double E = run_number(s, run, "slab.youngs_modulus", scene->slab_youngs_modulus);
-    return sweep_wl_strength_for_cut(s->cut[i_cut], E, s->wl_foundation_stiffness, s->wl_collapse_over_load, rho, d,
-                                     psi);
+    return snow_wl_strength_for_cut(s->cut[i_cut], E, s->wl_foundation_stiffness, s->wl_collapse_over_load, rho, d,
+                                    snow_rad(psi));
 }
 
 /* The base scene (defaults, then the file), for the values no run gives;
@@ -800,9 +783,9 @@ static int expand_run(const Sweep *s, const int idx[2], int i_cut, int quick, co
         sw_add_arg(run, s->axis[a].key, s->axis[a].value[idx[a]]);
     }
     double rho = run_density(s, run);
-    if (s->from_density != SWEEP_DERIVE_NONE) add_derived(run, "slab.youngs_modulus", sweep_youngs_from_density(rho));
+    if (s->from_density != SWEEP_DERIVE_NONE) add_derived(run, "slab.youngs_modulus", snow_youngs_modulus(rho));
     if (s->from_density == SWEEP_DERIVE_E_SIGMA_T)
-        add_derived(run, "slab.tensile_strength", sweep_tensile_from_density(rho));
+        add_derived(run, "slab.tensile_strength", snow_tensile_strength(rho));
     if (s->n_table > 0) {
         double d;
         if (table_thickness(s, rho, &d)) {

@@ -21,7 +21,7 @@
 #include <sys/types.h>
 
 #define PATHLEN 4096
-#define WL_STRENGTH "weak_layer.compressive_strength" /* what a calibration gives */
+#define WL_STRENGTH PARAM_KEY(weak_layer, compressive_strength) /* what a calibration gives */
 #define MESSAGE_LEN 512
 
 /* ---- sweep_text.c: messages, paths */
