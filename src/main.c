@@ -328,7 +328,7 @@ static int cmd_speed(int argc, char **argv)
     } else if (!bad) print_speed_text(path, &cs, hc);
     if (bad) fprintf(stderr, "pst: %s\n", err);
     rows_free(m);
-    return bad ? DEM_EXIT_RUNTIME : 0;
+    return bad ? DEM_EXIT_RUNTIME : DEM_EXIT_OK;
 }
 
 static int cmd_critical(int argc, char **argv, int calibrate)
@@ -419,7 +419,7 @@ int main(int argc, char **argv)
     ompwait_short_spin(argv); /* src/core/ompwait.h: a busy machine */
     if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
         usage(argc < 2 ? stderr : stdout);
-        return argc < 2 ? DEM_EXIT_BADINPUT : 0;
+        return argc < 2 ? DEM_EXIT_BADINPUT : DEM_EXIT_OK;
     }
     if (!strcmp(argv[1], "--list-keys")) {
         params_write_markdown(stdout);

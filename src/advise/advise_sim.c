@@ -92,7 +92,7 @@ static int run_child(const char *pst, const char *base, const char *dir, int thr
         dup2(2, 1);
         execv(pst, (char *const *)argv);
         fprintf(stderr, "pst advise: cannot execute '%s': %s\n", pst, strerror(errno));
-        _exit(127);
+        _exit(DEM_EXIT_NOEXEC);
     }
     int w;
     while (waitpid(pid, &w, 0) < 0)

@@ -319,7 +319,7 @@ int validate_main(int argc, char **argv)
     json_t *summary = scores_json(&s);
     jo_str(summary, "field_file", field);
     jo_str(summary, "table", t.path);
-    int status = make_dirs(dir) != 0 || write_files(dir, &rows, &s, summary) ? DEM_EXIT_RUNTIME : 0;
+    int status = make_dirs(dir) != 0 || write_files(dir, &rows, &s, summary) ? DEM_EXIT_RUNTIME : DEM_EXIT_OK;
     if (status) fprintf(stderr, "pst: error: cannot write the results to '%s'\n", dir);
     if (!status) plot_run(dir, "", "validate.gp");
     if (json) jo_print(stdout, summary);

@@ -9,8 +9,13 @@
 
 #include <stddef.h>
 
-#define DEM_EXIT_BADINPUT 2
-#define DEM_EXIT_RUNTIME 3
+/* The exit statuses of pst (README, "Exit status"; the same for every command). */
+#define DEM_EXIT_OK 0          /* success */
+#define DEM_EXIT_FAILED 1      /* pst sweep: some runs failed (the others are done) */
+#define DEM_EXIT_BADINPUT 2    /* bad input: nothing written */
+#define DEM_EXIT_RUNTIME 3     /* a run-time failure (a file not written, no answer found) */
+#define DEM_EXIT_INTERRUPTED 130 /* stopped by SIGINT/SIGTERM, outputs complete up to then */
+#define DEM_EXIT_NOEXEC 127    /* a child process whose program could not be started */
 
 _Noreturn void dem_fatal_at(const char *file, int line, int status, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));

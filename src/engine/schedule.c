@@ -50,7 +50,7 @@
 
 enum { MODE_ADAPTIVE, MODE_FIXED, MODE_ALTERNATE };
 
-static int team_mode(void)
+static int mode_from_env(void)
 {
     const char *e = getenv("SNOWDEM_TEAM");
     if (e && !strcmp(e, "fixed")) return MODE_FIXED;
@@ -65,6 +65,8 @@ void team_plan_init(TeamPlan *tp, int max_threads)
     tp->threads = tp->max_threads;
     tp->best = tp->max_threads > 1;
     tp->backoff = 1;
+    tp->mode = mode_from_env();
+    tp->trace = getenv("SNOWDEM_TEAM_TRACE") != NULL;
     const int t = tp->max_threads < TEAM_MAX ? tp->max_threads : TEAM_MAX;
     for (int r = 0; r <= t; r++) tp->cut[r] = (double)r / t;
 }
@@ -119,7 +121,7 @@ int team_segment_over(const TeamPlan *tp, long steps, double wall)
 
 int team_plan_next(TeamPlan *tp, long *steps)
 {
-    const int mode = team_mode();
+    const int mode = tp->mode;
     if (tp->max_threads == 1 || mode == MODE_FIXED) return plan(tp, tp->max_threads > 1, SEG_WALL, steps);
     if (mode == MODE_ALTERNATE) { /* and uneven shares, 30/70 and 70/30 by turns: the results must not change */
         tp->threads = tp->segments % 2 ? 1 : tp->max_threads;
@@ -156,7 +158,7 @@ void team_plan_record(TeamPlan *tp, int threads, long steps, double wall)
     tp->segments_multi += s;
     tp->steps += steps;
     tp->steps_multi += s ? steps : 0;
-    if (getenv("SNOWDEM_TEAM_TRACE"))
+    if (tp->trace)
         fprintf(stderr, "team segment %ld: %d thread(s), %ld steps, %.4f s, %.3g s/step (costs: 1 thread %.3g, %d threads %.3g)\n",
                 tp->segments, threads, steps, wall, tp->cost[s], tp->cost[0], tp->max_threads, tp->cost[1]);
     if (!tp->measured[0] || !tp->measured[1]) return;

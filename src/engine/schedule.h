@@ -25,9 +25,12 @@ typedef struct {
     long segments, segments_multi; /* segments run, and how many with max_threads */
     long steps, steps_multi;       /* likewise in steps */
     double cut[TEAM_MAX + 1];      /* share cuts of the max_threads team (team_set_cuts) */
+    int mode;               /* SNOWDEM_TEAM, read once by team_plan_init: adaptive, fixed or alternate */
+    int trace;              /* SNOWDEM_TEAM_TRACE set: every segment printed on stderr */
 } TeamPlan;
 
-/* A plan for a run asked to use max_threads (1: always one thread). */
+/* A plan for a run asked to use max_threads (1: always one thread); reads
+ * SNOWDEM_TEAM and SNOWDEM_TEAM_TRACE (schedule.c), once. */
 void team_plan_init(TeamPlan *tp, int max_threads);
 /* Team size and step budget of the next segment (steps >= 1); tp->wall_cap
  * is its wall-time budget. */

@@ -220,19 +220,6 @@ void step_prime(Sim *s)
     s->dt = dt;
 }
 
-void step_once(Sim *s)
-{
-    Private pv;
-    private_init(s, &pv);
-    integrate_pass(s, PASS_KICK1 | PASS_DRIFT | PASS_MEASURE);
-    close_positions(s, &pv);
-    timer_mark(s, &pv, T_INTEGRATE);
-    const int failing = forces_and_kick(s, &pv);
-#pragma omp single
-    close_step(s, failing, 1);
-    timer_mark(s, &pv, T_BREAK);
-}
-
 /* ---- the loop ----------------------------------------------------------------- */
 
 typedef struct {
@@ -240,7 +227,7 @@ typedef struct {
     long max_steps;         /* steps of this segment */
     double wall0;           /* the segment started at wall0 */
     double out0;            /* s->timer[T_OUTPUT] at wall0 */
-    const TeamPlan *tp;     /* its budgets (team_segment_over) */
+    const TeamPlan *tp;     /* its budgets (team_segment_over); NULL: none (step_once) */
     const StepObserver *obs;
     volatile int *interrupt;
     int stopped;            /* shared: the observer stopped the run (written by the primary thread) */
@@ -289,7 +276,7 @@ static long segment_steps(Sim *s, Segment *sg)
         }
         if (ON_PRIMARY) { /* an interrupt, or the segment's budget is spent: one decision, read after barrier 1 */
             const double spent = pv.clock - sg->wall0 - (s->timer[T_OUTPUT] - sg->out0);
-            team_put(CELL_STOP, (sg->interrupt && *sg->interrupt) || team_segment_over(sg->tp, k, spent));
+            team_put(CELL_STOP, (sg->interrupt && *sg->interrupt) || (sg->tp && team_segment_over(sg->tp, k, spent)));
         }
         loop_barrier(&pv, 0);
         /* read before barrier 2: the primary thread writes the next one after it */
@@ -345,12 +332,19 @@ static long segment_steps(Sim *s, Segment *sg)
     return k;
 }
 
+/* One step is a segment of one step, with no observer and no budget: the
+ * same phases as every step of step_run, by whatever team calls it. */
+void step_once(Sim *s)
+{
+    Segment sg = {INFINITY, 1, wall_clock(), s->timer[T_OUTPUT], NULL, NULL, NULL, 0};
+    segment_steps(s, &sg);
+}
+
 long step_run(Sim *s, double t_end, long max_steps, const StepObserver *obs, volatile int *interrupt)
 {
     TeamPlan *tp = &s->team;
     if (tp->max_threads != (s->threads > 1 ? s->threads : 1)) team_plan_init(tp, s->threads);
     long done = 0;
-    const int trace = getenv("SNOWDEM_TEAM_TRACE") != NULL;
     Segment sg = {t_end, 0, 0.0, 0.0, tp, obs, interrupt, 0};
     while ((max_steps < 0 || done < max_steps) && s->t < t_end - 0.5 * s->dt && !(interrupt && *interrupt) && !sg.stopped) {
         long n;
@@ -371,7 +365,7 @@ long step_run(Sim *s, double t_end, long max_steps, const StepObserver *obs, vol
         if (threads > 1) {
             double work[TEAM_MAX];
             for (int r = 0; r < threads && r < TEAM_MAX; r++) work[r] = account[r].work;
-            if (trace) {
+            if (tp->trace) {
                 fprintf(stderr, "   work, waits at barriers 1 and 2 (s), share:");
                 for (int r = 0; r < threads && r < TEAM_MAX; r++)
                     fprintf(stderr, "  thread %d %.4f %.4f %.4f %.3f", r, account[r].work, account[r].wait[0],

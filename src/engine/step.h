@@ -37,7 +37,8 @@ void step_set_ramp(Sim *s, double t0, double ramp);
 /* Evaluate forces at the current state without moving (fills fx, fy, tq). */
 void step_prime(Sim *s);
 /* One whole step (velocities complete at its end), by every thread of a
- * team or serially. */
+ * team or serially: the loop of step_run for one step, so that a step has one
+ * definition of its phases. */
 void step_once(Sim *s);
 /* Comma-separated names of the assembled parts (for the run record). */
 void step_describe(const Sim *s, char *buf, size_t len);

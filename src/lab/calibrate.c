@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "core/clock.h"
+#include "core/error.h"
 #include "io/atomic.h"
 #include "io/jsonio.h"
 #include "io/plot.h"
@@ -111,7 +112,7 @@ int calibrate_slab(const Params *p, const CalibrateOptions *o, const char *dir)
         curve_free(&rt[k].compression);
     }
     plot_run(dir, "", "calib_slab.gp");
-    return bad ? 3 : 0;
+    return bad ? DEM_EXIT_RUNTIME : DEM_EXIT_OK;
 }
 
 /* ---- weak layer ------------------------------------------------------- */
@@ -334,5 +335,5 @@ int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char 
                et->fracture_energy_j_per_m2);
     printf("  linearity (sigma_c^WL x2): max deviation %.2f %%\n", 100 * lin_max);
     plot_run(dir, "", "calib_envelope.gp");
-    return fail ? 3 : 0;
+    return fail ? DEM_EXIT_RUNTIME : DEM_EXIT_OK;
 }

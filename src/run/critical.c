@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "analysis/insitu.h"
+#include "core/error.h"
 #include "core/snow.h"
 #include "run/drive.h"
 #include "scene/scene.h"
@@ -111,7 +112,7 @@ int critical_bisect_cmd(const Params *p, const char *scene)
     jo_num(o, "critical_length_inrun_m", rounded("%.4f", ac_inrun));
     jo_print(stdout, o);
     json_decref(o);
-    return isfinite(ac) ? 0 : 3;
+    return isfinite(ac) ? DEM_EXIT_OK : DEM_EXIT_RUNTIME;
 }
 
 /* In-run a_c of one full saw pass at WL strength sc (Pa). */
@@ -145,7 +146,7 @@ int critical_calibrate(const Params *p, const char *scene, double target, double
     if (!(a_lo <= target) || !(isnan(a_hi) || a_hi >= target)) {
         fprintf(stderr, "pst: error: %s: a_c = %.3f m at sigma_c^WL = %.0f Pa and %.3f m at %.0f Pa do not bracket the "
                         "target %.3f m\n", scene, a_lo, lo, a_hi, hi, target);
-        return 3;
+        return DEM_EXIT_RUNTIME;
     }
     for (; runs < 40 && hi / lo - 1.0 > rel_tol; runs++) {
         const double mid = sqrt(lo * hi), a = inrun_ac(p, mid);
@@ -178,5 +179,5 @@ int critical_calibrate(const Params *p, const char *scene, double target, double
     jo_print(stdout, o);
     json_decref(o);
     fprintf(stderr, "pst: set weak_layer.compressive_strength = %.6g (a_c = %.3f m, target %.3f m)\n", sc, a_found, target);
-    return 0;
+    return DEM_EXIT_OK;
 }

@@ -14,6 +14,7 @@
 #include "bond/bond.h"
 #include "contact/contact.h"
 #include "core/clock.h"
+#include "core/error.h"
 #include "integrate/energy.h"
 #include "integrate/integrate.h"
 #include "io/atomic.h"
@@ -228,8 +229,8 @@ static int run_to_end(Sim *s, const TimestepReport *tr, const RunOptions *opt, R
     fprintf(stderr, "pst: %s %d grains, %d bonds (%d broken), %ld steps of %.3g s, %.1f s wall -> %s\n",
             run_interrupted ? "stopped:" : "done:", s->g.n, s->b.n,
             s->b.n_broken[BOND_SLAB] + bonds_broken_weak_layer(&s->b), s->step - st->step0, s->dt, rec.wall_time_s, dir);
-    if (run_interrupted) return 130;
-    return ok && !hk.checkpoint_failed ? 0 : 3;
+    if (run_interrupted) return DEM_EXIT_INTERRUPTED;
+    return ok && !hk.checkpoint_failed ? DEM_EXIT_OK : DEM_EXIT_RUNTIME;
 }
 
 int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)

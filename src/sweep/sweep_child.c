@@ -3,6 +3,7 @@
  * fork/exec with the output redirected. */
 #include "sweep/sweep_internal.h"
 
+#include "core/error.h"
 #include "core/text.h"
 
 #include <errno.h>
@@ -92,7 +93,7 @@ pid_t sw_spawn(const Command *c, const char *out_path, const char *err_path)
     signal(SIGINT, SIG_DFL);
     execv(c->v[0], (char *const *)c->v);
     fprintf(stderr, "pst sweep: cannot execute '%s': %s\n", c->v[0], strerror(errno));
-    _exit(127);
+    _exit(DEM_EXIT_NOEXEC);
 }
 
 int sw_decode_status(int w)

@@ -155,7 +155,7 @@ int sweep_main(int argc, char **argv)
             free(s);
         }
         int st = sweep_run(files[f], &one);
-        if (st == 130 || st > worst) worst = st;
+        if (st == DEM_EXIT_INTERRUPTED || st > worst) worst = st;
     }
     return worst;
 }

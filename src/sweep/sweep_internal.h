@@ -96,7 +96,7 @@ int sw_decode_status(int w);
 /* Last non-empty line of a log file, for a failure report. */
 void sw_last_line(const char *path, char *out, size_t n);
 
-/* ---- sweep_pool.c: the runner's state */
+/* ---- sweep_runner.c: the runner's state (the pool, the scan and the emitters share it) */
 enum { RS_PENDING, RS_SKIPPED, RS_RUNNING, RS_OK, RS_FAILED, RS_NOTRUN };
 /* One distinct calibration of a calibrating sweep: its input is the list of
  * its first run minus the calibrate_ignore keys, shared by every run with
@@ -130,6 +130,9 @@ typedef struct {
     int bad_input;          /* a calibration file was refused: exit 2 */
 } Runner;
 
+/* One calibration per distinct list (minus calibrate_ignore); nonzero with a
+ * message when the base scene cannot be read for the keys. */
+int sw_plan_calibrations(Runner *R, char *err, size_t errlen);
 Calibration *sw_calibration_of(const Runner *R, int r);
 void sw_calibration_path(const Runner *R, const Calibration *c, const char *ext, char *out, size_t n);
 /* compressive_strength_pa of a calibration's JSON output (jsonio.h), as %.8g
@@ -139,8 +142,11 @@ enum { SW_CAL_OK = 0, SW_CAL_MISSING = 1, SW_CAL_BAD = 2 };
 int sw_read_calibration(const char *path, char *value, size_t n, char *err, size_t len);
 /* Reports a refused document (stderr) and makes the sweep exit 2. */
 void sw_bad_document(Runner *R, const char *msg);
+/* results.csv's text: commas, quotes and line breaks become blanks. */
+void sw_csv_clean(char *text);
 /* Run r failed with this message (results.csv's text). */
 __attribute__((format(printf, 3, 4))) void sw_run_failed(Runner *R, int r, const char *fmt, ...);
+/* ---- sweep_pool.c: the local pool */
 double sw_now_s(void);
 /* The pst binary (o->pst, or next to the running executable), as an absolute path. */
 int sw_find_pst(const SweepOptions *o, char *pst, size_t n);

@@ -104,7 +104,7 @@ int sw_csv_write(const Runner *R)
         fprintf(stderr, "pst: error: %s (delete the run's directory to rerun it)\n", err);
         return DEM_EXIT_BADINPUT;
     }
-    return atomic_commit(&af) ? DEM_EXIT_RUNTIME : 0;
+    return atomic_commit(&af) ? DEM_EXIT_RUNTIME : DEM_EXIT_OK;
 }
 
 void sw_plan_write(const Runner *R, int quick)
@@ -226,5 +226,5 @@ int sw_gather(Runner *R)
         ids_in_state(R, RS_NOTRUN, ids, sizeof ids);
         fprintf(stderr, "  missing: %s\n", ids);
     }
-    return n[RS_OK] == R->plan->n ? 0 : 1;
+    return n[RS_OK] == R->plan->n ? DEM_EXIT_OK : DEM_EXIT_FAILED;
 }
