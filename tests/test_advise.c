@@ -388,7 +388,7 @@ static void test_cli_errors(void **state)
           "the cut must end at least 0.1 m before the column's end" },
         { { "--density", "150", "--thickness", "0.3", "--cut-length", "0.02", "--column-length", "2", NULL },
           "no tabulated strength reaches" },
-        { { "--density", "150", "--thickness", "0.3", "--frobnicate", NULL }, "unknown or incomplete option '--frobnicate'" },
+        { { "--density", "150", "--thickness", "0.3", "--frobnicate", NULL }, "unknown option '--frobnicate'" },
         { { "--density", "150", "--thickness", "0.3", "--out", "x", "--cut-length", "0.2", "--column-length", "2", NULL },
           "belong to --simulate" },
         { { "--density", "150", "--thickness", "0.3", "extra", NULL }, "unexpected argument 'extra'" },

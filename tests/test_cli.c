@@ -13,6 +13,9 @@
  *     run.dt_factor = 1.5 above the stable bound, unknown option, bad
  *     --threads, no scene argument, no command, unknown command;
  *   - --help and --list-keys exit 0 and print usage / one row per key;
+ *     --help on every subcommand, pst help [COMMAND] and --version exit 0;
+ *   - one option table per subcommand: a foreign option (naming the command
+ *     it belongs to), an abbreviation and a --set without '=' refused, exit 2;
  *   - a tiny valid run exits 0 and commits summary.json (with its main keys),
  *     timeseries.csv, markers.csv and breaks.csv, leaving no temporaries;
  *   - output.vtk_interval with output.vtk_times, and the grains.pvd /
@@ -219,7 +222,10 @@ static void test_set_malformed(void **state)
                            "allowed 20 .. 900 kg/m^3"));
     /* --set without its argument */
     expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--set"), c.out,
-                     FRAGS("unknown or incomplete option '--set'"));
+                     FRAGS("option '--set' needs a value", "pst run --help"));
+    /* a value given as the next word: the '=' shown */
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--set", "slab.density", "300"), c.out,
+                     FRAGS("--set slab.density: expected the form section.key=value; did you mean --set slab.density=300?"));
 }
 
 /* ---- contradictory settings ---------------------------------------------------- */
@@ -295,7 +301,7 @@ static void test_unknown_option(void **state)
     case_init(&c, "unknown_option");
     case_scene(&c, "[slab]\ndensity = 250\n");
     expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--bogus"), c.out,
-                     FRAGS("unknown or incomplete option '--bogus'", "pst --help"));
+                     FRAGS("unknown option '--bogus'", "pst run takes --out, --threads, --set", "see pst run --help"));
     expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--threads", "0"), c.out,
                      FRAGS("--threads 0: allowed 1 .. 256"));
     expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--threads", "two"), c.out,
@@ -308,7 +314,7 @@ static void test_unknown_option(void **state)
         expect_bad_input(ARGS("calibrate", "critical-length", c.scene, "--target", "0.15", "--tolerance", bad_tol[k]),
                          NULL, FRAGS("--tolerance ", bad_tol[k], ": allowed a relative width in (0, 0.5]"));
     expect_bad_input(ARGS("critical-length", c.scene, "--tolerance", "0.1"), NULL,
-                     FRAGS("--tolerance is an option of pst calibrate critical-length"));
+                     FRAGS("unknown option '--tolerance'", "--tolerance is an option of pst calibrate critical-length"));
 }
 
 static void test_no_scene(void **state)
@@ -338,6 +344,83 @@ static void test_help(void **state)
     tu_assert_contains(r.out, "Exit status");
     assert_string_equal(r.err, "");
     result_free(&r);
+}
+
+/* --help on every subcommand: its usage on stdout, exit 0; pst help [COMMAND]
+ * the same; pst --version. */
+static void test_help_everywhere(void **state)
+{
+    (void)state;
+    const struct {
+        const char *const *args;
+        const char *usage;
+    } cases[] = {
+        {ARGS("run", "--help"), "usage: pst run SCENE.ini"},
+        {ARGS("resume", "--help"), "usage: pst resume DIR"},
+        {ARGS("calibrate", "slab", "--help"), "usage: pst calibrate slab SCENE.ini"},
+        {ARGS("calibrate", "weak-layer", "-h"), "usage: pst calibrate weak-layer SCENE.ini"},
+        {ARGS("calibrate", "critical-length", "--help"), "usage: pst calibrate critical-length SCENE.ini --target A_C"},
+        {ARGS("critical-length", "--help"), "usage: pst critical-length SCENE.ini"},
+        {ARGS("speed", "--help"), "usage: pst speed MARKERS.csv"},
+        {ARGS("sweep", "--help"), "usage: pst sweep FILE.ini"},
+        {ARGS("advise", "--help"), "usage: pst advise --density RHO"},
+        {ARGS("validate", "--help"), "usage: pst validate FIELD.csv"},
+        {ARGS("run", "scene-that-is-not-read.ini", "--help"), "usage: pst run SCENE.ini"},
+        {ARGS("help", "run"), "usage: pst run SCENE.ini"},
+        {ARGS("help", "calibrate", "slab"), "usage: pst calibrate slab SCENE.ini"},
+        {ARGS("help", "sweep"), "usage: pst sweep FILE.ini"},
+        {ARGS("help"), "usage: pst run SCENE.ini"},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        Result r = run_pst(cases[k].args);
+        if (r.status != 0 || !strstr(r.out, cases[k].usage))
+            print_error("case %zu: status %d, stdout '%.200s', stderr '%.200s'\n", k, r.status, r.out, r.err);
+        assert_int_equal(r.status, 0);
+        tu_assert_contains(r.out, cases[k].usage);
+        assert_string_equal(r.err, "");
+        result_free(&r);
+    }
+    Result r = run_pst(ARGS("--version"));
+    assert_int_equal(r.status, 0);
+    tu_assert_contains(r.out, "pst (snowdem) ");
+    result_free(&r);
+    r = run_pst(ARGS("help", "frobnicate"));
+    assert_int_equal(r.status, 2);
+    tu_assert_contains(r.err, "unknown command 'frobnicate'");
+    result_free(&r);
+}
+
+/* One option table per subcommand: an option of another command is refused
+ * (exit 2, nothing written) naming the command's own options and the one it
+ * belongs to; an abbreviation, which getopt alone would take, is refused
+ * naming the option in full. */
+static void test_option_grammar(void **state)
+{
+    (void)state;
+    Case c;
+    case_init(&c, "grammar");
+    case_scene(&c, "[slab]\ndensity = 250\n");
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--target", "0.1"), c.out,
+                     FRAGS("unknown option '--target'", "see pst run --help",
+                           "--target is an option of pst calibrate critical-length"));
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--thread", "1"), c.out,
+                     FRAGS("option '--thread' abbreviates --threads: write it in full", "pst run --help"));
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--thr=1"), c.out,
+                     FRAGS("option '--thr' abbreviates --threads"));
+    expect_bad_input(ARGS("run", c.scene, "--out", c.out, "--forms", "3"), c.out,
+                     FRAGS("unknown option '--forms'", "--forms is an option of pst calibrate weak-layer"));
+    expect_bad_input(ARGS("resume", c.dir, "--set", "slab.density=300"), NULL,
+                     FRAGS("unknown option '--set'", "pst resume takes --threads, --quiet, --checkpoint-every, --help"));
+    expect_bad_input(ARGS("resume", c.dir, "--out", c.out), c.out, FRAGS("unknown option '--out'"));
+    expect_bad_input(ARGS("calibrate", "slab", c.scene, "--out", c.out, "--threads", "2"), c.out,
+                     FRAGS("unknown option '--threads'", "pst calibrate slab takes --out, --set, --help"));
+    expect_bad_input(ARGS("speed", c.scene, "--out", c.out), c.out, FRAGS("unknown option '--out'", "pst speed takes --json"));
+    expect_bad_input(ARGS("sweep", c.scene, "--thread", "2"), NULL, FRAGS("unknown option '--thread'", "pst sweep takes"));
+    expect_bad_input(ARGS("sweep", c.scene, "--qui"), NULL, FRAGS("option '--qui' abbreviates --quick"));
+    expect_bad_input(ARGS("sweep", c.scene, "--set", "slab.density", "300"), NULL,
+                     FRAGS("did you mean --set slab.density=300?"));
+    expect_bad_input(ARGS("advise", "--dens", "150"), NULL, FRAGS("option '--dens' abbreviates --density"));
+    expect_bad_input(ARGS("validate", c.scene, "--tab", "x.csv"), NULL, FRAGS("option '--tab' abbreviates --table"));
 }
 
 static void test_list_keys(void **state)
@@ -574,6 +657,8 @@ int main(void)
         cmocka_unit_test(test_unknown_option),
         cmocka_unit_test(test_no_scene),
         cmocka_unit_test(test_help),
+        cmocka_unit_test(test_help_everywhere),
+        cmocka_unit_test(test_option_grammar),
         cmocka_unit_test(test_list_keys),
         cmocka_unit_test(test_tiny_run),
         cmocka_unit_test(test_vtk_series),

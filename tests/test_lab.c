@@ -259,7 +259,7 @@ static void test_calibrate_weak_layer_contract(void **state)
     p.weak_layer_bond_shear_per_pa *= 0.9;
     CalibrateOptions o;
     calibrate_defaults(&o);
-    o.wl_triangles = 1;
+    o.wl_forms = 1;
     char *json = run_calibration(&p, &o, 1, "weak_layer");
     assert_true(json_true_at(json, "converged"));
     const double ec = json_get_number(json, "compressive_strength_rel_error");

@@ -1139,6 +1139,39 @@ static char *read_in(const char *dir, const char *name)
     return text;
 }
 
+/* The hint --emit prints to collect the jobs repeats every option that
+ * shapes the plan (--quick, --set): a --gather without --quick would gather
+ * the full sweep's runs into the results.csv of the quick ones.  Emitting
+ * runs nothing (the calibration and both runs are pending). */
+static void test_emit_hint(void **state)
+{
+    (void)state;
+    char file[PATH_LEN], par[PATH_LEN];
+    snprintf(file, sizeof file, "%s/tests/data/sweep_engines.ini", g_root);
+    snprintf(par, sizeof par, "%s/engines_hint", g_dir);
+    static const char *const sets[] = {"saw.speed=4"};
+    SweepOptions o;
+    memset(&o, 0, sizeof o);
+    o.out_dir = par;
+    o.mode = SWEEP_EMIT_PARALLEL;
+    o.quick = 1;
+    o.sets = sets;
+    o.n_sets = 1;
+    Outcome r = run_sweep_opts(file, o);
+    assert_int_equal(r.status, 0);
+    print_message("    %s", r.err);
+    tu_assert_contains(r.err, "3 jobs not up to date");
+    const char *then = strstr(r.err, "; then ");
+    assert_non_null(then);
+    tu_assert_contains(then, " --quick --set 'saw.speed=4' --gather)\n");
+    tu_assert_contains(then, "/engines_hint' --quick"); /* --out DIR before them */
+    char *jobs = read_in(par, "jobs.txt");
+    tu_assert_contains(jobs, " --quick --set 'saw.speed=4' --job engines-000\n"); /* the jobs' own options */
+    free(jobs);
+    free(r.err);
+    remove_tree(par);
+}
+
 /* tests/data/sweep_engines.ini (a real calibration and two runs): run here,
  * then emitted for GNU parallel, run by `parallel` for real and gathered:
  * results.csv is the same byte for byte.  Gathering again changes nothing, a
@@ -1310,6 +1343,7 @@ int main(void)
         cmocka_unit_test(test_runner_failed_calibration),
         cmocka_unit_test(test_runner_bad_input),
         cmocka_unit_test(test_cli_errors),
+        cmocka_unit_test(test_emit_hint),
         cmocka_unit_test(test_emit_parallel),
         cmocka_unit_test(test_emit_slurm),
     };

@@ -292,9 +292,13 @@ int validate_main(int argc, char **argv)
     const char *field = NULL, *table = NULL, *out = NULL;
     int json = 0;
     CliParser cp;
-    cli_begin(&cp, argc, argv, 2, opts, "pst --help");
+    cli_begin(&cp, argc, argv, 2, opts, "pst validate --help");
     for (int id; (id = cli_next(&cp, err, sizeof err)) != CLI_END;) {
         if (id == CLI_ERROR) return fprintf(stderr, "pst: error: %s\n", err), DEM_EXIT_BADINPUT;
+        if (id == CLI_HELP)
+            return printf("usage: pst validate FIELD.csv [--table FILE] [--out DIR] [--json]\n"
+                          "The table's predictions against field PSTs: confusion matrix, agreement beside the trivial\n"
+                          "baselines, l* errors, validation.png in DIR (params/advise/README.md).\n"), DEM_EXIT_OK;
         if (id == V_TABLE) table = cp.arg;
         else if (id == V_OUT) out = cp.arg;
         else if (id == V_JSON) json = 1;

@@ -25,7 +25,7 @@ void calibrate_defaults(CalibrateOptions *o)
 {
     o->slab_nx = 20;
     o->slab_ny = 10;
-    o->wl_triangles = 6;
+    o->wl_forms = 6;
     o->angle_step_deg = 15.0;
     o->range = 1;
     o->scene_path = "";
@@ -120,7 +120,7 @@ int calibrate_slab(const Params *p, const CalibrateOptions *o, const char *dir)
 /* One calibration constant against one target strength at one angle. */
 typedef struct {
     Params p;
-    int n_tri;
+    int n_forms;
     double angle, target;
     int shear_constant;     /* 0: vary bond_tension_per_pa, 1: bond_shear_per_pa */
     int evaluations;
@@ -133,7 +133,7 @@ static double strength_at(double x, void *ctx)
     if (sp->shear_constant) q.weak_layer_bond_shear_per_pa = x;
     else q.weak_layer_bond_tension_per_pa = x;
     EnvelopePoint e;
-    lab_wl_test(&q, sp->angle, sp->n_tri, &e, NULL);
+    lab_wl_test(&q, sp->angle, sp->n_forms, &e, NULL);
     sp->evaluations++;
     return e.peak_pa - sp->target;
 }
@@ -179,12 +179,12 @@ static int solve_constant(StrengthProblem *sp, int shear_constant, double angle,
     return fail;
 }
 
-static int envelope(const Params *p, int n_tri, double step, EnvelopePoint *pts, FILE *curves)
+static int envelope(const Params *p, int n_forms, double step, EnvelopePoint *pts, FILE *curves)
 {
     int n = 0;
     for (double a = 0.0; a <= 180.0 + 1e-9; a += step, n++) {
         Curve c = {0};
-        lab_wl_run(p, a, n_tri, 1, 1.0, &pts[n], curves ? &c : NULL);
+        lab_wl_run(p, a, n_forms, 1, 1.0, &pts[n], curves ? &c : NULL);
         for (int k = 0; curves && k < c.n; k++)
             fprintf(curves, "%g,%.6e,%.6g,%.6g,%.6g\n", a, c.strain[k], c.stress[k], c.normal[k], c.shear[k]);
         curve_free(&c);
@@ -256,7 +256,7 @@ int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char 
     const double t0 = wall_clock();
     const double sc_target = p->weak_layer_compressive_strength;
     const double st_target = p->weak_layer_tension_compression_ratio * sc_target;
-    StrengthProblem sp = {*p, o->wl_triangles, 0.0, 0.0, 0, 0};
+    StrengthProblem sp = {*p, o->wl_forms, 0.0, 0.0, 0, 0};
     double bt = p->weak_layer_bond_tension_per_pa, bs = p->weak_layer_bond_shear_per_pa;
     int fail = !isfinite(sc_target);
     /* tension fails the legs (bond tensile strength), compression the feet
@@ -273,12 +273,12 @@ int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char 
     FILE *curves = atomic_open(&cf, dir, "curves.csv");
     fprintf(curves, "angle_deg,displacement_m,resisting_pa,normal_pa,shear_pa\n");
     const double step = fmin(15.0, o->angle_step_deg);
-    const int n = envelope(&q, o->wl_triangles, step, env, curves);
+    const int n = envelope(&q, o->wl_forms, step, env, curves);
     fail |= atomic_commit(&cf);
     /* linearity: doubling sigma_c^WL (both bond strengths) must double the envelope */
     Params q2 = q;
     q2.weak_layer_compressive_strength = 2.0 * sc_target;
-    envelope(&q2, o->wl_triangles, 45.0, env2, NULL);
+    envelope(&q2, o->wl_forms, 45.0, env2, NULL);
     double lin_max = 0.0;
     for (int k = 0; k * 45.0 <= 180.0; k++) {
         const int j = (int)(k * 45.0 / step + 0.5);
@@ -295,7 +295,7 @@ int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char 
     json_t *doc = jo_object();
     jo_str(doc, "test", "weak layer mixed-mode loading, rigid top plate, angles 0 (compression) .. 180 (tension)");
     jo_str(doc, "scene", o->scene_path);
-    jo_int(doc, "forms", o->wl_triangles);
+    jo_int(doc, "forms", o->wl_forms);
     jo_num(doc, "compressive_strength_target_pa", sc_target);
     jo_num(doc, "compressive_strength_pa", sig_c);
     jo_num(doc, "compressive_strength_rel_error", rel_err(sig_c, sc_target));
@@ -316,7 +316,7 @@ int calibrate_weak_layer(const Params *p, const CalibrateOptions *o, const char 
     jo_num(doc, "wall_time_s", wall);
     fail |= jo_write(doc, dir, "calibration.json") != 0;
     json_decref(doc);
-    printf("weak-layer calibration (%d triangles, %d test runs, %.1f s)%s\n", o->wl_triangles, sp.evaluations + n + 5, wall,
+    printf("weak-layer calibration (%d forms, %d test runs, %.1f s)%s\n", o->wl_forms, sp.evaluations + n + 5, wall,
            fail ? "  -- NOT CONVERGED" : "");
     printf("  compressive strength %.1f Pa (target %.0f, %+.2f %%)   tensile strength %.1f Pa (target %.0f, %+.2f %%)\n", sig_c,
            sc_target, 100 * rel_err(sig_c, sc_target), sig_t, st_target, 100 * rel_err(sig_t, st_target));

@@ -18,7 +18,7 @@
 
 typedef struct {
     int slab_nx, slab_ny;   /* slab sample size in grains */
-    int wl_triangles;       /* triangles in the weak-layer sample */
+    int wl_forms;           /* forms in the weak-layer sample */
     double angle_step_deg;  /* envelope sampling (<= 15) */
     int range;              /* slab: also test across the kbar_n range */
     const char *scene_path;

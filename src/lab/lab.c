@@ -160,11 +160,11 @@ static double curve_work(const Curve *c)
     return w;
 }
 
-int lab_wl_run(const Params *p, double angle_deg, int n_tri, int to_failure, double rate_scale, EnvelopePoint *out, Curve *curve)
+int lab_wl_run(const Params *p, double angle_deg, int n_forms, int to_failure, double rate_scale, EnvelopePoint *out, Curve *curve)
 {
     static Sim s;
     lab_prepare(&s, p);
-    scene_build_wl_sample(&s, n_tri);
+    scene_build_wl_sample(&s, n_forms);
     lab_start(&s);
     const double th = angle_deg * M_PI / 180.0, ux = sin(th), uy = -cos(th);
     const double area = s.column_length * s.depth, speed = rate_scale * LAB_WL_RATE * p->weak_layer_thickness;
@@ -220,7 +220,7 @@ int lab_wl_run(const Params *p, double angle_deg, int n_tri, int to_failure, dou
     return peak > 0.0 ? 0 : 1;
 }
 
-int lab_wl_test(const Params *p, double angle_deg, int n_tri, EnvelopePoint *out, Curve *curve)
+int lab_wl_test(const Params *p, double angle_deg, int n_forms, EnvelopePoint *out, Curve *curve)
 {
-    return lab_wl_run(p, angle_deg, n_tri, 0, 1.0, out, curve);
+    return lab_wl_run(p, angle_deg, n_forms, 0, 1.0, out, curve);
 }

@@ -47,13 +47,13 @@ typedef struct {
     long steps;
 } EnvelopePoint;
 
-/* Mixed-mode test of n_tri forms at one loading angle; curve optional.  The
+/* Mixed-mode test of n_forms forms at one loading angle; curve optional.  The
  * plate moves along (sin a, -cos a) at rate_scale x 0.1 D_wl per second.  to_failure = 0:
  * until the resistance falls to half its peak (the strength); 1: to 1 % of it
  * or a travel of D_wl (the stress-displacement curve to complete failure, for
  * the fracture energy). */
-int lab_wl_run(const Params *p, double angle_deg, int n_tri, int to_failure, double rate_scale, EnvelopePoint *out, Curve *curve);
+int lab_wl_run(const Params *p, double angle_deg, int n_forms, int to_failure, double rate_scale, EnvelopePoint *out, Curve *curve);
 /* lab_wl_run to the peak at the standard rate. */
-int lab_wl_test(const Params *p, double angle_deg, int n_tri, EnvelopePoint *out, Curve *curve);
+int lab_wl_test(const Params *p, double angle_deg, int n_forms, EnvelopePoint *out, Curve *curve);
 
 #endif

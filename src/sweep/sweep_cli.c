@@ -93,6 +93,7 @@ static int sweep_parse_cli(int argc, char **argv, SweepCli *c, char *err, size_t
     cli_begin(&cp, argc, argv, 2, OPTIONS, "pst sweep --help");
     for (int id; (id = cli_next(&cp, err, len)) != CLI_END;) {
         if (id == CLI_ERROR) return 1;
+        if (id == O_SET && cli_assignment(&cp, cp.arg, err, len)) return 1;
         if (id != CLI_POSITIONAL) {
             if (sweep_option(c, id, cp.arg, err, len)) return 1;
         } else if (c->emit_dir_next) {
@@ -122,13 +123,13 @@ int sweep_main(int argc, char **argv)
     }
     if (cli.help) {
         sweep_usage(stdout);
-        return 0;
+        return DEM_EXIT_OK;
     }
     const SweepOptions o = cli.o;
     const char *const *files = cli.files;
     const int n_files = cli.n_files;
     if (o.mode != SWEEP_RUN) return sweep_run(files[0], &o);
-    int worst = 0;
+    int worst = DEM_EXIT_OK;
     const char *parent = n_files > 1 ? o.out_dir : NULL;
     for (int f = 0; f < n_files && worst != 130; f++) {
         SweepOptions one = o;

@@ -59,8 +59,11 @@ static void shell_word(FILE *f, const char *text)
     fputc('\'', f);
 }
 
-/* The job command without its id: pst sweep FILE --out OUT [--quick] [--set ...] [--calibrator ...] --job */
-static void job_prefix(FILE *f, const Runner *R, const SweepOptions *o, const char *file_abs, const char *out_abs)
+/* The sweep's command with every option that shapes its plan: pst sweep
+ * FILE --out OUT [--quick] [--set ...] [--calibrator ...]; the jobs add
+ * --job ID, the hint to collect them --gather (the same plan: a --gather
+ * without --quick would gather the full sweep's runs). */
+static void sweep_command(FILE *f, const Runner *R, const SweepOptions *o, const char *file_abs, const char *out_abs)
 {
     shell_word(f, R->pst);
     fputs(" sweep ", f);
@@ -76,7 +79,20 @@ static void job_prefix(FILE *f, const Runner *R, const SweepOptions *o, const ch
         fputs(" --calibrator ", f);
         shell_word(f, R->calibrator);
     }
+}
+
+static void job_prefix(FILE *f, const Runner *R, const SweepOptions *o, const char *file_abs, const char *out_abs)
+{
+    sweep_command(f, R, o, file_abs, out_abs);
     fputs(" --job", f);
+}
+
+/* "...; then COMMAND --gather)" on stderr, after the emitter's message. */
+static void gather_hint(const Runner *R, const SweepOptions *o, const char *file_abs, const char *out_abs)
+{
+    fputs("; then ", stderr);
+    sweep_command(stderr, R, o, file_abs, out_abs);
+    fputs(" --gather)\n", stderr);
 }
 
 static int pending(int state) { return state != RS_SKIPPED; }
@@ -108,8 +124,9 @@ static int emit_parallel(const Runner *R, const SweepOptions *o, const char *fil
         n++;
     }
     if (atomic_commit(&af)) return DEM_EXIT_RUNTIME;
-    fprintf(stderr, "sweep %s: %d jobs not up to date -> %s/jobs.txt (run: cd %s && parallel < jobs.txt; then "
-            "pst sweep %s --gather --out %s)\n", R->s->name, n, R->out, R->out, file_abs, out_abs);
+    fprintf(stderr, "sweep %s: %d jobs not up to date -> %s/jobs.txt (run: cd %s && parallel < jobs.txt", R->s->name, n,
+            R->out, R->out);
+    gather_hint(R, o, file_abs, out_abs);
     return 0;
 }
 
@@ -266,8 +283,9 @@ static int emit_slurm(const Runner *R, const SweepOptions *o, const char *file_a
               write_sbatch(R, o, &runs, file_abs, out_abs, slurm_dir, &n_runs) || write_submit(slurm_dir, n_cal, n_runs);
     free(cal_state);
     if (bad) return DEM_EXIT_RUNTIME;
-    fprintf(stderr, "sweep %s: %d calibrations and %d runs not up to date -> %s/ (submit: sh %s/submit.sh; then "
-            "pst sweep %s --gather --out %s)\n", R->s->name, n_cal, n_runs, slurm_dir, slurm_dir, file_abs, out_abs);
+    fprintf(stderr, "sweep %s: %d calibrations and %d runs not up to date -> %s/ (submit: sh %s/submit.sh", R->s->name,
+            n_cal, n_runs, slurm_dir, slurm_dir);
+    gather_hint(R, o, file_abs, out_abs);
     return 0;
 }
 
