@@ -1,7 +1,7 @@
 /* arrest.c -- see arrest.h.  Fracture arrest: finds the slab's tensile crack
  * in a grid of bond break times and reports the propagation distance l*
- * (paper Sect. 3.2.2, 3.4; SPEC Sect. 6: "l* from the left wall to where the
- * tensile crack opens at the slab surface; END when no slab fracture occurs").
+ * (paper Sect. 3.2.2, 3.4: l* from the left wall to where the tensile crack
+ * opens at the slab surface; END when no slab fracture occurs).
  * Reads its input only; no simulation state.
  *
  * Grid: ng = nx - 1 column gaps per row, t_break[iy * ng + ix] the break time

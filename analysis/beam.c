@@ -14,7 +14,7 @@
  *                           GSL's Brent solver (gsl_root_fsolver_brent) to a
  *                           relative tolerance of 1e-12 on the bracket, at most
  *                           200 iterations;
- *   elastic_wave_speed      c^e = sqrt(E / rho) (SPEC Sect. 4);
+ *   elastic_wave_speed      c^e = sqrt(E / rho);
  *   beam_compliant_sigma_xx the same slab on the layer as it is, a Winkler
  *                           foundation of stiffness k instead of Eq. 7's clamp
  *                           (foundation.h): the cut at which its free end has

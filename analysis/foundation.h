@@ -1,6 +1,6 @@
 /* foundation.h -- closed forms for a slab as an Euler-Bernoulli beam: the
  * cantilever under its own weight, and the sawn PST on an elastic (Winkler)
- * foundation (SPEC section 9; docs/MODEL.md section 15).  Per unit width
+ * foundation (docs/MODEL.md section 15).  Per unit width
  * (depth) of the slab; SI units.  w is the deflection toward the substratum.
  *
  *   cantilever, clamped at x = 0, free at l, load q:

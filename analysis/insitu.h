@@ -1,5 +1,5 @@
 /* insitu.h -- the in-situ sampler: the analyses of a PST run, sampled every
- * analysis.interval steps inside the time-step loop (SPEC section 6); their
+ * analysis.interval steps inside the time-step loop (docs/MODEL.md section 13); their
  * results at the end are analysis/summary.h's.
  *
  * Reads the live grain, bond and contact arrays (never writes them):

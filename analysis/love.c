@@ -1,10 +1,10 @@
 /* love.c -- Love-homogenised stress per grain, the slab's surface maximum of
  * sigma_xx and maps of sigma_xx on a grid (paper Sect. 3.4, Fig. 14;
- * SPEC section 6 "Stress").  See love.h for the API.
+ * docs/MODEL.md section 13).  See love.h for the API.
  *
  * Owns: the per-grain stress formula, the choice of the grain volume, the
  * surface maximum, and the map file (CSV x_m,y_m,sxx_pa).  Reads the Sim and
- * never writes it (STYLE 18).
+ * never writes it.
  *
  * Formula (Love / Weber, Cambou and Jean 2001), for grain q:
  *     sigma_ab(q) = (1/V_q) sum_c f_a^c l_b^c,      a, b in {x, y}
@@ -70,7 +70,7 @@ static double love_volume(const Sim *s, int q)
 }
 
 /* Distance from the centre of the grain on SIDE (0: pair.i, 1: pair.j) to
- * the contact point; BOND literal at each call site (STYLE 12). */
+ * the contact point; BOND literal at each call site (core/variants.h). */
 static inline double love_arm(const Grains *g, int i, int j, double L, int side, const int BOND)
 {
     if (BOND) {

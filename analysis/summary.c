@@ -127,7 +127,7 @@ static void finish_stress(const Insitu *a, json_t *json)
 
 static double series_front(double t, void *ctx) { return series_front_at(ctx, t); }
 
-/* The slab behind the running crack against Eq. 8 (SPEC section 9): the
+/* The slab behind the running crack against Eq. 8 (docs/MODEL.md section 13): the
  * crack length when the slab first touches the collapsed layer, and the
  * suspended length behind the front after that. */
 static void finish_suspended(Insitu *a, const Sim *s, MarkerRows *m, double hc, double l0, json_t *json)

@@ -1,4 +1,4 @@
-# accuracy_cost.gp -- what accuracy costs in time (SPEC section 8, tools/accuracy.sh).
+# accuracy_cost.gp -- what accuracy costs in time (docs/ACCURACY.md, tools/accuracy.sh).
 #
 # Input : infile (plots/accuracy_cost.csv), header
 #         scene,choice,value,a_c_m,c_mps,l_star_m,sigma_xx_max_pa,wall_s,

@@ -1,5 +1,5 @@
 # fig_analysis.gp -- the in-situ analysis of a run over time: crack front and
-# slab stress (analysis/insitu.c, SPEC section 6).
+# slab stress (analysis/insitu.c, docs/MODEL.md section 13).
 #
 # Input : DIR/analysis.csv, header
 #         "t_s,saw_x_m,wl_front_x_m,sigma_xx_max_pa,sigma_xx_max_x_m,sigma_xx_beam_pa",

@@ -17,7 +17,7 @@ L = 2.0
 set output dir . "/fig15.png"
 set terminal pngcairo size 1300,600 font "Sans,11" enhanced
 set multiplot layout 1,2 title "Fig. 15b-c: case #1 (D = 20 cm, {/Symbol y} = 0, E from density); dotted verticals: paper's {/Symbol r}' = 180 and {/Symbol r}^{END} = 280 kg/m^3 " . note
-sigt(r) = 2.4e5*(r/917.)**2.44      # SPEC 5 (Sigrist), Pa
+sigt(r) = 2.4e5*(r/917.)**2.44      # Eq. 6 (Sigrist), Pa; core/snow.h
 e = dir . "/fig15.csv"
 f = dir . "/case1.csv"
 set xlabel "slab density {/Symbol r} (kg/m^3)"

@@ -1,4 +1,4 @@
-/* test_beam.c -- unit tests of analysis/beam.c (paper Eqs. 7, 8; SPEC Sect. 4, 6).
+/* test_beam.c -- unit tests of analysis/beam.c (paper Eqs. 7, 8; docs/MODEL.md section 13).
  *
  * Covers: sigma_xx^th on flat ground and on a slope against numbers worked
  * out by hand, the touchdown length l_0 of case #1 at rho = 250, the Brent
@@ -6,7 +6,7 @@
  * sqrt(sigma_t D / (3 rho g)); sloped: the positive root of the quadratic),
  * the edge cases (no root within l_max, sigma_t = 0 and infinite, infinite
  * l_max, root exactly at l_max) and invalid input, and the elastic wave speeds
- * quoted in SPEC Sect. 4.  g = 9.81 m/s^2 (G_ACCEL of core/snow.h).
+ * quoted in README.  g = 9.81 m/s^2 (G_ACCEL of core/snow.h).
  */
 #include "testutil.h"
 
@@ -166,7 +166,7 @@ static void test_invalid(void **state)
     assert_int_equal(beam_propagation_distance(250.0, 0.2, 0.0, 1e4, 10.0, NULL), -1);
 }
 
-/* SPEC Sect. 4: sqrt(0.83e6 / 100) = sqrt(8300) = 91.104... m/s (about 90),
+/* c^e = sqrt(E / rho): sqrt(0.83e6 / 100) = sqrt(8300) = 91.104... m/s (about 90),
  * sqrt(16e6 / 300) = sqrt(53333.3) = 230.940... m/s (about 230). */
 static void test_wave_speed(void **state)
 {

@@ -1,5 +1,5 @@
-/* test_closedform.c -- the engine against closed-form beam theory (SPEC
- * section 9, issue 10 item 3; docs/MODEL.md section 15).
+/* test_closedform.c -- the engine against closed-form beam theory (issue
+ * 10 item 3; docs/MODEL.md section 15).
  *
  *   - analysis/foundation.c's formulas against numbers worked out by hand;
  *   - a slab clamped at one end (its first column is a fixed plate) under its

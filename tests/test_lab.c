@@ -1,4 +1,4 @@
-/* test_lab.c -- acceptance tests of the calibration (src/lab/, SPEC section 3).
+/* test_lab.c -- acceptance tests of the calibration (src/lab/, docs/MODEL.md section 12).
  *
  * Verifies, with numbers measured by the virtual laboratory:
  *   - slab, through `pst calibrate slab`'s own function (calibrate_slab, on

@@ -1,8 +1,8 @@
 /* test_snow.c -- the constants and snow relations of src/core/snow.h against
- * the figures SPEC section 5 and the paper state, and against each other.
+ * the figures the paper (Eqs. 5, 6) and core/snow.h state, and against each other.
  *
  *   - E(rho) = 1.873e5 exp(0.0149 rho): 0.83 MPa at 100 kg/m^3, 7.8 MPa at
- *     250, 16 MPa at 300 (SPEC 5: two digits, so within half a unit of the
+ *     250, 16 MPa at 300 (two digits, so within half a unit of the
  *     last one); sigma_t(250) = 10 kPa (the formula gives 10.07 kPa);
  *   - the slab load rho g D cos psi by hand (250 x 9.81 x 0.2 = 490.5 Pa on
  *     the flat, half of it at 60 deg), K and sigma_c each other's inverse;

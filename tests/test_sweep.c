@@ -4,7 +4,7 @@
  *   - parsing and expansion: run count, ids, --set lists in order (fixed,
  *     varied, derived, quick's run.t_end), the two-key grid (first key outer),
  *     --quick's stride (indices 0, k, 2k, ... and the last; ids of the full
- *     expansion kept), the values derived from density (SPEC 5: E and
+ *     expansion kept), the values derived from density (Eqs. 5-6: E and
  *     sigma_t at rho = 250, thickness_table with interpolation, a density
  *     outside the table), wl_strength_over_load from the list or the scene;
  *   - pst sweep --set: last in every run's list, seen by the derivations,
@@ -276,9 +276,9 @@ static void test_derive_from_density(void **state)
     assert_int_equal(strncmp(run->arg[3], "slab.tensile_strength=", 22), 0);
     const double e = strtod(run->arg[2] + 20, NULL), st = strtod(run->arg[3] + 22, NULL);
     tu_assert_close(e, 1.873e5 * exp(0.0149 * 250.0), 1e-9, 0.0);
-    tu_assert_close(e, 7.76e6, 2e-3, 0.0); /* SPEC 5: E(250) = 7.8 MPa */
+    tu_assert_close(e, 7.76e6, 2e-3, 0.0); /* E(250) = 7.8 MPa (README, test_snow.c) */
     tu_assert_close(st, 2.4e5 * pow(250.0 / 917.0, 2.44), 1e-9, 0.0);
-    /* SPEC 5: sigma_t(250) = 10 kPa (the formula gives 10.07 kPa) */
+    /* sigma_t(250) = 10 kPa (the formula gives 10.07 kPa) */
     tu_assert_close(st, 10.07e3, 1e-3, 0.0);
     assert_int_equal(run->n_derived, 2);
     assert_string_equal(run->derived_key[0], "slab.youngs_modulus");

@@ -1,5 +1,5 @@
 #!/bin/bash
-# accuracy.sh -- `make accuracy` (SPEC section 8, "show what accuracy costs in
+# accuracy.sh -- `make accuracy` (docs/ACCURACY.md, "show what accuracy costs in
 # time"): what each numerical choice does to the answers (a_c, c, l*, sigma_xx^m)
 # and what it costs in wall time.  Runs everything from scratch into
 # runs/accuracy/ (removed first), writes plots/accuracy_cost.csv and draws

@@ -41,7 +41,7 @@ else table=params/advise/arrest_table.csv png=plots/advise/regime_map.png; fi
   echo "# One simulated field PST per row (params/advise/base.ini): the saw at $(base_num speed) m/s pulled out at the onset;"
   echo "# critical_length_m is that run's a_c (nan: no crack ran on its own within the $(base_num stop_x) m cut);"
   echo "# outcome END / SF (propagation_distance_m = l*) / ARR (arrest_distance_m) / NONE (docs/MODEL.md section 13)."
-  echo "# E, sigma_t from density (SPEC 5); D_wl = 4 cm; wl_strength_over_load = sigma_c^WL / (rho g D cos psi);"
+  echo "# E, sigma_t from density (Eqs. 5-6); D_wl = 4 cm; wl_strength_over_load = sigma_c^WL / (rho g D cos psi);"
   echo "# crack_speed_mps is the weak-layer front's speed (docs/ACCURACY.md)."
   echo "# meta: base = params/advise/base.ini"
   echo "# meta: column_length_m = $(base_num column_length)"

@@ -9,7 +9,7 @@
 #   <!-- BEGIN MEASURED (tools/repro_report.sh) -->  and  <!-- END MEASURED -->
 # with the numbers of the last call: per sweep the swept values and the
 # answers, the trend (last vs first finite value: rising / falling beyond
-# +-10 %, else flat), and the headline numbers of SPEC section 7.  The prose
+# +-10 %, else flat), and the paper's headline numbers.  The prose
 # around it (causes, tests) is written by hand.  No simulation is run.
 # With DIR given, prints the section to stdout instead (REPRODUCTION.md untouched).
 set -eu
@@ -95,7 +95,7 @@ argmax() {
     END { printf "%s", (bx == "" ? "n/a" : bx) }' "$1"
 }
 
-# below_st FILE: first density at which sigma_xx^m < sigma_t(rho) (Sigrist, SPEC 5)
+# below_st FILE: first density at which sigma_xx^m < sigma_t(rho) (Sigrist, Eq. 6)
 below_st() {
   [ -f "$1" ] || { printf 'n/a'; return; }
   awk -F, '

@@ -24,7 +24,7 @@ static inline const AdvisePoint *adv_strengths(const AdviseTable *t, size_t cell
 /* "key=value" into buf[96], the value as the shortest exact text. */
 void adv_set_num(char *buf, const char *key, double x);
 /* The --set entries of a question's slab, slope and column (density,
- * thickness, slope, E and sigma_t from density by SPEC 5, column length);
+ * thickness, slope, E and sigma_t from density by Eqs. 5-6 (core/snow.h), column length);
  * returns their number, ADV_QUESTION_SETS. */
 #define ADV_QUESTION_SETS 6
 int adv_question_sets(const AdviseQuestion *q, char set[][96]);

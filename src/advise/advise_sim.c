@@ -100,7 +100,7 @@ static int run_child(const char *pst, const char *base, const char *dir, int thr
     return decode_status(w);
 }
 
-/* The --set list of a trial at strength K: the slab from density (SPEC 5),
+/* The --set list of a trial at strength K: the slab from density (Eqs. 5-6),
  * the column, the saw's stop and the end of the run. */
 static int trial_sets(const AdviseQuestion *q, const Params *base, double K, char set[][96])
 {

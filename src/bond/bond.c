@@ -182,7 +182,7 @@ typedef struct {
  * stores none of it (its history stays as bond_break left it, its force is
  * 0).  Every formula and its order of evaluation is the one of the
  * branch-wise version (git history of this file), so the bits are the same.
- * CHECK, DAMPING and ENERGY are literal at each call site (STYLE 12). */
+ * CHECK, DAMPING and ENERGY are literal at each call site (core/variants.h). */
 SIMD_INLINE int bond_lane(const BondArrays *a, const KindTable *kt, double dt, int k, const int CHECK,
                           const int DAMPING, const int ENERGY)
 {

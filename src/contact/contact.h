@@ -1,7 +1,7 @@
 /* contact.h -- the linear spring-dashpot contact law with Coulomb friction (paper Table 1).
  *
  * One place for the contact physics: grain-grain contacts and grain-blade
- * contacts (src/wall/saw.c) call the same kernel (STYLE 13).
+ * contacts (src/wall/saw.c) call the same kernel, so the two cannot drift apart.
  *
  *   normal:     F_n = k_n delta - c v_n   (while delta > 0)
  *               c = 2 xi sqrt(m_eff k_n),  xi = -ln e / sqrt(pi^2 + ln^2 e)
@@ -33,7 +33,7 @@ static inline double contact_damping_ratio(double e)
 /* Normal and tangential force magnitudes of one contact.  `ft` is the
  * tangential history (in/out).  Returns the normal force (N, repulsive > 0).
  * FRICTION and DAMPING are literal 0/1 at every call site, so the compiler
- * emits one specialised copy per combination (STYLE 12). */
+ * emits one specialised copy per combination (core/variants.h). */
 /* Energy accounting (ENERGY = 1, diss and fd_prev non-NULL): the work of a
  * force over the drift of one step is the mean of the forces of the two kicks
  * around it (velocity Verlet), so the dashpot dissipates (f_d,prev + f_d) v_n dt / 2

@@ -1,8 +1,11 @@
-/* error.h -- fail fast with location; checked allocation.
+/* error.h -- fail fast with location; checked allocation; the exit statuses.
  *
- * dem_fatal(): configuration or user errors (exit status 2 for bad input is
- * decided by the caller through dem_fail_status).  DEM_CHECK is always on;
- * assert() is kept for internal invariants only.
+ * dem_fatal(): a failure the program cannot go on from (a file it cannot
+ * write, memory, a writer and a table that disagree): a message with file and
+ * line, exit status DEM_EXIT_RUNTIME.  Bad input is not fatal: the code that
+ * reads it returns a message, and the command exits DEM_EXIT_BADINPUT before
+ * anything is written.  DEM_CHECK is always on; assert() is kept for internal
+ * invariants only.
  */
 #ifndef SNOWDEM_ERROR_H
 #define SNOWDEM_ERROR_H

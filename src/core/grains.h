@@ -16,7 +16,7 @@ void incidence_build(Incidence *inc, int n_grains, int n_pairs, const int *pi, c
 void incidence_free(Incidence *inc);
 
 /* Deterministic sum: fixed chunks summed in parallel, chunk partials added in
- * index order, so the result is the same for any thread count (STYLE 8). */
+ * index order, so the result is the same for any thread count. */
 typedef double (*TermFn)(const void *ctx, int k);
 double det_sum(int n, TermFn term, const void *ctx);
 /* The same sum with the terms of [lo, hi) written by one call to out[0 ..

@@ -5,7 +5,7 @@
  * so masses, stresses and energies are those of a slice of that depth
  * (docs/MODEL.md derives depth = pi * r_slab from the paper's Eq. 4).
  *
- * Layout (STYLE 3, 4, 5, 7): grains are a struct of arrays; bonds and contacts
+ * Layout: grains are a struct of arrays; bonds and contacts
  * are flat pair tables holding their history and, each step, the force and
  * torques they exert (computed once per pair).  Grains then *gather* those pair
  * results through a per-grain incidence list in a fixed order, so the result
@@ -62,7 +62,7 @@ typedef struct {
     double u_fail;          /* softening: the bond breaks at u_fail times its peak deformation (1: brittle) */
 } BondKindParams;
 
-/* One bond breakage, logged in the serial break phase (STYLE 17). */
+/* One bond breakage, logged in the serial break phase (bond.h: flagged, then broken in order). */
 typedef struct {
     double t, x, y;         /* time (s), bond midpoint at breakage (m) */
     int bond, i, j;

@@ -22,8 +22,9 @@
  * -ffp-contract=off forbids fused multiply-adds on AVX2/AVX-512, nothing is
  * reassociated (no -ffast-math), and every reduction in them is of integers.
  * -fno-trapping-math lets the compiler evaluate both arms of a select (it
- * changes no value: traps are off anyway).  tests/test_simd.c compares the
- * paths bit for bit.
+ * changes no value: traps are off anyway).  tests/test_determinism.c
+ * (test_paths_and_team) compares the outputs and states of every path this
+ * CPU runs bit for bit.
  */
 #ifndef SNOWDEM_SIMD_H
 #define SNOWDEM_SIMD_H

@@ -1,5 +1,6 @@
 /* snow.h -- the one home of the physical constants and the empirical snow
- * relations the derivations use (SPEC sections 5 and 9).
+ * relations the derivations use (the paper's Eqs. 5 and 6; docs/MODEL.md
+ * section 15).
  *
  * Owns: g and pi; the slab's Young's modulus and tensile strength from its
  * density (Scapozza 2004, Eq. 5; Sigrist 2006, Eq. 6); the slab's load on the

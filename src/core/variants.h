@@ -1,4 +1,4 @@
-/* variants.h -- a kernel specialised on three literal 0/1 flags (STYLE 12):
+/* variants.h -- a kernel specialised on three literal 0/1 flags:
  * STAGE_VARIANTS3(selector, kernel) defines the eight stage functions
  * kernel_abc(s) = kernel(s, a, b, c) and `StageFn selector(int a, int b, int c)`
  * returning the one for the flags a scene names.  The compiler specialises

@@ -144,7 +144,7 @@ static void gather_candidates(Sim *s)
 #pragma omp barrier
 #pragma omp single
         {
-            c->tmp_cap = c->tmp_cap * 6 / 5 + 2; /* grow and retry (STYLE 6) */
+            c->tmp_cap = c->tmp_cap * 6 / 5 + 2; /* grow by 1.2 and retry */
             c->tmp = dem_realloc(c->tmp, (size_t)n * (size_t)c->tmp_cap * sizeof(int));
         }
     }

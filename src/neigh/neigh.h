@@ -5,7 +5,7 @@
  * grain has moved more than skin/2 since the last build (then no pair can
  * have come into contact unseen), or when a bond broke (its pair joins the
  * list).  Tangential contact history is carried over by pair at each rebuild
- * (STYLE 5, 6).
+ * (sorted partner lists, merged at the rebuild).
  */
 #ifndef SNOWDEM_NEIGH_H
 #define SNOWDEM_NEIGH_H

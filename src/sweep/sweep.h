@@ -21,7 +21,7 @@
  *   [vary]    section.key = v1, v2, ...      ; one or two keys; two make a grid
  *                                            ; (first key outer, second inner)
  *   [derive]  from_density = scapozza_sigrist  ; E and sigma_t from slab.density
- *                                            ; (SPEC 5); "scapozza": E only
+ *                                            ; (Eqs. 5-6); "scapozza": E only
  *             thickness_table = 100:0.30, 150:0.40, ...  ; slab.thickness from
  *                                            ; slab.density (linear in between)
  *             wl_strength_over_load = K      ; weak_layer.compressive_strength =

@@ -1,7 +1,7 @@
 /* sweep_file.c -- owns the sweep file: the reader (inih, over the line layer of
  * src/core/inifile.h shared with the scene reader), the checks of every
  * [set]/[vary]/[derive] entry against the parameter table, pst sweep --set,
- * the empirical relations of SPEC 5, and the expansion into runs
+ * the empirical relations of core/snow.h, and the expansion into runs
  * (sweep_parse, sweep_add_set, sweep_expand; sweep.h). */
 #include "sweep/sweep_internal.h"
 
