@@ -11,7 +11,7 @@
  *     ParaView files aside);
  *   - docs/OUTPUTS.md is what `pst --list-outputs` prints (exit 0);
  *   - README's table of the in-situ analyses names only members of the
- *     analysis object;
+ *     analysis object, its row of summary.json only members of the record;
  *   - paths and lookups: out_path, out_find, OUT_KEY, the CSV header, and
  *     the setters' and readers' conventions by the row's type.
  */
@@ -303,6 +303,33 @@ static void test_readme_analysis_keys(void **state)
     free(readme);
 }
 
+/* README's row of summary.json in its table of outputs names members of the
+ * run record's top level only. */
+static void test_readme_summary_keys(void **state)
+{
+    (void)state;
+    char path[PATH_LEN + 32];
+    snprintf(path, sizeof path, "%s/README.md", g_root);
+    char *readme = slurp_file(path);
+    assert_non_null(readme);
+    const char *row = strstr(readme, "\n| `summary.json` | ");
+    assert_non_null(row);
+    row += strlen("\n| `summary.json` | ");
+    const char *end = strchr(row, '\n');
+    int keys = 0;
+    for (const char *p = row; (p = strchr(p, '`')) != NULL && p < end;) {
+        const char *q = strchr(p + 1, '`');
+        char key[128];
+        snprintf(key, sizeof key, "%.*s", (int)(q - p - 1), p + 1);
+        if (row_of(OG_run, key) < 0) fail_msg("README.md, Outputs: `%s` is no member of summary.json", key);
+        keys++;
+        p = q + 1;
+    }
+    print_message("  README's summary.json row names %d members, all in the table\n", keys);
+    assert_true(keys >= 10);
+    free(readme);
+}
+
 /* ---- lookups ------------------------------------------------------------------- */
 
 static void test_paths(void **state)
@@ -379,7 +406,8 @@ int main(void)
         cmocka_unit_test(test_tiny_run_summary), cmocka_unit_test(test_tiny_run_files),
         cmocka_unit_test(test_golden_summary),   cmocka_unit_test(test_golden_files),
         cmocka_unit_test(test_outputs_md_current),
-        cmocka_unit_test(test_readme_analysis_keys), cmocka_unit_test(test_paths),
+        cmocka_unit_test(test_readme_analysis_keys), cmocka_unit_test(test_readme_summary_keys),
+        cmocka_unit_test(test_paths),
         cmocka_unit_test(test_setters),
     };
     const int failed = cmocka_run_group_tests_name("outputs", tests, run_tiny, NULL);
