@@ -218,7 +218,7 @@ static void finish_crack(Insitu *a, const Sim *s, MarkerRows *m, double fit_spli
     jo_num(json, "crack_speed_wl_front_mps", front_speed(a, fit_split));
 }
 
-static Arrest finish_arrest(const Sim *s)
+Arrest insitu_slab_crack(const Sim *s)
 {
     const SlabLattice *lt = &s->lattice;
     const int nb = (lt->nx - 1) * lt->ny;
@@ -263,7 +263,7 @@ typedef struct {
 static Decision decide_outcome(const Insitu *a, const Sim *s)
 {
     Decision d;
-    d.r = finish_arrest(s);
+    d.r = insitu_slab_crack(s);
     d.in = outcome_input(a, s, &d.r);
     d.o = outcome_decide(&d.in);
     return d;

@@ -27,6 +27,7 @@
 #include <jansson.h>
 #include <stdio.h>
 
+#include "arrest.h"
 #include "crack_speed.h"
 #include "series.h"
 #include "sim.h"
@@ -70,5 +71,8 @@ void insitu_finish(Insitu *a, const Sim *s, const char *dir, json_t *json);
  * run.stop_at_outcome stops on.  Needs the crack and arrest analyses (else 0);
  * reads the bond table, so call it at analysis samples only. */
 int insitu_settled(const Insitu *a, const Sim *s);
+/* The slab's tensile crack now (arrest.h), from the break times of the
+ * slab's horizontal bonds: a pass over them. */
+Arrest insitu_slab_crack(const Sim *s);
 
 #endif

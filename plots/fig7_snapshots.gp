@@ -1,87 +1,132 @@
-# fig7_snapshots.gp -- grain snapshots coloured by vertical displacement, one
-# panel per output time stacked vertically (after Fig. 7 of Gaume et al. 2015).
+# fig7_snapshots.gp -- the grains at the run's snapshot frames, coloured by
+# their displacement toward the substratum, one panel per frame stacked on a
+# shared x axis (after Fig. 7 of Gaume et al. 2015).
 #
-# Input : DIR/FILE for each FILE in `files`, snapshot CSVs with header
-#         "x_m,y_m,r_m,layer,dx_m,dy_m" (dy_m = y - y_rest, m: negative when a
-#         grain moved down).  `times` lists the matching times (s).
-# Output: DIR/fig7_snapshots.png (1400 x (250 per panel + 60), terminal pngcairo).
-# Usage : gnuplot -e "dir='runs/default'; files='snap_0.100.csv snap_0.260.csv'; times='0.1 0.26'" plots/fig7_snapshots.gp
+# Input : DIR/snapshots.csv (src/run/frames.c): one row per frame,
+#           t_s,event,name,saw_x_m,wl_front_x_m,dy_lo_m,dy_hi_m,sxx_lo_pa,sxx_hi_pa
+#         DIR/snap_NAME.csv for each row: x_m,y_m,r_m,layer,dx_m,dy_m
+#         (dy_m > 0 toward the substratum: the slab dropped; layer 0 is the
+#         fixed substratum); DIR/breaks.csv (optional): the slab's broken
+#         bonds, drawn where they broke.
+# Output: DIR/fig7_snapshots.png (200 dpi) and .pdf, 17 cm wide.
+# Usage : gnuplot -e "dir='runs/default'" plots/fig7_snapshots.gp
+#         optional: l_star=0.9 (SF: a dashed line at l* in the panels after
+#         t_fracture=...), outcome='SF'
 #
-# Grains are drawn at their true radius with a 1:1 aspect ratio; mobile grains
-# are filled with the palette colour of dy in cm (one colour range for all the
-# panels), fixed substratum grains (layer 0) in grey.
+# Geometry at equal aspect (1 m across = 1 m up), x and y tight on the moving
+# grains (the fixed substratum, which runs half a column beyond each end, is
+# cut at the column); one colour scale for every panel, from the 2nd to the
+# 98th percentile of the slab grains' dy over all frames (a few debris grains
+# do not set it; values beyond it take the end colours); viridis.  Marks: the
+# saw tip (black triangle under the weak layer), the weak-layer crack tip
+# (orange triangle), the slab's broken bonds (black dots), l*.
 
+here = (strstrt(ARG0, "/") > 0) ? system("dirname '" . ARG0 . "'") . "/" : ""
+load here . "style.gp"
 if (!exists("dir")) dir = "."
-if (!exists("files") || words(files) < 1) {
-    print "fig7_snapshots.gp: set files='snap_A.csv snap_B.csv ...' (and times='tA tB ...')"
-    exit status 1
-}
-if (!exists("times")) times = ""
-
-# Keep only the snapshots that exist (a run may end before a snapshot time).
-have = ""; have_t = ""
-do for [i=1:words(files)] {
-    f = dir . "/" . word(files, i)
-    if (system("test -r '" . f . "' && echo 1 || echo 0") eq "1") {
-        have = have . " " . word(files, i)
-        have_t = have_t . " " . ((strlen(word(times, i)) > 0) ? word(times, i) : "-")
-    } else {
-        print "fig7_snapshots.gp: skipping missing " . f
-    }
-}
-if (words(have) < 1) { print "fig7_snapshots.gp: no snapshot file found in " . dir; exit status 1 }
-files = have; times = have_t
-N = words(files)
-path(i) = dir . "/" . word(files, i)
-outfile = dir . "/fig7_snapshots.png"
-
-set encoding utf8
+list = dir . "/snapshots.csv"
+breaks = dir . "/breaks.csv"
+outbase = dir . "/fig7_snapshots"
 set datafile separator comma
-set datafile missing NaN   # a computed NaN skips the row
+set datafile missing NaN
 
-# Common extent (grain edges) and colour range (mobile grains) over all files.
+if (!readable(list)) { print "fig7_snapshots.gp: no " . list; exit status 1 }
+stats list skip 1 using 1 nooutput
+N = STATS_records
+if (N < 1) { print "fig7_snapshots.gp: no frame in " . list; exit status 1 }
+array T[N]; array EV[N]; array NM[N]; array SAW[N]; array TIP[N]
+do for [k=1:N] {
+    stats list skip 1 every ::(k-1)::(k-1) using (T[k] = $1, EV[k] = strcol(2), NM[k] = strcol(3), \
+        SAW[k] = $4, TIP[k] = $5, 0) nooutput
+}
+path(k) = dir . "/snap_" . NM[k] . ".csv"
+
+# extent of the moving grains over every frame, and the colour range
 xlo = 1e30; xhi = -1e30; ylo = 1e30; yhi = -1e30
-clo = 1e30; chi = -1e30
-do for [i=1:N] {
-    stats path(i) skip 1 using ($1 - $3):($2 - $3) nooutput
+stats list skip 1 using (100 * $6):(100 * $7) nooutput
+clo = STATS_min_x; chi = STATS_max_y
+do for [k=1:N] {
+    stats path(k) skip 1 using (($4 == 0) ? NaN : $1 - $3):(($4 == 0) ? NaN : $2 - $3) nooutput
     xlo = (STATS_min_x < xlo) ? STATS_min_x : xlo
     ylo = (STATS_min_y < ylo) ? STATS_min_y : ylo
-    stats path(i) skip 1 using ($1 + $3):($2 + $3) nooutput
+    stats path(k) skip 1 using (($4 == 0) ? NaN : $1 + $3):(($4 == 0) ? NaN : $2 + $3) nooutput
     xhi = (STATS_max_x > xhi) ? STATS_max_x : xhi
     yhi = (STATS_max_y > yhi) ? STATS_max_y : yhi
-    undefine STATS_*
-    stats path(i) skip 1 using (($4 == 0) ? NaN : 100 * $6) nooutput
-    if (exists("STATS_records") && STATS_records > 0) {
-        clo = (STATS_min < clo) ? STATS_min : clo
-        chi = (STATS_max > chi) ? STATS_max : chi
-    }
 }
-if (clo > chi) { clo = 0; chi = 0 }                     # no mobile grain
-if (chi - clo < 1e-6) { clo = clo - 0.01; chi = chi + 0.01 } # flat field (e.g. t = 0)
+if (!(chi > clo)) { clo = clo - 0.05; chi = chi + 0.05 }   # a still slab: any small range
 pad = 0.01 * (xhi - xlo)
+xlo = xlo - pad; xhi = xhi + pad
+ysub = ylo - 0.012          # a sliver of the substratum under the weak layer
+yhi = yhi + 0.01
 
-set terminal pngcairo size 1400, (250 * N + 60) enhanced font "Sans,11"
-set output outfile
+event_words(e) = (e eq "before_onset") ? "before the onset" : (e eq "onset") ? "onset of self-propagation" : \
+    (e eq "slab_fracture") ? "slab fracture" : (e eq "front_end") ? "weak layer failed to the far end" : \
+    (e eq "arrest") ? "crack arrested in the weak layer" : (e eq "end") ? "end of the run" : ""
+panel_title(k) = sprintf("(%c)  t = %.3f s", 96 + k, T[k]) . (strlen(event_words(EV[k])) ? ",  " . event_words(EV[k]) : "")
+have_lstar = exists("l_star") && exists("t_fracture")
+have_breaks = readable(breaks)
 
-set xrange [xlo - pad : xhi + pad]
-set yrange [ylo - pad : yhi + pad]
-set size ratio -1
-set cbrange [clo : chi]
-set cblabel "Δy (cm)"
-set palette defined (0 "#00007f", 1 "#0000ff", 3 "#00ffff", 5 "#ffff00", 7 "#ff0000", 8 "#7f0000")
-set style fill solid 1.0 noborder
-set ylabel "y (m)"
-set mxtics 5
-set key off
-set tics front
+# page: panels of the slab's own aspect, one colour bar on the right
+W = 17.0; Lm = 1.45; Rm = 2.6; Tm = 0.1; Bm = 1.5; G = 0.5
+style_pt = 8
+PW = W - Lm - Rm
+PH = PW * (yhi - ysub) / (xhi - xlo)
+H = Tm + N * (PH + G) + Bm
+ytic = nice_step(yhi - ysub, 3)
 
-set multiplot layout N, 1 title "Vertical displacement of the grains (Fig. 7)"
-do for [i=1:N] {
-    tw = word(times, i)
-    if (tw ne "-") { set title sprintf("t = %g s", tw + 0) } else { set title word(files, i) noenhanced }
-    if (i == N) { set xlabel "x (m)" } else { unset xlabel }
-    plot path(i) skip 1 using 1:(($4 == 0) ? $2 : NaN):3 with circles fc rgb "#a0a0a0", \
-         path(i) skip 1 using 1:(($4 == 0) ? NaN : $2):3:(100 * $6) with circles fc palette
+do for [fmt in "png pdf"] {
+    eval terminal(fmt, W, H, outbase)
+    eval style_axes
+    eval pal_viridis
+    unset grid
+    set multiplot
+    set xrange [xlo:xhi]
+    set yrange [ysub:yhi]
+    set cbrange [clo:chi]
+    set ytics ytic
+    set xtics nice_step(xhi - xlo, 8)
+    unset ylabel
+    set label 20 "y (m)" at screen 0.22 / W, screen (Bm + 0.5 * (H - Tm - G - Bm)) / H center rotate by 90
+    set style fill solid 1.0 noborder
+    set key off
+    set tics front
+    do for [k=1:N] {
+        top = H - Tm - (k - 1) * (PH + G) - G
+        set lmargin at screen Lm / W
+        set rmargin at screen (Lm + PW) / W
+        set tmargin at screen top / H
+        set bmargin at screen (top - PH) / H
+        set label 1 panel_title(k) at screen Lm / W, screen (top + 0.12) / H left noenhanced
+        if (k == N) { set xlabel "x (m)" offset 0, 0.6; set format x "%g" } else { unset xlabel; set format x "" }
+        if (k == N) {
+            set colorbox user origin screen (Lm + PW + 0.35) / W, screen Bm / H size screen 0.3 / W, screen (H - Tm - G - Bm) / H
+            set cblabel "Δy, toward the substratum (cm)" offset -0.6, 0
+            set cbtics nice_step(chi - clo, 5)
+        } else {
+            unset colorbox
+        }
+        unset arrow
+        if (have_lstar && T[k] >= t_fracture) {
+            set arrow 1 from first l_star, graph 0 to first l_star, graph 1 nohead dt 2 lw 1.2 lc rgb c_red front
+            set label 2 sprintf("l* = %.2f m", l_star) at first l_star, graph 0.93 offset 0.4, 0 left font ",7" tc rgb c_red front
+        } else {
+            unset label 2
+        }
+        if (k == N) {
+            # the key of the marks, under the x axis' label
+            ky = 0.17 / H
+            set label 11 "saw tip" at screen (Lm + 0.1) / W, screen ky left point pt 9 ps 0.8 lc rgb c_black offset 0.7, 0
+            set label 12 "weak-layer crack tip" at screen (Lm + 2.2) / W, screen ky left point pt 9 ps 0.8 lc rgb c_orange offset 0.7, 0
+            set label 13 "broken slab bonds (where they broke)" at screen (Lm + 6.6) / W, screen ky left point pt 7 ps 0.3 lc rgb c_black offset 0.7, 0
+        }
+        tri_y = ysub + 0.004
+        brk = have_breaks ? sprintf("'%s' skip 1 using ((strcol(5) eq 'slab' && $1 <= %.9g) ? $7 : NaN):8 with points pt 7 ps 0.12 lc rgb c_black, ", breaks, T[k]) : ""
+        eval "plot path(k) skip 1 using 1:(($4 == 0) ? $2 : NaN):3 with circles fc rgb c_light, " . \
+             "path(k) skip 1 using 1:(($4 == 0) ? NaN : $2):3:(100 * $6) with circles fc palette, " . brk . \
+             "'+' using (SAW[k] == SAW[k] && SAW[k] > xlo ? SAW[k] : NaN):(tri_y) every ::0::0 with points pt 9 ps 0.9 lc rgb c_black, " . \
+             "'+' using (TIP[k] == TIP[k] && TIP[k] > xlo ? TIP[k] : NaN):(tri_y) every ::0::0 with points pt 9 ps 0.9 lc rgb c_orange"
+    }
+    unset label
+    unset multiplot
+    unset output
 }
-unset multiplot
-unset output

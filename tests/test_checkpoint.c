@@ -40,8 +40,8 @@ static char *g_dir;
 #define RUN_SETS                                                                                           \
     "--set", "run.settle_time=0.01", "--set", "run.t_end=0.05", "--set", "run.dt_factor=0.5", "--set",       \
         "saw.start_x=-0.01", "--set",                                                                        \
-        "saw.speed=5", "--set", "output.plots=off", "--set", "output.vtk_times=0.005,0.03", "--set",        \
-        "output.vtk_interval=0.02", "--set", "output.snapshot_times=0.005,0.03", "--quiet"
+        "saw.speed=5", "--set", "output.plots=off", "--set", "output.vtk_times=0.005,0.02", "--set",        \
+        "output.vtk_interval=0.02", "--set", "output.snapshot_times=0.005,0.02", "--quiet"
 
 /* ---- layouts ------------------------------------------------------------------- */
 
@@ -206,6 +206,15 @@ static void test_two_threads(void **state)
     kill_resume("threads2", SIGKILL, "2", "geometry.column_length=7", "run.t_end=0.025");
 }
 
+/* Frames at the run's events (src/run/frames.h): the copies of the state
+ * kept before the onset (every 10 ms at 5 m/s), the onset frame and the end
+ * frame across checkpoints every 5 ms. */
+static void test_auto_frames(void **state)
+{
+    (void)state;
+    kill_resume("auto", SIGKILL, "1", "output.snapshot_times=auto", "run.t_end=0.08");
+}
+
 /* ---- refusals ------------------------------------------------------------------- */
 
 static void expect_refused(const char *prog, const char *dir, const char *frag)
@@ -273,6 +282,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_every_member_listed), cmocka_unit_test(test_kill_and_resume),
         cmocka_unit_test(test_sigint_and_resume), cmocka_unit_test(test_two_threads),
+        cmocka_unit_test(test_auto_frames),
         cmocka_unit_test(test_refusals),
     };
     const int failed = cmocka_run_group_tests(tests, NULL, NULL);

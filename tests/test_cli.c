@@ -479,7 +479,7 @@ static void test_vtk_series(void **state)
         assert_int_equal(n, 6);
         for (size_t k = 0; k < sizeof times / sizeof times[0]; k++) {
             char want[96], vtk[64];
-            snprintf(vtk, sizeof vtk, "%s_%s.vtk", what ? "bonds" : "grains", times[k]);
+            snprintf(vtk, sizeof vtk, "%s_%s.vtp", what ? "bonds" : "grains", times[k]);
             snprintf(want, sizeof want, "file=\"%s\"", vtk);
             const char *hit = strstr(at, want);
             if (!hit) print_error("%s: no %s after the earlier dumps\n", name, want);

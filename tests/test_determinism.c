@@ -258,7 +258,7 @@ static void compare_outputs(const char *dir_a, const char *dir_b)
     assert_int_equal(la.n, lb.n);
     /* the run wrote what its analyses and outputs name */
     static const char *const expected[] = {"summary.json", "timeseries.csv", "markers.csv", "breaks.csv", "analysis.csv",
-                                           "stress_0.020.csv", "snap_0.020.csv", "grains_0.020.vtk", "bonds_0.020.vtk"};
+                                           "stress_0.020.csv", "snap_0.020.csv", "grains_0.020.vtp", "bonds_0.020.vtp"};
     for (size_t k = 0; k < sizeof expected / sizeof expected[0]; k++) {
         if (!has_file(&la, expected[k])) print_error("%s/%s was not written\n", dir_a, expected[k]);
         assert_true(has_file(&la, expected[k]));

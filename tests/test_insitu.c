@@ -429,7 +429,7 @@ static void test_collapse_in_settling(void **state)
 {
     (void)state;
     char *json = run_summary("collapse", ARGS(SHORT_SETS, "--set", "weak_layer.compressive_strength=50", "--set",
-                                              "run.t_end=0.05"));
+                                              "run.t_end=0.05", "--set", "output.snapshot_times="));
     const char *a = need_member(json, "analysis");
     const double ac = need_number(a, "critical_length_m"), hc = need_number(a, "collapse_height_m");
     print_message("collapse in settling: a_c = %g m, h_c = %g m\n", ac, hc);

@@ -132,9 +132,11 @@ static void test_defaults_match_table(void **state)
     assert_int_equal(p.run_threads, 0);
     assert_int_equal(p.effects_gravity, 1);
     assert_int_equal(p.output_plots, 1);
-    assert_int_equal(p.output_vtk_times.n, 4);
-    assert_true(p.output_vtk_times.t[0] == 0.1);
-    assert_true(p.output_vtk_times.t[3] == 0.45);
+    /* snapshots and VTK dumps at the run's own events (src/run/frames.h) */
+    assert_int_equal(p.output_vtk_times.n, 0);
+    assert_int_equal(p.output_vtk_times.automatic, 1);
+    assert_int_equal(p.output_snapshot_times.n, 0);
+    assert_int_equal(p.output_snapshot_times.automatic, 1);
 }
 
 static void test_defaults_pass_check(void **state)
@@ -411,6 +413,48 @@ static void test_times_parsing(void **state)
                        "output.snapshot_times", "0 .. 100 s");
 }
 
+/* output.snapshot_times and output.vtk_times also take "auto" (the run's own
+ * events, src/run/frames.h); analysis.thresholds, a TIMES list, does not. */
+static void test_frames_auto(void **state)
+{
+    (void)state;
+    Params p = set_ok("output.snapshot_times= auto ");
+    assert_int_equal(p.output_snapshot_times.automatic, 1);
+    assert_int_equal(p.output_snapshot_times.n, 0);
+    p = set_ok("output.snapshot_times=0.1,0.2");
+    assert_int_equal(p.output_snapshot_times.automatic, 0);
+    assert_int_equal(p.output_snapshot_times.n, 2);
+    p = set_ok("output.vtk_times=");
+    assert_int_equal(p.output_vtk_times.automatic, 0);
+    assert_int_equal(p.output_vtk_times.n, 0);
+    expect_set_error("output.vtk_times=automatic", "entry 1 'automatic' is not a number", "or auto (the run's own events)");
+    expect_set_error("output.snapshot_times=auto,0.1", "is not a number", "or auto");
+    expect_set_error("analysis.thresholds=auto", "entry 1 'auto' is not a number", "allowed");
+}
+
+static void expect_check_error(Params *p, const char *frag1, const char *frag2, const char *frag3);
+
+/* A listed time after run.t_end would never be reached: refused before the
+ * run, naming the key, the entry and t_end (the old runs drew their figures
+ * without the missing snapshots and warned six times after the run). */
+static void test_frames_beyond_t_end(void **state)
+{
+    (void)state;
+    Params p;
+    char err[ERRLEN];
+    params_defaults(&p);
+    p.run_t_end = 0.3;
+    assert_int_equal(params_check(&p, err, sizeof err), 0); /* auto: whatever t_end */
+    p = set_ok("output.snapshot_times=0.1,0.26,0.28,0.45");
+    p.run_t_end = 0.3;
+    expect_check_error(&p, "output.snapshot_times: entry 4 = 0.45 s is after run.t_end = 0.3 s", "never reaches it",
+                       "or auto");
+    p.run_t_end = 0.45;
+    assert_int_equal(params_check(&p, err, sizeof err), 0); /* the last time is t_end itself */
+    p = set_ok("output.vtk_times=0.7");
+    expect_check_error(&p, "output.vtk_times: entry 1 = 0.7 s", "run.t_end = 0.6 s", "allowed: times up to run.t_end");
+}
+
 static void test_times_at_most_max(void **state)
 {
     (void)state;
@@ -542,7 +586,8 @@ static void test_json_defaults(void **state)
     tu_assert_contains(json, "\"mode\": \"blade\"");
     tu_assert_contains(json, "\"threads\": 0");
     tu_assert_contains(json, "\"gravity\": true");
-    tu_assert_contains(json, "\"vtk_times\": [\n      0.1,\n      0.26,\n      0.28,\n      0.45\n    ]");
+    tu_assert_contains(json, "\"vtk_times\": \"auto\"");
+    tu_assert_contains(json, "\"snapshot_times\": \"auto\"");
     assert_int_equal(strncmp(json, "{\n  \"slab\": {\n", 14), 0);
     free(json);
 }
@@ -632,6 +677,8 @@ int main(void)
         cmocka_unit_test(test_sawmode_words),
         cmocka_unit_test(test_int_values),
         cmocka_unit_test(test_times_parsing),
+        cmocka_unit_test(test_frames_auto),
+        cmocka_unit_test(test_frames_beyond_t_end),
         cmocka_unit_test(test_times_at_most_max),
         cmocka_unit_test(test_set_overrides),
         cmocka_unit_test(test_set_errors),

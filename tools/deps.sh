@@ -6,9 +6,12 @@
 #                  libxml2-dev: CAAML snow profiles; parallel: the GNU parallel
 #                  test of emitted sweeps)
 #   deps.sh slurm  those, and slurm-wlm and munge for `make test-slurm`
+#   deps.sh paraview  those, and paraview and python3-paraview (about 1 GB)
+#                  for `make test-paraview`
 set -u
 PKGS="build-essential libgsl-dev libinih-dev libcmocka-dev gnuplot-nox libjansson-dev libxml2-dev pkg-config parallel"
 [ "${1:-}" = slurm ] && PKGS="$PKGS slurm-wlm munge"
+[ "${1:-}" = paraview ] && PKGS="$PKGS paraview python3-paraview"
 missing=""
 for p in $PKGS; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

@@ -1,8 +1,8 @@
 /* params.c -- scene parameters: table, INI reader, overrides, checks, writers.
  *
  * Owns everything params.h declares.  Knowledge of individual keys lives only
- * in params.def; this file knows the six value types (DBL, DBLINF, INT, BOOL,
- * SAWMODE, TIMES) and how to read, check and print them.  User errors are
+ * in params.def; this file knows the value types (DBL, DBLINF, INT, BOOL,
+ * SAWMODE, WLFORM, TIMES, FRAMES) and how to read, check and print them.  User errors are
  * returned as one-line messages and never exit: the caller chooses the exit
  * status (DEM_EXIT_BADINPUT) and makes sure no output is written.
  */
@@ -31,7 +31,7 @@ static const double PARAMS_PI = 3.14159265358979323846;
 
 /* ---- the table ------------------------------------------------------------ */
 
-typedef enum { T_DBL, T_DBLINF, T_INT, T_BOOL, T_SAWMODE, T_WLFORM, T_TIMES } ParamType;
+typedef enum { T_DBL, T_DBLINF, T_INT, T_BOOL, T_SAWMODE, T_WLFORM, T_TIMES, T_FRAMES } ParamType;
 
 typedef struct {
     const char *section;
@@ -355,6 +355,22 @@ static int parse_times(const ParamInfo *pi, const char *text, Value *v, Msg *why
     return 0;
 }
 
+/* FRAMES: "auto" (the run's own events, src/run/frames.h) or a TIMES list. */
+static int parse_frames(const ParamInfo *pi, const char *text, Value *v, Msg *why)
+{
+    const char *s = text + strspn(text, " \t");
+    size_t n = strlen(s);
+    while (n > 0 && isspace((unsigned char)s[n - 1])) n--;
+    if (n == 4 && !strncmp(s, "auto", 4)) {
+        memset(&v->t, 0, sizeof v->t);
+        v->t.automatic = 1;
+        return 0;
+    }
+    if (parse_times(pi, text, v, why) == 0) return 0;
+    msg_add(why, "; or auto (the run's own events)");
+    return 1;
+}
+
 static int parse_value(const ParamInfo *pi, const char *text, Value *v, Msg *why)
 {
     switch (pi->type) {
@@ -371,6 +387,7 @@ static int parse_value(const ParamInfo *pi, const char *text, Value *v, Msg *why
         return parse_word(WLFORM_WORDS, sizeof WLFORM_WORDS / sizeof WLFORM_WORDS[0], text,
                           "a weak-layer form", WLFORM_ALLOWED, v, why);
     case T_TIMES: return parse_times(pi, text, v, why);
+    case T_FRAMES: return parse_frames(pi, text, v, why);
     }
     return 1;
 }
@@ -385,7 +402,8 @@ static void store_value(Params *p, const ParamInfo *pi, const Value *v)
     case T_BOOL:
     case T_SAWMODE:
     case T_WLFORM: *(int *)f = v->i; break;
-    case T_TIMES: *(TimeList *)f = v->t; break;
+    case T_TIMES:
+    case T_FRAMES: *(TimeList *)f = v->t; break;
     }
 }
 
@@ -603,6 +621,15 @@ static int check_failed(Msg *m, const char *fmt, ...)
     return 1;
 }
 
+/* A listed output time the run never reaches (the lists are ascending: the
+ * last entry decides); refused before the run rather than missing after it. */
+static int frames_beyond_end(Msg *m, const char *key, const TimeList *tl, double t_end)
+{
+    if (tl->n == 0 || tl->t[tl->n - 1] <= t_end) return 0;
+    return check_failed(m, "%s: entry %d = %g s is after run.t_end = %g s, so the run never reaches it (allowed: "
+                        "times up to run.t_end; or auto, the run's own events)", key, tl->n, tl->t[tl->n - 1], t_end);
+}
+
 /* Conditions are written as !(holds) so that a NaN fails them too. */
 int params_check(const Params *p, char *err, size_t errlen)
 {
@@ -635,6 +662,9 @@ int params_check(const Params *p, char *err, size_t errlen)
     if (p->run_stop_at_outcome && !(p->analysis_crack && p->analysis_arrest))
         return check_failed(&m, "run.stop_at_outcome = on needs analysis.crack and analysis.arrest on (they decide the "
                             "outcome: the weak-layer front and the slab fracture)");
+    if (frames_beyond_end(&m, "output.snapshot_times", &p->output_snapshot_times, p->run_t_end)
+        || frames_beyond_end(&m, "output.vtk_times", &p->output_vtk_times, p->run_t_end))
+        return 1;
     if (!(p->saw_thickness < 2.0 * rw))
         return check_failed(&m, "saw.thickness = %g m must be < 2 * r_wl = %g m "
                             "(the weak-layer grain diameter)", p->saw_thickness, 2.0 * rw);
@@ -653,8 +683,10 @@ static json_t *json_value(const Params *p, const ParamInfo *pi)
     case T_BOOL: return json_boolean(*(const int *)v);
     case T_SAWMODE: return json_string(*(const int *)v == SAW_CUT ? "cut" : "blade");
     case T_WLFORM: return json_string(*(const int *)v == WL_FORM_TRIANGLE ? "triangle" : "lambda");
-    case T_TIMES: {
+    case T_TIMES:
+    case T_FRAMES: {
         const TimeList *tl = v;
+        if (tl->automatic) return json_string("auto");
         json_t *a = jo_array();
         for (int k = 0; k < tl->n; k++) jo_append(a, jo_number(tl->t[k]));
         return a;
@@ -702,6 +734,8 @@ static void write_md_allowed(FILE *f, const ParamInfo *pi)
     case T_SAWMODE: msg_add(&m, "%s", SAWMODE_ALLOWED); break;
     case T_WLFORM: msg_add(&m, "%s", WLFORM_ALLOWED); break;
     case T_TIMES:
+    case T_FRAMES:
+        if (pi->type == T_FRAMES) msg_add(&m, "auto (the run's events), or ");
         msg_add(&m, "up to %d ascending times, each ", PARAM_MAX_TIMES);
         msg_range(&m, pi, 0);
         msg_add(&m, "; empty: none");

@@ -17,6 +17,7 @@ enum { WL_FORM_LAMBDA = 0, WL_FORM_TRIANGLE = 1 };
 
 typedef struct {
     int n;
+    int automatic;          /* FRAMES "auto": the run's own events pick the times (n = 0) */
     double t[PARAM_MAX_TIMES];
 } TimeList;
 
@@ -27,6 +28,7 @@ typedef struct {
 #define PT_SAWMODE int
 #define PT_WLFORM int
 #define PT_TIMES TimeList
+#define PT_FRAMES TimeList
 
 typedef struct {
 #define PARAM(sec, key, type, def, lo, hi, unit, doc) PT_##type sec##_##key;

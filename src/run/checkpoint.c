@@ -215,10 +215,33 @@ static const CkField INSITU_F[] = {
 };
 static const CkTable INSITU_T = CK_TABLE(Insitu, INSITU_F);
 
+static long n_hold_grains(const void *o, const Sim *s) { return ((const FrameHold *)o)->x ? s->g.n : 0; }
+static long n_hold_stress(const void *o, const Sim *s) { return ((const FrameHold *)o)->sxx ? s->g.n : 0; }
+static long n_hold_bonds(const void *o, const Sim *s) { return ((const FrameHold *)o)->intact ? s->b.n : 0; }
+
+static const CkField HOLD_F[] = {
+    CK_VAL(FrameHold, valid), CK_NOT(FrameHold, pad_, "padding"), CK_VAL(FrameHold, t), CK_VAL(FrameHold, saw_x),
+    CK_VAL(FrameHold, front_x), CK_VAL(FrameHold, step), CK_ARR(FrameHold, x, n_hold_grains),
+    CK_ARR(FrameHold, y, n_hold_grains), CK_ARR(FrameHold, vx, n_hold_grains), CK_ARR(FrameHold, vy, n_hold_grains),
+    CK_ARR(FrameHold, om, n_hold_grains), CK_ARR(FrameHold, sxx, n_hold_stress), CK_ARR(FrameHold, syy, n_hold_stress),
+    CK_ARR(FrameHold, sxy, n_hold_stress), CK_ARR(FrameHold, intact, n_hold_bonds), CK_ARR(FrameHold, mode, n_hold_bonds),
+    CK_ARR(FrameHold, fn, n_hold_bonds), CK_ARR(FrameHold, fs, n_hold_bonds), CK_ARR(FrameHold, mom, n_hold_bonds),
+};
+static const CkTable HOLD_T = CK_TABLE(FrameHold, HOLD_F);
+
+static const CkField FRAMES_F[] = {
+    CK_SAME(Frames, on), CK_SAME(Frames, snap_auto), CK_SAME(Frames, vtk_auto), CK_SAME(Frames, stress),
+    CK_VAL(Frames, next_snap), CK_VAL(Frames, next_vtk), CK_VAL(Frames, next_tick), CK_VAL(Frames, taken),
+    CK_VAL(Frames, slab_broken_seen), CK_SAME(Frames, hold_period), CK_VAL(Frames, next_hold),
+    CK_SUB(Frames, hold_a, HOLD_T), CK_SUB(Frames, hold_b, HOLD_T), CK_VAL(Frames, n), CK_VAL(Frames, rec),
+    CK_NOT(Frames, sxx, "scratch of one frame"), CK_NOT(Frames, syy, "likewise"), CK_NOT(Frames, sxy, "likewise"),
+};
+static const CkTable FRAMES_T = CK_TABLE(Frames, FRAMES_F);
+
 static const CkField STREAMS_F[] = {
     CK_FILE(RunStreams, ts), CK_FILE(RunStreams, mk),
     CK_NOT(RunStreams, markers, "markers_init, from the rest positions"), CK_SUB(RunStreams, ana, INSITU_T),
-    CK_VAL(RunStreams, vtk), CK_VAL(RunStreams, next_snap), CK_VAL(RunStreams, next_out), CK_VAL(RunStreams, step0),
+    CK_SUB(RunStreams, frames, FRAMES_T), CK_VAL(RunStreams, next_out), CK_VAL(RunStreams, step0),
     CK_VAL(RunStreams, settle_wall), CK_VAL(RunStreams, wall_before), CK_VAL(RunStreams, checkpoint_every),
     CK_VAL(RunStreams, next_checkpoint), CK_VAL(RunStreams, scene),
 };
@@ -652,7 +675,7 @@ int checkpoint_compare(const char *dir_a, const char *dir_b, const char *const *
 
 int checkpoint_layouts(CheckpointLayout *out, int max)
 {
-    const CkTable *all[] = { &SIM_T, &GRAINS_T, &BONDS_T, &BREAK_T, &CONTACTS_T, &SAW_T, &STREAMS_T, &INSITU_T, &SERIES_T, &POINTS_T };
+    const CkTable *all[] = { &SIM_T, &GRAINS_T, &BONDS_T, &BREAK_T, &CONTACTS_T, &SAW_T, &STREAMS_T, &INSITU_T, &SERIES_T, &POINTS_T, &FRAMES_T, &HOLD_T };
     int n = 0;
     for (size_t k = 0; k < sizeof all / sizeof all[0] && n < max; k++) {
         CheckpointLayout *l = &out[n++];

@@ -29,7 +29,6 @@
 #include "saw.h"
 #include "scene.h"
 #include "step.h"
-#include "vtk.h"
 
 volatile int run_interrupted = 0;
 
@@ -128,30 +127,12 @@ static void timeseries_row(const Sim *s, FILE *f)
 static void write_outputs_due(Sim *s, RunStreams *st, const char *dir)
 {
     const double eps = 0.5 * s->dt;
-    char name[64];
     if (s->t + eps >= st->next_out) {
         timeseries_row(s, st->ts.f);
         markers_write(&st->markers, s, st->mk.f, NULL); /* streamed: the analysis reads the file back */
         st->next_out += s->p.output_interval;
     }
-    const TimeList *sn = &s->p.output_snapshot_times;
-    for (double tv; s->t + eps >= (tv = vtk_schedule_next(&st->vtk, &s->p, eps, 0));) {
-        vtk_write_dump(s, dir, tv);
-        vtk_schedule_next(&st->vtk, &s->p, eps, 1);
-    }
-    while (st->next_snap < sn->n && s->t + eps >= sn->t[st->next_snap]) {
-        snprintf(name, sizeof name, "snap_%.3f.csv", sn->t[st->next_snap]);
-        snapshot_write(s, dir, name);
-        insitu_stress_map(&st->ana, s, dir, sn->t[st->next_snap]);
-        st->next_snap++;
-    }
-}
-
-/* A snapshot falls on the step that ends at t. */
-static int snapshot_due(const Sim *s, const RunStreams *st, double t)
-{
-    const TimeList *sn = &s->p.output_snapshot_times;
-    return st->next_snap < sn->n && t + 0.5 * s->dt >= sn->t[st->next_snap];
+    frames_write_due(&st->frames, s, &st->ana, dir);
 }
 
 /* The analyses' results: summary.json's "analysis" object. */
@@ -180,34 +161,19 @@ static void on_signal(int sig)
     run_interrupted = 1;
 }
 
-static void draw_plots(const Sim *s, const RunStreams *st, const char *dir)
+/* The run's figures (docs/GALLERY.md), with what the analyses found as
+ * gnuplot variables: the outcome, l*, a_c and the onset, the strength. */
+static void draw_plots(const Sim *s, const RunStreams *st, const json_t *analysis, const char *dir)
 {
-    char vars[4096], one[256];
-    plot_run(dir, "", "fig8_markers.gp");
-    const TimeList *sn = &s->p.output_snapshot_times;
-    if (sn->n > 0) {
-        char files[2048] = "", times[1024] = "";
-        for (int k = 0; k < sn->n; k++) {
-            snprintf(one, sizeof one, "%ssnap_%.3f.csv", k ? " " : "", sn->t[k]);
-            strncat(files, one, sizeof files - strlen(files) - 1);
-            snprintf(one, sizeof one, "%s%.3f", k ? " " : "", sn->t[k]);
-            strncat(times, one, sizeof times - strlen(times) - 1);
-        }
-        snprintf(vars, sizeof vars, "files='%s'; times='%s'", files, times);
+    char vars[2048];
+    plot_vars_analysis(vars, sizeof vars, analysis, s->p.slab_tensile_strength);
+    plot_run(dir, vars, "fig8_markers.gp");
+    if (st->frames.n > 0 && (s->p.output_snapshot_times.automatic || s->p.output_snapshot_times.n > 0)) {
         plot_run(dir, vars, "fig7_snapshots.gp");
+        if (st->ana.stress) plot_run(dir, vars, "fig14_stress.gp");
     }
-    if (st->ana.crack) plot_run(dir, "", "figA1_speed.gp");
-    for (int k = 0; st->ana.stress && k < sn->n; k++) {
-        const double xt = series_front_at(&st->ana.ser, sn->t[k]);
-        snprintf(vars, sizeof vars, "file='stress_%.3f.csv'; t=%.3f; xtip=%.4f", sn->t[k], sn->t[k], isfinite(xt) ? xt : NAN);
-        if (!isfinite(xt)) snprintf(vars, sizeof vars, "file='stress_%.3f.csv'; t=%.3f", sn->t[k], sn->t[k]);
-        plot_run(dir, vars, "fig14_stress.gp");
-    }
-    if (st->ana.any) {
-        if (isfinite(s->p.slab_tensile_strength)) snprintf(vars, sizeof vars, "sigma_t=%.6g", s->p.slab_tensile_strength);
-        else vars[0] = '\0';
-        plot_run(dir, vars, "fig_analysis.gp");
-    }
+    if (st->ana.crack) plot_run(dir, vars, "figA1_speed.gp");
+    if (st->ana.any) plot_run(dir, vars, "fig_analysis.gp");
 }
 
 /* The step loop's observer for run_until: the analyses at their interval
@@ -253,8 +219,6 @@ typedef struct {
     int checkpoint_failed;
 } PstHook;
 
-static int pst_sample_now(const Sim *s, void *ctx) { return snapshot_due(s, ((PstHook *)ctx)->st, s->t + s->dt); }
-
 /* Whether pst_after_step writes anything after the step that ends at
  * s->t + s->dt (the conditions of write_outputs_due and of the checkpoint).
  * The progress bar is drawn at the steps that write. */
@@ -262,7 +226,7 @@ static int pst_due(const Sim *s, void *ctx)
 {
     RunStreams *st = ((PstHook *)ctx)->st;
     const double t = s->t + s->dt, eps = 0.5 * s->dt;
-    return t + eps >= st->next_out || t + eps >= vtk_schedule_next(&st->vtk, &s->p, eps, 0) || snapshot_due(s, st, t)
+    return t + eps >= st->next_out || frames_due(&st->frames, s, t)
            || (st->checkpoint_every > 0.0 && t + eps >= st->next_checkpoint);
 }
 
@@ -295,12 +259,14 @@ void run_streams_init(Sim *s, RunStreams *st)
 {
     markers_init(&st->markers, s);
     insitu_init(&st->ana, s);
+    frames_init(&st->frames, s);
 }
 
 void run_streams_free(RunStreams *st)
 {
     markers_free(&st->markers);
     insitu_free(&st->ana);
+    frames_free(&st->frames);
 }
 
 /* From the current state to t_end, then every output committed; the exit status. */
@@ -311,7 +277,7 @@ static int run_to_end(Sim *s, const TimestepReport *tr, const RunOptions *opt, R
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     PstHook hk = {st, dir, opt, wall_clock(), 0.0, t_end, wall_clock(), 0};
-    RunHooks hooks = {pst_sample_now, pst_after_step, &hk, pst_due};
+    RunHooks hooks = {NULL, pst_after_step, &hk, pst_due}; /* frames add no analysis sample (frames.h) */
     run_until(s, t_end, &st->ana, &hooks);
     if (opt->progress) progress_bar(s, t_end, hk.wall0, 1);
     const double wall = st->wall_before + wall_clock() - hk.seg0;
@@ -328,9 +294,9 @@ static int run_to_end(Sim *s, const TimestepReport *tr, const RunOptions *opt, R
     RunRecord rec = {st->scene, wall, st->settle_wall, s->step - st->step0, run_interrupted, analysis};
     ok &= record_write_breaks(s, dir) == 0;
     ok &= record_write_summary(s, tr, &rec, dir) == 0;
-    vtk_write_collections(&s->p, dir, s->t, 0.5 * s->dt);
+    frames_finish(&st->frames, s, &st->ana, dir, run_interrupted);
+    if (s->p.output_plots && !run_interrupted) draw_plots(s, st, analysis, dir);
     json_decref(analysis);
-    if (s->p.output_plots && !run_interrupted) draw_plots(s, st, dir);
     run_streams_free(st);
     if (!run_interrupted && !keep_final && st->checkpoint_every > 0.0) { /* done: nothing to resume */
         char path[4200];

@@ -14,7 +14,7 @@
 #include "markers.h"
 #include "sim.h"
 #include "timestep.h"
-#include "vtk.h"
+#include "frames.h"
 
 typedef struct {
     const char *scene_path;
@@ -30,8 +30,7 @@ typedef struct {
     AtomicFile ts, mk;      /* timeseries.csv, markers.csv */
     Markers markers;
     Insitu ana;
-    VtkSchedule vtk;
-    int next_snap;          /* index of the next output.snapshot_times entry */
+    Frames frames;          /* snapshots and VTK dumps (frames.h) */
     double next_out;        /* time of the next timeseries/markers row (s) */
     long step0;             /* step at t = 0, the end of the settling */
     double settle_wall;     /* wall time of the settling (s) */
