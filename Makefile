@@ -23,7 +23,7 @@ LIB_OBJ  = $(LIB_SRC:%.c=build/%.o)
 TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=build/tests/%)
 
-.PHONY: all deps run test test-slurm test-asan test-hard bench accuracy reproduce reproduce-quick advise-table clean
+.PHONY: all deps run test test-slurm test-paraview test-asan test-hard bench accuracy reproduce reproduce-quick advise-table clean
 all: bin/pst
 
 deps:
@@ -61,6 +61,13 @@ test: deps bin/pst $(TEST_BIN)
 # cluster started and stopped here (tools/test_slurm.sh; root, ~10 s).
 test-slurm: deps bin/pst
 	@tools/test_slurm.sh
+
+# A short run's grains.pvd and bonds.pvd opened with ParaView's own reader,
+# every time step checked (tools/test_paraview.sh; installs Debian's paraview
+# and python3-paraview, about 1 GB, 4.4 min here).
+test-paraview: bin/pst
+	@tools/deps.sh paraview
+	@tools/test_paraview.sh
 
 # Same tests built with address/undefined-behaviour sanitizers.
 test-asan:

@@ -1,110 +1,132 @@
-# fig14_stress.gp -- map of the slab's normal stress sigma_xx at one time
+# fig14_stress.gp -- the slab's normal stress sigma_xx at the run's snapshot
+# frames, one map per frame stacked on a shared x axis with one colour scale
 # (after Fig. 14 of Gaume et al. 2015).
 #
-# Input : DIR/FILE, a map written by love_write_map (analysis/love.c): header
-#         "x_m,y_m,sxx_pa", a regular grid, one block per grid row (y outer,
-#         x inner) and a blank line between blocks, as pm3d reads it.
-#         sigma_xx is the Love-homogenised grain stress interpolated
-#         bilinearly between the grains, tension positive (Pa).
-# Output: DIR/fig14_<FILE without .csv>.png (1600 pixels wide; the height
-#         follows the slab's aspect ratio; terminal pngcairo).
-# Usage : gnuplot -e "dir='runs/default'; file='stress_0.280.csv'; t=0.28; xtip=0.9" plots/fig14_stress.gp
+# Input : DIR/snapshots.csv (src/run/frames.c): one row per frame,
+#           t_s,event,name,saw_x_m,wl_front_x_m,dy_lo_m,dy_hi_m,sxx_lo_pa,sxx_hi_pa
+#         DIR/stress_NAME.csv for each row (analysis/love.c): x_m,y_m,sxx_pa on
+#         a regular grid over the slab's rest lattice (Love stress per grain,
+#         interpolated bilinearly; tension positive); DIR/snap_NAME.csv (the
+#         slab grains' radius, for the outline); DIR/breaks.csv (optional).
+# Output: DIR/fig14_stress.png (200 dpi) and .pdf, 17 cm wide.
+# Usage : gnuplot -e "dir='runs/default'" plots/fig14_stress.gp
+#         optional: sigma_t=1e4 (Pa: marked on the colour bar), l_star and
+#         t_fracture (SF: a dashed line at l* from that time on)
 #
-# Variables: dir (default "."), file (required), t (time in s, for the title;
-# optional), xtip (crack-tip x in m, drawn as a dashed vertical line with an
-# arrow; absent or NaN: not drawn), cbmax (optional: half-width of the colour
-# range in kPa, to give several maps the same scale; default max |sigma_xx|).
-# sigma_xx is drawn in kPa with a diverging palette centred on zero:
-# compression blue, zero white, tension red; aspect ratio 1:1 in metres.
+# The maps are drawn where the slab rests (its rest lattice, equal aspect),
+# outlined; the colour scale is symmetric, +-max over the frames of the 1st
+# and 99th percentiles of the slab grains' sigma_xx (a few grains at a crack
+# do not set it), red tension, blue compression.  Marks: saw tip (black
+# triangle) and weak-layer crack tip (orange) under the slab, the slab's
+# broken bonds (black dots, where they broke), l*.
 
+here = (strstrt(ARG0, "/") > 0) ? system("dirname '" . ARG0 . "'") . "/" : ""
+load here . "style.gp"
 if (!exists("dir")) dir = "."
-if (!exists("file")) {
-    print "fig14_stress.gp: set file='stress_T.csv' (and dir, t, xtip)"
-    exit status 1
-}
-infile = dir . "/" . file
-base = (strlen(file) > 4 && file[strlen(file)-3:] eq ".csv") ? file[1:strlen(file)-4] : file
-outfile = dir . "/fig14_" . base . ".png"
-if (system("test -r '" . infile . "' && echo 1 || echo 0") ne "1") {
-    print "fig14_stress.gp: cannot read " . infile
-    exit status 1
-}
-
-set encoding utf8
+list = dir . "/snapshots.csv"
+breaks = dir . "/breaks.csv"
+outbase = dir . "/fig14_stress"
 set datafile separator comma
+set datafile missing NaN
 
-# extent of the grid (m) and the largest |sigma_xx| (kPa)
-stats infile skip 1 using 1:2 nooutput
-if (!exists("STATS_records") || STATS_records < 1) {
-    print "fig14_stress.gp: no data in " . infile
-    exit status 1
+if (!readable(list)) { print "fig14_stress.gp: no " . list; exit status 1 }
+stats list skip 1 using 1 nooutput
+N0 = STATS_records
+array T[N0]; array EV[N0]; array NM[N0]; array SAW[N0]; array TIP[N0]; array LO[N0]; array HI[N0]
+N = 0
+do for [k=1:N0] {
+    stats list skip 1 every ::(k-1)::(k-1) using (t = $1, e = strcol(2), nm = strcol(3), saw = $4, tip = $5, \
+        lo = $8, hi = $9, 0) nooutput
+    if (readable(dir . "/stress_" . nm . ".csv")) {   # frames with a map only
+        N = N + 1
+        T[N] = t; EV[N] = e; NM[N] = nm; SAW[N] = saw; TIP[N] = tip; LO[N] = lo; HI[N] = hi
+    }
 }
-xlo = STATS_min_x; xhi = STATS_max_x; ylo = STATS_min_y; yhi = STATS_max_y
-stats infile skip 1 using ($3 / 1000.0) nooutput
-smax = (abs(STATS_min) > abs(STATS_max)) ? abs(STATS_min) : abs(STATS_max)
-if (exists("cbmax") && cbmax > 0) smax = cbmax
-if (smax <= 0) smax = 1.0   # a stress-free slab: any symmetric range
-one_row = (yhi <= ylo)   # a one-row slab: no surface for pm3d, grid points instead
-if (xhi <= xlo) { xlo = xlo - 0.01; xhi = xhi + 0.01 }
-if (one_row) { ylo = ylo - 0.01; yhi = yhi + 0.01 }
+if (N < 1) { print "fig14_stress.gp: no stress map listed in " . list; exit status 1 }
+map(k) = dir . "/stress_" . NM[k] . ".csv"
 
-# canvas: a panel Wp x Hp pixels with the slab's aspect ratio (1:1 in metres),
-# margins in pixels for the y tics (left), the colour bar (right), the title
-# and crack-tip arrow (top) and the x axis (bottom); all placed in screen
-# coordinates, so labels and arrows outside the panel land where intended
-ratio = (yhi - ylo) / (xhi - xlo)
-W = 1600.0; Lm = 160.0; Rm = 250.0; Tm = 110.0; Bm = 90.0
-Wp = W - Lm - Rm; Hp = Wp * ratio
-if (Hp > 1200) { Hp = 1200.0; Wp = Hp / ratio }
-if (Hp < 30) { Hp = 30.0 }   # (a slab thinner than 1/40 of its length: not 1:1)
-H = int(Hp + Tm + Bm)
-set terminal pngcairo size int(W),H enhanced font "Sans,14"
-set output outfile
-set lmargin at screen Lm / W
-set rmargin at screen (Lm + Wp) / W
-set bmargin at screen Bm / (1.0 * H)
-set tmargin at screen (Bm + Hp) / H
-sx(x) = (Lm + Wp * (x - xlo) / (xhi - xlo)) / W   # x (m) -> screen
-sy(px) = px / (1.0 * H)                          # pixels from the bottom -> screen
-
-if (exists("t")) {
-    set title sprintf("σ_{xx} at t = %.3f s", t) offset 0,1.6
-} else {
-    esc(s) = (strlen(s) < 1) ? "" : ((s[1:1] eq "_") ? "\\_" : s[1:1]) . esc(s[2:])   # "_" is literal
-    set title "σ_{xx} (" . esc(file) . ")" offset 0,1.6
+# the grid's extent (rest lattice), the slab grain radius, the colour range (kPa)
+stats map(1) skip 1 using 1:2 nooutput
+gx0 = STATS_min_x; gx1 = STATS_max_x; gy0 = STATS_min_y; gy1 = STATS_max_y
+r = 0.01
+if (readable(dir . "/snap_" . NM[1] . ".csv")) {
+    stats dir . "/snap_" . NM[1] . ".csv" skip 1 using (($4 == 2) ? $3 : NaN) nooutput
+    if (STATS_records > 0) { r = STATS_max }
 }
-set view map
-set xrange [xlo:xhi]
-set yrange [ylo:yhi]
-set xlabel "x (m)"
-set label 10 "y (m)" at screen sx(xlo) - 135.0 / W, screen sy(Bm + Hp / 2) rotate by 90 center
-set cbrange [-smax:smax]
-set cblabel "σ_{xx} (kPa)" offset 1.5,0
-set colorbox user origin screen (Lm + Wp + 40) / W, screen sy(Bm) size screen 36 / W, screen sy(Hp)
-set palette defined (-1 "#2166ac", -0.5 "#67a9cf", 0 "#f7f7f7", 0.5 "#ef8a62", 1 "#b2182b")
-set palette maxcolors 0
-set pm3d map
-# about four y tics on any slab thickness (a 2 m x 0.2 m slab is a thin strip)
-nice(v) = (v / 10**floor(log10(v)) < 1.5 ? 1 : (v / 10**floor(log10(v)) < 3.5 ? 2 : (v / 10**floor(log10(v)) < 7.5 ? 5 : 10))) * 10**floor(log10(v))
-# splot draws each axis' tics in proportion to the other axis' length: even
-# them out for thin strips
-clip(v, lo, hi) = (v < lo) ? lo : ((v > hi) ? hi : v)
-set tics out
-set xtics nomirror scale clip(0.5 / ratio, 1, 10)
-set ytics nomirror nice((yhi - ylo) / 4) scale clip(2.1 * ratio, 0.1, 1)
-set key off
-
-# crack tip: dashed line across the slab and an arrow above it
-if (exists("xtip") && xtip == xtip && xtip >= xlo && xtip <= xhi) {
-    set arrow 1 from first xtip, graph 0 to first xtip, graph 1 nohead dashtype 2 lw 2 lc rgb "black" front
-    set arrow 2 from screen sx(xtip), screen sy(Bm + Hp + 38) to screen sx(xtip), screen sy(Bm + Hp) head filled size screen 0.008,20 lw 2 lc rgb "black" front
-    set label 1 "crack tip" at screen sx(xtip) + 6.0 / W, screen sy(Bm + Hp + 28) left front
+S = 0
+do for [k=1:N] {
+    a = abs(LO[k]) > abs(HI[k]) ? abs(LO[k]) : abs(HI[k])
+    S = (a == a && a > S) ? a : S
 }
+S = (S > 0) ? S / 1000.0 : 1.0
+xlo = gx0 - r - 0.02; xhi = gx1 + r + 0.02
+ylo = gy0 - r - 0.022; yhi = gy1 + r + 0.004
 
-if (one_row) {
-    splot infile skip 1 using 1:2:($3 / 1000.0) with points pt 7 ps 2 lc palette notitle
-} else {
-    splot infile skip 1 using 1:2:($3 / 1000.0) with pm3d notitle
+event_words(e) = (e eq "before_onset") ? "before the onset" : (e eq "onset") ? "onset of self-propagation" : \
+    (e eq "slab_fracture") ? "slab fracture" : (e eq "front_end") ? "weak layer failed to the far end" : \
+    (e eq "arrest") ? "crack arrested in the weak layer" : (e eq "end") ? "end of the run" : ""
+panel_title(k) = sprintf("(%c)  t = %.3f s", 96 + k, T[k]) . (strlen(event_words(EV[k])) ? ",  " . event_words(EV[k]) : "")
+have_lstar = exists("l_star") && exists("t_fracture")
+have_st = exists("sigma_t") && sigma_t == sigma_t && sigma_t > 0 && sigma_t < 1e300
+have_breaks = readable(breaks)
+
+W = 17.0; Lm = 1.45; Rm = 2.6; Tm = 0.1; Bm = 1.5; G = 0.5
+style_pt = 8
+PW = W - Lm - Rm
+PH = PW * (yhi - ylo) / (xhi - xlo)
+H = Tm + N * (PH + G) + Bm
+
+do for [fmt in "png pdf"] {
+    eval terminal(fmt, W, H, outbase)
+    eval style_axes
+    eval pal_diverging
+    unset grid
+    set multiplot
+    set xrange [xlo:xhi]
+    set yrange [ylo:yhi]
+    set cbrange [-S:S]
+    set ytics nice_step(yhi - ylo, 3)
+    set xtics nice_step(xhi - xlo, 8)
+    unset ylabel
+    set label 20 "y at rest (m)" at screen 0.22 / W, screen (Bm + 0.5 * (H - Tm - G - Bm)) / H center rotate by 90
+    set key off
+    set tics front
+    set object 1 rectangle from first gx0 - r, first gy0 - r to first gx1 + r, first gy1 + r \
+        fillstyle empty border lc rgb c_black lw 0.8 front
+    do for [k=1:N] {
+        top = H - Tm - (k - 1) * (PH + G) - G
+        set lmargin at screen Lm / W
+        set rmargin at screen (Lm + PW) / W
+        set tmargin at screen top / H
+        set bmargin at screen (top - PH) / H
+        set label 1 panel_title(k) at screen Lm / W, screen (top + 0.2) / H left noenhanced
+        if (k == N) { set xlabel "x (m)" offset 0, 0.6; set format x "%g" } else { unset xlabel; set format x "" }
+        if (k == N) {
+            set colorbox user origin screen (Lm + PW + 0.35) / W, screen Bm / H size screen 0.3 / W, screen (H - Tm - G - Bm) / H
+            set cblabel "σ_{xx} (kPa), tension > 0" offset 0.4, 0
+            set cbtics nice_step(2 * S, 6)
+            if (have_st && sigma_t / 1000.0 < S) { set cbtics add ("σ_t" sigma_t / 1000.0) }
+            set label 11 "saw tip" at screen (Lm + 0.1) / W, screen 0.17 / H left point pt 9 ps 0.8 lc rgb c_black offset 0.7, 0
+            set label 12 "weak-layer crack tip" at screen (Lm + 2.2) / W, screen 0.17 / H left point pt 9 ps 0.8 lc rgb c_orange offset 0.7, 0
+            set label 13 "broken slab bonds (where they broke)" at screen (Lm + 6.6) / W, screen 0.17 / H left point pt 7 ps 0.3 lc rgb c_black offset 0.7, 0
+        } else {
+            unset colorbox
+        }
+        unset arrow
+        if (have_lstar && T[k] >= t_fracture) {
+            set arrow 1 from first l_star, graph 0 to first l_star, graph 1 nohead dt 2 lw 1.2 lc rgb c_black front
+            set label 2 sprintf("l* = %.2f m", l_star) at first l_star, graph 0.05 offset 0.4, 0 left font ",7" front
+        } else {
+            unset label 2
+        }
+        tri_y = gy0 - r - 0.011
+        brk = have_breaks ? sprintf("'%s' skip 1 using ((strcol(5) eq 'slab' && $1 <= %.9g) ? $7 : NaN):8 with points pt 7 ps 0.12 lc rgb c_black, ", breaks, T[k]) : ""
+        eval "plot map(k) skip 1 using 1:2:($3 / 1000.0) with image, " . brk . \
+             "'+' using (SAW[k] == SAW[k] && SAW[k] > xlo ? SAW[k] : NaN):(tri_y) every ::0::0 with points pt 9 ps 0.9 lc rgb c_black, " . \
+             "'+' using (TIP[k] == TIP[k] && TIP[k] > xlo ? TIP[k] : NaN):(tri_y) every ::0::0 with points pt 9 ps 0.9 lc rgb c_orange"
+    }
+    unset label
+    unset object
+    unset multiplot
+    unset output
 }
-
-unset output

@@ -96,7 +96,7 @@ do for [fmt in "png pdf"] {
         set rmargin at screen (Lm + PW) / W
         set tmargin at screen top / H
         set bmargin at screen (top - PH) / H
-        set label 1 panel_title(k) at screen Lm / W, screen (top + 0.12) / H left noenhanced
+        set label 1 panel_title(k) at screen Lm / W, screen (top + 0.2) / H left noenhanced
         if (k == N) { set xlabel "x (m)" offset 0, 0.6; set format x "%g" } else { unset xlabel; set format x "" }
         if (k == N) {
             set colorbox user origin screen (Lm + PW + 0.35) / W, screen Bm / H size screen 0.3 / W, screen (H - Tm - G - Bm) / H

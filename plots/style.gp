@@ -44,9 +44,10 @@ style_axes = "set border 3 lw 0.8; set tics out nomirror scale 0.6; set mxtics 2
 # 1 when the file can be read (the scripts' optional inputs).
 readable(f) = (system("test -r '" . f . "' && echo 1 || echo 0") eq "1")
 
-# A tick step giving about n ticks over span: 1, 2 or 5 times a power of 10.
+# The smallest tick step of 1, 2 or 5 times a power of 10 that gives at most
+# n steps over span (readable tick labels at any data range).
 nice_step(span, n) = (span <= 0) ? 1 : (_m = span / n / 10**floor(log10(span / n)), \
-    (_m < 1.5 ? 1 : _m < 3.5 ? 2 : _m < 7.5 ? 5 : 10) * 10**floor(log10(span / n)))
+    (_m <= 1.0001 ? 1 : _m <= 2.0001 ? 2 : _m <= 5.0001 ? 5 : 10) * 10**floor(log10(span / n)))
 
 # Format of a number for a label: the fewest decimals up to 3 that show it.
 fmt3(x) = (abs(x - round(x)) < 5e-4) ? sprintf("%.0f", x) : (abs(10 * x - round(10 * x)) < 5e-3) ? sprintf("%.1f", x) \

@@ -95,13 +95,14 @@ static void arrs_free(VtkArrays *v)
     v->n = 0;
 }
 
-/* The DataArray element of array k, whose data start at *offset in the block. */
-static void arr_tag(FILE *f, const VtkArrays *v, int k, size_t *offset, const char *indent)
+/* The DataArray element of array k, whose data start at *offset in the block
+ * (field: a FieldData array). */
+static void arr_tag(FILE *f, const VtkArrays *v, int k, size_t *offset, const char *indent, int field)
 {
     const VtkArray *a = &v->a[k];
     fprintf(f, "%s<DataArray type=\"%s\" Name=\"%s\" NumberOfComponents=\"%d\"", indent, VT_NAME[a->type], a->name,
             a->ncomp);
-    if (a->type == VT_STR) fprintf(f, " NumberOfTuples=\"%zu\"", a->ntuples);
+    if (field) fprintf(f, " NumberOfTuples=\"%zu\"", a->ntuples); /* field data: no piece gives the count */
     if (a->comp_names) {
         char buf[128];
         snprintf(buf, sizeof buf, "%s", a->comp_names);
@@ -114,9 +115,9 @@ static void arr_tag(FILE *f, const VtkArrays *v, int k, size_t *offset, const ch
 }
 
 /* The arrays [k0, k1) as the DataArray elements of one section. */
-static void arr_tags(FILE *f, const VtkArrays *v, int k0, int k1, size_t *offset, const char *indent)
+static void arr_tags(FILE *f, const VtkArrays *v, int k0, int k1, size_t *offset, const char *indent, int field)
 {
-    for (int k = k0; k < k1; k++) arr_tag(f, v, k, offset, indent);
+    for (int k = k0; k < k1; k++) arr_tag(f, v, k, offset, indent, field);
 }
 
 /* The appended block: "_" then, per array, its byte count and its bytes. */
@@ -189,7 +190,7 @@ static void cell_arrays(VtkArrays *v, int n, int per, const int *ia, const int *
 static void section(FILE *f, const char *tag, const char *attrs, const VtkArrays *v, int k0, int k1, size_t *off)
 {
     fprintf(f, "      <%s%s>\n", tag, attrs);
-    arr_tags(f, v, k0, k1, off, "        ");
+    arr_tags(f, v, k0, k1, off, "        ", 0);
     fprintf(f, "      </%s>\n", tag);
 }
 
@@ -205,7 +206,7 @@ static void write_polydata(FILE *f, const Frame *fr, const char *what, const Vtk
     size_t off = 0;
     file_head(f, fr, what);
     fputs("    <FieldData>\n", f);
-    arr_tags(f, v, 0, n_field, &off, "      ");
+    arr_tags(f, v, 0, n_field, &off, "      ", 1);
     fputs("    </FieldData>\n", f);
     fprintf(f, "    <Piece %s>\n", piece);
     for (int k = 0; k < n_sec; k++) section(f, sec[k].tag, sec[k].attrs, v, cut[k], cut[k + 1], &off);

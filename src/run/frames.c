@@ -134,35 +134,38 @@ static double vtk_next(int *next_vtk, long *next_tick, const Params *p, double h
     return t;
 }
 
-/* Whether a timed VTK frame (a listed time, an interval tick up to t_end)
- * has the name an event frame at t would get with d decimals. */
-static int timed_vtk_named(const Params *p, double t, int d)
+/* Whether a timed VTK frame (a listed time, an interval tick) of another
+ * step has the name an event frame at t would get with d decimals: one of
+ * the same step (within half_dt) writes the same file, and is no clash. */
+static int timed_vtk_named(const Params *p, double t, int d, double half_dt)
 {
     const int dv = vtk_decimals(p);
     char name[96], other[96];
     frame_name(name, sizeof name, "grains", d, t, "vtp");
     for (int k = 0; k < p->output_vtk_times.n; k++) {
-        frame_name(other, sizeof other, "grains", dv, p->output_vtk_times.t[k], "vtp");
-        if (!strcmp(other, name)) return 1;
+        const double tk = p->output_vtk_times.t[k];
+        frame_name(other, sizeof other, "grains", dv, tk, "vtp");
+        if (!strcmp(other, name) && fabs(tk - t) > half_dt) return 1;
     }
     const double dt_i = p->output_vtk_interval;
     const long k0 = dt_i > 0.0 ? lround(t / dt_i) : 0;
     for (long k = k0 - 1; dt_i > 0.0 && k <= k0 + 1; k++) {
-        if (k < 0 || (double)k * dt_i > p->run_t_end) continue;
-        frame_name(other, sizeof other, "grains", dv, (double)k * dt_i, "vtp");
-        if (!strcmp(other, name)) return 1;
+        const double tk = (double)k * dt_i;
+        if (k < 0 || tk > p->run_t_end + half_dt) continue; /* as vtk_next */
+        frame_name(other, sizeof other, "grains", dv, tk, "vtp");
+        if (!strcmp(other, name) && fabs(tk - t) > half_dt) return 1;
     }
     return 0;
 }
 
 /* Decimals for an event frame at t: the fewest (3 or more) that give it a
  * name no earlier frame of its kinds has, nor a timed VTK frame. */
-static int event_decimals(const Frames *fr, const Params *p, double t, int what)
+static int event_decimals(const Frames *fr, const Params *p, double t, int what, double half_dt)
 {
     char name[96], other[96];
     for (int d = 3;; d++) {
         frame_name(name, sizeof name, "grains", d, t, "vtp");
-        int clash = d < 9 && (what & FRAME_VTK) && timed_vtk_named(p, t, d);
+        int clash = d < 9 && (what & FRAME_VTK) && timed_vtk_named(p, t, d, half_dt);
         for (int k = 0; k < fr->n && !clash && d < 9; k++) {
             frame_name(other, sizeof other, "grains", fr->rec[k].decimals, fr->rec[k].t, "vtp");
             clash = (fr->rec[k].what & what) && !strcmp(name, other);
@@ -215,7 +218,7 @@ static void frame_write(Frames *fr, const Sim *s, const Frame *f, int event, dou
     DEM_CHECK(fr->n < FRAMES_MAX, "frames: more than %d frames", FRAMES_MAX);
     FrameRecord *r = &fr->rec[fr->n];
     *r = (FrameRecord){t, saw_x, front_x, NAN, NAN, NAN, NAN, event, what, 3, 0};
-    r->decimals = event == FE_LISTED ? decimals_for(t) : event_decimals(fr, p, t, what);
+    r->decimals = event == FE_LISTED ? decimals_for(t) : event_decimals(fr, p, t, what, 0.5 * s->dt);
     char name[96];
     if (what & FRAME_SNAPSHOT) {
         frame_name(name, sizeof name, "snap", r->decimals, t, "csv");
