@@ -91,6 +91,7 @@ do for [fmt in "png pdf"] {
     set label 20 "y at rest (m)" at screen 0.22 / W, screen (Bm + 0.5 * (H - Tm - G - Bm)) / H center rotate by 90
     set key off
     set tics front
+    set style textbox opaque noborder margins 1, 1
     set object 1 rectangle from first gx0 - r, first gy0 - r to first gx1 + r, first gy1 + r \
         fillstyle empty border lc rgb c_black lw 0.8 front
     do for [k=1:N] {
@@ -104,7 +105,7 @@ do for [fmt in "png pdf"] {
         if (k == N) {
             set colorbox user origin screen (Lm + PW + 0.35) / W, screen Bm / H size screen 0.3 / W, screen (H - Tm - G - Bm) / H
             set cblabel "σ_{xx} (kPa), tension > 0" offset 0.4, 0
-            set cbtics nice_step(2 * S, 6)
+            set cbtics nice_step(2 * S, 8)
             if (have_st && sigma_t / 1000.0 < S) { set cbtics add ("σ_t" sigma_t / 1000.0) }
             set label 11 "saw tip" at screen (Lm + 0.1) / W, screen 0.17 / H left point pt 9 ps 0.8 lc rgb c_black offset 0.7, 0
             set label 12 "weak-layer crack tip" at screen (Lm + 2.2) / W, screen 0.17 / H left point pt 9 ps 0.8 lc rgb c_orange offset 0.7, 0
@@ -115,7 +116,7 @@ do for [fmt in "png pdf"] {
         unset arrow
         if (have_lstar && T[k] >= t_fracture) {
             set arrow 1 from first l_star, graph 0 to first l_star, graph 1 nohead dt 2 lw 1.2 lc rgb c_black front
-            set label 2 sprintf("l* = %.2f m", l_star) at first l_star, graph 0.05 offset 0.4, 0 left font ",7" front
+            set label 2 sprintf("l* = %.2f m", l_star) at first l_star, graph 0.5 offset 0.5, 0 left font ",7" boxed front
         } else {
             unset label 2
         }

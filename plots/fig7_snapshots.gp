@@ -15,8 +15,8 @@
 #
 # Geometry at equal aspect (1 m across = 1 m up), x and y tight on the moving
 # grains (the fixed substratum, which runs half a column beyond each end, is
-# cut at the column); one colour scale for every panel, from the 2nd to the
-# 98th percentile of the slab grains' dy over all frames (a few debris grains
+# cut at the column); one colour scale for every panel, from the 5th to the
+# 95th percentile of the slab grains' dy over all frames (a few debris grains
 # do not set it; values beyond it take the end colours); viridis.  Marks: the
 # saw tip (black triangle under the weak layer), the weak-layer crack tip
 # (orange triangle), the slab's broken bonds (black dots), l*.
@@ -90,6 +90,7 @@ do for [fmt in "png pdf"] {
     set style fill solid 1.0 noborder
     set key off
     set tics front
+    set style textbox opaque noborder margins 1, 1
     do for [k=1:N] {
         top = H - Tm - (k - 1) * (PH + G) - G
         set lmargin at screen Lm / W
@@ -100,15 +101,15 @@ do for [fmt in "png pdf"] {
         if (k == N) { set xlabel "x (m)" offset 0, 0.6; set format x "%g" } else { unset xlabel; set format x "" }
         if (k == N) {
             set colorbox user origin screen (Lm + PW + 0.35) / W, screen Bm / H size screen 0.3 / W, screen (H - Tm - G - Bm) / H
-            set cblabel "Δy, toward the substratum (cm)" offset -0.6, 0
-            set cbtics nice_step(chi - clo, 5)
+            set cblabel "Δy, toward the substratum (cm)" offset 0.6, 0
+            set cbtics nice_step(chi - clo, 7)
         } else {
             unset colorbox
         }
         unset arrow
         if (have_lstar && T[k] >= t_fracture) {
             set arrow 1 from first l_star, graph 0 to first l_star, graph 1 nohead dt 2 lw 1.2 lc rgb c_red front
-            set label 2 sprintf("l* = %.2f m", l_star) at first l_star, graph 0.93 offset 0.4, 0 left font ",7" tc rgb c_red front
+            set label 2 sprintf("l* = %.2f m", l_star) at first l_star, graph 0.5 offset 0.5, 0 left font ",7" tc rgb c_red boxed front
         } else {
             unset label 2
         }

@@ -7,21 +7,24 @@
 #     do for [fmt in "png pdf"] { eval terminal(fmt, W_cm, H_cm, outbase) ... }
 #
 # Sizes are for a journal page: 8.5 cm (one column) or 17 cm (two columns)
-# wide, fonts 8-9 pt at that size.  Colours: Okabe-Ito lines (readable by
+# wide, fonts 8 pt at that size.  Colours: Okabe-Ito lines (readable by
 # colour-blind readers and in grey scale print), viridis for magnitudes,
 # a ColorBrewer red-blue diverging map for signed stress (tension red).
 
 # ---- terminals -------------------------------------------------------------------
 style_dpi = 200.0
-style_k = style_dpi / 72.0      # PNG scale: fonts, lines and points as in the PDF
+# The cairo terminals size things differently: pngcairo fonts at 96 dpi, its
+# lines at about 120 and its points at 72; pdfcairo fonts at 3/4 of the size asked.
+# These factors (measured on rasterised PDFs) make the PNG the PDF's picture.
 style_font = "Sans"
-style_pt = 9                    # font size (pt) at the printed size
+style_pt = 8                    # font size (pt) at the printed size
 
 # The command that opens the figure `base`.FMT (png or pdf), w x h cm.
 terminal(fmt, w, h, base) = (fmt eq "png") \
     ? sprintf("set terminal pngcairo size %d,%d enhanced font '%s,%g' fontscale %.4f linewidth %.4f pointscale %.4f; set output '%s.png'", \
-              int(w / 2.54 * style_dpi + 0.5), int(h / 2.54 * style_dpi + 0.5), style_font, style_pt, style_k, style_k, style_k, base) \
-    : sprintf("set terminal pdfcairo size %.3fcm,%.3fcm enhanced font '%s,%g' linewidth 1 pointscale 1; set output '%s.pdf'", \
+              int(w / 2.54 * style_dpi + 0.5), int(h / 2.54 * style_dpi + 0.5), style_font, style_pt, \
+              style_dpi / 96.0, style_dpi / 120.0, style_dpi / 72.0, base) \
+    : sprintf("set terminal pdfcairo size %.3fcm,%.3fcm enhanced font '%s,%g' fontscale 0.75 linewidth 1 pointscale 1; set output '%s.pdf'", \
               w, h, style_font, style_pt, base)
 
 # ---- colours ------------------------------------------------------------------------
@@ -53,3 +56,10 @@ nice_step(span, n) = (span <= 0) ? 1 : (_m = span / n / 10**floor(log10(span / n
 fmt3(x) = (abs(x - round(x)) < 5e-4) ? sprintf("%.0f", x) : (abs(10 * x - round(10 * x)) < 5e-3) ? sprintf("%.1f", x) \
     : (abs(100 * x - round(100 * x)) < 5e-2) ? sprintf("%.2f", x) : sprintf("%.3f", x)
 round(x) = floor(x + 0.5)
+
+# Axis titles placed on the page (cm from the lower left corner), centred:
+# with margins set "at screen", gnuplot puts xlabel and ylabel at the edge of
+# the canvas, half outside it.  For eval:
+#     eval xtitle(tag, "t (s)", x_cm, y_cm, W, H)
+xtitle(tag, text, x, y, w, h) = sprintf("set label %d \"%s\" at screen %.5f, screen %.5f center", tag, text, x / w, y / h)
+ytitle(tag, text, x, y, w, h) = sprintf("set label %d \"%s\" at screen %.5f, screen %.5f center rotate by 90", tag, text, x / w, y / h)

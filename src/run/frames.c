@@ -223,7 +223,7 @@ static void frame_write(Frames *fr, const Sim *s, const Frame *f, int event, dou
     if (what & FRAME_SNAPSHOT) {
         frame_name(name, sizeof name, "snap", r->decimals, t, "csv");
         snapshot_write(s, f, dir, name);
-        slab_quantiles(s, f->y, 0.02, 0.98, &r->dy_lo, &r->dy_hi, drop_of);
+        slab_quantiles(s, f->y, 0.05, 0.95, &r->dy_lo, &r->dy_hi, drop_of);
         if (f->sxx && s->lattice.grain) {
             frame_name(name, sizeof name, "stress", r->decimals, t, "csv");
             love_write_map(s, f->sxx, p->analysis_map_spacing, dir, name);

@@ -50,7 +50,7 @@ enum { FRAME_SNAPSHOT = 1, FRAME_VTK = 2 };
 typedef struct {
     double t;               /* the frame's time (s; a listed frame: the listed time) */
     double saw_x, front_x;  /* saw tip and weak-layer front then (m; NaN: not measured) */
-    double dy_lo, dy_hi;    /* 2nd and 98th percentiles of the slab grains' dy (m) */
+    double dy_lo, dy_hi;    /* 5th and 95th percentiles of the slab grains' dy (m) */
     double sxx_lo, sxx_hi;  /* 1st and 99th percentiles of their sigma_xx (Pa; NaN without stress) */
     int event;              /* enum FrameEvent */
     int what;               /* FRAME_SNAPSHOT | FRAME_VTK */
