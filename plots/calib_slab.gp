@@ -9,14 +9,16 @@
 #         DIR/calibration.json if that file has it, else no line is drawn.
 #         Likewise the target tensile strength (variable sigt, else the key
 #         tensile_strength_target_pa; "inf" or missing: no line).
-# Output: DIR/calib_slab.png (900 x 650, terminal pngcairo).
+# Output: DIR/calib_slab.png (200 dpi) and .pdf, 8.5 x 7 cm (one column).
 # Usage : gnuplot -e "dir='/tmp/cal_s'" plots/calib_slab.gp
 #         gnuplot -e "dir='/tmp/cal_s'; E=7.8e6" plots/calib_slab.gp
 
+here = (strstrt(ARG0, "/") > 0) ? system("dirname '" . ARG0 . "'") . "/" : ""
+load here . "style.gp"
 if (!exists("dir")) dir = "."
 infile  = dir . "/stress_strain.csv"
 jsonfile = dir . "/calibration.json"
-outfile = dir . "/calib_slab.png"
+outbase = dir . "/calib_slab"
 
 set encoding utf8
 set datafile separator comma
@@ -38,39 +40,53 @@ if (!exists("STATS_records") || STATS_records < 1) {
 emin = STATS_min
 emax = STATS_max
 
-set terminal pngcairo size 900,650 enhanced font "Sans,11"
-set output outfile
-set title "Virtual uniaxial test of the slab"
-set xlabel "strain ε (‰)"
-set ylabel "stress σ_{xx} (kPa)"
-set xzeroaxis lt -1 lw 1
-set yzeroaxis lt -1 lw 1
-set grid lc rgb "#dddddd"
-set key bottom right box opaque reverse Left spacing 1.2 width 1
-set samples 500
-
-is(name) = strcol(1) eq name
+# data range (strain in per mille), for the reference lines
+stats infile skip 1 using ($2 * 1e3) nooutput
+if (!exists("STATS_records") || STATS_records < 1) {
+    print "calib_slab.gp: no data in " . infile
+    exit status 1
+}
+emin = STATS_min
+emax = STATS_max
 
 # E eps in kPa with eps in per mille: E (x / 1e3) / 1e3
 eline(x) = (x >= emin && x <= emax) ? E * x * 1e-6 : NaN
 has_E = exists("E") && E == E && E > 0
 has_st = exists("sigt") && sigt == sigt && sigt > 0 && sigt < 1e30
-if (has_st) {
-    set arrow 1 from graph 0, first sigt / 1e3 to graph 1, first sigt / 1e3 nohead dt 3 lc rgb "#555555" lw 1.2
-    set label 1 sprintf("target σ_t = %.3g kPa", sigt / 1e3) at graph 0.98, first sigt / 1e3 right offset 0, 0.7 tc rgb "#555555"
-}
+is(name) = strcol(1) eq name
+stats infile skip 1 using ($3 / 1e3) nooutput
+smin = STATS_min; smax = STATS_max
+if (has_st && sigt / 1e3 > smax) { smax = sigt / 1e3 }
+sspan = smax - smin
 
-set offsets 0, 0, graph 0.05, graph 0.05
-set xrange [emin - 0.05 * (emax - emin) : emax + 0.05 * (emax - emin)]
-
-if (has_E) {
+W = 8.5; H = 7.0
+do for [fmt in "png pdf"] {
+    eval terminal(fmt, W, H, outbase)
+    eval style_axes
+    set lmargin at screen 1.35 / W
+    set rmargin at screen (W - 0.3) / W
+    set bmargin at screen 1.1 / H
+    set tmargin at screen (H - 0.2) / H
+    eval xtitle(1, "strain ε (‰), tension > 0", 0.5 * (1.35 + W - 0.3), 0.28, W, H)
+    eval ytitle(2, "stress σ_{xx} (kPa)", 0.3, 0.5 * (H + 0.9), W, H)
+    set xzeroaxis lt -1 lw 0.6
+    set yzeroaxis lt -1 lw 0.6
+    set xrange [emin - 0.05 * (emax - emin) : emax + 0.05 * (emax - emin)]
+    set yrange [smin - 0.06 * sspan : smax + 0.12 * sspan]
+    set xtics nice_step(emax - emin, 6)
+    set ytics nice_step(sspan, 7)
+    set samples 500
+    set key at graph 0.36, graph 0.25 left top Left reverse samplen 2   # (anchored left: the PNG's key width estimate is wide)
+    if (has_st) {
+        set arrow 1 from graph 0, first sigt / 1e3 to graph 1, first sigt / 1e3 nohead dt 3 lc rgb c_grey lw 1
+        set label 3 sprintf("target σ_t = %.3g kPa", sigt / 1e3) at graph 0.03, first sigt / 1e3 left offset 0, 0.6 font ",7" tc rgb "#555555"
+    }
     # the target line last, thin and dashed over the wide measured curves
-    plot infile skip 1 using (is("tension") ? $2 * 1e3 : NaN):($3 / 1e3) with lines lw 4 lc rgb "#e08070" title "tension", \
-         infile skip 1 using (is("compression") ? $2 * 1e3 : NaN):($3 / 1e3) with lines lw 4 lc rgb "#7fa8d0" title "compression", \
-         eline(x) with lines dt (6, 6) lw 1.2 lc rgb "black" \
-             title sprintf("target E = (k_n + kbar_n)/(π r) = %.3g MPa", E / 1e6)
-} else {
-    plot infile skip 1 using (is("tension") ? $2 * 1e3 : NaN):($3 / 1e3) with lines lw 2 lc rgb "#c0392b" title "tension", \
-         infile skip 1 using (is("compression") ? $2 * 1e3 : NaN):($3 / 1e3) with lines lw 2 lc rgb "#2e6da4" title "compression"
+    plot infile skip 1 using (is("tension") ? $2 * 1e3 : NaN):($3 / 1e3) with lines lw 3 lc rgb c_red title "tension", \
+         infile skip 1 using (is("compression") ? $2 * 1e3 : NaN):($3 / 1e3) with lines lw 3 lc rgb c_blue title "compression", \
+         (has_E ? eline(x) : NaN) with lines dt 2 lw 1 lc rgb c_black \
+             title (has_E ? sprintf("target E, %.3g MPa (Eq. 4)", E / 1e6) : "")
+    unset label
+    unset arrow
+    unset output
 }
-unset output
