@@ -6,7 +6,8 @@
 #         one row per run; dev_* are relative deviations from the most accurate
 #         setting of the same choice (NaN where not measured); the rows of one
 #         scene and choice are contiguous.
-# Output: outfile (plots/accuracy_cost.png, 1400 x 1150, terminal pngcairo).
+# Output: outfile (plots/accuracy_cost.png) and the same picture as a PDF beside it
+#         (outfile with .pdf), 37 x 30.4 cm at 10 pt (the old 1400 x 1150 px layout).
 # Usage : gnuplot -e "infile='plots/accuracy_cost.csv'; outfile='plots/accuracy_cost.png'" plots/accuracy_cost.gp
 #
 # One panel per scene (default, stiff), top row.  y: the largest |dev| of the four
@@ -19,6 +20,10 @@
 # "noise" (the default run with the saw's start shifted by 1-3 micrometres) are
 # drawn as unconnected grey points: the noise floor of a chaotic run.
 
+here = (strstrt(ARG0, "/") > 0) ? system("dirname '" . ARG0 . "'") . "/" : ""
+load here . "style.gp"    # the house style; the figure is drawn as PNG, then as PDF
+if (!exists("fmt")) fmt = "png"
+style_pt = 10; style_dpi = 96.0   # the figure's own layout: 1400 px wide at 10 pt
 if (!exists("infile"))  infile  = "plots/accuracy_cost.csv"
 if (!exists("outfile")) outfile = "plots/accuracy_cost.png"
 floor_pct = 0.01
@@ -26,8 +31,8 @@ floor_pct = 0.01
 set encoding utf8
 set datafile separator comma
 set datafile missing NaN
-set terminal pngcairo size 1400,1150 font "sans,10"
-set output outfile
+outbase = (strlen(outfile) > 4 && outfile[strlen(outfile)-3:] eq ".png") ? outfile[1:strlen(outfile)-4] : outfile
+eval terminal(fmt, 37.04, 30.43, outbase)
 
 isnan(x) = (x != x)
 absv(x)  = (x < 0 ? -x : x)
@@ -75,3 +80,7 @@ do for [which in "4 2"] {
     }
 }
 unset multiplot
+unset output
+# the same figure once more as a PDF (an old-style if: the whole line; a file
+# loaded inside braces could not hold the old-style ifs above)
+if (fmt eq "png") fmt = "pdf"; load ARG0

@@ -1,15 +1,20 @@
 # generated for the reproduction of Gaume et al. (2015); run from the repository
 # root (tools/reproduce.sh does): gnuplot [-e "dir='DIR'"] plots/THIS.gp
-# reads DIR/NAME.csv, DIR/NAME_front.csv, DIR/provenance.csv, writes DIR/THIS.png
+# reads DIR/NAME.csv, DIR/NAME_front.csv, DIR/provenance.csv, writes DIR/THIS.png and DIR/THIS.pdf (200 dpi and vector, one picture)
+here = (strstrt(ARG0, "/") > 0) ? system("dirname '" . ARG0 . "'") . "/" : ""
+load here . "style.gp"    # the house style; the figure is drawn as PNG, then as PDF
+if (!exists("fmt")) fmt = "png"
+style_pt = 11; style_dpi = 96.0   # the sweep figures' own layout: 900 px wide at 11 pt (two panels of long keys)
 if (!exists("dir")) dir = "plots/repro"
 set datafile separator ","
 set datafile columnheaders
 set datafile missing NaN
-set terminal pngcairo size 900,600 font "Sans,11" enhanced
 fin(x) = (x == x && abs(x) < 1e30) ? x : NaN
 col(n) = fin(column(n))
-set grid
-set key below box
+set grid back lc rgb "#E6E6E6" lw 0.6
+set tics out nomirror scale 0.6
+set border 3 lw 0.8
+set key below nobox Left reverse
 set offsets 0, 0, graph 0.06, 0
 variant = system("awk -F, 'NR==2{v=$2} END{printf \"%s\", (v==\"\" ? \"unknown\" : v)}' '" . dir . "/provenance.csv' 2>/dev/null")
 note = "(" . variant . " sweeps, see REPRODUCTION.md)"
@@ -20,19 +25,23 @@ x,y
 EOD
 L = 2.0   # column length (m): END is drawn at l* = L
 f = dir . "/fig11d.csv"
-set output dir . "/fig11d.png"
+eval terminal(fmt, 23.8, 15.9, dir . "/fig11d")
 set title "Fig. 11d: l* and a_c vs slab density (E = 4 MPa, {/Symbol s}_t = 2 kPa, D = 20 cm)\n(filled: SF, measured l*; open triangle at L = 2 m: END, no arrest) " . note
 set xlabel "slab density {/Symbol r} (kg/m^3)"
 set ylabel "length (m)"
 set yrange [0:2.4]
 lstar = '(strcol("outcome") eq "END" ? L : col("propagation_distance_m"))'
 g = "< paste -d, '" . dir . "/fig11d.csv' '" . dir . "/fig11d_front.csv'"
-plot f using (col("slab.density")*1):(@lstar) w lp pt 7 ps 1.3 lw 2 lc rgb "#c00000" t "l*, DEM (this work)", \
-     f using (col("slab.density")*1):(strcol("outcome") eq "END" ? L : NaN) w p pt 8 ps 2.5 lw 2 lc rgb "black" t "END (no arrest)", \
-     f using (col("slab.density")*1):(strcol("outcome") eq "ARR" ? col("arrest_distance_m") : NaN) w p pt 6 ps 2.5 lw 2 lc rgb "#7030a0" t "ARR: the crack stopped in the weak layer (at its arrest distance)", \
-     f using (col("slab.density")*1):(strcol("outcome") eq "NONE" ? 0 : NaN) w p pt 3 ps 2 lw 2 lc rgb "#7030a0" t "NONE: no self-propagation (no PST result)", \
-     g using (col("slab.density")*1):(col("wl_front_max_m")) w lp pt 2 ps 1.2 lw 1 lc rgb "#008000" t "farthest weak-layer front (analysis.csv)", \
-     g using (col("slab.density")*1):(col("sf_after_front_end") == 1 ? @lstar : NaN) w p pt 12 ps 3 lw 2 lc rgb "#008000" t "END: slab broke after the WL front reached the end", \
-     f using (col("slab.density")*1):(col("critical_length_m")) w lp pt 4 ps 1.2 lw 2 dt 2 lc rgb "#0050c0" t "a_c, DEM (this work)", \
-     f using (col("slab.density")*1):(col("beam_theory.propagation_distance_m")) w lp pt 1 lw 1 dt 3 lc rgb "#606060" t "l*, beam theory (Eqs. 7-8)", \
-     $paper using 1:2 w lp pt 6 ps 2 dt 3 lc rgb "black" t "paper: l* settles at 0.4 m"
+plot f using (col("slab.density")*1):(@lstar) w lp pt 7 ps 1.3 lw 2 lc rgb c_red t "l*, DEM (this work)", \
+     f using (col("slab.density")*1):(strcol("outcome") eq "END" ? L : NaN) w p pt 8 ps 2.5 lw 2 lc rgb c_black t "END (no arrest)", \
+     f using (col("slab.density")*1):(strcol("outcome") eq "ARR" ? col("arrest_distance_m") : NaN) w p pt 6 ps 2.5 lw 2 lc rgb c_purple t "ARR: the crack stopped in the weak layer (at its arrest distance)", \
+     f using (col("slab.density")*1):(strcol("outcome") eq "NONE" ? 0 : NaN) w p pt 3 ps 2 lw 2 lc rgb c_purple t "NONE: no self-propagation (no PST result)", \
+     g using (col("slab.density")*1):(col("wl_front_max_m")) w lp pt 2 ps 1.2 lw 1 lc rgb c_green t "farthest weak-layer front (analysis.csv)", \
+     g using (col("slab.density")*1):(col("sf_after_front_end") == 1 ? @lstar : NaN) w p pt 12 ps 3 lw 2 lc rgb c_green t "END: slab broke after the WL front reached the end", \
+     f using (col("slab.density")*1):(col("critical_length_m")) w lp pt 4 ps 1.2 lw 2 dt 2 lc rgb c_blue t "a_c, DEM (this work)", \
+     f using (col("slab.density")*1):(col("beam_theory.propagation_distance_m")) w lp pt 1 lw 1 dt 3 lc rgb c_grey t "l*, beam theory (Eqs. 7-8)", \
+     $paper using 1:2 w lp pt 6 ps 2 dt 3 lc rgb c_black t "paper: l* settles at 0.4 m"
+unset output
+# the same figure once more as a PDF (an old-style if: the whole line; a file
+# loaded inside braces could not hold the old-style ifs above)
+if (fmt eq "png") fmt = "pdf"; load ARG0

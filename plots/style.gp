@@ -18,14 +18,15 @@ style_dpi = 200.0
 # These factors (measured on rasterised PDFs) make the PNG the PDF's picture.
 style_font = "Sans"
 style_pt = 8                    # font size (pt) at the printed size
+style_ps = 1.0                  # point size factor (figures with many big symbols: less)
 
 # The command that opens the figure `base`.FMT (png or pdf), w x h cm.
 terminal(fmt, w, h, base) = (fmt eq "png") \
     ? sprintf("set terminal pngcairo size %d,%d enhanced font '%s,%g' fontscale %.4f linewidth %.4f pointscale %.4f; set output '%s.png'", \
               int(w / 2.54 * style_dpi + 0.5), int(h / 2.54 * style_dpi + 0.5), style_font, style_pt, \
-              style_dpi / 96.0, style_dpi / 120.0, style_dpi / 72.0, base) \
-    : sprintf("set terminal pdfcairo size %.3fcm,%.3fcm enhanced font '%s,%g' fontscale 0.75 linewidth 1 pointscale 1; set output '%s.pdf'", \
-              w, h, style_font, style_pt, base)
+              style_dpi / 96.0, style_dpi / 120.0, style_ps * style_dpi / 72.0, base) \
+    : sprintf("set terminal pdfcairo size %.3fcm,%.3fcm enhanced font '%s,%g' fontscale 0.75 linewidth 1 pointscale %g; set output '%s.pdf'", \
+              w, h, style_font, style_pt, style_ps, base)
 
 # ---- colours ------------------------------------------------------------------------
 # Okabe-Ito
