@@ -248,25 +248,38 @@ static void grain_arrays(VtkArrays *v, const Sim *s, const Frame *fr)
     }
 }
 
-void vtk_write_grains(const Sim *s, const Frame *fr, const char *dir, const char *name)
+/* One file: the field data, the piece's data arrays (fill, tagged data_tag
+ * with data_attrs), the points, and `cells` cells of `per` points (ia, ib:
+ * the two points of a line; NULL for one vertex per point). */
+typedef void (*DataArrays)(VtkArrays *v, const Sim *s, const Frame *fr);
+
+static void write_piece(const Sim *s, const Frame *fr, const char *dir, const char *name, const char *what,
+                        DataArrays fill, const char *data_tag, const char *data_attrs, int cells, int per,
+                        const int *ia, const int *ib)
 {
     VtkArrays v = {.n = 0};
     const int n_field = field_arrays(&v, fr);
-    grain_arrays(&v, s, fr);
-    const int n_point_data = v.n;
+    fill(&v, s, fr);
+    const int n_data = v.n;
     point_array(&v, s, fr);
-    cell_arrays(&v, s->g.n, 1, NULL, NULL);
-    char piece[160], attrs[96];
-    snprintf(piece, sizeof piece, "NumberOfPoints=\"%d\" NumberOfVerts=\"%d\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
-             "NumberOfPolys=\"0\"", s->g.n, s->g.n);
-    snprintf(attrs, sizeof attrs, " Scalars=\"dy_m\" Vectors=\"velocity_m_s\"%s", fr->sxx ? " Tensors=\"love_stress_pa\"" : "");
-    const Section sec[] = {{"PointData", attrs}, {"Points", ""}, {"Verts", ""}};
-    const int cut[] = {n_field, n_point_data, n_point_data + 1, v.n};
+    cell_arrays(&v, cells, per, ia, ib);
+    char piece[200];
+    snprintf(piece, sizeof piece, "NumberOfPoints=\"%d\" NumberOfVerts=\"%d\" NumberOfLines=\"%d\" NumberOfStrips=\"0\" "
+             "NumberOfPolys=\"0\"", s->g.n, per == 1 ? cells : 0, per == 2 ? cells : 0);
+    const Section sec[] = {{data_tag, data_attrs}, {"Points", ""}, {per == 1 ? "Verts" : "Lines", ""}};
+    const int cut[] = {n_field, n_data, n_data + 1, v.n};
     AtomicFile a;
     FILE *f = atomic_open(&a, dir, name);
-    write_polydata(f, fr, "grains", &v, n_field, piece, sec, cut, 3);
+    write_polydata(f, fr, what, &v, n_field, piece, sec, cut, 3);
     atomic_commit(&a);
     arrs_free(&v);
+}
+
+void vtk_write_grains(const Sim *s, const Frame *fr, const char *dir, const char *name)
+{
+    char attrs[96];
+    snprintf(attrs, sizeof attrs, " Scalars=\"dy_m\" Vectors=\"velocity_m_s\"%s", fr->sxx ? " Tensors=\"love_stress_pa\"" : "");
+    write_piece(s, fr, dir, name, "grains", grain_arrays, "PointData", attrs, s->g.n, 1, NULL, NULL);
 }
 
 /* ---- bonds ----------------------------------------------------------------------- */
@@ -294,22 +307,7 @@ static void bond_arrays(VtkArrays *v, const Sim *s, const Frame *fr)
 
 void vtk_write_bonds(const Sim *s, const Frame *fr, const char *dir, const char *name)
 {
-    VtkArrays v = {.n = 0};
-    const int n_field = field_arrays(&v, fr);
-    bond_arrays(&v, s, fr);
-    const int n_cell_data = v.n;
-    point_array(&v, s, fr);
-    cell_arrays(&v, s->b.n, 2, s->b.i, s->b.j);
-    char piece[160];
-    snprintf(piece, sizeof piece, "NumberOfPoints=\"%d\" NumberOfVerts=\"0\" NumberOfLines=\"%d\" NumberOfStrips=\"0\" "
-             "NumberOfPolys=\"0\"", s->g.n, s->b.n);
-    const Section sec[] = {{"CellData", " Scalars=\"state\""}, {"Points", ""}, {"Lines", ""}};
-    const int cut[] = {n_field, n_cell_data, n_cell_data + 1, v.n};
-    AtomicFile a;
-    FILE *f = atomic_open(&a, dir, name);
-    write_polydata(f, fr, "bonds", &v, n_field, piece, sec, cut, 3);
-    atomic_commit(&a);
-    arrs_free(&v);
+    write_piece(s, fr, dir, name, "bonds", bond_arrays, "CellData", " Scalars=\"state\"", s->b.n, 2, s->b.i, s->b.j);
 }
 
 /* ---- collections and snapshots ------------------------------------------------------- */
