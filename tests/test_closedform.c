@@ -22,18 +22,18 @@
  */
 #include "testutil.h"
 
-#include "beam.h"
-#include "foundation.h"
-#include "insitu.h"
-#include "lab.h"
-#include "love.h"
-#include "micro.h"
-#include "rig.h"
-#include "run.h"
-#include "saw.h"
-#include "scene.h"
-#include "step.h"
-#include "timestep.h"
+#include "analysis/beam.h"
+#include "analysis/foundation.h"
+#include "analysis/insitu.h"
+#include "analysis/love.h"
+#include "engine/step.h"
+#include "integrate/timestep.h"
+#include "lab/lab.h"
+#include "run/run.h"
+#include "scene/micro.h"
+#include "scene/scene.h"
+#include "wall/rig.h"
+#include "wall/saw.h"
 
 #ifdef _OPENMP
 #include <omp.h>

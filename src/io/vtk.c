@@ -17,15 +17,15 @@
  * the sign of dy and the units are spelled out in the file itself, as
  * FieldData strings (ParaView: Information panel) and in an XML comment.
  */
-#include "vtk.h"
+#include "io/vtk.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "atomic.h"
-#include "error.h"
+#include "io/atomic.h"
+#include "core/error.h"
 
 Frame frame_of_sim(const Sim *s, const double *sxx, const double *syy, const double *sxy)
 {

@@ -15,7 +15,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "sim.h"
+#include "core/sim.h"
 
 /* The state a frame's files show, at time t: the live arrays of the Sim or a
  * copy taken earlier (src/run/frames.h).  The static data (radii, layers,

@@ -1,6 +1,6 @@
 /* frames.c -- the frames of a run: their schedule, the copy kept before the
  * onset, the files of each, and their lists.  See frames.h. */
-#include "frames.h"
+#include "run/frames.h"
 
 #include <gsl/gsl_sort.h>
 #include <gsl/gsl_statistics_double.h>
@@ -9,10 +9,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "atomic.h"
-#include "error.h"
-#include "love.h"
-#include "vtk.h"
+#include "io/atomic.h"
+#include "core/error.h"
+#include "analysis/love.h"
+#include "io/vtk.h"
 
 static const char *const EVENT_NAME[N_FRAME_EVENTS] = {"time", "before_onset", "onset", "slab_fracture",
                                                        "front_end", "arrest", "end"};

@@ -40,8 +40,8 @@
 
 #include <stdint.h>
 
-#include "insitu.h"
-#include "sim.h"
+#include "analysis/insitu.h"
+#include "core/sim.h"
 
 enum FrameEvent { FE_LISTED = 0, FE_BEFORE_ONSET, FE_ONSET, FE_SLAB_FRACTURE, FE_FRONT_END, FE_ARREST, FE_END, N_FRAME_EVENTS };
 enum { FRAME_SNAPSHOT = 1, FRAME_VTK = 2 };
