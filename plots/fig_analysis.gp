@@ -86,12 +86,14 @@ do for [fmt in "png pdf"] {
     unset arrow
     if (have_onset) {
         set arrow 1 from first t_onset, graph 0 to first t_onset, graph 1 nohead dt 3 lw 1 lc rgb c_grey back
-        set label 1 sprintf(" onset, a_c = %.3f m", exists("a_c") ? a_c : NaN) at first t_onset, graph 0.06 left font ",8"
+        # in the key's row, where no curve can run under it
+        set label 1 sprintf("dotted: the onset at %.3f s, a_c = %.3f m", t_onset, exists("a_c") ? a_c : NaN) \
+            at screen (W - Rm) / W, screen (y1 + 0.45) / H right font ",8"
     }
     fr_words = is_sf ? sprintf("slab fracture, l* = %.2f m", l_star) : sprintf("slab crack at %.2f m (after the collapse)", x_fracture)
     fr_right = have_frac && t_fracture > tmin + 0.55 * (tmax - tmin)
-    if (have_frac && !fr_right) { set label 2 fr_words at first t_fracture, first x_fracture left offset 0.8, 0 font ",8" tc rgb c_red }
-    if (have_frac && fr_right) { set label 2 fr_words at first t_fracture, first x_fracture right offset -0.8, 0 font ",8" tc rgb c_red }
+    if (have_frac && !fr_right) { set label 2 fr_words at first t_fracture, first x_fracture left offset 0.8, 0.9 font ",8" tc rgb c_red }
+    if (have_frac && fr_right) { set label 2 fr_words at first t_fracture, first x_fracture right offset -0.8, 0.9 font ",8" tc rgb c_red }
     plot infile skip 1 using 1:2 with lines lw 1.5 lc rgb c_black title "saw tip", \
          ''     skip 1 using 1:3 with steps lw 1.5 lc rgb c_blue title "weak-layer front", \
          '+' using (have_frac ? t_fracture : NaN):(have_frac ? x_fracture : NaN) every ::0::0 \
@@ -99,18 +101,19 @@ do for [fmt in "png pdf"] {
 
     # ---- bottom: surface stress against beam theory ---------------------------
     unset arrow; unset label
-    y2 = y1 - P1 - Gp - Pt - 0.25
+    y2 = y1 - P1 - Gp - Pt - 0.4
     set tmargin at screen y2 / H
     set bmargin at screen Bm / H
     set format x "%g"
-    set xlabel "t (s)" offset 0, 0.7
+    unset xlabel
+    eval xtitle(8, "t (s)", 0.5 * (Lm + W - Rm), 0.3, W, H)
     set label 9 "σ_{xx} (kPa)" at screen 0.35 / W, screen (0.5 * (y2 + Bm)) / H center rotate by 90
     set logscale y
     set yrange [bottom:top]
     set ytics auto
     set format y "10^{%L}"
     set mytics 10
-    set key at screen Lm / W, screen (y2 + 0.55) / H left top horizontal Left reverse samplen 2 width 2
+    set key at screen Lm / W, screen (y2 + 0.75) / H left top horizontal Left reverse samplen 2 width 2
     if (have_onset) { set arrow 1 from first t_onset, graph 0 to first t_onset, graph 1 nohead dt 3 lw 1 lc rgb c_grey back }
     if (have_frac) { set arrow 2 from first t_fracture, graph 0 to first t_fracture, graph 1 nohead dt 3 lw 1 lc rgb c_red back }
     if (have_st) { set label 3 sprintf("σ_t = %g kPa", st) at graph 0.99, first st right offset 0, 0.5 font ",8" }
