@@ -152,7 +152,7 @@ void insitu_stress_map(Insitu *a, const Sim *s, const char *dir, double t_snap)
 
 /* ---- the outcome so far ------------------------------------------------- */
 
-static Arrest finish_arrest(const Sim *s)
+Arrest insitu_slab_crack(const Sim *s)
 {
     const SlabLattice *lt = &s->lattice;
     const int nb = (lt->nx - 1) * lt->ny;
@@ -191,7 +191,7 @@ static OutcomeInput outcome_input(const Insitu *a, const Sim *s, const Arrest *r
 Decision insitu_decide(const Insitu *a, const Sim *s)
 {
     Decision d;
-    d.r = finish_arrest(s);
+    d.r = insitu_slab_crack(s);
     d.in = outcome_input(a, s, &d.r);
     d.o = outcome_decide(&d.in);
     return d;

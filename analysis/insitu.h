@@ -65,6 +65,9 @@ void insitu_stress_map(Insitu *a, const Sim *s, const char *dir, double t_snap);
  * run.stop_at_outcome stops on.  Needs the crack and arrest analyses (else 0);
  * reads the bond table, so call it at analysis samples only. */
 int insitu_settled(const Insitu *a, const Sim *s);
+/* The slab's tensile crack now (arrest.h), from the break times of the
+ * slab's horizontal bonds: a pass over them. */
+Arrest insitu_slab_crack(const Sim *s);
 
 /* The slab crack, the outcome's inputs and the outcome they decide, now. */
 typedef struct {

@@ -186,7 +186,9 @@ static void test_tiny_run_files(void **state)
     int csv = 0;
     for (struct dirent *e; (e = readdir(d)) != NULL;) {
         const char *name = e->d_name;
-        if (name[0] == '.' || ends_with(name, ".vtk") || ends_with(name, ".pvd") || ends_with(name, ".png")) continue;
+        if (name[0] == '.' || ends_with(name, ".vtk") || ends_with(name, ".vtp") || ends_with(name, ".pvd") ||
+            ends_with(name, ".png"))
+            continue;
         const int g = group_of_file(name);
         if (g < 0) fail_msg("%s/%s: a file the output table does not name", g_run, name);
         if (!ends_with(name, ".csv")) continue;
