@@ -11,6 +11,8 @@
 
 #include "advise/advise.h"
 #include "analysis/crack_speed.h"
+#include "analysis/marker_metrics.h"
+#include "analysis/marker_rows.h"
 #include "core/params.h"
 #include "io/atomic.h"
 #include "io/caaml.h"
@@ -61,28 +63,20 @@ static int fuzz_sweep(const char *path)
     return 0;
 }
 
-/* What pst speed does with the tracks, and the streamed reader of the run. */
+/* What pst speed does with the tracks (src/main.c), and the markers' metrics. */
 static int fuzz_markers(const char *path)
 {
     char err[1024];
-    MarkerTracks m;
-    tracks_init(&m);
-    int bad = tracks_read_csv(path, &m, err, sizeof err);
-    if (!bad) {
-        double thr[CS_MAX_THRESHOLDS];
-        (void)tracks_collapse_height(&m);
-        const int n_thr = crack_auto_thresholds(&m, thr);
-        CrackSpeed cs;
-        memset(&cs, 0, sizeof cs);
-        if (n_thr > 0) (void)crack_speed(&m, thr, n_thr, &cs, err, sizeof err);
-    }
-    tracks_free(&m);
-    if (bad) return refused(err);
-    MarkerRows *r = rows_from_csv(path, err, sizeof err);
-    if (!r) return refused(err);
-    const double hc = rows_collapse_height(r);
-    (void)rows_rebound(r, hc);
-    rows_free(r);
+    MarkerRows *m = rows_from_csv(path, err, sizeof err);
+    if (!m) return refused(err);
+    const double hc = marker_collapse_height(m);
+    double thr[CS_MAX_THRESHOLDS];
+    const int n_thr = crack_auto_thresholds(m, thr);
+    CrackSpeed cs;
+    memset(&cs, 0, sizeof cs);
+    if (n_thr > 0) (void)crack_speed(m, thr, n_thr, &cs, err, sizeof err);
+    (void)marker_rebound(m, hc);
+    rows_free(m);
     return 0;
 }
 

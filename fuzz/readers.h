@@ -6,7 +6,7 @@
  *
  *   scene       params_read_file, params_check            (pst run SCENE.ini)
  *   sweep       sweep_parse, sweep_expand (full, quick)   (pst sweep FILE.ini)
- *   markers     tracks_read_csv and the crack-speed analysis, rows_from_csv
+ *   markers     rows_from_csv, the crack-speed analysis, h_c and the rebound
  *                                                         (pst speed MARKERS.csv)
  *   caaml       caaml_read, the slab's density and the questions of every PST
  *                                                         (pst advise --caaml)

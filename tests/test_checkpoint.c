@@ -61,8 +61,8 @@ static char *g_dir;
 #define RUN_SETS                                                                                           \
     "--set", "run.settle_time=0.01", "--set", "run.t_end=0.05", "--set", "run.dt_factor=0.5", "--set",       \
         "saw.start_x=-0.01", "--set",                                                                        \
-        "saw.speed=5", "--set", "output.plots=off", "--set", "output.vtk_times=0.005,0.03", "--set",        \
-        "output.vtk_interval=0.02", "--set", "output.snapshot_times=0.005,0.03", "--quiet"
+        "saw.speed=5", "--set", "output.plots=off", "--set", "output.vtk_times=0.005,0.02", "--set",        \
+        "output.vtk_interval=0.02", "--set", "output.snapshot_times=0.005,0.02", "--quiet"
 
 /* The refusals' bounds (issue 21): CPU time and peak memory of pst resume. */
 #define REFUSAL_CPU_S 1.0
@@ -279,6 +279,15 @@ static void test_other_thread_count(void **state)
     unsetenv("SNOWDEM_TEAM");
 }
 
+/* Frames at the run's events (src/run/frames.h): the copies of the state
+ * kept before the onset (every 10 ms at 5 m/s), the onset frame and the end
+ * frame across checkpoints every 5 ms. */
+static void test_auto_frames(void **state)
+{
+    (void)state;
+    kill_resume("auto", SIGKILL, "1", "1", "output.snapshot_times=auto", "run.t_end=0.08");
+}
+
 /* ---- refusals ------------------------------------------------------------------- */
 
 typedef struct {
@@ -392,13 +401,15 @@ static void edit_scene_unterminated(Image *im)
 }
 static void edit_front_index(Image *im) { put_i32(im, "run.ana.n_contig", 0, 1 << 20); }
 static void edit_next_cut(Image *im) { put_i32(im, "sim.saw.next_cut", 0, -3); }
-static void edit_snapshot_index(Image *im) { put_i32(im, "run.next_snap", 0, 99); }
-static void edit_snapshot_behind(Image *im) { put_i32(im, "run.next_snap", 0, 0); }
+static void edit_snapshot_index(Image *im) { put_i32(im, "run.frames.next_snap", 0, 99); }
+static void edit_snapshot_behind(Image *im) { put_i32(im, "run.frames.next_snap", 0, 0); }
 static void edit_next_checkpoint(Image *im) { put_f64(im, "run.next_checkpoint", 0, -1e300); }
-static void edit_vtk_behind(Image *im)
+static void edit_vtk_behind(Image *im) { put_i64(im, "run.frames.next_tick", 0, 0); }
+static void edit_hold_loop(Image *im) { put_f64(im, "run.frames.next_hold", 0, -1e300); }
+static void edit_frame_decimals(Image *im)
 {
-    const int64_t tick = 0; /* VtkSchedule: int next_time, (pad), long next_tick */
-    put(im, "run.vtk", 1, &tick, sizeof tick);
+    const int32_t d = 1000000; /* rec[0].decimals (FrameRecord: 7 doubles, then event, what, decimals) */
+    put(im, "run.frames.rec", 7 * 2 + 2, &d, sizeof d);
 }
 static void edit_density(Image *im)
 {
@@ -455,10 +466,12 @@ static const Hostile HOSTILE[] = {
     { "run.scene without its terminator", edit_scene_unterminated, CK_SEAL_CHECKSUM, "run.scene" },
     { "a weak-layer front beyond the forms", edit_front_index, CK_SEAL_CHECKSUM, "run.ana.n_contig" },
     { "the saw's next cut -3", edit_next_cut, CK_SEAL_CHECKSUM, "sim.saw.next_cut" },
-    { "snapshot 99 of 2 next", edit_snapshot_index, CK_SEAL_CHECKSUM, "run.next_snap" },
-    { "snapshot 0 of 2 next at t = 0.025 s", edit_snapshot_behind, CK_SEAL_CHECKSUM, "run.next_snap" },
+    { "snapshot 99 of 2 next", edit_snapshot_index, CK_SEAL_CHECKSUM, "run.frames.next_snap" },
+    { "snapshot 0 of 2 next at t = 0.025 s", edit_snapshot_behind, CK_SEAL_CHECKSUM, "run.frames.next_snap" },
     { "the next checkpoint at -1e300 s (a hang)", edit_next_checkpoint, CK_SEAL_CHECKSUM, "run.next_checkpoint" },
-    { "VTK dumps due since t = 0 again", edit_vtk_behind, CK_SEAL_CHECKSUM, "run.vtk" },
+    { "VTK dumps due since t = 0 again", edit_vtk_behind, CK_SEAL_CHECKSUM, "run.frames.next_tick" },
+    { "the next copy of the state at -1e300 s", edit_hold_loop, CK_SEAL_CHECKSUM, "run.frames.next_hold" },
+    { "a frame named with 1e6 decimals", edit_frame_decimals, CK_SEAL_CHECKSUM, "run.frames.rec" },
     { "slab.density = -1 in the parameters", edit_density, CK_SEAL_CHECKSUM, "slab.density" },
     { "1000 snapshot times in the parameters", edit_times, CK_SEAL_CHECKSUM, "output.snapshot_times" },
     { "a stream named /../victim.txt", edit_victim, CK_SEAL_CHECKSUM, "run.ts" },
@@ -675,8 +688,9 @@ int main(void)
         cmocka_unit_test(test_every_member_listed), cmocka_unit_test(test_kill_and_resume),
         cmocka_unit_test(test_sigint_and_resume),   cmocka_unit_test(test_sigterm_and_resume),
         cmocka_unit_test(test_two_threads),         cmocka_unit_test(test_other_thread_count),
-        cmocka_unit_test(test_hostile_checkpoints), cmocka_unit_test(test_refusals),
-        cmocka_unit_test(test_outputs_edited),      cmocka_unit_test(test_finished_run),
+        cmocka_unit_test(test_auto_frames),         cmocka_unit_test(test_hostile_checkpoints),
+        cmocka_unit_test(test_refusals),            cmocka_unit_test(test_outputs_edited),
+        cmocka_unit_test(test_finished_run),
     };
     const int failed = cmocka_run_group_tests(tests, NULL, NULL);
     remove_tree(g_dir); /* a static buffer (fsutil.h) */

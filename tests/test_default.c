@@ -3,8 +3,8 @@
  *
  * Two runs of params/pst_default.ini, side by side (one thread each):
  *   - shipped: `bin/pst run params/pst_default.ini` as `make run` runs it
- *     (plots, snapshots and VTK dumps on, the energy accounting off, its
- *     default), --threads 1 --quiet being the only options: every documented
+ *     (plots and the frames at the run's events on, the energy accounting
+ *     off, its default), --threads 1 --quiet being the only options: every documented
  *     number of the default scene is held on this run, and every output the
  *     README's table lists is there;
  *   - golden: the same scene with the energy accounting on and the pictures,
@@ -104,6 +104,35 @@ static void within(const char *path, double lo, double hi, const char *where)
     assert_true(v >= lo && v <= hi);
 }
 
+/* The first `max` names (column "name") of the shipped run's snapshots.csv,
+ * and its events into events[k] when given; their count. */
+static int frame_names_events(char names[][32], char events[][32], int max)
+{
+    char path[PATH_LEN + 64];
+    snprintf(path, sizeof path, "%s/snapshots.csv", g_shipped);
+    char *text = slurp_file(path);
+    assert_non_null(text);
+    int n = 0;
+    for (char *line = strchr(text, '\n'); line && line[1] && n < max; line = strchr(line + 1, '\n')) {
+        char event[32], name[32];
+        double t;
+        if (sscanf(line + 1, "%lf,%31[^,],%31[^,]", &t, event, name) != 3) continue;
+        snprintf(names[n], 32, "%s", name);
+        if (events) snprintf(events[n], 32, "%s", event);
+        n++;
+    }
+    free(text);
+    return n;
+}
+
+static int frame_names(char *first, int max)
+{
+    char names[8][32];
+    const int n = frame_names_events(names, NULL, max < 8 ? max : 8);
+    if (n > 0) snprintf(first, 32, "%s", names[0]);
+    return n;
+}
+
 /* Grains of each layer in a snapshot (column "layer" of snap_T.csv). */
 static void count_layers(const char *path, int count[4])
 {
@@ -128,8 +157,9 @@ static void test_scene_counts(void **state)
     assert_int_equal((int)num("bonds_initial"), 2168);
     assert_int_equal((int)num("particles_mobile"), 1221);
     assert_int_equal((int)num("geometry.weak_layer_forms"), 33);
-    char snap[PATH_LEN + 32];
-    snprintf(snap, sizeof snap, "%s/snap_0.100.csv", g_shipped);
+    char name[32], snap[PATH_LEN + 64];
+    assert_int_equal(frame_names(name, 1), 1); /* the first snapshot frame */
+    snprintf(snap, sizeof snap, "%s/snap_%s.csv", g_shipped, name);
     int layer[4];
     count_layers(snap, layer);
     print_message("  grains: %d slab, %d weak layer, %d substratum\n", layer[2], layer[1], layer[0]);
@@ -238,31 +268,43 @@ static void test_energy_on_off(void **state)
     json_decref(b);
 }
 
-/* The outputs of README's table, as shipped: pictures, snapshots, VTK dumps
- * and their collections, stress maps. */
+/* The outputs of README's table, as shipped: the figures (with their PDFs),
+ * the frames at the run's events (output.snapshot_times = vtk_times = auto:
+ * before the onset, at the onset, the front at the far end or the slab
+ * fracture, the end) as snapshots, stress maps and VTK files, and their lists. */
 static void test_shipped_outputs(void **state)
 {
     (void)state;
     static const char *const files[] = {
         "summary.json", "timeseries.csv", "markers.csv", "breaks.csv", "analysis.csv", "crack_speed.csv",
-        "crack_tip.csv", "fig7_snapshots.png", "fig8_markers.png", "figA1_speed.png", "fig_analysis.png",
-        "grains.pvd", "bonds.pvd",
+        "crack_tip.csv", "snapshots.csv", "grains.pvd", "bonds.pvd",
+        "fig7_snapshots.png", "fig7_snapshots.pdf", "fig14_stress.png", "fig14_stress.pdf", "fig8_markers.png",
+        "fig8_markers.pdf", "figA1_speed.png", "figA1_speed.pdf", "fig_analysis.png", "fig_analysis.pdf",
     };
-    static const char *const times[] = { "0.100", "0.260", "0.280", "0.450" }; /* output.snapshot_times = vtk_times */
     char path[PATH_LEN + 64];
     struct stat sb;
     for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) {
         snprintf(path, sizeof path, "%s/%s", g_shipped, files[k]);
         if (stat(path, &sb) != 0 || sb.st_size == 0) fail_msg("the shipped run wrote no %s", files[k]);
     }
-    static const char *const per_time[] = { "snap_%s.csv", "stress_%s.csv", "grains_%s.vtk", "bonds_%s.vtk", "fig14_stress_%s.png" };
-    for (size_t t = 0; t < sizeof times / sizeof times[0]; t++)
-        for (size_t k = 0; k < sizeof per_time / sizeof per_time[0]; k++) {
+    char names[8][32], events[8][32];
+    const int n = frame_names_events(names, events, 8);
+    print_message("  %d frames:", n);
+    for (int k = 0; k < n; k++) print_message(" %s (%s)", events[k], names[k]);
+    print_message("\n");
+    static const char *const want[] = { "before_onset", "onset", "front_end", "end" };
+    assert_int_equal(n, 4);
+    for (int k = 0; k < n; k++) {
+        if (strcmp(events[k], want[k]) && !(k == 2 && !strcmp(events[k], "slab_fracture")))
+            fail_msg("frame %d is %s, README lists %s", k, events[k], want[k]);
+        static const char *const per_frame[] = { "snap_%s.csv", "stress_%s.csv", "grains_%s.vtp", "bonds_%s.vtp" };
+        for (size_t q = 0; q < sizeof per_frame / sizeof per_frame[0]; q++) {
             char name[64];
-            snprintf(name, sizeof name, per_time[k], times[t]);
+            snprintf(name, sizeof name, per_frame[q], names[k]);
             snprintf(path, sizeof path, "%s/%s", g_shipped, name);
             if (stat(path, &sb) != 0 || sb.st_size == 0) fail_msg("the shipped run wrote no %s", name);
         }
+    }
 }
 
 /* Every output of the golden run byte for byte as tests/golden/default/ has

@@ -236,8 +236,8 @@ static void test_calibrate(void **state)
     EXPECT(2, "calibrate", "sideways", g_scene);
     expect_bad_outs(ARGS("calibrate", "slab", g_scene));
     assert_int_equal(status_limited(ARGS("calibrate", "slab", g_scene, "--out", path_in("cal_full")), 2048), 3);
-    EXPECT(0, "calibrate", "weak-layer", g_scene, "--out", path_in("cal_wl"), "--triangles", "1");
-    expect_bad_outs(ARGS("calibrate", "weak-layer", g_scene, "--triangles", "1"));
+    EXPECT(0, "calibrate", "weak-layer", g_scene, "--out", path_in("cal_wl"), "--forms", "1");
+    expect_bad_outs(ARGS("calibrate", "weak-layer", g_scene, "--forms", "1"));
     assert_int_equal(status_interrupted(ARGS("calibrate", "weak-layer", g_scene, "--out", path_in("cal_int")), 0.5), 130);
 }
 

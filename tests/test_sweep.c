@@ -4,7 +4,7 @@
  *   - parsing and expansion: run count, ids, --set lists in order (fixed,
  *     varied, derived, quick's run.t_end), the two-key grid (first key outer),
  *     --quick's stride (indices 0, k, 2k, ... and the last; ids of the full
- *     expansion kept), the values derived from density (SPEC 5: E and
+ *     expansion kept), the values derived from density (Eqs. 5-6: E and
  *     sigma_t at rho = 250, thickness_table with interpolation, a density
  *     outside the table), wl_strength_over_load from the list or the scene;
  *   - pst sweep --set: last in every run's list, seen by the derivations,
@@ -276,15 +276,15 @@ static void test_derive_from_density(void **state)
     assert_int_equal(strncmp(run->arg[3], "slab.tensile_strength=", 22), 0);
     const double e = strtod(run->arg[2] + 20, NULL), st = strtod(run->arg[3] + 22, NULL);
     tu_assert_close(e, 1.873e5 * exp(0.0149 * 250.0), 1e-9, 0.0);
-    tu_assert_close(e, 7.76e6, 2e-3, 0.0); /* SPEC 5: E(250) = 7.8 MPa */
+    tu_assert_close(e, 7.76e6, 2e-3, 0.0); /* E(250) = 7.8 MPa (README, test_snow.c) */
     tu_assert_close(st, 2.4e5 * pow(250.0 / 917.0, 2.44), 1e-9, 0.0);
-    /* SPEC 5: sigma_t(250) = 10 kPa (the formula gives 10.07 kPa) */
+    /* sigma_t(250) = 10 kPa (the formula gives 10.07 kPa) */
     tu_assert_close(st, 10.07e3, 1e-3, 0.0);
     assert_int_equal(run->n_derived, 2);
     assert_string_equal(run->derived_key[0], "slab.youngs_modulus");
     assert_string_equal(run->derived_key[1], "slab.tensile_strength");
     tu_assert_close(strtod(plan.run[0].derived[0], NULL), 0.83e6, 5e-3, 0.0); /* E(100) = 0.83 MPa */
-    tu_assert_close(sweep_youngs_from_density(300.0), 16.3e6, 5e-3, 0.0);
+    tu_assert_close(snow_youngs_modulus(300.0), 16.3e6, 5e-3, 0.0);
     sweep_plan_free(&plan);
 
     /* E only (a purely elastic slab keeps its sigma_t = inf from [set]) */
@@ -395,7 +395,7 @@ static void test_derive_wl_strength(void **state)
     parse_expand("load4.ini", text, 0, &s, &plan);
     assert_int_equal(plan.n, 2);
     tu_assert_close(strtod(plan.run[1].derived[0], NULL), 264.87, 1e-12, 0.0);
-    tu_assert_close(sweep_wl_strength_over_load(1.5, 120.0, 0.3, 60.0), 264.87, 1e-12, 0.0);
+    tu_assert_close(snow_wl_strength(1.5, 120.0, 0.3, snow_rad(60.0)), 264.87, 1e-12, 0.0);
     sweep_plan_free(&plan);
     unlink(scene);
     free(scene);
@@ -423,7 +423,7 @@ static void test_extra_sets(void **state)
     assert_string_equal(run->arg[0], "slab.density=100");
     assert_string_equal(run->arg[1], "slab.thickness=0.3");
     assert_int_equal(strncmp(run->arg[2], "slab.youngs_modulus=", 20), 0);
-    tu_assert_close(strtod(run->arg[2] + 20, NULL), sweep_youngs_from_density(250.0), 1e-12, 0.0);
+    tu_assert_close(strtod(run->arg[2] + 20, NULL), snow_youngs_modulus(250.0), 1e-12, 0.0);
     assert_string_equal(run->arg[3], "run.t_end=0.4");
     assert_string_equal(run->arg[4], "run.t_end=0.2");
     assert_string_equal(run->arg[5], "slab.density=250");
@@ -1141,6 +1141,39 @@ static char *read_in(const char *dir, const char *name)
     return text;
 }
 
+/* The hint --emit prints to collect the jobs repeats every option that
+ * shapes the plan (--quick, --set): a --gather without --quick would gather
+ * the full sweep's runs into the results.csv of the quick ones.  Emitting
+ * runs nothing (the calibration and both runs are pending). */
+static void test_emit_hint(void **state)
+{
+    (void)state;
+    char file[PATH_LEN], par[PATH_LEN];
+    snprintf(file, sizeof file, "%s/tests/data/sweep_engines.ini", g_root);
+    snprintf(par, sizeof par, "%s/engines_hint", g_dir);
+    static const char *const sets[] = {"saw.speed=4"};
+    SweepOptions o;
+    memset(&o, 0, sizeof o);
+    o.out_dir = par;
+    o.mode = SWEEP_EMIT_PARALLEL;
+    o.quick = 1;
+    o.sets = sets;
+    o.n_sets = 1;
+    Outcome r = run_sweep_opts(file, o);
+    assert_int_equal(r.status, 0);
+    print_message("    %s", r.err);
+    tu_assert_contains(r.err, "3 jobs not up to date");
+    const char *then = strstr(r.err, "; then ");
+    assert_non_null(then);
+    tu_assert_contains(then, " --quick --set 'saw.speed=4' --gather)\n");
+    tu_assert_contains(then, "/engines_hint' --quick"); /* --out DIR before them */
+    char *jobs = read_in(par, "jobs.txt");
+    tu_assert_contains(jobs, " --quick --set 'saw.speed=4' --job engines-000\n"); /* the jobs' own options */
+    free(jobs);
+    free(r.err);
+    remove_tree(par);
+}
+
 /* tests/data/sweep_engines.ini (a real calibration and two runs): run here,
  * then emitted for GNU parallel, run by `parallel` for real and gathered:
  * results.csv is the same byte for byte.  Gathering again changes nothing, a
@@ -1258,7 +1291,7 @@ static void test_emit_slurm(void **state)
     free(tu_write_temp(run1, "summary.json", "{\"program\": \"snowdem pst\", \"analysis\": {\"critical_length_m\": \"0.1\"}}"));
     r = run_mode(file, out, SWEEP_GATHER, 0);
     assert_int_equal(r.status, 2);
-    tu_assert_contains(r.err, "analysis.critical_length_m: expected a number, \"inf\" or null, found a string \"0.1\"");
+    tu_assert_contains(r.err, "analysis.critical_length_m: expected a number or null, found a string \"0.1\"");
     free(r.err);
     free(summary);
     /* a calibration file that is not one: refused, not recomputed over */
@@ -1312,6 +1345,7 @@ int main(void)
         cmocka_unit_test(test_runner_failed_calibration),
         cmocka_unit_test(test_runner_bad_input),
         cmocka_unit_test(test_cli_errors),
+        cmocka_unit_test(test_emit_hint),
         cmocka_unit_test(test_emit_parallel),
         cmocka_unit_test(test_emit_slurm),
     };

@@ -17,6 +17,7 @@ enum { WL_FORM_LAMBDA = 0, WL_FORM_TRIANGLE = 1 };
 
 typedef struct {
     int n;
+    int automatic;          /* FRAMES "auto": the run's own events pick the times (n = 0) */
     double t[PARAM_MAX_TIMES];
 } TimeList;
 
@@ -27,12 +28,24 @@ typedef struct {
 #define PT_SAWMODE int
 #define PT_WLFORM int
 #define PT_TIMES TimeList
+#define PT_FRAMES TimeList
 
 typedef struct {
 #define PARAM(sec, key, type, def, lo, hi, unit, doc) PT_##type sec##_##key;
 #include "core/params.def"
 #undef PARAM
 } Params;
+
+/* The row of every key, and the key's "section.key" text for code that names
+ * a key (a --set it writes): PARAM_KEY(slab, density) does not compile for a
+ * key the table lacks. */
+enum {
+#define PARAM(sec, key, type, def, lo, hi, unit, doc) P_##sec##_##key,
+#include "core/params.def"
+#undef PARAM
+    N_PARAMS
+};
+#define PARAM_KEY(sec, key) (#sec "." #key + 0 * sizeof(char[1 + P_##sec##_##key]))
 
 /* Set every field to its table default. */
 void params_defaults(Params *p);

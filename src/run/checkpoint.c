@@ -93,7 +93,7 @@ static long n_breaks(const void *o, const Sim *s) { (void)s; return ((const Bond
 static long n_contacts(const void *o, const Sim *s) { (void)s; return ((const Contacts *)o)->n; }
 static long n_cuts(const void *o, const Sim *s) { (void)s; return ((const Saw *)o)->n_cut; }
 static long n_blade(const void *o, const Sim *s) { return ((const Saw *)o)->ft ? s->g.n : 0; }
-static long n_forms(const void *o, const Sim *s) { (void)s; return ((const Insitu *)o)->n_tri; }
+static long n_forms(const void *o, const Sim *s) { (void)s; return ((const Insitu *)o)->n_forms; }
 static long n_stress(const void *o, const Sim *s) { return ((const Insitu *)o)->sxx ? s->g.n : 0; }
 static long n_points(const void *o, const Sim *s) { (void)s; return ((const Points *)o)->n; }
 /* streams the run has open: its own two always, analysis.csv with the analyses */
@@ -241,9 +241,9 @@ static const CkTable SERIES_T = CK_TABLE(Series, SERIES_F);
 
 static const CkField INSITU_F[] = {
     CK_SAME(Insitu, any), CK_SAME(Insitu, crack), CK_SAME(Insitu, stress), CK_SAME(Insitu, arrest),
-    CK_SAME(Insitu, beam), CK_SAME(Insitu, interval), CK_SAME(Insitu, onset_gap_m), CK_SAME(Insitu, n_tri),
-    CK_SAME(Insitu, pitch), CK_NOT(Insitu, bond_tri, "insitu_init, from the rest positions"),
-    CK_ARR(Insitu, tri_failed, n_forms, ck_flags8), CK_VAL(Insitu, n_contig, ck_n_contig),
+    CK_SAME(Insitu, beam), CK_SAME(Insitu, interval), CK_SAME(Insitu, onset_gap_m), CK_SAME(Insitu, n_forms),
+    CK_SAME(Insitu, pitch), CK_NOT(Insitu, bond_form, "insitu_init, from the rest positions"),
+    CK_ARR(Insitu, form_failed, n_forms, ck_flags8), CK_VAL(Insitu, n_contig, ck_n_contig),
     CK_VAL(Insitu, log_seen, ck_log_seen), CK_VAL(Insitu, onset_found, ck_flag),
     CK_VAL(Insitu, t_attached, ck_measure), CK_VAL(Insitu, saw_attached, ck_measure),
     CK_VAL(Insitu, t_onset, ck_measure), CK_VAL(Insitu, a_c, ck_measure),
@@ -254,11 +254,37 @@ static const CkField INSITU_F[] = {
 };
 static const CkTable INSITU_T = CK_TABLE(Insitu, INSITU_F);
 
+static long n_hold_grains(const void *o, const Sim *s) { return ((const FrameHold *)o)->x ? s->g.n : 0; }
+static long n_hold_stress(const void *o, const Sim *s) { return ((const FrameHold *)o)->sxx ? s->g.n : 0; }
+static long n_hold_bonds(const void *o, const Sim *s) { return ((const FrameHold *)o)->intact ? s->b.n : 0; }
+
+static const CkField HOLD_F[] = {
+    CK_VAL(FrameHold, valid, ck_flag), CK_NOT(FrameHold, pad_, "padding"), CK_VAL(FrameHold, t, ck_hold_time),
+    CK_VAL(FrameHold, saw_x, ck_measure), CK_VAL(FrameHold, front_x, ck_measure), CK_VAL(FrameHold, step, ck_hold_step),
+    CK_ARR(FrameHold, x, n_hold_grains, ck_hold_coords), CK_ARR(FrameHold, y, n_hold_grains, ck_hold_coords),
+    CK_ARR(FrameHold, vx, n_hold_grains, ck_hold_speeds), CK_ARR(FrameHold, vy, n_hold_grains, ck_hold_speeds),
+    CK_ARR(FrameHold, om, n_hold_grains, ck_hold_finite), CK_ARR(FrameHold, sxx, n_hold_stress, ck_hold_finite),
+    CK_ARR(FrameHold, syy, n_hold_stress, ck_hold_finite), CK_ARR(FrameHold, sxy, n_hold_stress, ck_hold_finite),
+    CK_ARR(FrameHold, intact, n_hold_bonds, ck_hold_flags), CK_ARR(FrameHold, mode, n_hold_bonds, ck_hold_modes),
+    CK_ARR(FrameHold, fn, n_hold_bonds, ck_hold_finite), CK_ARR(FrameHold, fs, n_hold_bonds, ck_hold_finite),
+    CK_ARR(FrameHold, mom, n_hold_bonds, ck_hold_finite),
+};
+static const CkTable HOLD_T = CK_TABLE(FrameHold, HOLD_F);
+
+static const CkField FRAMES_F[] = {
+    CK_SAME(Frames, on), CK_SAME(Frames, snap_auto), CK_SAME(Frames, vtk_auto), CK_SAME(Frames, stress),
+    CK_VAL(Frames, next_snap, ck_next_snap), CK_VAL(Frames, next_vtk, ck_next_vtk), CK_VAL(Frames, next_tick, ck_next_tick),
+    CK_VAL(Frames, taken, ck_taken), CK_VAL(Frames, slab_broken_seen, ck_slab_broken_seen), CK_SAME(Frames, hold_period),
+    CK_VAL(Frames, next_hold, ck_next_hold), CK_SUB(Frames, hold_a, HOLD_T), CK_SUB(Frames, hold_b, HOLD_T),
+    CK_VAL(Frames, n, ck_n_frames), CK_VAL(Frames, rec, ck_frame_records),
+    CK_NOT(Frames, sxx, "scratch of one frame"), CK_NOT(Frames, syy, "likewise"), CK_NOT(Frames, sxy, "likewise"),
+};
+static const CkTable FRAMES_T = CK_TABLE(Frames, FRAMES_F);
+
 static const CkField STREAMS_F[] = {
     CK_FILE(RunStreams, ts, STREAM_TIMESERIES, always), CK_FILE(RunStreams, mk, STREAM_MARKERS, always),
     CK_NOT(RunStreams, markers, "markers_init, from the rest positions"), CK_SUB(RunStreams, ana, INSITU_T),
-    CK_VAL(RunStreams, vtk, ck_vtk), CK_VAL(RunStreams, next_snap, ck_next_snap),
-    CK_VAL(RunStreams, next_out, ck_next_out), CK_VAL(RunStreams, step0, ck_step0),
+    CK_SUB(RunStreams, frames, FRAMES_T), CK_VAL(RunStreams, next_out, ck_next_out), CK_VAL(RunStreams, step0, ck_step0),
     CK_VAL(RunStreams, settle_wall, ck_nonneg), CK_VAL(RunStreams, wall_before, ck_nonneg),
     CK_VAL(RunStreams, checkpoint_every, ck_every), CK_VAL(RunStreams, next_checkpoint, ck_next_checkpoint),
     CK_VAL(RunStreams, scene, ck_scene),
@@ -847,7 +873,7 @@ int checkpoint_compare(const char *dir_a, const char *dir_b, const char *const *
 
 int checkpoint_layouts(CheckpointLayout *out, int max)
 {
-    const CkTable *all[] = { &SIM_T, &GRAINS_T, &BONDS_T, &BREAK_T, &CONTACTS_T, &SAW_T, &STREAMS_T, &INSITU_T, &SERIES_T, &POINTS_T };
+    const CkTable *all[] = { &SIM_T, &GRAINS_T, &BONDS_T, &BREAK_T, &CONTACTS_T, &SAW_T, &STREAMS_T, &INSITU_T, &SERIES_T, &POINTS_T, &FRAMES_T, &HOLD_T };
     int n = 0;
     for (size_t k = 0; k < sizeof all / sizeof all[0] && n < max; k++) {
         CheckpointLayout *l = &out[n++];

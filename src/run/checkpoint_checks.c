@@ -198,8 +198,8 @@ int ck_n_contacts(const CkCtx *c, const void *data, long n)
 int ck_n_contig(const CkCtx *c, const void *data, long n)
 {
     (void)n;
-    const int v = int_at(data, 0), n_tri = ((const Insitu *)c->owner)->n_tri;
-    if (v < 0 || v > n_tri) return refuse(c, " = %d is not a count of the %d weak-layer forms", v, n_tri);
+    const int v = int_at(data, 0), n_forms = ((const Insitu *)c->owner)->n_forms;
+    if (v < 0 || v > n_forms) return refuse(c, " = %d is not a count of the %d weak-layer forms", v, n_forms);
     return 0;
 }
 
@@ -244,33 +244,132 @@ static void times_around(const TimeList *tl, double t, double dt, int *done, int
     }
 }
 
-int ck_vtk(const CkCtx *c, const void *data, long n)
+/* A list index: the outputs of the entries before t - dt done, none after t + dt. */
+static int list_index_ok(const CkCtx *c, int v, const TimeList *tl, const char *what)
 {
-    (void)n;
-    const VtkSchedule *v = data;
-    const Params *p = &c->s->p;
-    const double t = c->s->t, dt = c->s->dt, every = p->output_vtk_interval;
     int done, due;
-    times_around(&p->output_vtk_times, t, dt, &done, &due);
-    if (v->next_time < done || v->next_time > due)
-        return refuse(c, ".next_time = %d: at t = %g s the dumps of output.vtk_times done are %d .. %d", v->next_time, t, done, due);
-    /* ticks k every: those at or before t - dt are done, none after t + dt */
-    long lo = every > 0.0 ? (long)floor((t - dt) / every) + 1 : 0;
-    const long hi = every > 0.0 ? (long)floor((t + dt) / every) + 1 : 0;
-    lo = lo > 0 ? lo : 0;
-    if (v->next_tick < lo || v->next_tick > hi)
-        return refuse(c, ".next_tick = %ld: at t = %g s the next dump of output.vtk_interval is %ld .. %ld", v->next_tick, t, lo, hi);
+    times_around(tl, c->s->t, c->s->dt, &done, &due);
+    if (v < done || v > due) return refuse(c, " = %d: at t = %g s the %s done are %d .. %d", v, c->s->t, what, done, due);
     return 0;
 }
 
 int ck_next_snap(const CkCtx *c, const void *data, long n)
 {
     (void)n;
+    return list_index_ok(c, int_at(data, 0), &c->s->p.output_snapshot_times, "snapshots of output.snapshot_times");
+}
+
+int ck_next_vtk(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    return list_index_ok(c, int_at(data, 0), &c->s->p.output_vtk_times, "dumps of output.vtk_times");
+}
+
+int ck_next_tick(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const long v = long_at(data);
+    const double t = c->s->t, dt = c->s->dt, every = c->s->p.output_vtk_interval;
+    /* ticks k every: those at or before t - dt are done, none after t + dt */
+    long lo = every > 0.0 ? (long)floor((t - dt) / every) + 1 : 0;
+    const long hi = every > 0.0 ? (long)floor((t + dt) / every) + 1 : 0;
+    lo = lo > 0 ? lo : 0;
+    if (v < lo || v > hi) return refuse(c, " = %ld: at t = %g s the next dump of output.vtk_interval is %ld .. %ld", v, t, lo, hi);
+    return 0;
+}
+
+int ck_taken(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
     const int v = int_at(data, 0);
-    int done, due;
-    times_around(&c->s->p.output_snapshot_times, c->s->t, c->s->dt, &done, &due);
-    if (v < done || v > due)
-        return refuse(c, " = %d: at t = %g s the snapshots done are %d .. %d of output.snapshot_times", v, c->s->t, done, due);
+    if (v < 0 || v >= 1 << N_FRAME_EVENTS) return refuse(c, " = %#x is not a set of the %d frame events", (unsigned)v, N_FRAME_EVENTS);
+    return 0;
+}
+
+int ck_slab_broken_seen(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const int v = int_at(data, 0), broken = c->s->b.n_broken[BOND_SLAB];
+    if (v < 0 || v > broken) return refuse(c, " = %d is not a count of the %d slab bonds broken", v, broken);
+    return 0;
+}
+
+int ck_next_hold(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const Frames *fr = c->owner;
+    const double v = dbl_at(data, 0), period = fr->hold_period, t = c->s->t, dt = c->s->dt;
+    /* no frames: not read; infinity: no (more) copies; else the next is due
+     * within a period (the catching-up loop must end) */
+    if (!fr->on || v == INFINITY) return 0;
+    if (!(isfinite(v) && period > 0.0 && v >= t - period - dt && v <= t + period + dt))
+        return refuse(c, " = %g s is not within one period (%g s) of t = %g s", v, period, t);
+    return 0;
+}
+
+int ck_n_frames(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const int v = int_at(data, 0);
+    if (v < 0 || v > FRAMES_MAX) return refuse(c, " = %d is not a count of frames (0 .. %d)", v, FRAMES_MAX);
+    return 0;
+}
+
+int ck_frame_records(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    const FrameRecord *r = data;
+    const int count = ((const Frames *)c->owner)->n;
+    const double t = c->s->t, dt = c->s->dt;
+    for (int k = 0; k < count; k++) {
+        if (!(isfinite(r[k].t) && r[k].t >= -dt && r[k].t <= t + dt))
+            return refuse(c, "[%d].t = %g s is not a time of the run up to %g s", k, r[k].t, t);
+        if (r[k].event < 0 || r[k].event >= N_FRAME_EVENTS) return refuse(c, "[%d].event = %d is no frame event", k, r[k].event);
+        if (r[k].what < 1 || r[k].what > (FRAME_SNAPSHOT | FRAME_VTK)) return refuse(c, "[%d].what = %d is no kind of frame", k, r[k].what);
+        if (r[k].decimals < 3 || r[k].decimals > 9) return refuse(c, "[%d].decimals = %d is not 3 .. 9", k, r[k].decimals);
+        const double m[] = { r[k].saw_x, r[k].front_x, r[k].dy_lo, r[k].dy_hi, r[k].sxx_lo, r[k].sxx_hi };
+        for (size_t q = 0; q < sizeof m / sizeof m[0]; q++)
+            if (isinf(m[q])) return refuse(c, "[%d]: a value of %g is neither a number nor NaN", k, m[q]);
+    }
+    return 0;
+}
+
+/* A copy of the state that is not valid (none taken yet) carries nothing:
+ * its arrays are not read, so not checked. */
+static int hold_unused(const CkCtx *c) { return !((const FrameHold *)c->owner)->valid; }
+
+int ck_hold_coords(const CkCtx *c, const void *data, long n) { return hold_unused(c) ? 0 : ck_coords(c, data, n); }
+int ck_hold_speeds(const CkCtx *c, const void *data, long n) { return hold_unused(c) ? 0 : ck_speeds(c, data, n); }
+int ck_hold_finite(const CkCtx *c, const void *data, long n) { return hold_unused(c) ? 0 : ck_finite(c, data, n); }
+int ck_hold_flags(const CkCtx *c, const void *data, long n) { return hold_unused(c) ? 0 : ck_flags8(c, data, n); }
+
+int ck_hold_time(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    if (hold_unused(c)) return 0;
+    const double v = dbl_at(data, 0);
+    if (!(isfinite(v) && v >= -c->s->dt && v <= c->s->t + c->s->dt)) return refuse(c, " = %g s is not a time of the run up to %g s", v, c->s->t);
+    return 0;
+}
+
+int ck_hold_step(const CkCtx *c, const void *data, long n)
+{
+    (void)n;
+    if (hold_unused(c)) return 0;
+    const long v = long_at(data);
+    if (v < 0 || v > c->s->step) return refuse(c, " = %ld is not a step up to the state's %ld", v, c->s->step);
+    return 0;
+}
+
+int ck_hold_modes(const CkCtx *c, const void *data, long n)
+{
+    if (hold_unused(c)) return 0;
+    const uint8_t *mode = data, *intact = ((const FrameHold *)c->owner)->intact;
+    for (long k = 0; k < n; k++) {
+        if (intact[k] && mode[k] != BREAK_NONE) return refuse(c, "[%ld] = %d on an intact bond", k, mode[k]);
+        if (!intact[k] && !(mode[k] >= BREAK_TENSION && mode[k] <= BREAK_SAW))
+            return refuse(c, "[%ld] = %d is not a break mode (%d .. %d)", k, mode[k], BREAK_TENSION, BREAK_SAW);
+    }
     return 0;
 }
 

@@ -68,8 +68,22 @@ int ck_log_seen(const CkCtx *c, const void *data, long n);      /* Insitu.log_se
 int ck_rise_max(const CkCtx *c, const void *data, long n);      /* Insitu.rise_max: -inf before any */
 int ck_n_samples(const CkCtx *c, const void *data, long n);     /* Series.n */
 int ck_n_points(const CkCtx *c, const void *data, long n);      /* Points.n */
-int ck_vtk(const CkCtx *c, const void *data, long n);           /* RunStreams.vtk: the dumps done up to t */
-int ck_next_snap(const CkCtx *c, const void *data, long n);     /* RunStreams.next_snap: the snapshots done up to t */
+int ck_next_snap(const CkCtx *c, const void *data, long n);     /* Frames.next_snap: the snapshots done up to t */
+int ck_next_vtk(const CkCtx *c, const void *data, long n);      /* Frames.next_vtk: the listed dumps done up to t */
+int ck_next_tick(const CkCtx *c, const void *data, long n);     /* Frames.next_tick: the interval's dumps done up to t */
+int ck_taken(const CkCtx *c, const void *data, long n);         /* Frames.taken: a set of frame events */
+int ck_slab_broken_seen(const CkCtx *c, const void *data, long n); /* Frames.slab_broken_seen */
+int ck_next_hold(const CkCtx *c, const void *data, long n);     /* Frames.next_hold: inf, or within a period of t */
+int ck_n_frames(const CkCtx *c, const void *data, long n);      /* Frames.n */
+int ck_frame_records(const CkCtx *c, const void *data, long n); /* Frames.rec: the first n records */
+int ck_hold_time(const CkCtx *c, const void *data, long n);     /* FrameHold.t: up to t */
+/* A FrameHold's arrays, checked as ck_coords, ck_speeds, ck_finite, ck_flags8 when it is valid. */
+int ck_hold_coords(const CkCtx *c, const void *data, long n);
+int ck_hold_speeds(const CkCtx *c, const void *data, long n);
+int ck_hold_finite(const CkCtx *c, const void *data, long n);
+int ck_hold_flags(const CkCtx *c, const void *data, long n);
+int ck_hold_step(const CkCtx *c, const void *data, long n);     /* FrameHold.step: up to the state's */
+int ck_hold_modes(const CkCtx *c, const void *data, long n);    /* FrameHold.mode, against its intact flags */
 int ck_next_out(const CkCtx *c, const void *data, long n);      /* RunStreams.next_out */
 int ck_step0(const CkCtx *c, const void *data, long n);         /* RunStreams.step0, and t against the steps */
 int ck_every(const CkCtx *c, const void *data, long n);         /* RunStreams.checkpoint_every */

@@ -10,15 +10,17 @@
 
 #include "analysis/insitu.h"
 #include "analysis/markers.h"
+#include "analysis/summary.h"
 #include "bond/bond.h"
 #include "contact/contact.h"
 #include "core/clock.h"
+#include "core/error.h"
 #include "integrate/energy.h"
 #include "integrate/integrate.h"
 #include "io/atomic.h"
 #include "io/jsonio.h"
+#include "io/outputs.h"
 #include "io/plot.h"
-#include "io/vtk.h"
 #include "run/checkpoint.h"
 #include "run/record.h"
 #include "wall/saw.h"
@@ -27,7 +29,7 @@
 static json_t *analysis_results(RunStreams *st, const Sim *s, const char *dir)
 {
     json_t *o = jo_object();
-    if (st->ana.any) insitu_finish(&st->ana, s, dir, o);
+    if (st->ana.any) summary_analysis(&st->ana, s, dir, o);
     return o;
 }
 
@@ -49,34 +51,19 @@ static void on_signal(int sig)
     run_interrupted = 1;
 }
 
-static void draw_plots(const Sim *s, const RunStreams *st, const char *dir)
+/* The run's figures (docs/GALLERY.md), with what the analyses found as
+ * gnuplot variables: the outcome, l*, a_c and the onset, the strength. */
+static void draw_plots(const Sim *s, const RunStreams *st, const json_t *analysis, const char *dir)
 {
-    char vars[4096], one[256];
-    plot_run(dir, "", "fig8_markers.gp");
-    const TimeList *sn = &s->p.output_snapshot_times;
-    if (sn->n > 0) {
-        char files[2048] = "", times[1024] = "";
-        for (int k = 0; k < sn->n; k++) {
-            snprintf(one, sizeof one, "%ssnap_%.3f.csv", k ? " " : "", sn->t[k]);
-            strncat(files, one, sizeof files - strlen(files) - 1);
-            snprintf(one, sizeof one, "%s%.3f", k ? " " : "", sn->t[k]);
-            strncat(times, one, sizeof times - strlen(times) - 1);
-        }
-        snprintf(vars, sizeof vars, "files='%s'; times='%s'", files, times);
+    char vars[2048];
+    plot_vars_analysis(vars, sizeof vars, analysis, s->p.slab_tensile_strength);
+    plot_run(dir, vars, "fig8_markers.gp");
+    if (st->frames.n > 0 && (s->p.output_snapshot_times.automatic || s->p.output_snapshot_times.n > 0)) {
         plot_run(dir, vars, "fig7_snapshots.gp");
+        if (st->ana.stress) plot_run(dir, vars, "fig14_stress.gp");
     }
-    if (st->ana.crack) plot_run(dir, "", "figA1_speed.gp");
-    for (int k = 0; st->ana.stress && k < sn->n; k++) {
-        const double xt = series_front_at(&st->ana.ser, sn->t[k]);
-        snprintf(vars, sizeof vars, "file='stress_%.3f.csv'; t=%.3f; xtip=%.4f", sn->t[k], sn->t[k], isfinite(xt) ? xt : NAN);
-        if (!isfinite(xt)) snprintf(vars, sizeof vars, "file='stress_%.3f.csv'; t=%.3f", sn->t[k], sn->t[k]);
-        plot_run(dir, vars, "fig14_stress.gp");
-    }
-    if (st->ana.any) {
-        if (isfinite(s->p.slab_tensile_strength)) snprintf(vars, sizeof vars, "sigma_t=%.6g", s->p.slab_tensile_strength);
-        else vars[0] = '\0';
-        plot_run(dir, vars, "fig_analysis.gp");
-    }
+    if (st->ana.crack) plot_run(dir, vars, "figA1_speed.gp");
+    if (st->ana.any) plot_run(dir, vars, "fig_analysis.gp");
 }
 
 /* The PST run's hooks: outputs, snapshots, checkpoints, progress. */
@@ -90,16 +77,14 @@ typedef struct {
     int stopped;            /* stop_for_test has stopped the process */
 } PstHook;
 
-static int pst_sample_now(const Sim *s, void *ctx) { return run_streams_snapshot_due(((PstHook *)ctx)->st, s, s->t + s->dt); }
-
 /* Whether pst_after_step writes anything after the step that ends at
- * s->t + s->dt (the conditions of write_outputs_due and of the checkpoint).
+ * s->t + s->dt (the conditions of run_streams_write_due and of the checkpoint).
  * The progress bar is drawn at the steps that write. */
 static int pst_due(const Sim *s, void *ctx)
 {
     RunStreams *st = ((PstHook *)ctx)->st;
     const double t = s->t + s->dt, eps = 0.5 * s->dt;
-    return t + eps >= st->next_out || t + eps >= vtk_schedule_next(&st->vtk, &s->p, eps, 0) || run_streams_snapshot_due(st, s, t)
+    return t + eps >= st->next_out || frames_due(&st->frames, s, t)
            || (st->checkpoint_every > 0.0 && t + eps >= st->next_checkpoint);
 }
 
@@ -148,7 +133,7 @@ static int run_to_end(Sim *s, const TimestepReport *tr, const RunOptions *opt, R
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
     PstHook hk = {st, dir, opt, wall_clock(), 0.0, t_end, wall_clock(), 0, 0};
-    RunHooks hooks = {pst_sample_now, pst_after_step, &hk, pst_due};
+    RunHooks hooks = {NULL, pst_after_step, &hk, pst_due}; /* frames add no analysis sample (frames.h) */
     run_until(s, t_end, &st->ana, &hooks);
     if (opt->progress) progress_bar(s, t_end, hk.wall0, 1);
     const double wall = st->wall_before + wall_clock() - hk.seg0;
@@ -164,9 +149,9 @@ static int run_to_end(Sim *s, const TimestepReport *tr, const RunOptions *opt, R
     RunRecord rec = {st->scene, wall, st->settle_wall, s->step - st->step0, run_interrupted, analysis};
     ok &= record_write_breaks(s, dir) == 0;
     ok &= record_write_summary(s, tr, &rec, dir) == 0;
-    vtk_write_collections(&s->p, dir, s->t, 0.5 * s->dt);
+    frames_finish(&st->frames, s, &st->ana, dir, run_interrupted);
+    if (s->p.output_plots && !run_interrupted) draw_plots(s, st, analysis, dir);
     json_decref(analysis);
-    if (s->p.output_plots && !run_interrupted) draw_plots(s, st, dir);
     run_streams_free(st);
     if (!run_interrupted && !keep_final && st->checkpoint_every > 0.0) { /* done: nothing to resume */
         char path[4200];
@@ -179,8 +164,8 @@ static int run_to_end(Sim *s, const TimestepReport *tr, const RunOptions *opt, R
     fprintf(stderr, "pst: %s %d grains, %d bonds (%d broken), %ld steps of %.3g s, %.1f s wall -> %s\n",
             run_interrupted ? "stopped:" : "done:", s->g.n, s->b.n,
             s->b.n_broken[BOND_SLAB] + bonds_broken_weak_layer(&s->b), s->step - st->step0, s->dt, rec.wall_time_s, dir);
-    if (run_interrupted) return 130;
-    return ok && !hk.checkpoint_failed ? 0 : 3;
+    if (run_interrupted) return DEM_EXIT_INTERRUPTED;
+    return ok && !hk.checkpoint_failed ? DEM_EXIT_OK : DEM_EXIT_RUNTIME;
 }
 
 int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)

@@ -7,13 +7,9 @@
 #include "contact/contact.h"
 #include "integrate/energy.h"
 #include "integrate/integrate.h"
-#include "run/record.h"
+#include "io/outputs.h"
 
-static void timeseries_header(FILE *f)
-{
-    fprintf(f, "t_s,saw_x_m,kinetic_j,bond_elastic_j,contact_elastic_j,gravity_potential_j,"
-               "broken_slab,broken_wl,contacts,saw_force_n,work_gravity_j,work_saw_j,dissipated_j,energy_balance_error\n");
-}
+static void timeseries_header(FILE *f) { out_csv_header(f, OG_timeseries); }
 
 static void timeseries_row(const Sim *s, FILE *f)
 {
@@ -32,6 +28,7 @@ void run_streams_init(Sim *s, RunStreams *st)
 {
     markers_init(&st->markers, s);
     insitu_init(&st->ana, s);
+    frames_init(&st->frames, s);
 }
 
 void run_streams_open(RunStreams *st, const char *dir)
@@ -44,29 +41,12 @@ void run_streams_open(RunStreams *st, const char *dir)
 void run_streams_write_due(RunStreams *st, Sim *s, const char *dir)
 {
     const double eps = 0.5 * s->dt;
-    char name[64];
     if (s->t + eps >= st->next_out) {
         timeseries_row(s, st->ts.f);
-        markers_write(&st->markers, s, st->mk.f, NULL); /* streamed: the analysis reads the file back */
+        markers_write(&st->markers, s, st->mk.f); /* streamed: the analysis reads the file back */
         st->next_out += s->p.output_interval;
     }
-    const TimeList *sn = &s->p.output_snapshot_times;
-    for (double tv; s->t + eps >= (tv = vtk_schedule_next(&st->vtk, &s->p, eps, 0));) {
-        vtk_write_dump(s, dir, tv);
-        vtk_schedule_next(&st->vtk, &s->p, eps, 1);
-    }
-    while (st->next_snap < sn->n && s->t + eps >= sn->t[st->next_snap]) {
-        snprintf(name, sizeof name, "snap_%.3f.csv", sn->t[st->next_snap]);
-        snapshot_write(s, dir, name);
-        insitu_stress_map(&st->ana, s, dir, sn->t[st->next_snap]);
-        st->next_snap++;
-    }
-}
-
-int run_streams_snapshot_due(const RunStreams *st, const Sim *s, double t)
-{
-    const TimeList *sn = &s->p.output_snapshot_times;
-    return st->next_snap < sn->n && t + 0.5 * s->dt >= sn->t[st->next_snap];
+    frames_write_due(&st->frames, s, &st->ana, dir);
 }
 
 int run_streams_commit(RunStreams *st)
@@ -80,4 +60,5 @@ void run_streams_free(RunStreams *st)
 {
     markers_free(&st->markers);
     insitu_free(&st->ana);
+    frames_free(&st->frames);
 }

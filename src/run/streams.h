@@ -10,18 +10,17 @@
 #ifndef SNOWDEM_STREAMS_H
 #define SNOWDEM_STREAMS_H
 
-#include "io/atomic.h"
 #include "analysis/insitu.h"
 #include "analysis/markers.h"
 #include "core/sim.h"
-#include "io/vtk.h"
+#include "io/atomic.h"
+#include "run/frames.h"
 
 typedef struct {
     AtomicFile ts, mk;      /* timeseries.csv, markers.csv */
     Markers markers;
     Insitu ana;
-    VtkSchedule vtk;
-    int next_snap;          /* index of the next output.snapshot_times entry */
+    Frames frames;          /* snapshots and VTK dumps (frames.h) */
     double next_out;        /* time of the next timeseries/markers row (s) */
     long step0;             /* step at t = 0, the end of the settling */
     double settle_wall;     /* wall time of the settling (s) */
@@ -35,14 +34,12 @@ typedef struct {
 #define STREAM_TIMESERIES "timeseries.csv"
 #define STREAM_MARKERS "markers.csv"
 
-/* Markers and analyses of a settled scene (no files opened). */
+/* Markers, analyses and frames of a settled scene (no files opened). */
 void run_streams_init(Sim *s, RunStreams *st);
 /* The streamed files opened in dir with their headers (a new run). */
 void run_streams_open(RunStreams *st, const char *dir);
-/* The rows, VTK dumps and snapshots due at the state's time s->t. */
+/* The rows and frames due at the state's time s->t. */
 void run_streams_write_due(RunStreams *st, Sim *s, const char *dir);
-/* Whether a snapshot falls on the step that ends at t. */
-int run_streams_snapshot_due(const RunStreams *st, const Sim *s, double t);
 /* timeseries.csv and markers.csv committed; 0 on success. */
 int run_streams_commit(RunStreams *st);
 void run_streams_free(RunStreams *st);

@@ -13,6 +13,7 @@
 #define SNOWDEM_SWEEP_INTERNAL_H
 
 #include "core/params.h"
+#include "io/outputs.h"
 #include "sweep/sweep.h"
 
 #include <stdint.h>
@@ -20,7 +21,7 @@
 #include <sys/types.h>
 
 #define PATHLEN 4096
-#define WL_STRENGTH "weak_layer.compressive_strength" /* what a calibration gives */
+#define WL_STRENGTH PARAM_KEY(weak_layer, compressive_strength) /* what a calibration gives */
 #define MESSAGE_LEN 512
 
 /* ---- sweep_text.c: messages, paths */
@@ -38,9 +39,12 @@ int sw_path_join(char *out, size_t n, const char *dir, const char *name);
 void sw_copy_text(char *dst, size_t n, const char *src);
 
 /* ---- sweep_file.c: expansion helpers */
-/* Quantities read from summary.json's "analysis" object (a dot descends). */
-extern const char *const SW_QUANTITIES[];
+/* Quantities of results.csv, read from summary.json's "analysis" object
+ * through the output table, and their column names (the path below
+ * "analysis": "beam_theory.l0_m"). */
+extern const OutputId SW_QUANTITIES[];
 extern const size_t SW_N_QUANTITIES;
+const char *sw_quantity_name(size_t q);
 /* The value text of key in assignment "key=value", or NULL. */
 const char *sw_assigned_value(const char *assignment, const char *key);
 /* This run's value of key as bin/pst will see it (its list, then the sweep's --set); NULL if none. */
@@ -92,7 +96,7 @@ int sw_decode_status(int w);
 /* Last non-empty line of a log file, for a failure report. */
 void sw_last_line(const char *path, char *out, size_t n);
 
-/* ---- sweep_pool.c: the runner's state */
+/* ---- sweep_runner.c: the runner's state (the pool, the scan and the emitters share it) */
 enum { RS_PENDING, RS_SKIPPED, RS_RUNNING, RS_OK, RS_FAILED, RS_NOTRUN };
 /* One distinct calibration of a calibrating sweep: its input is the list of
  * its first run minus the calibrate_ignore keys, shared by every run with
@@ -126,6 +130,9 @@ typedef struct {
     int bad_input;          /* a calibration file was refused: exit 2 */
 } Runner;
 
+/* One calibration per distinct list (minus calibrate_ignore); nonzero with a
+ * message when the base scene cannot be read for the keys. */
+int sw_plan_calibrations(Runner *R, char *err, size_t errlen);
 Calibration *sw_calibration_of(const Runner *R, int r);
 void sw_calibration_path(const Runner *R, const Calibration *c, const char *ext, char *out, size_t n);
 /* compressive_strength_pa of a calibration's JSON output (jsonio.h), as %.8g
@@ -135,8 +142,11 @@ enum { SW_CAL_OK = 0, SW_CAL_MISSING = 1, SW_CAL_BAD = 2 };
 int sw_read_calibration(const char *path, char *value, size_t n, char *err, size_t len);
 /* Reports a refused document (stderr) and makes the sweep exit 2. */
 void sw_bad_document(Runner *R, const char *msg);
+/* results.csv's text: commas, quotes and line breaks become blanks. */
+void sw_csv_clean(char *text);
 /* Run r failed with this message (results.csv's text). */
 __attribute__((format(printf, 3, 4))) void sw_run_failed(Runner *R, int r, const char *fmt, ...);
+/* ---- sweep_pool.c: the local pool */
 double sw_now_s(void);
 /* The pst binary (o->pst, or next to the running executable), as an absolute path. */
 int sw_find_pst(const SweepOptions *o, char *pst, size_t n);
