@@ -35,6 +35,7 @@
  */
 #include "testutil.h"
 
+#include "core/grains.h"
 #include "scene/micro.h"
 
 #ifdef _OPENMP
@@ -298,6 +299,71 @@ static void test_bound_is_stable(void **state)
     sim_free(&s);
 }
 
+/* (d) local damping (run.damping) in the energy accounting: a lone grain
+ * falling under gravity with alpha = 0.3 feels the constant force (1 - alpha)
+ * m g, which velocity Verlet integrates exactly, so the damping took exactly
+ * alpha m g |dy| and the balance closes but for the scheme's one term at the
+ * start, where the force changed from m g to (1 - alpha) m g; the vibrating cluster
+ * (no dashpots, no gravity) loses its internal energy to the damping alone
+ * (the first drift ran with the damping at half strength, from rest):
+ * kinetic + elastic + dissipated stays at its start within the scheme's
+ * O((omega dt)^2) full-step fluctuation, and the same run repeated gives the
+ * same bits. */
+static void test_damping_accounted(void **state)
+{
+    (void)state;
+    const double alpha = 0.3;
+    tu_sim_defaults(&s);
+    s.p.effects_gravity = 1;
+    s.p.run_damping = alpha;
+    Builder bl;
+    builder_init(&bl);
+    builder_grain(&bl, 0.5, 0.5, R, micro_slab_grain_density(&s.p), LAYER_SLAB, 0);
+    tu_sim_commit(&s, &bl, 0.0, 1.0, 0.0, 1.0);
+    grains_alloc_damping(&s.g);
+    s.local_damping = alpha;
+    tu_sim_start(&s, 1e-4);
+    tu_energy_start(&s);
+    const double y0 = s.g.y[0];
+    step_once(&s);
+    /* the first drift ran at rest's half kick (no damping at v = 0 yet): the
+     * damping acted at half strength over it */
+    const double first = y0 - s.g.y[0];
+    for (int n = 1; n < 1000; n++) step_once(&s);
+    const EnergyReport e = energy_report(&s);
+    const double drop = y0 - s.g.y[0];
+    tu_assert_close(e.diss_damping, alpha * s.g.m[0] * G_ACCEL * (drop - 0.5 * first), 1e-12, 0.0);
+    /* the one term velocity Verlet leaves when a force changes between two
+     * kicks: (dt^2 / 8 m) (F_1^2 - F_0^2), here from m g to (1 - alpha) m g */
+    const double scheme = s.dt * s.dt * G_ACCEL * (1.0 - (1.0 - alpha) * (1.0 - alpha)) / (8.0 * drop);
+    tu_assert_close(fabs(e.balance_error), scheme, 0.01, 0.0);
+    print_message("    falling grain, alpha %.2f: fell %.4g m, damping took %.6g J (alpha m g dy %.6g J), balance %.2g\n",
+                  alpha, drop, e.diss_damping, alpha * s.g.m[0] * G_ACCEL * drop, e.balance_error);
+    sim_free(&s);
+
+    double bits[2];
+    for (int rep = 0; rep < 2; rep++) {
+        tu_sim_defaults(&s);
+        s.p.run_damping = 0.2;
+        make_cluster(0, 0, 0.01, 11);
+        grains_alloc_damping(&s.g);
+        s.local_damping = 0.2;
+        tu_sim_start(&s, 0.05 * timestep_bound(&s).dt_crit);
+        tu_energy_start(&s);
+        const double e0 = kinetic_energy(&s) + bond_elastic_energy(&s);
+        for (int n = 0; n < 4000; n++) step_once(&s);
+        const EnergyReport r = energy_report(&s);
+        const double e1 = kinetic_energy(&s) + bond_elastic_energy(&s);
+        print_message("    damped cluster: internal energy %.4g -> %.4g J, damping took %.4g J, balance %.3g of e0\n",
+                      e0, e1, r.diss_damping, (e1 + r.diss_damping - e0) / e0);
+        assert_true(r.diss_damping > 0.3 * e0); /* it did damp */
+        tu_assert_close(e1 + r.diss_damping, e0, 1e-6, 0.0); /* measured 2e-9 */
+        bits[rep] = r.diss_damping;
+        sim_free(&s);
+    }
+    assert_true(bits[0] == bits[1]);
+}
+
 static int teardown(void **state)
 {
     (void)state;
@@ -315,6 +381,7 @@ int main(void)
         cmocka_unit_test_teardown(test_cluster_impacts, teardown),
         cmocka_unit_test_teardown(test_falling_cluster, teardown),
         cmocka_unit_test_teardown(test_bound_is_stable, teardown),
+        cmocka_unit_test_teardown(test_damping_accounted, teardown),
     };
     return cmocka_run_group_tests_name("conservation", tests, NULL, NULL);
 }

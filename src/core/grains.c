@@ -47,10 +47,18 @@ void grains_alloc(Grains *g, int n)
     g->layer = dem_calloc((size_t)n, 1);
 }
 
+void grains_alloc_damping(Grains *g)
+{
+    double **dbl[] = {&g->damp_fx, &g->damp_fy, &g->damp_tq, &g->damp_diss};
+    for (size_t k = 0; k < sizeof dbl / sizeof dbl[0]; k++)
+        if (!*dbl[k]) *dbl[k] = dem_calloc((size_t)(g->n ? g->n : 1), sizeof(double));
+}
+
 void grains_free(Grains *g)
 {
     double *dbl[] = {g->x, g->y, g->vx, g->vy, g->th, g->om, g->fx, g->fy, g->tq, g->r, g->m,
-                     g->inv_m, g->moi, g->inv_moi, g->x_ref, g->y_ref, g->x_build, g->y_build};
+                     g->inv_m, g->moi, g->inv_moi, g->x_ref, g->y_ref, g->x_build, g->y_build,
+                     g->damp_fx, g->damp_fy, g->damp_tq, g->damp_diss};
     for (size_t k = 0; k < sizeof dbl / sizeof dbl[0]; k++) free(dbl[k]);
     free(g->layer);
     memset(g, 0, sizeof *g);

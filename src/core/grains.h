@@ -5,6 +5,8 @@
 #include "core/sim.h"
 
 void grains_alloc(Grains *g, int n);
+/* The local damping's energy accounts (damp_fx .. damp_diss), zeroed. */
+void grains_alloc_damping(Grains *g);
 void grains_free(Grains *g);
 /* Set grain k: a disc of radius r (m) and density rho (kg/m^3) of depth (m). */
 void grains_set(Grains *g, int k, double x, double y, double r, double rho, double depth, int layer, int fixed);

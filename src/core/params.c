@@ -739,9 +739,6 @@ int params_check(const Params *p, char *err, size_t errlen)
     if (!(p->geometry_column_length >= 20 * r))
         return check_failed(&m, "geometry.column_length = %g m must be >= 20 * slab.grain_radius = "
                             "%g m (at least ten slab grains)", p->geometry_column_length, 20 * r);
-    if (p->analysis_energy && p->run_damping > 0.0)
-        return check_failed(&m, "analysis.energy = on needs run.damping = 0 (the energy accounting books the dashpots, "
-                            "friction and breakage, not local damping; run.damping = %g)", p->run_damping);
     if (p->run_stop_at_outcome && !(p->analysis_crack && p->analysis_arrest))
         return check_failed(&m, "run.stop_at_outcome = on needs analysis.crack and analysis.arrest on (they decide the "
                             "outcome: the weak-layer front and the slab fracture)");

@@ -38,6 +38,10 @@ typedef struct {
     double *x_ref, *y_ref;  /* rest position after settling (m), for displacements */
     double *x_build, *y_build; /* position at the last neighbour rebuild (m) */
     uint8_t *layer;         /* enum Layer */
+    /* the energy accounting of local damping during the run (analysis.energy
+     * with run.damping > 0; NULL otherwise): the damping force and torque of
+     * the last kick (N, N m) and the energy it has taken per grain (J) */
+    double *damp_fx, *damp_fy, *damp_tq, *damp_diss;
 } Grains;
 
 /* Compressed incidence list: for grain g, entries [off[g], off[g+1]) of `ent`

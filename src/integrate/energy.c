@@ -15,6 +15,7 @@
 static double pot0; /* potential energy at t = 0 (J) */
 
 static double contact_diss_term(const void *ctx, int k) { return ((const Sim *)ctx)->c.diss[k]; }
+static double damping_diss_term(const void *ctx, int q) { return ((const Sim *)ctx)->g.damp_diss[q]; }
 
 static double elastic_now(const Sim *s)
 {
@@ -28,6 +29,10 @@ void energy_begin(Sim *s)
     s->energy.broken = 0.0;
     if (s->b.diss) memset(s->b.diss, 0, (size_t)s->b.n * sizeof(double));
     if (s->c.diss) memset(s->c.diss, 0, (size_t)s->c.n * sizeof(double));
+    if (s->g.damp_diss) { /* grains at rest: no damping force yet */
+        double *acc[] = {s->g.damp_fx, s->g.damp_fy, s->g.damp_tq, s->g.damp_diss};
+        for (size_t k = 0; k < sizeof acc / sizeof acc[0]; k++) memset(acc[k], 0, (size_t)s->g.n * sizeof(double));
+    }
     /* the dashpot forces of the last settling step are those of the state at t = 0 */
     s->saw.work = s->saw.diss = 0.0;
     pot0 = gravity_potential(s);
@@ -47,7 +52,8 @@ EnergyReport energy_report(const Sim *s)
     e.diss_bonds = bond_dissipated(s);
     e.broken = s->energy.broken;
     e.diss_blade = s->saw.diss;
-    e.dissipated = e.diss_contacts + e.diss_bonds + e.broken + e.diss_blade;
+    e.diss_damping = s->g.damp_diss ? det_sum(s->g.n_mobile, damping_diss_term, s) : 0.0;
+    e.dissipated = e.diss_contacts + e.diss_bonds + e.broken + e.diss_blade + e.diss_damping;
     const double work = fabs(e.work_gravity) + fabs(e.work_saw);
     const double imbalance = e.kinetic + e.elastic - s->energy.e0 - e.work_gravity - e.work_saw + e.dissipated;
     e.balance_error = work > 0.0 ? imbalance / work : NAN;
@@ -65,6 +71,7 @@ json_t *energy_json(const EnergyReport *e)
     out_num(o, O_energy_dissipated_bonds_j, e->diss_bonds);
     out_num(o, O_energy_broken_bonds_j, e->broken);
     out_num(o, O_energy_dissipated_blade_j, e->diss_blade);
+    out_num(o, O_energy_dissipated_damping_j, e->diss_damping);
     out_num(o, O_energy_dissipated_j, e->dissipated);
     out_num(o, O_energy_balance_error, e->balance_error);
     return o;

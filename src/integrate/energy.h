@@ -5,7 +5,8 @@
  * E_mech = kinetic + elastic (bonds, contacts, blade contacts); W_gravity =
  * -(change of the potential energy); W_saw = work of the blade on the grains;
  * D = dissipated by the contact and bond dashpots, by friction (sliding and
- * opening contacts), and released when bonds broke.  The kernels keep the
+ * opening contacts), by local damping (run.damping: per grain, in the kick;
+ * integrate.c), and released when bonds broke.  The kernels keep the
  * dissipation per pair (variants compiled with the ENERGY flag, so a scene
  * without analysis.energy pays nothing); sums are taken in pair order.
  * balance_error = (E_mech(t) - E_mech(0) - W_gravity - W_saw + D) / (|W_gravity| + |W_saw|).
@@ -22,7 +23,7 @@
 typedef struct {
     double kinetic, elastic, potential;      /* J, now */
     double work_gravity, work_saw;           /* J since t = 0 */
-    double diss_contacts, diss_bonds, broken, diss_blade, dissipated; /* J since t = 0 */
+    double diss_contacts, diss_bonds, broken, diss_blade, diss_damping, dissipated; /* J since t = 0 */
     double balance_error;                    /* relative to the work done; NAN if none */
 } EnergyReport;
 

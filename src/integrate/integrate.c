@@ -59,6 +59,7 @@ typedef struct {
     double *restrict x, *restrict y, *restrict th, *restrict vx, *restrict vy, *restrict om;
     double *restrict fx, *restrict fy, *restrict tq;
     const double *restrict m, *restrict inv_m, *restrict inv_moi, *restrict x_build, *restrict y_build;
+    double *restrict dfx, *restrict dfy, *restrict dtq, *restrict ddiss; /* local damping's accounts (EDAMP) */
 } GrainArrays;
 
 /* Grains per block of a pass: the block's arrays stay in L1 between its
@@ -90,12 +91,24 @@ static void gather_block(Sim *s, double (*f)[PASS_BLOCK], int lo, int hi)
     }
 }
 
+/* The work the local damping did over the drift that brought grain q here
+ * (J, < 0): the drift ran at the current, half-step velocities, and, as for
+ * every force of velocity Verlet, the force over a drift is the mean of its
+ * values at the two kicks around it: the last kick's (stored) and this one's. */
+static inline __attribute__((always_inline)) double damping_work(const GrainArrays *a, int q, double dt, double dx,
+                                                                 double dy, double dt_)
+{
+    return 0.5 * dt * ((a->dfx[q] + dx) * a->vx[q] + (a->dfy[q] + dy) * a->vy[q] + (a->dtq[q] + dt_) * a->om[q]);
+}
+
 /* The rest of the pass over [lo, hi), for literal WHAT, as one vector loop:
  * gravity and damping (with PASS_GATHER), kicks, drift, displacement.
- * GRAVITY and DAMPED are literal (a test inside would keep the loop from
- * vectorising).  Returns the largest squared displacement. */
+ * GRAVITY, DAMPED and EDAMP (the damping's energy accounts) are literal (a
+ * test inside would keep the loop from vectorising).  Returns the largest
+ * squared displacement. */
 SIMD_INLINE double kick_grain(const GrainArrays *a, double (*f)[PASS_BLOCK], int lo, int q, double h, double dt,
-                              double gx, double gy, double alpha, const int GRAVITY, const int DAMPED, const unsigned WHAT)
+                              double gx, double gy, double alpha, const int GRAVITY, const int DAMPED, const int EDAMP,
+                              const unsigned WHAT)
 {
     const int kicks = ((WHAT & PASS_KICK2) != 0) + ((WHAT & PASS_KICK1) != 0);
     double move2 = 0.0;
@@ -108,9 +121,17 @@ SIMD_INLINE double kick_grain(const GrainArrays *a, double (*f)[PASS_BLOCK], int
                 fy += a->m[q] * gy;
             }
             if (DAMPED) {
+                const double ux = fx, uy = fy, ut = tq;
                 fx = damp_local(fx, a->vx[q], alpha);
                 fy = damp_local(fy, a->vy[q], alpha);
                 tq = damp_local(tq, a->om[q], alpha);
+                if (EDAMP) {
+                    const double dx = fx - ux, dy = fy - uy, dtq = tq - ut;
+                    a->ddiss[q] -= damping_work(a, q, dt, dx, dy, dtq);
+                    a->dfx[q] = dx;
+                    a->dfy[q] = dy;
+                    a->dtq[q] = dtq;
+                }
             }
             if (!(WHAT & PASS_KICK1)) { /* kept for a first half kick in a later pass, and for observers */
                 a->fx[q] = fx;
@@ -146,11 +167,11 @@ SIMD_INLINE double kick_grain(const GrainArrays *a, double (*f)[PASS_BLOCK], int
 
 SIMD_INLINE double kick_block(const GrainArrays *a, double (*f)[PASS_BLOCK], int lo, int hi, double h, double dt,
                               double gx, double gy, double alpha, const int SIMD, const int GRAVITY, const int DAMPED,
-                              const unsigned WHAT)
+                              const int EDAMP, const unsigned WHAT)
 {
     double move2 = 0.0;
     SIMD_FOR(SIMD, q, lo, hi, reduction(max : move2),
-             const double d2 = kick_grain(a, f, lo, q, h, dt, gx, gy, alpha, GRAVITY, DAMPED, WHAT);
+             const double d2 = kick_grain(a, f, lo, q, h, dt, gx, gy, alpha, GRAVITY, DAMPED, EDAMP, WHAT);
              move2 = d2 > move2 ? d2 : move2);
     return move2;
 }
@@ -163,19 +184,22 @@ SIMD_INLINE double grain_pass(Sim *s, int lo, int hi, const int SIMD, const unsi
 {
     Grains *g = &s->g;
     const GrainArrays a = {g->x, g->y, g->th, g->vx, g->vy, g->om, g->fx, g->fy, g->tq,
-                           g->m, g->inv_m, g->inv_moi, g->x_build, g->y_build};
+                           g->m, g->inv_m, g->inv_moi, g->x_build, g->y_build,
+                           g->damp_fx, g->damp_fy, g->damp_tq, g->damp_diss};
     const double h = 0.5 * s->dt, dt = s->dt, alpha = s->local_damping, gx = s->gx, gy = s->gy;
-    const int gravity = s->plan.gravity, damped = s->plan.damped;
+    const int gravity = s->plan.gravity, damped = s->plan.damped, edamp = damped && s->energy.on && g->damp_diss;
     double move2 = 0.0, f[3][PASS_BLOCK];
     for (int b0 = lo; b0 < hi; b0 += PASS_BLOCK) {
         const int b1 = b0 + PASS_BLOCK < hi ? b0 + PASS_BLOCK : hi;
         if (WHAT & PASS_GATHER) gather_block(s, f, b0, b1);
         double m2;
-        if (!(WHAT & PASS_GATHER)) m2 = kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 0, 0, WHAT);
-        else if (gravity) m2 = damped ? kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 1, 1, WHAT)
-                                      : kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 1, 0, WHAT);
-        else m2 = damped ? kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 0, 1, WHAT)
-                         : kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 0, 0, WHAT);
+        if (!(WHAT & PASS_GATHER)) m2 = kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 0, 0, 0, WHAT);
+        else if (gravity && edamp) m2 = kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 1, 1, 1, WHAT);
+        else if (gravity) m2 = damped ? kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 1, 1, 0, WHAT)
+                                      : kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 1, 0, 0, WHAT);
+        else if (edamp) m2 = kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 0, 1, 1, WHAT);
+        else m2 = damped ? kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 0, 1, 0, WHAT)
+                         : kick_block(&a, f, b0, b1, h, dt, gx, gy, alpha, SIMD, 0, 0, 0, WHAT);
         move2 = m2 > move2 ? m2 : move2;
     }
     return move2;

@@ -88,6 +88,7 @@ struct CkTable {
 
 static long n_grains(const void *o, const Sim *s) { (void)o; return s->g.n; }
 static long n_grains_plus1(const void *o, const Sim *s) { (void)o; return s->g.n + 1L; }
+static long n_damping(const void *o, const Sim *s) { return ((const Grains *)o)->damp_diss ? s->g.n : 0; }
 static long n_bonds(const void *o, const Sim *s) { (void)s; return ((const Bonds *)o)->n; }
 static long n_breaks(const void *o, const Sim *s) { (void)s; return ((const Bonds *)o)->n_log; }
 static long n_contacts(const void *o, const Sim *s) { (void)s; return ((const Contacts *)o)->n; }
@@ -142,6 +143,8 @@ static const CkField GRAINS_F[] = {
     CK_ARR(Grains, x_ref, n_grains, ck_coords), CK_ARR(Grains, y_ref, n_grains, ck_coords),
     CK_ARR(Grains, x_build, n_grains, ck_coords), CK_ARR(Grains, y_build, n_grains, ck_coords),
     CK_SAME_ARR(Grains, layer, n_grains),
+    CK_ARR(Grains, damp_fx, n_damping, ck_finite), CK_ARR(Grains, damp_fy, n_damping, ck_finite),
+    CK_ARR(Grains, damp_tq, n_damping, ck_finite), CK_ARR(Grains, damp_diss, n_damping, ck_finite),
 };
 static const CkTable GRAINS_T = CK_TABLE(Grains, GRAINS_F);
 

@@ -54,6 +54,7 @@ int run_prepare(Sim *s, TimestepReport *tr, char *err, size_t errlen)
     s->dt_crit = tr->dt_crit;
     s->dt = p->run_dt_factor * tr->dt_crit;
     s->threads = run_team_size(s);
+    if (p->analysis_energy && p->run_damping > 0.0) grains_alloc_damping(&s->g); /* before a checkpoint restores them */
     return 0;
 }
 
