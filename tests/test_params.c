@@ -631,10 +631,12 @@ static void test_check_relations(void **state)
     p.saw_thickness = 0.01;
     expect_check_error(&p, "saw.thickness = 0.01 m", "< 2 * r_wl = 0.01 m", "weak-layer grain diameter");
 
+    /* local damping is booked by the energy accounting (integrate.c): no longer refused */
     params_defaults(&p);
     p.analysis_energy = 1;
     p.run_damping = 0.3;
-    expect_check_error(&p, "analysis.energy = on needs run.damping = 0", "local damping", "0.3");
+    char why[512] = "";
+    assert_int_equal(params_check(&p, why, sizeof why), 0);
 
     /* the first violated relation is the one reported */
     params_defaults(&p);

@@ -77,7 +77,45 @@ def sigma_t(rho):
     return 2.4e5 * (rho / 917.0) ** 2.44
 
 
+def score_of(x):
+    score = 0.0
+    for k, t, h in TRAIN:
+        v = num(x.get(k))
+        score += ((v - t) / h) ** 2 if math.isfinite(v) else 100.0
+    return score
+
+
+def replicates(doe, out, ids):
+    """replicates.csv: per design the default scene at 0, 1, 2 um saw shifts,
+    the training quantities and score of each, and the mean score."""
+    rows = []
+    for did in ids:
+        runs = []
+        base = os.path.join(doe, did, "default")
+        for rid in sorted(os.listdir(base)):
+            p = os.path.join(base, rid, "summary.json")
+            if os.path.isfile(p):
+                runs.append(("0", read_run(p)))
+        for sh in ("1", "2"):
+            p = os.path.join(out, "%s-shift%s" % (did, sh), "summary.json")
+            if os.path.isfile(p):
+                runs.append((sh, read_run(p)))
+        scores = [score_of(r) for _, r in runs]
+        for sh, r in runs:
+            rows.append([did, sh] + [fmt(r.get(k)) for k, _, _ in TRAIN] +
+                        [fmt(r.get(k)) for k in ("rebound_over_hc", "slab_cracks", "outcome")] +
+                        [fmt(score_of(r)), fmt(sum(scores) / len(scores))])
+    with open(os.path.join(out, "replicates.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["design", "saw_shift_um"] + [k for k, _, _ in TRAIN] + ["rebound_over_hc", "slab_cracks", "outcome",
+                                                                           "score", "mean_score"])
+        w.writerows(rows)
+
+
 def main():
+    if sys.argv[1] == "--replicates":
+        replicates(sys.argv[2], sys.argv[3], sys.argv[4:])
+        return
     designs, out = sys.argv[1], sys.argv[2]
     with open(designs) as f:
         rows = list(csv.reader(f))
@@ -121,11 +159,7 @@ def main():
         res["status"] = status
         if de:
             x = de[0]
-            score = 0.0
-            for k, t, h in TRAIN:
-                v = num(x.get(k))
-                score += ((v - t) / h) ** 2 if math.isfinite(v) else 100.0
-            res.update({"score": score, "onset_s": x.get("onset_time_s"), "hc_cm": num(x.get("collapse_height_m")) * 100,
+            res.update({"score": score_of(x), "onset_s": x.get("onset_time_s"), "hc_cm": num(x.get("collapse_height_m")) * 100,
                         "ac_m": x.get("critical_length_m"), "c250_mps": x.get("crack_speed_mps"),
                         "rebound_hc": x.get("rebound_over_hc"), "slab_cracks": x.get("slab_cracks"),
                         "outcome": x.get("outcome"), "l_star_m": x.get("propagation_distance_m")})
