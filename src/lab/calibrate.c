@@ -41,11 +41,65 @@ static void write_curve(FILE *f, const char *name, const Curve *c)
     for (int k = 0; k < c->n; k++) fprintf(f, "%s,%.9g,%.9g\n", name, c->strain[k], c->stress[k]);
 }
 
+/* The fracture test's numbers: the crack energy measured from the curve
+ * beside Hillerborg's l sigma_t^2 / E and what the lattice can give
+ * (micro_slab_fracture_energy), the crack's path, the energy's split. */
+static double hillerborg_energy(const Params *p)
+{
+    return p->slab_fracture_length * p->slab_tensile_strength * p->slab_tensile_strength / p->slab_youngs_modulus;
+}
+
+static json_t *fracture_json(const SlabFracture *f, const Params *p)
+{
+    const double l = p->slab_fracture_length, target = hillerborg_energy(p);
+    json_t *o = jo_object();
+    jo_str(o, "test", "edge-notched sample in tension to complete separation, the plate driven so that the mean opening across "
+                      "the notched section grows at a constant rate; G_f = (work of the plate - energy left) / ligament area");
+    jo_int(o, "notch_rows", f->notch_rows);
+    jo_num(o, "ligament_m", f->ligament_m);
+    jo_num(o, "fracture_length_m", l);
+    jo_num(o, "bond_softening", f->softening);
+    jo_num(o, "peak_stress_pa", f->peak_pa);
+    jo_num(o, "fracture_energy_j_m2", f->fracture_energy_j_m2);
+    jo_num(o, "hillerborg_j_m2", target);
+    jo_num(o, "lattice_j_m2", f->expected_j_m2);
+    jo_num(o, "rel_error", rel_err(f->fracture_energy_j_m2, target));
+    jo_num(o, "gauge_work_j_m2", f->gauge_energy_j_m2);
+    jo_num(o, "bonds_j_m2", f->bonds_j / f->area_m2);
+    jo_num(o, "elastic_left_j_m2", f->elastic_end_j / f->area_m2);
+    jo_bool(o, "complete", f->complete);
+    jo_int(o, "broken_notch_column", f->broken_notch);
+    jo_int(o, "broken_other_horizontal", f->broken_horizontal_off);
+    jo_int(o, "broken_vertical", f->broken_vertical);
+    jo_int(o, "damaged_intact", f->damaged_intact);
+    jo_num(o, "crack_length_m", f->crack_length_m);
+    jo_num(o, "wall_time_s", f->wall_s);
+    return o;
+}
+
+static int write_fracture_curve(const char *dir, const Curve *c)
+{
+    AtomicFile af;
+    FILE *f = atomic_open(&af, dir, "fracture.csv");
+    fprintf(f, "plate_travel_m,stress_pa,gauge_opening_m\n");
+    for (int k = 0; k < c->n; k++) fprintf(f, "%.9g,%.9g,%.9g\n", c->strain[k], c->stress[k], c->normal[k]);
+    return atomic_commit(&af);
+}
+
 int calibrate_slab(const Params *p, const CalibrateOptions *o, const char *dir)
 {
     const double t0 = wall_clock();
     SlabTest main_test;
     int bad = lab_slab_test(p, o->slab_nx, o->slab_ny, &main_test);
+    const int fracture = isfinite(p->slab_tensile_strength) && p->effects_slab_fracture;
+    SlabFracture frac = {0};
+    if (fracture) {
+        FractureOptions fo;
+        fracture_defaults(&fo);
+        bad |= lab_slab_fracture(p, o->slab_nx, o->slab_ny, lab_notch_rows(o->slab_ny), &fo, &frac);
+        bad |= write_fracture_curve(dir, &frac.curve);
+        curve_free(&frac.curve);
+    }
     AtomicFile cf;
     FILE *f = atomic_open(&cf, dir, "stress_strain.csv");
     fprintf(f, "test,strain,stress_pa\n");
@@ -79,6 +133,13 @@ int calibrate_slab(const Params *p, const CalibrateOptions *o, const char *dir)
     jo_num_inf(doc, "tensile_strength_measured_pa", main_test.tensile_measured);
     jo_num(doc, "tensile_strength_rel_error",
            isinf(main_test.tensile_target) ? 0.0 : rel_err(main_test.tensile_measured, main_test.tensile_target));
+    if (fracture) {
+        jo_num(doc, "fracture_energy_target_j_m2", hillerborg_energy(p));
+        jo_num(doc, "fracture_energy_lattice_j_m2", frac.expected_j_m2);
+        jo_num(doc, "fracture_energy_measured_j_m2", frac.fracture_energy_j_m2);
+        jo_num(doc, "fracture_energy_rel_error", rel_err(frac.fracture_energy_j_m2, hillerborg_energy(p)));
+        jo_set(doc, "fracture", fracture_json(&frac, p));
+    }
     json_t *range = jo_array();
     for (int k = 0; k < n_range; k++) {
         json_t *e = jo_object();
@@ -101,6 +162,16 @@ int calibrate_slab(const Params *p, const CalibrateOptions *o, const char *dir)
     if (isfinite(main_test.tensile_target))
         printf("  sigma_t target %.4g Pa   measured %.4g Pa (%+.2f %%)\n", main_test.tensile_target, main_test.tensile_measured,
                100 * rel_err(main_test.tensile_measured, main_test.tensile_target));
+    if (fracture) {
+        printf("  G_f (notched, %d of %d rows cut, l = %g m, u_f = %.3g): %.4g J/m^2; l sigma_t^2/E %.4g J/m^2 (%+.1f %%)%s\n",
+               frac.notch_rows, frac.ny, p->slab_fracture_length, frac.softening, frac.fracture_energy_j_m2, hillerborg_energy(p),
+               100 * rel_err(frac.fracture_energy_j_m2, hillerborg_energy(p)), frac.complete ? "" : "  -- INCOMPLETE");
+        if (frac.expected_j_m2 > hillerborg_energy(p))
+            printf("      l < 2 r: below the lattice's floor, 2 r sigma_t^2/E = %.4g J/m^2 (%+.1f %%)\n", frac.expected_j_m2,
+                   100 * rel_err(frac.fracture_energy_j_m2, frac.expected_j_m2));
+        printf("      crack: %d bonds of the notched column, %d other horizontal, %d vertical; %d intact bonds damaged\n",
+               frac.broken_notch, frac.broken_horizontal_off, frac.broken_vertical, frac.damaged_intact);
+    }
     for (int k = 0; k < n_range; k++)
         printf("  kbar_n = %-7.3g N/m: E target %.4g Pa, measured %.4g Pa (%+.2f %%)\n", range_kbar[k], rt[k].youngs_target,
                rt[k].youngs_tension, 100 * rel_err(rt[k].youngs_tension, rt[k].youngs_target));

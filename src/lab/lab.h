@@ -33,6 +33,54 @@ typedef struct {
  * compression (to strain -1e-3) of an nx x ny sample along x. */
 int lab_slab_test(const Params *p, int nx, int ny, SlabTest *out);
 
+/* Fracture of a notched slab sample in tension (the specific fracture energy
+ * G_f, J/m^2), pulled by its right plate under closed-loop control of the
+ * opening across the notch (the gauge), as a laboratory controls a softening
+ * test on the crack-mouth opening: the gauge opens at a constant rate while
+ * the plate goes wherever that needs, back as well (docs/MODEL.md section 12). */
+typedef struct {
+    double rate_scale;        /* gauge opening rate x (1 = the standard rate) */
+    double loop_transits;     /* the controller's time constant on a cracked section, in transit times */
+    int record;               /* keep the curve (the calibration draws it) */
+} FractureOptions;
+
+typedef struct {
+    int nx, ny, notch_rows;
+    double ligament_m, area_m2;       /* section left by the notch (m), x depth (m^2) */
+    double peak_pa;                   /* largest force on the plate over the ligament area */
+    double peak_stretch_m;            /* a bond pair's stretch at its peak, 2 r sigma_t / E */
+    double softening;                 /* u_f of the slab bonds */
+    double work_j;                    /* work of the plate on the sample, start to end (J) */
+    double elastic_end_j;             /* elastic energy left in the sample at the end (J) */
+    double kinetic_end_j;             /* kinetic energy at the end (J) */
+    double bonds_j;                   /* energy the bonds dissipated by damage and let go at breaking (J) */
+    double fracture_energy_j_m2;      /* (work - elastic_end - kinetic_end) / area */
+    double gauge_energy_j_m2;         /* work of the plate force over the gauge opening, / area */
+    double expected_j_m2;             /* micro_slab_fracture_energy: u_f r sigma_t^2 / E */
+    double end_force_ratio;           /* force at the end / peak force */
+    double gauge_end_m;               /* gauge opening at the end */
+    double gauge_lag_max_m;           /* largest |target - gauge| after the peak */
+    int complete;                     /* the force fell below FRACTURE_END_RATIO of its peak */
+    /* the crack: broken slab bonds by direction and where */
+    int broken_notch;                 /* horizontal bonds of the notch column */
+    int broken_horizontal_off;        /* horizontal bonds of other columns */
+    int broken_vertical;              /* vertical bonds (a step in the crack path) */
+    int damaged_intact;               /* intact bonds past their peak (damage off the crack) */
+    double crack_length_m;            /* 2 r per broken bond: the crack's faces in the plane */
+    long steps;
+    double wall_s;
+    Curve curve;                      /* strain: plate travel (m), stress: force / area (Pa), normal: gauge (m) */
+} SlabFracture;
+
+#define FRACTURE_END_RATIO 1e-3
+
+void fracture_defaults(FractureOptions *o);
+/* The notch of an ny-row sample: a fifth of its height (at least one row). */
+int lab_notch_rows(int ny);
+/* The notched nx x ny sample (notch_rows cut in the top rows) pulled to
+ * complete separation. */
+int lab_slab_fracture(const Params *p, int nx, int ny, int notch_rows, const FractureOptions *o, SlabFracture *out);
+
 typedef struct {
     double angle_deg;         /* 0 compression, 90 shear, 180 tension */
     double normal_pa;         /* normal stress at peak, compression > 0 */

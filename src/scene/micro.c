@@ -1,6 +1,8 @@
 /* micro.c -- see micro.h for the relations and their derivation. */
 #include "scene/micro.h"
 
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
 #include <math.h>
 
 #include "contact/contact.h"
@@ -41,18 +43,55 @@ static BondKindParams bond_kind(const Params *p, double kbar_n, double rb)
     return k;
 }
 
-/* A lattice bond across a crack owns 2 r d of its surface; softening to zero
- * at u_f times its peak stretch 2 r sigma_t / E it takes u_f r sigma_t^2 / E
- * per unit area, so u_f = l / r gives G_f = l sigma_t^2 / E at any r. */
+/* A lattice bond across a crack owns 2 r d of its surface; at its peak it
+ * carries sigma_t 2 r d after a stretch 2 r sigma_t / E, and softening to
+ * zero at u_f times that stretch takes the triangle u_f r sigma_t^2 / E per
+ * unit area -- in pure tension.  A crack through the lattice takes less:
+ * at its tip the faces rotate, the rim stress counts the moment
+ * (|M| r_b / I), and the bonds reach u_f having stretched less; the local
+ * snap of each break, damped, adds some back.  `pst calibrate slab`'s
+ * notched fracture test (src/lab/lab.c, docs/MODEL.md section 12) measures
+ * the crack's energy as the efficiency k(u_f) = G_f E / (u_f r sigma_t^2):
+ *     k(u) = 1 - SLAB_CRACK_A u^-SLAB_CRACK_P          (u_f = 3 ... 12)
+ * (the rotation's share falls as the process zone spans more grains; k -> 1
+ * is the continuum limit, assumed), and below u_f = 3 a floor, G_f =
+ * SLAB_LATTICE_FLOOR r sigma_t^2 / E whatever u_f (every break snaps: the
+ * lattice cannot be more brittle than that).  All three are fitted.  So u_f
+ * solves u_f k(u_f) = l / r, which gives G_f = l sigma_t^2 / E wherever
+ * l >= floor x r; a coarser lattice keeps the paper's brittle bonds (u_f =
+ * 1: the same G_f, the floor). */
+#define SLAB_CRACK_A 0.46
+#define SLAB_CRACK_P 0.24
+#define SLAB_LATTICE_FLOOR 2.0
+
+/* u k(u) - l/r: increasing on u >= 1 (its slope 1 - A (1 - P) u^-P > 0). */
+static double crack_energy_gap(double u, void *l_over_r)
+{
+    return u - SLAB_CRACK_A * pow(u, 1.0 - SLAB_CRACK_P) - *(const double *)l_over_r;
+}
+
 double micro_slab_bond_softening(const Params *p)
 {
-    return fmax(1.0, p->slab_fracture_length / p->slab_grain_radius);
+    double lr = p->slab_fracture_length / p->slab_grain_radius;
+    if (!(lr >= SLAB_LATTICE_FLOOR)) return 1.0;
+    /* bracketed by u k(u) >= (1 - A) u: u <= (l/r) / (1 - A) */
+    gsl_function F = {crack_energy_gap, &lr};
+    gsl_root_fsolver *slv = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    gsl_root_fsolver_set(slv, &F, 1.0, lr / (1.0 - SLAB_CRACK_A));
+    int status = GSL_CONTINUE;
+    for (int it = 0; it < 100 && status == GSL_CONTINUE; it++) {
+        gsl_root_fsolver_iterate(slv);
+        status = gsl_root_test_interval(gsl_root_fsolver_x_lower(slv), gsl_root_fsolver_x_upper(slv), 0.0, 1e-12);
+    }
+    const double u = gsl_root_fsolver_root(slv);
+    gsl_root_fsolver_free(slv);
+    return u;
 }
 
 double micro_slab_fracture_energy(const Params *p)
 {
-    const double st = p->slab_tensile_strength;
-    return isinf(st) ? INFINITY : micro_slab_bond_softening(p) * p->slab_grain_radius * st * st / p->slab_youngs_modulus;
+    const double st = p->slab_tensile_strength, l = fmax(p->slab_fracture_length, SLAB_LATTICE_FLOOR * p->slab_grain_radius);
+    return isinf(st) ? INFINITY : l * st * st / p->slab_youngs_modulus;
 }
 
 BondKindParams micro_slab_bond(const Params *p)

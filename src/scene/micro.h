@@ -24,9 +24,10 @@ double micro_slab_grain_density(const Params *p);    /* kg/m^3 */
 double micro_slab_bond_stiffness(const Params *p);   /* kbar_n, N/m */
 double micro_wl_grain_radius(const Params *p);       /* r_wl, m */
 /* The slab's fracture energy (slab.fracture_length l): its bonds soften to
- * zero at u_f = max(1, l / r) times their peak stretch, and a crack through
- * the lattice then takes G_f = u_f r sigma_t^2 / E (J/m^2; INFINITY for an
- * unbreakable slab). */
+ * zero at u_f times their peak stretch, u_f solving u_f k(u_f) = l / r with
+ * the crack efficiency k measured in the virtual laboratory (micro.c), when
+ * l >= 2 r (else u_f = 1, brittle); a crack through the lattice then takes
+ * G_f = max(l, 2 r) sigma_t^2 / E (J/m^2; INFINITY for an unbreakable slab). */
 double micro_slab_bond_softening(const Params *p);
 double micro_slab_fracture_energy(const Params *p);
 /* Bond-kind constants for the slab and the weak layer. */

@@ -16,8 +16,35 @@ static int *plate_column(const SlabLattice *lt, int ix)
     return g;
 }
 
-void scene_build_slab_sample(Sim *s, int nx, int ny)
+/* Remove the bond between builder grains a and c (the notch), keeping the
+ * others in order. */
+static void drop_bond(Builder *bl, int a, int c)
 {
+    int m = 0;
+    for (int k = 0; k < bl->nb; k++) {
+        const int hit = (bl->bi[k] == a && bl->bj[k] == c) || (bl->bi[k] == c && bl->bj[k] == a);
+        if (hit) continue;
+        bl->bi[m] = bl->bi[k];
+        bl->bj[m] = bl->bj[k];
+        bl->bkind[m++] = bl->bkind[k];
+    }
+    bl->nb = m;
+}
+
+/* The notch: the horizontal bonds of the middle bond column (between grain
+ * columns c and c + 1, c = (nx - 2) / 2) in the top notch_rows rows. */
+static void cut_notch(Builder *bl, const PstLayout *lay, int notch_rows)
+{
+    const int c = (lay->nx - 2) / 2;
+    for (int iy = lay->ny - notch_rows; iy < lay->ny; iy++)
+        drop_bond(bl, lay->slab_id[iy * lay->nx + c], lay->slab_id[iy * lay->nx + c + 1]);
+}
+
+void scene_build_slab_sample(Sim *s, int nx, int ny) { scene_build_slab_notched(s, nx, ny, 0); }
+
+void scene_build_slab_notched(Sim *s, int nx, int ny, int notch_rows)
+{
+    DEM_CHECK(nx >= 4 && notch_rows >= 0 && notch_rows < ny, "slab sample %d x %d: notch of %d rows", nx, ny, notch_rows);
     scene_set_materials(s);
     PstLayout lay = {0};
     lay.r = s->p.slab_grain_radius;
@@ -29,6 +56,7 @@ void scene_build_slab_sample(Sim *s, int nx, int ny)
     Builder bl;
     builder_init(&bl);
     build_slab(&bl, &lay, micro_slab_grain_density(&s->p));
+    cut_notch(&bl, &lay, notch_rows);
     scene_commit(s, &bl);
     lattice_build(&s->lattice, &s->b, &lay, bl.rank);
     builder_free(&bl);

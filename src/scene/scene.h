@@ -24,6 +24,10 @@ void sim_free(Sim *s);
  *  - weak layer: n_tri triangles between the substratum and a rigid top plate
  *    (rig 0) of slab-size grains bonded to the apexes. */
 void scene_build_slab_sample(Sim *s, int nx, int ny);
+/* The same sample with an edge notch: the horizontal bonds of its middle bond
+ * column, between grain columns (nx - 2) / 2 and nx / 2, removed in the top
+ * notch_rows rows (0: scene_build_slab_sample). */
+void scene_build_slab_notched(Sim *s, int nx, int ny, int notch_rows);
 /* A cantilever for closed-form checks: an nx x ny slab whose first column is
  * a fixed plate (rig 0), free elsewhere; gravity as the effects say. */
 void scene_build_cantilever(Sim *s, int nx, int ny);
