@@ -17,6 +17,10 @@
  *   - unbreakable kinds never break, however loaded;
  *   - Newton's third law and the balance of angular momentum of a bonded pair
  *     for random states (sum of r x F + torques = 0);
+ *   - a softening slab bond (slab.fracture_length): u_f from the crack
+ *     efficiency of src/scene/micro.c by hand, brittle below l = 2 r; the
+ *     pair's force law from the macroscopic peak sigma_t 2 r d at the stretch
+ *     2 r sigma_t / E, and its work to break, F_p u_f delta_p / 2;
  *   - energy released by a break (src/integrate/energy.c's `broken`): the
  *     whole stored energy for a tension break, the stored energy less what
  *     the pair keeps as a contact for a shear break, and, broken by the step
@@ -323,6 +327,32 @@ static void test_break_tension(void **state)
     sim_free(&s);
 }
 
+/* A softening bonded pair (made by the caller) pulled apart along its line
+ * at v each side until it breaks: the stretch at the break, the largest
+ * deviation of the pair's normal force from the law -- k_tot x stretch up
+ * to the peak stretch sp, then falling linearly from fp = k_tot sp to zero
+ * at uf sp -- relative to fp, and the steps taken. */
+typedef struct { double stretch, worst; int steps; } PullResult;
+
+static PullResult pull_softening_pair(double ktot, double sp, double uf, double v, double dt)
+{
+    const double fp = ktot * sp;
+    double nx, ny;
+    pair_dir(s.g.x[0], s.g.y[0], s.g.x[1], s.g.y[1], &nx, &ny);
+    PullResult out = {0.0, 0.0, 0};
+    for (; out.steps < 2000000 && s.b.intact[0]; out.steps++) {
+        tu_prescribe(&s, 0, -v * nx, -v * ny, 0.0);
+        tu_prescribe(&s, 1, v * nx, v * ny, 0.0);
+        step_once(&s);
+        if (!s.b.intact[0]) break;
+        out.stretch = hypot(s.g.x[1] - s.g.x[0], s.g.y[1] - s.g.y[0]) - s.b.L0[0];
+        const double u = out.stretch / sp, want = u <= 1.0 ? ktot * out.stretch : fp * (uf - u) / (uf - 1.0);
+        const double f = s.b.px[0] * nx + s.b.py[0] * ny; /* the pair's force on i along the bond */
+        out.worst = fmax(out.worst, fabs(f - want) / fp);
+    }
+    return out;
+}
+
 /* A softening weak-layer bond pulled apart (docs/MODEL.md section 3): the
  * pair's normal force -- bond spring plus the glued contact spring in
  * tension, both scaled by keep(u) -- follows (k_n + kbar_n) x stretch up to
@@ -340,32 +370,64 @@ static void test_softening_bond(void **state)
     tu_energy_start(&s);
     const BondKindParams *k = &s.b.kp[BOND_WL];
     const double ktot = k->kn + k->kcn, sp = k->sig_t * k->area / k->kn, fp = ktot * sp;
-    double nx, ny;
-    pair_dir(s.g.x[0], s.g.y[0], s.g.x[1], s.g.y[1], &nx, &ny);
-    double worst = 0.0, stretch = 0.0;
-    int n = 0;
-    for (; n < 2000000 && s.b.intact[0]; n++) {
-        tu_prescribe(&s, 0, -v * nx, -v * ny, 0.0);
-        tu_prescribe(&s, 1, v * nx, v * ny, 0.0);
-        step_once(&s);
-        if (!s.b.intact[0]) break;
-        stretch = hypot(s.g.x[1] - s.g.x[0], s.g.y[1] - s.g.y[0]) - s.b.L0[0];
-        const double u = stretch / sp, want = u <= 1.0 ? ktot * stretch : fp * (uf - u) / (uf - 1.0);
-        const double f = s.b.px[0] * nx + s.b.py[0] * ny; /* the pair's force on i along the bond */
-        worst = fmax(worst, fabs(f - want) / fp);
-    }
+    const PullResult pr = pull_softening_pair(ktot, sp, uf, v, dt);
     const double e_hand = 0.5 * fp * uf * sp;
     const EnergyReport e = energy_report(&s);
     print_message("    softening bond (u_f = %g): peak %.5g N at %.4g m, broke at %.4g m (u_f s_p = %.4g m) after %d steps; "
                   "largest force deviation %.2e of the peak; dissipated %.6g J, area F_p u_f s_p / 2 = %.6g J\n",
-                  uf, fp, sp, stretch, uf * sp, n, worst, e.dissipated, e_hand);
+                  uf, fp, sp, pr.stretch, uf * sp, pr.steps, pr.worst, e.dissipated, e_hand);
     assert_int_equal(s.b.intact[0], 0);
     assert_int_equal(s.b.mode[0], BREAK_TENSION);
     /* broken within one step of u_f s_p (each step stretches by 2 v dt) */
-    tu_assert_close(stretch, uf * sp, 0.0, 2.0 * v * dt);
-    assert_true(worst < 1e-6);
+    tu_assert_close(pr.stretch, uf * sp, 0.0, 2.0 * v * dt);
+    assert_true(pr.worst < 1e-6);
     /* the area under a curve sampled at 2 v dt: within one step's strip */
     tu_assert_close(e.dissipated, e_hand, 0.0, fp * 2.0 * v * dt);
+    sim_free(&s);
+}
+
+/* The slab's softening (slab.fracture_length l, src/scene/micro.c), by hand
+ * from the macroscopic numbers: u_f solves u (1 - 0.46 u^-0.24) = l / r (the
+ * crack efficiency the virtual laboratory measured, docs/MODEL.md section
+ * 12) when l >= 2 r, else 1; a slab pair peaks at the force sigma_t 2 r d
+ * (d = pi r) after the stretch 2 r sigma_t / E, falls to zero at u_f times
+ * that and takes the work F_p u_f s_p / 2 = u_f r sigma_t^2 / E x 2 r d to
+ * break; the lattice's G_f is max(l, 2 r) sigma_t^2 / E. */
+static void test_slab_softening_bond(void **state)
+{
+    (void)state;
+    bond_defaults(1);
+    const double l = 0.05, E = 7.8e6, st = 1e4, d = M_PI * R, dt = 2e-7, v = 0.05;
+    s.p.slab_fracture_length = l;
+    const double uf = micro_slab_bond_softening(&s.p);
+    print_message("    slab u_f at l = %g m, r = %g m: %.6f; u_f (1 - 0.46 u_f^-0.24) = %.9f, l / r = %g\n", l, R, uf,
+                  uf * (1.0 - 0.46 * pow(uf, -0.24)), l / R);
+    tu_assert_close(uf * (1.0 - 0.46 * pow(uf, -0.24)), l / R, 1e-9, 0.0);
+    tu_assert_close(micro_slab_fracture_energy(&s.p), l * st * st / E, 1e-12, 0.0);
+    /* below l = 2 r: brittle, and the lattice's floor 2 r sigma_t^2 / E */
+    Params q = s.p;
+    q.slab_fracture_length = 1.99 * R;
+    assert_true(micro_slab_bond_softening(&q) == 1.0);
+    tu_assert_close(micro_slab_fracture_energy(&q), 2.0 * R * st * st / E, 1e-12, 0.0);
+    q.slab_tensile_strength = INFINITY;
+    assert_true(isinf(micro_slab_fracture_energy(&q)));
+    make_bonded_pair(R, -0.2, BOND_SLAB, 0.0, dt);
+    tu_energy_start(&s);
+    const BondKindParams *k = &s.b.kp[BOND_SLAB];
+    tu_assert_close(k->u_fail, uf, 1e-15, 0.0);
+    const double fp = st * 2.0 * R * d, sp = 2.0 * R * st / E; /* 6.283 N, 2.564e-5 m */
+    const PullResult pr = pull_softening_pair(E * d, sp, uf, v, dt);
+    const double e_hand = 0.5 * fp * uf * sp, g_hand = uf * R * st * st / E;
+    const EnergyReport e = energy_report(&s);
+    print_message("    slab softening bond (u_f = %.4f): peak %.5g N at %.5g m, broke at %.5g m (u_f s_p = %.5g m) after %d steps; "
+                  "largest force deviation %.2e of the peak; dissipated %.6g J, F_p u_f s_p / 2 = %.6g J = %.5g J/m^2 x 2 r d\n",
+                  uf, fp, sp, pr.stretch, uf * sp, pr.steps, pr.worst, e.dissipated, e_hand, g_hand);
+    assert_int_equal(s.b.intact[0], 0);
+    assert_int_equal(s.b.mode[0], BREAK_TENSION);
+    tu_assert_close(pr.stretch, uf * sp, 0.0, 2.0 * v * dt);
+    assert_true(pr.worst < 1e-6);
+    tu_assert_close(e.dissipated, e_hand, 0.0, fp * 2.0 * v * dt);
+    tu_assert_close(e_hand, g_hand * 2.0 * R * d, 1e-12, 0.0);
     sim_free(&s);
 }
 
@@ -741,6 +803,7 @@ int main(void)
         cmocka_unit_test_teardown(test_bending_moment, teardown),
         cmocka_unit_test_teardown(test_break_tension, teardown),
         cmocka_unit_test_teardown(test_softening_bond, teardown),
+        cmocka_unit_test_teardown(test_slab_softening_bond, teardown),
         cmocka_unit_test_teardown(test_break_time_stamp, teardown),
         cmocka_unit_test_teardown(test_break_shear, teardown),
         cmocka_unit_test_teardown(test_break_bending, teardown),

@@ -12,6 +12,19 @@
  *     sample did fail (its tension curve ends below half its peak); a purely
  *     elastic slab reports an infinite strength and stays linear up to strain
  *     1e-3 (stress there E x strain within 0.45 %);
+ *   - the slab's fracture energy (lab_slab_fracture, docs/MODEL.md section
+ *     12): a 0.4 x 0.2 m sample, a fifth of its rows notched, pulled to
+ *     complete separation under closed-loop control of the opening across
+ *     the notch.  At slab.fracture_length l = 0.03 m and r = 10 and 5 mm
+ *     (l >= 2 r: the lattice resolves l) G_f is l sigma_t^2 / E within 6 %
+ *     and the two radii agree within 5 % (measured -1.4 % and -1.9 %, 0.4 %
+ *     apart; MODEL's table: -4.3 ... +4.5 % over r = 10 ... 3.5 mm and
+ *     l = 0.01, 0.03 m); the crack is one straight column through the
+ *     ligament, nothing else broken or damaged, the energy left at the end
+ *     below 5 % of the work (measured 3 %), the bonds' share of G_f above
+ *     80 % (90-93 %).  At the defaults (l = r = 1 cm < 2 r, brittle bonds)
+ *     calibrate_slab's G_f is the lattice's floor 2 r sigma_t^2 / E within
+ *     10 % (measured -2.2 %), with the same straight crack;
  *   - the GSL search of the calibrations (calibrate_root) on functions with a
  *     known root: the bracket grows up and down to it, Brent lands within the
  *     relative tolerance asked, and a function without a root is reported;
@@ -50,9 +63,9 @@
  *
  * Everything runs on one OpenMP thread (as `pst calibrate` does); step_once
  * is called outside a parallel region, where the stages' orphaned
- * work-sharing loops run serially.  Run time about 10 s on one core
- * (calibrate_slab 2.3 s, the weak-layer calibration 1.5 s, two 1 s
- * stability runs 2-5 s each).
+ * work-sharing loops run serially.  Run time about 14 s on one core
+ * (calibrate_slab 2.5 s, the fracture energy 3 s, the weak-layer
+ * calibration 1.5 s, two 1 s stability runs 2-5 s each).
  */
 #include "testutil.h"
 
@@ -80,6 +93,11 @@
 /* README's figures for `pst calibrate slab` (measured: see the top) */
 #define SLAB_E_TOL 0.0045
 #define SLAB_SIGMA_T_TOL 0.0035
+/* the slab's fracture energy against l sigma_t^2 / E where l >= 2 r, and the
+ * lattice's floor 2 r sigma_t^2 / E below (measured: see the top) */
+#define SLAB_GF_TOL 0.06
+#define SLAB_GF_FLOOR_TOL 0.10
+#define SLAB_GF_CONVERGENCE_TOL 0.05
 /* the calibrated constants of params.def, to their 6 digits (docs/MODEL.md section 12) */
 #define WL_STRENGTH_TOL 0.001
 
@@ -103,6 +121,36 @@ static void check_slab_entry(const char *obj, const char *e_key, const char *ec_
     tu_assert_close(et, E, SLAB_E_TOL, 0.0);
     tu_assert_close(ec, E, SLAB_E_TOL, 0.0);
     tu_assert_close(st, p->slab_tensile_strength, SLAB_SIGMA_T_TOL, 0.0);
+}
+
+/* Hillerborg's l sigma_t^2 / E, written out here. */
+static double hillerborg(const Params *p)
+{
+    return p->slab_fracture_length * p->slab_tensile_strength * p->slab_tensile_strength / p->slab_youngs_modulus;
+}
+
+/* The fracture test of calibration.json at the defaults (l = r = 1 cm: below
+ * l = 2 r the bonds are brittle and the lattice gives its floor 2 r
+ * sigma_t^2 / E): the measured G_f, the two references, one straight crack
+ * through the ligament and nothing else broken. */
+static void check_slab_fracture_entry(const char *json, const Params *p)
+{
+    const double floor_j = 2.0 * p->slab_grain_radius * p->slab_tensile_strength * p->slab_tensile_strength / p->slab_youngs_modulus;
+    const double g = json_get_number(json, "fracture_energy_measured_j_m2");
+    print_message("slab fracture at the defaults (l = %g m, r = %g m): G_f %.5g J/m^2, l sigma_t^2/E %.5g, floor 2 r sigma_t^2/E %.5g "
+                  "(%+.2f %%)\n", p->slab_fracture_length, p->slab_grain_radius, g, hillerborg(p), floor_j, 100.0 * (g / floor_j - 1.0));
+    assert_true(p->slab_fracture_length < 2.0 * p->slab_grain_radius);
+    tu_assert_close(json_get_number(json, "fracture_energy_target_j_m2"), hillerborg(p), 1e-12, 0.0);
+    tu_assert_close(json_get_number(json, "fracture_energy_lattice_j_m2"), floor_j, 1e-12, 0.0);
+    tu_assert_close(json_get_number(json, "fracture.fracture_energy_j_m2"), g, 1e-15, 0.0);
+    tu_assert_close(json_get_number(json, "fracture.bond_softening"), 1.0, 0.0, 0.0);
+    tu_assert_close(g, floor_j, SLAB_GF_FLOOR_TOL, 0.0);
+    assert_true(json_true_at(json, "fracture.complete"));
+    tu_assert_close(json_get_number(json, "fracture.notch_rows"), 2.0, 0.0, 0.0);
+    tu_assert_close(json_get_number(json, "fracture.broken_notch_column"), SLAB_NY - 2.0, 0.0, 0.0);
+    tu_assert_close(json_get_number(json, "fracture.broken_other_horizontal"), 0.0, 0.0, 0.0);
+    tu_assert_close(json_get_number(json, "fracture.broken_vertical"), 0.0, 0.0, 0.0);
+    tu_assert_close(json_get_number(json, "fracture.damaged_intact"), 0.0, 0.0, 0.0);
 }
 
 /* calibrate_slab's outputs into g_dir/NAME (its gnuplot warning silenced: the
@@ -135,6 +183,7 @@ static void test_calibrate_slab(void **state)
     const double kbar = json_get_number(json, "kbar_n_n_per_m");
     tu_assert_close(kbar, M_PI * p.slab_grain_radius * p.slab_youngs_modulus - p.contact_normal_stiffness, 1e-7, 0.0);
     check_slab_entry(json, "youngs_modulus_measured_pa", "youngs_modulus_compression_pa", "tensile_strength_measured_pa", kbar, &p);
+    check_slab_fracture_entry(json, &p);
     /* the "range" entries, flat objects in one array */
     static const double range[] = {1e3, 1e4, 1e5, 1e6, 1.5e6};
     const char *q = strstr(json, "\"range\": [");
@@ -200,6 +249,55 @@ static void test_slab_elastic(void **state)
     tu_assert_close(t.youngs_compression, p.slab_youngs_modulus, SLAB_E_TOL, 0.0);
     curve_free(&t.tension);
     curve_free(&t.compression);
+}
+
+/* The fracture test of a 0.4 x 0.2 m sample at grain radius r (rows and
+ * columns from the sample's size in metres), a fifth of its rows notched. */
+static SlabFracture slab_fracture_at(double r, double l)
+{
+    Params p;
+    params_defaults(&p);
+    p.slab_grain_radius = r;
+    p.slab_fracture_length = l;
+    const int nx = (int)lround(0.4 / (2.0 * r)), ny = (int)lround(0.2 / (2.0 * r));
+    FractureOptions o;
+    fracture_defaults(&o);
+    o.record = 0;
+    SlabFracture f;
+    assert_int_equal(lab_slab_fracture(&p, nx, ny, lab_notch_rows(ny), &o, &f), 0);
+    const double g_bonds = f.bonds_j / f.area_m2;
+    print_message("slab fracture r = %g mm, l = %g m (%d x %d grains, %d rows notched, u_f = %.4g): G_f %.5g J/m^2 = %.4f x "
+                  "l sigma_t^2/E (%.5g); gauge work %.5g, bonds %.5g, left %.2f %% of the work; crack %d + %d + %d bonds, %d damaged; "
+                  "peak %.0f Pa; %ld steps, %.1f s\n",
+                  1e3 * r, l, nx, ny, f.notch_rows, f.softening, f.fracture_energy_j_m2, f.fracture_energy_j_m2 / hillerborg(&p),
+                  hillerborg(&p), f.gauge_energy_j_m2, g_bonds, 100.0 * (f.elastic_end_j + f.kinetic_end_j) / f.work_j, f.broken_notch, f.broken_horizontal_off,
+                  f.broken_vertical, f.damaged_intact, f.peak_pa, f.steps, f.wall_s);
+    /* one straight crack through the ligament, to complete separation */
+    assert_true(f.complete);
+    assert_int_equal(f.broken_notch, ny - f.notch_rows);
+    assert_int_equal(f.broken_horizontal_off + f.broken_vertical + f.damaged_intact, 0);
+    tu_assert_close(f.crack_length_m, f.ligament_m, 1e-12, 0.0);
+    /* what the test books: the work went into the crack (the bonds' share
+     * of it at least 80 %), the energy left at the end (the halves still
+     * ringing: 2-4 %, measured) is small */
+    assert_true(f.elastic_end_j + f.kinetic_end_j < 0.05 * f.work_j);
+    assert_true(g_bonds > 0.8 * f.fracture_energy_j_m2 && g_bonds <= f.fracture_energy_j_m2);
+    return f;
+}
+
+/* G_f = l sigma_t^2 / E within 6 % where the lattice resolves l (l >= 2 r),
+ * the same at r = 10 and 5 mm within 5 % (docs/MODEL.md section 12; measured
+ * at l = 0.03 m: -1.4 % and -1.9 %, 0.4 % apart; over r = 10 ... 3.5 mm and
+ * l = 0.01, 0.03 m: -4.3 % ... +4.5 %). */
+static void test_slab_fracture_energy(void **state)
+{
+    (void)state;
+    const double l = 0.03, target = l * 1e4 * 1e4 / 7.8e6;
+    const SlabFracture coarse = slab_fracture_at(0.01, l), fine = slab_fracture_at(0.005, l);
+    tu_assert_close(coarse.expected_j_m2, target, 1e-12, 0.0);
+    tu_assert_close(coarse.fracture_energy_j_m2, target, SLAB_GF_TOL, 0.0);
+    tu_assert_close(fine.fracture_energy_j_m2, target, SLAB_GF_TOL, 0.0);
+    tu_assert_close(fine.fracture_energy_j_m2, coarse.fracture_energy_j_m2, SLAB_GF_CONVERGENCE_TOL, 0.0);
 }
 
 /* ---- the calibration searches ------------------------------------------------- */
@@ -495,6 +593,7 @@ int main(void)
         cmocka_unit_test(test_calibrate_slab),
         cmocka_unit_test(test_slab_tensile_strength),
         cmocka_unit_test(test_slab_elastic),
+        cmocka_unit_test(test_slab_fracture_energy),
         cmocka_unit_test(test_calibrate_root),
         cmocka_unit_test(test_calibrate_weak_layer_contract),
         cmocka_unit_test(test_wl_compressive_tensile),
