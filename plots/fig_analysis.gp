@@ -1,6 +1,6 @@
 # fig_analysis.gp -- the in-situ analysis of a run over time: the crack's
 # run (saw, weak-layer front, onset, slab fracture) and the slab's surface
-# stress against beam theory (analysis/insitu.c, SPEC section 6).
+# stress against beam theory (analysis/insitu.c, docs/MODEL.md section 13).
 #
 # Input : DIR/analysis.csv, header
 #         "t_s,saw_x_m,wl_front_x_m,sigma_xx_max_pa,sigma_xx_max_x_m,sigma_xx_beam_pa",

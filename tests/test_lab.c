@@ -1,4 +1,4 @@
-/* test_lab.c -- acceptance tests of the calibration (src/lab/, SPEC section 3).
+/* test_lab.c -- acceptance tests of the calibration (src/lab/, docs/MODEL.md section 12).
  *
  * Verifies, with numbers measured by the virtual laboratory:
  *   - slab, through `pst calibrate slab`'s own function (calibrate_slab, on
@@ -88,7 +88,7 @@
 #define SLAB_NX 20       /* slab sample, grains along the load */
 #define SLAB_NY 10       /* slab sample, grains across */
 #define WL_TRIANGLES 6   /* weak-layer sample, as pst calibrate weak-layer */
-#define G 9.81           /* m/s^2, as the engine */
+#define G G_ACCEL          /* m/s^2 (core/snow.h) */
 #define ERRLEN 2048
 /* README's figures for `pst calibrate slab` (measured: see the top) */
 #define SLAB_E_TOL 0.0045
@@ -357,7 +357,7 @@ static void test_calibrate_weak_layer_contract(void **state)
     p.weak_layer_bond_shear_per_pa *= 0.9;
     CalibrateOptions o;
     calibrate_defaults(&o);
-    o.wl_triangles = 1;
+    o.wl_forms = 1;
     char *json = run_calibration(&p, &o, 1, "weak_layer");
     assert_true(json_true_at(json, "converged"));
     const double ec = json_get_number(json, "compressive_strength_rel_error");

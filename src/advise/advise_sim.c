@@ -21,7 +21,9 @@
 
 #include "core/error.h"
 #include "core/params.h"
+#include "core/snow.h"
 #include "io/jsonio.h"
+#include "io/outputs.h"
 #include "run/record.h"
 #include "sweep/sweep.h"
 
@@ -41,7 +43,6 @@
 #define SIM_MAX_TRIALS 8
 #define SIM_STEP 1.3          /* bracketing factor on K */
 #define SIM_NONE_WAIT 0.3     /* s after the saw stops: a late onset (outcome.h waits 0.2 s) */
-#define DEG (3.14159265358979323846 / 180.0)
 
 static const char *g_program; /* NULL: /proc/self/exe */
 
@@ -91,7 +92,7 @@ static int run_child(const char *pst, const char *base, const char *dir, int thr
         dup2(2, 1);
         execv(pst, (char *const *)argv);
         fprintf(stderr, "pst advise: cannot execute '%s': %s\n", pst, strerror(errno));
-        _exit(127);
+        _exit(DEM_EXIT_NOEXEC);
     }
     int w;
     while (waitpid(pid, &w, 0) < 0)
@@ -99,14 +100,14 @@ static int run_child(const char *pst, const char *base, const char *dir, int thr
     return decode_status(w);
 }
 
-/* The --set list of a trial at strength K: the slab from density (SPEC 5),
+/* The --set list of a trial at strength K: the slab from density (Eqs. 5-6),
  * the column, the saw's stop and the end of the run. */
 static int trial_sets(const AdviseQuestion *q, const Params *base, double K, char set[][96])
 {
-    const double q_n = q->density_kg_m3 * SWEEP_G * q->thickness_m * cos(q->slope_deg * DEG);
+    const double q_n = snow_slab_load(q->density_kg_m3, q->thickness_m, snow_rad(q->slope_deg));
     const double stop = fmin(q->cut_length_m + SIM_PAST_CUT, q->column_length_m - base->analysis_onset_gap);
     int n = adv_question_sets(q, set);
-    adv_set_num(set[n++], "weak_layer.compressive_strength", K * q_n);
+    adv_set_num(set[n++], PARAM_KEY(weak_layer, compressive_strength), K * q_n);
     adv_set_num(set[n++], "saw.stop_x", stop);
     adv_set_num(set[n++], "run.t_end", (stop - base->saw_start_x) / base->saw_speed + SIM_NONE_WAIT);
     return n;
@@ -119,11 +120,11 @@ static int read_trial(Trial *t, char *err, size_t len)
     snprintf(path, sizeof path, "%s/summary.json", t->dir);
     json_t *doc = record_read_summary(path, err, len);
     if (!doc) return 1;
-    const int bad = ji_string(doc, "analysis.outcome", outcome, sizeof outcome, path, err, len) ||
-                    ji_number(doc, "analysis.critical_length_m", 0, &t->a_c, path, err, len) ||
-                    ji_number(doc, "analysis.propagation_distance_m", 0, &t->l_star, path, err, len) ||
-                    ji_number(doc, "analysis.arrest_distance_m", 0, &t->arrest, path, err, len) ||
-                    ji_number(doc, "analysis.crack_speed_wl_front_mps", 0, &t->speed, path, err, len);
+    const int bad = out_string(doc, O_analysis_outcome, outcome, sizeof outcome, path, err, len) ||
+                    out_number(doc, O_analysis_critical_length_m, &t->a_c, path, err, len) ||
+                    out_number(doc, O_analysis_propagation_distance_m, &t->l_star, path, err, len) ||
+                    out_number(doc, O_analysis_arrest_distance_m, &t->arrest, path, err, len) ||
+                    out_number(doc, O_analysis_crack_speed_wl_front_mps, &t->speed, path, err, len);
     json_decref(doc);
     if (bad) return 1;
     t->outcome = outcome_from_name(outcome);
@@ -136,7 +137,7 @@ static int run_trial(const char *pst, const char *base_path, const Params *base,
     char set[16][96], err[2048];
     memset(t, 0, sizeof *t);
     t->K = K;
-    t->sigma_c = K * q->density_kg_m3 * SWEEP_G * q->thickness_m * cos(q->slope_deg * DEG);
+    t->sigma_c = snow_wl_strength(K, q->density_kg_m3, q->thickness_m, snow_rad(q->slope_deg));
     snprintf(t->dir, sizeof t->dir, "%s/trial-%d", dir, k);
     const int n = trial_sets(q, base, K, set);
     fprintf(stderr, "pst advise: trial %d: sigma_c^WL = %.0f Pa (K = %.4g) -> %s\n", k, t->sigma_c, K, t->dir);

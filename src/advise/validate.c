@@ -292,9 +292,13 @@ int validate_main(int argc, char **argv)
     const char *field = NULL, *table = NULL, *out = NULL;
     int json = 0;
     CliParser cp;
-    cli_begin(&cp, argc, argv, 2, opts, "pst --help");
+    cli_begin(&cp, argc, argv, 2, opts, "pst validate --help");
     for (int id; (id = cli_next(&cp, err, sizeof err)) != CLI_END;) {
         if (id == CLI_ERROR) return fprintf(stderr, "pst: error: %s\n", err), DEM_EXIT_BADINPUT;
+        if (id == CLI_HELP)
+            return printf("usage: pst validate FIELD.csv [--table FILE] [--out DIR] [--json]\n"
+                          "The table's predictions against field PSTs: confusion matrix, agreement beside the trivial\n"
+                          "baselines, l* errors, validation.png in DIR (params/advise/README.md).\n"), DEM_EXIT_OK;
         if (id == V_TABLE) table = cp.arg;
         else if (id == V_OUT) out = cp.arg;
         else if (id == V_JSON) json = 1;
@@ -319,7 +323,7 @@ int validate_main(int argc, char **argv)
     json_t *summary = scores_json(&s);
     jo_str(summary, "field_file", field);
     jo_str(summary, "table", t.path);
-    int status = make_dirs(dir) != 0 || write_files(dir, &rows, &s, summary) ? DEM_EXIT_RUNTIME : 0;
+    int status = make_dirs(dir) != 0 || write_files(dir, &rows, &s, summary) ? DEM_EXIT_RUNTIME : DEM_EXIT_OK;
     if (status) fprintf(stderr, "pst: error: cannot write the results to '%s'\n", dir);
     if (!status) plot_run(dir, "", "validate.gp");
     if (json) jo_print(stdout, summary);

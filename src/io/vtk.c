@@ -24,8 +24,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "io/atomic.h"
 #include "core/error.h"
+#include "io/atomic.h"
+#include "io/outputs.h"
 
 Frame frame_of_sim(const Sim *s, const double *sxx, const double *syy, const double *sxy)
 {
@@ -327,7 +328,7 @@ void snapshot_write(const Sim *s, const Frame *fr, const char *dir, const char *
     const Grains *g = &s->g;
     AtomicFile a;
     FILE *f = atomic_open(&a, dir, name);
-    fprintf(f, "x_m,y_m,r_m,layer,dx_m,dy_m\n");
+    out_csv_header(f, OG_snapshot);
     for (int k = 0; k < g->n; k++)
         fprintf(f, "%.9g,%.9g,%.9g,%d,%.9g,%.9g\n", fr->x[k], fr->y[k], g->r[k], (int)g->layer[k], fr->x[k] - g->x_ref[k],
                 g->y_ref[k] - fr->y[k]);

@@ -9,6 +9,8 @@
 #include <string.h>
 
 #include "analysis/insitu.h"
+#include "core/error.h"
+#include "core/snow.h"
 #include "run/drive.h"
 #include "scene/scene.h"
 
@@ -110,7 +112,7 @@ int critical_bisect_cmd(const Params *p, const char *scene)
     jo_num(o, "critical_length_inrun_m", rounded("%.4f", ac_inrun));
     jo_print(stdout, o);
     json_decref(o);
-    return isfinite(ac) ? 0 : 3;
+    return isfinite(ac) ? DEM_EXIT_OK : DEM_EXIT_RUNTIME;
 }
 
 /* In-run a_c of one full saw pass at WL strength sc (Pa). */
@@ -128,7 +130,8 @@ int critical_calibrate(const Params *p, const char *scene, double target, double
     /* The bracket follows the slab's weight per area as well as the scene's
      * strength: a layer at its overburden collapses (a_c = 0), one at 10x it
      * holds; 0.2x..5x of 750 Pa alone misses heavy slabs (2.2 kPa at 0.8 m). */
-    const double sc0 = p->weak_layer_compressive_strength, load = p->slab_density * G_ACCEL * p->slab_thickness;
+    const double sc0 = p->weak_layer_compressive_strength;
+    const double load = snow_slab_load(p->slab_density, p->slab_thickness, 0.0); /* the weight per area: a bracket */
     double lo = fmin(0.2 * sc0, load), hi = fmax(5.0 * sc0, 10.0 * load);
     double a_lo = inrun_ac(p, lo), a_hi = inrun_ac(p, hi);
     int runs = 2;
@@ -143,7 +146,7 @@ int critical_calibrate(const Params *p, const char *scene, double target, double
     if (!(a_lo <= target) || !(isnan(a_hi) || a_hi >= target)) {
         fprintf(stderr, "pst: error: %s: a_c = %.3f m at sigma_c^WL = %.0f Pa and %.3f m at %.0f Pa do not bracket the "
                         "target %.3f m\n", scene, a_lo, lo, a_hi, hi, target);
-        return 3;
+        return DEM_EXIT_RUNTIME;
     }
     for (; runs < 40 && hi / lo - 1.0 > rel_tol; runs++) {
         const double mid = sqrt(lo * hi), a = inrun_ac(p, mid);
@@ -176,5 +179,5 @@ int critical_calibrate(const Params *p, const char *scene, double target, double
     jo_print(stdout, o);
     json_decref(o);
     fprintf(stderr, "pst: set weak_layer.compressive_strength = %.6g (a_c = %.3f m, target %.3f m)\n", sc, a_found, target);
-    return 0;
+    return DEM_EXIT_OK;
 }

@@ -9,9 +9,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "io/atomic.h"
-#include "core/error.h"
 #include "analysis/love.h"
+#include "core/error.h"
+#include "io/atomic.h"
+#include "io/outputs.h"
 #include "io/vtk.h"
 
 static const char *const EVENT_NAME[N_FRAME_EVENTS] = {"time", "before_onset", "onset", "slab_fracture",
@@ -392,7 +393,7 @@ static void write_snapshot_list(const Frames *fr, const char *dir)
         }
     AtomicFile af;
     FILE *f = atomic_open(&af, dir, "snapshots.csv");
-    fprintf(f, "t_s,event,name,saw_x_m,wl_front_x_m,dy_lo_m,dy_hi_m,sxx_lo_pa,sxx_hi_pa\n");
+    out_csv_header(f, OG_snapshots);
     for (int k = 0; k < n; k++) {
         const FrameRecord *r = &fr->rec[order[k]];
         fprintf(f, "%.9g,%s,%.*f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", r->t, frame_event_name(r->event), r->decimals, r->t,

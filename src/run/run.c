@@ -10,13 +10,16 @@
 
 #include "analysis/insitu.h"
 #include "analysis/markers.h"
+#include "analysis/summary.h"
 #include "bond/bond.h"
 #include "contact/contact.h"
 #include "core/clock.h"
+#include "core/error.h"
 #include "integrate/energy.h"
 #include "integrate/integrate.h"
 #include "io/atomic.h"
 #include "io/jsonio.h"
+#include "io/outputs.h"
 #include "io/plot.h"
 #include "run/checkpoint.h"
 #include "run/record.h"
@@ -24,8 +27,7 @@
 
 static void timeseries_header(FILE *f)
 {
-    fprintf(f, "t_s,saw_x_m,kinetic_j,bond_elastic_j,contact_elastic_j,gravity_potential_j,"
-               "broken_slab,broken_wl,contacts,saw_force_n,work_gravity_j,work_saw_j,dissipated_j,energy_balance_error\n");
+    out_csv_header(f, OG_timeseries);
 }
 
 static void timeseries_row(const Sim *s, FILE *f)
@@ -46,7 +48,7 @@ static void write_outputs_due(Sim *s, RunStreams *st, const char *dir)
     const double eps = 0.5 * s->dt;
     if (s->t + eps >= st->next_out) {
         timeseries_row(s, st->ts.f);
-        markers_write(&st->markers, s, st->mk.f, NULL); /* streamed: the analysis reads the file back */
+        markers_write(&st->markers, s, st->mk.f); /* streamed: the analysis reads the file back */
         st->next_out += s->p.output_interval;
     }
     frames_write_due(&st->frames, s, &st->ana, dir);
@@ -56,7 +58,7 @@ static void write_outputs_due(Sim *s, RunStreams *st, const char *dir)
 static json_t *analysis_results(RunStreams *st, const Sim *s, const char *dir)
 {
     json_t *o = jo_object();
-    if (st->ana.any) insitu_finish(&st->ana, s, dir, o);
+    if (st->ana.any) summary_analysis(&st->ana, s, dir, o);
     return o;
 }
 
@@ -193,8 +195,8 @@ static int run_to_end(Sim *s, const TimestepReport *tr, const RunOptions *opt, R
     fprintf(stderr, "pst: %s %d grains, %d bonds (%d broken), %ld steps of %.3g s, %.1f s wall -> %s\n",
             run_interrupted ? "stopped:" : "done:", s->g.n, s->b.n,
             s->b.n_broken[BOND_SLAB] + bonds_broken_weak_layer(&s->b), s->step - st->step0, s->dt, rec.wall_time_s, dir);
-    if (run_interrupted) return 130;
-    return ok && !hk.checkpoint_failed ? 0 : 3;
+    if (run_interrupted) return DEM_EXIT_INTERRUPTED;
+    return ok && !hk.checkpoint_failed ? DEM_EXIT_OK : DEM_EXIT_RUNTIME;
 }
 
 int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)

@@ -1,13 +1,13 @@
 /* sweep_file.c -- owns the sweep file: the reader (inih, over the line layer of
  * src/core/inifile.h shared with the scene reader), the checks of every
  * [set]/[vary]/[derive] entry against the parameter table, pst sweep --set,
- * the empirical relations of SPEC 5, and the expansion into runs
+ * the empirical relations of core/snow.h, and the expansion into runs
  * (sweep_parse, sweep_add_set, sweep_expand; sweep.h). */
 #include "sweep/sweep_internal.h"
 
-#include "analysis/foundation.h"
 #include "core/error.h"
 #include "core/inifile.h"
+#include "core/snow.h"
 #include "core/text.h"
 
 #include <ini.h>
@@ -21,33 +21,30 @@
 #include <string.h>
 #include <strings.h>
 
-/* Quantities read from summary.json's "analysis" object (a dot descends). */
-const char *const SW_QUANTITIES[] = {
-    "critical_length_m", "crack_speed_mps", "crack_speed_wl_front_mps", "outcome",
-    "propagation_distance_m", "sigma_xx_max_pa", "beam_theory.sigma_xx_max_pa",
-    "beam_theory.propagation_distance_m", "collapse_height_m", "elastic_wave_speed_mps",
-    "wl_front_end_time_s", "slab_fracture_x_m", "slab_fracture_time_s",
-    "arrest_distance_m", "arrest_time_s", "wl_front_max_m", "wl_front_at_slab_fracture_m",
+/* Quantities of results.csv: members of summary.json's "analysis" object
+ * (io/outputs.def), in column order. */
+const OutputId SW_QUANTITIES[] = {
+    O_analysis_critical_length_m, O_analysis_crack_speed_mps, O_analysis_crack_speed_wl_front_mps, O_analysis_outcome,
+    O_analysis_propagation_distance_m, O_analysis_sigma_xx_max_pa, O_beam_theory_sigma_xx_max_pa,
+    O_beam_theory_propagation_distance_m, O_analysis_collapse_height_m, O_analysis_elastic_wave_speed_mps,
+    O_analysis_wl_front_end_time_s, O_analysis_slab_fracture_x_m, O_analysis_slab_fracture_time_s,
+    O_analysis_arrest_distance_m, O_analysis_arrest_time_s, O_analysis_wl_front_max_m, O_analysis_wl_front_at_slab_fracture_m,
 };
 const size_t SW_N_QUANTITIES = sizeof SW_QUANTITIES / sizeof SW_QUANTITIES[0];
 
-
-/* ---- empirical relations (SPEC 5) ----------------------------------------- */
-
-double sweep_youngs_from_density(double rho) { return 1.873e5 * exp(0.0149 * rho); }
-
-double sweep_tensile_from_density(double rho) { return 2.4e5 * pow(rho / 917.0, 2.44); }
-
-double sweep_wl_strength_over_load(double k, double rho, double d, double psi_deg)
+const char *sw_quantity_name(size_t q)
 {
-    return k * rho * SWEEP_G * d * cos(psi_deg * 3.14159265358979323846 / 180.0);
+    static char name[sizeof SW_QUANTITIES / sizeof SW_QUANTITIES[0]][128];
+    static const char below[] = "analysis.";
+    if (!name[q][0]) {
+        char path[128];
+        out_path(SW_QUANTITIES[q], path, sizeof path);
+        DEM_CHECK(!strncmp(path, below, sizeof below - 1), "sweep quantity %s is not below analysis", path);
+        snprintf(name[q], sizeof name[q], "%s", path + sizeof below - 1);
+    }
+    return name[q];
 }
 
-double sweep_wl_strength_for_cut(double a, double E, double k, double k0, double rho, double d, double psi_deg)
-{
-    const double q = sweep_wl_strength_over_load(1.0, rho, d, psi_deg);
-    return (k0 - 1.0) * q + winkler_tip_stress(q, slab_rigidity(E, d), k, a);
-}
 
 /* ---- the reader ----------------------------------------------------------- */
 
@@ -220,10 +217,10 @@ static int on_sweep_key(Reader *r, const char *name, const char *value)
     case 4: {
         r->line_measure = r->in.line;
         for (size_t q = 0; q < SW_N_QUANTITIES; q++)
-            if (!strcmp(value, SW_QUANTITIES[q])) return store_text(r, s->measure, sizeof s->measure, name, value);
+            if (!strcmp(value, sw_quantity_name(q))) return store_text(r, s->measure, sizeof s->measure, name, value);
         char known[512];
         Msg m = sw_msg_begin(known, sizeof known);
-        for (size_t q = 0; q < SW_N_QUANTITIES; q++) sw_msg_add(&m, "%s%s", q ? ", " : "", SW_QUANTITIES[q]);
+        for (size_t q = 0; q < SW_N_QUANTITIES; q++) sw_msg_add(&m, "%s%s", q ? ", " : "", sw_quantity_name(q));
         return fail_here(r, "sweep.measure = %s is not a quantity of results.csv (allowed %s)",
                          value[0] ? value : "(empty)", known);
     }
@@ -746,7 +743,7 @@ static double run_wl_strength(const Sweep *s, const SweepRun *run, const Params 
     const double rho = run_number(s, run, "slab.density", scene->slab_density);
     const double d = run_number(s, run, "slab.thickness", scene->slab_thickness);
     const double psi = run_number(s, run, "geometry.slope_deg", scene->geometry_slope_deg);
-    return sweep_wl_strength_over_load(s->wl_strength_over_load, rho, d, psi);
+    return snow_wl_strength(s->wl_strength_over_load, rho, d, snow_rad(psi));
 }
 
 /* [derive] wl_strength_for_cut, value i_cut, for this run (Pa): E is the
@@ -757,8 +754,8 @@ static double run_wl_strength_for_cut(const Sweep *s, const SweepRun *run, const
     const double d = run_number(s, run, "slab.thickness", scene->slab_thickness);
     const double psi = run_number(s, run, "geometry.slope_deg", scene->geometry_slope_deg);
     const double E = run_number(s, run, "slab.youngs_modulus", scene->slab_youngs_modulus);
-    return sweep_wl_strength_for_cut(s->cut[i_cut], E, s->wl_foundation_stiffness, s->wl_collapse_over_load, rho, d,
-                                     psi);
+    return snow_wl_strength_for_cut(s->cut[i_cut], E, s->wl_foundation_stiffness, s->wl_collapse_over_load, rho, d,
+                                    snow_rad(psi));
 }
 
 /* The base scene (defaults, then the file), for the values no run gives;
@@ -786,9 +783,9 @@ static int expand_run(const Sweep *s, const int idx[2], int i_cut, int quick, co
         sw_add_arg(run, s->axis[a].key, s->axis[a].value[idx[a]]);
     }
     double rho = run_density(s, run);
-    if (s->from_density != SWEEP_DERIVE_NONE) add_derived(run, "slab.youngs_modulus", sweep_youngs_from_density(rho));
+    if (s->from_density != SWEEP_DERIVE_NONE) add_derived(run, "slab.youngs_modulus", snow_youngs_modulus(rho));
     if (s->from_density == SWEEP_DERIVE_E_SIGMA_T)
-        add_derived(run, "slab.tensile_strength", sweep_tensile_from_density(rho));
+        add_derived(run, "slab.tensile_strength", snow_tensile_strength(rho));
     if (s->n_table > 0) {
         double d;
         if (table_thickness(s, rho, &d)) {
