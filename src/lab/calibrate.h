@@ -3,7 +3,9 @@
  * slab: uniaxial tension and compression of a sample of the scene's slab;
  *   measured E and sigma_t against the micro->macro relation the scene uses
  *   (docs/MODEL.md section 4), at the scene's E and across the paper's range
- *   of bond stiffness kbar_n = 1e3 ... 1.5e6 N/m.
+ *   of bond stiffness kbar_n = 1e3 ... 1.5e6 N/m; and, for a breakable slab,
+ *   the fracture test of the notched sample (lab_slab_fracture): its G_f
+ *   against l sigma_t^2 / E (slab.fracture_length l).
  * weak-layer: GSL Brent root finding of the WL bond strength such that the
  *   compressive strength (loading angle 0) equals weak_layer.compressive_strength,
  *   and of the interface strength factor such that the tensile strength

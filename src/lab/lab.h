@@ -5,7 +5,8 @@
  * Quasi-static loading: plates move at a constant, slow velocity while local
  * non-viscous damping (run.settle_damping) removes the kinetic energy, as in
  * PFC's biaxial and shear tests; gravity is off (stresses are read from the
- * plate forces).  Stresses are forces over the plate area (length x depth).
+ * plate forces).  Stresses are forces over the plate area (length x depth),
+ * or, in the slab's fracture test, over the notched section's ligament.
  */
 #ifndef SNOWDEM_LAB_H
 #define SNOWDEM_LAB_H
@@ -53,10 +54,10 @@ typedef struct {
     double work_j;                    /* work of the plate on the sample, start to end (J) */
     double elastic_end_j;             /* elastic energy left in the sample at the end (J) */
     double kinetic_end_j;             /* kinetic energy at the end (J) */
-    double bonds_j;                   /* energy the bonds dissipated by damage and let go at breaking (J) */
+    double bonds_j;                   /* energy the bonds took: damage, let go at breaking, their dashpots (J) */
     double fracture_energy_j_m2;      /* (work - elastic_end - kinetic_end) / area */
     double gauge_energy_j_m2;         /* work of the plate force over the gauge opening, / area */
-    double expected_j_m2;             /* micro_slab_fracture_energy: u_f r sigma_t^2 / E */
+    double expected_j_m2;             /* what the lattice should give, micro_slab_fracture_energy: max(l, 2 r) sigma_t^2 / E */
     double end_force_ratio;           /* force at the end / peak force */
     double gauge_end_m;               /* gauge opening at the end */
     double gauge_lag_max_m;           /* largest |target - gauge| after the peak */
