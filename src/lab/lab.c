@@ -170,8 +170,8 @@ int lab_slab_test(const Params *p, int nx, int ny, SlabTest *out)
 /* ---- slab fracture ---------------------------------------------------- */
 
 /* The gauge loop (gauge_loop): its rates and time constant, in elastic
- * transit times of the sample; halving both rates moves G_f by -1.3 % at
- * r = 5 mm (docs/MODEL.md section 12). */
+ * transit times of the sample; halving both rates moves G_f by -2 to -6 %
+ * (docs/MODEL.md section 12). */
 #define FRACTURE_PRE_PEAK_TRANSITS 100.0
 #define FRACTURE_POST_PEAK_TRANSITS 200.0
 #define FRACTURE_LOOP_TRANSITS 2.0
