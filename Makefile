@@ -23,7 +23,7 @@ LIB_OBJ  = $(LIB_SRC:%.c=build/%.o)
 TEST_SRC = $(wildcard tests/test_*.c)
 TEST_BIN = $(TEST_SRC:tests/%.c=build/tests/%)
 
-.PHONY: all deps run test golden circles test-slurm test-paraview test-asan test-hard bench accuracy reproduce reproduce-quick advise-table clean
+.PHONY: all deps run test golden circles test-slurm test-paraview test-asan test-hard bench accuracy reproduce reproduce-quick advise-table fuzz clean
 all: bin/pst
 
 deps:
@@ -49,6 +49,11 @@ bin/pst: build/src/main.o build/libsnowdem.a
 build/tests/%: tests/%.c tests/testutil.h tests/fsutil.h tests/child.h tests/golden.h build/libsnowdem.a
 	@mkdir -p build/tests
 	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< build/libsnowdem.a $(LDLIBS) -lcmocka
+
+# The fuzz harness's reader entry points, with every seed and crash input (fuzz/).
+build/tests/test_fuzz_inputs: tests/test_fuzz_inputs.c fuzz/readers.c fuzz/readers.h tests/testutil.h tests/fsutil.h tests/child.h build/libsnowdem.a
+	@mkdir -p build/tests
+	$(CC) $(CFLAGS) -Itests $(LDFLAGS) -o $@ $< fuzz/readers.c build/libsnowdem.a $(LDLIBS) -lcmocka
 
 # Call circles between object files (A -> B when A uses a symbol B defines).
 circles: $(LIB_OBJ) build/src/main.o
@@ -83,6 +88,12 @@ test-asan:
 	$(MAKE) clean-build-asan
 	$(MAKE) BUILD_ASAN=1 OPT="-O1 -fsanitize=address,undefined -fno-omit-frame-pointer" \
 	        LDFLAGS="-fsanitize=address,undefined -fopenmp" test
+
+# AFL++ campaigns on the file readers, FUZZ_SECONDS each (default 25: the
+# smoke run, about 5 minutes with the build); tools/fuzz.sh, fuzz/README.md.
+fuzz: bin/pst
+	@tools/deps.sh fuzz
+	@tools/fuzz.sh
 
 bench: deps bin/pst
 	@tools/bench.sh

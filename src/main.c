@@ -24,6 +24,7 @@
 #include "io/atomic.h"
 #include "io/caaml.h"
 #include "io/jsonio.h"
+#include "io/outdir.h"
 #include "io/outputs.h"
 #include "lab/calibrate.h"
 #include "run/checkpoint.h"
@@ -349,12 +350,11 @@ static int cmd_calibrate(int argc, char **argv)
         return status;
     static Params p;
     if (load_params(&cli, &p, err, sizeof err)) return bad_input(err);
+    /* the path as given is checked (a copy could cut an overlong one) */
+    if (cli.out && outdir_check(cli.out, OUTDIR_CALIBRATION, err, sizeof err)) return bad_input(err);
     if (cli.out) snprintf(out, sizeof out, "%s", cli.out);
     else snprintf(out, sizeof out, "runs/calibrate-%s", what);
-    if (make_dirs(out) != 0) {
-        fprintf(stderr, "pst: error: cannot create output directory '%s'\n", out);
-        return DEM_EXIT_RUNTIME;
-    }
+    if (outdir_prepare(out, OUTDIR_CALIBRATION, err, sizeof err)) return bad_input(err);
 #ifdef _OPENMP
     omp_set_num_threads(1); /* small samples: one thread is fastest */
 #endif
@@ -468,12 +468,10 @@ static int cmd_run(int argc, char **argv)
         scene_error(&cli, err, sizeof err);
         return bad_input(err);
     }
+    if (cli.out && outdir_check(cli.out, OUTDIR_RUN, err, sizeof err)) return bad_input(err);
     if (cli.out) snprintf(out, sizeof out, "%s", cli.out);
     else default_out_dir(cli.scene, out, sizeof out);
-    if (make_dirs(out) != 0) {
-        fprintf(stderr, "pst: error: cannot create output directory '%s'\n", out);
-        return DEM_EXIT_RUNTIME;
-    }
+    if (outdir_prepare(out, OUTDIR_RUN, err, sizeof err)) return bad_input(err);
     RunOptions opt = {cli.scene, out, !cli.quiet && isatty(2), cli.checkpoint_every};
     status = run_pst(&sim, &tr, &opt);
     sim_free(&sim);
@@ -501,8 +499,13 @@ static int cmd_resume(int argc, char **argv)
     if (threads > 0) omp_set_num_threads(threads);
 #endif
     TimestepReport tr;
-    const int bad = run_prepare(&sim, &tr, err, sizeof err) || checkpoint_restore(&ck, &sim, &st, dir, err, sizeof err);
+    int bad = run_prepare(&sim, &tr, err, sizeof err);
+    if (!bad) bad = checkpoint_restore(&ck, &sim, &st, dir, err, sizeof err);
     checkpoint_free(&ck);
+    if (bad < 0) {
+        fprintf(stderr, "pst: error: %s\n", err);
+        return DEM_EXIT_RUNTIME;
+    }
     if (bad) return bad_input(err);
     fprintf(stderr, "pst: resuming %s at t = %.6f s (step %ld)\n", dir, sim.t, sim.step);
     RunOptions opt = {st.scene, dir, !cli.quiet && isatty(2), cli.checkpoint_every};

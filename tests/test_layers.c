@@ -46,10 +46,9 @@ static const struct {
     {"advise", "core io analysis run sweep"},
 };
 
-/* Circles other issues break (issue 21: the run's streams; issue 19: the
- * advisor's files), by the objects in them. */
+/* Circles other issues break (issue 19: the advisor's files; issue 21's,
+ * run <-> checkpoint, is gone: src/run/streams.c), by the objects in them. */
 static const char *const KNOWN_CIRCLES[] = {
-    "run/checkpoint.o run/run.o",
     "advise/advise_caaml.o advise/advise_cli.o advise/advise_sim.o",
 };
 #define N_KNOWN (sizeof KNOWN_CIRCLES / sizeof KNOWN_CIRCLES[0])

@@ -496,17 +496,19 @@ static char *read_line(char *str, int num, void *stream)
     SceneReader *r = stream;
     if (r->failed) return NULL;
     const int got = ini_next_line(&r->in, str, num);
-    if (got == INI_TOO_LONG) {
-        msg_add(r->m, "%s:%d: line is longer than %d characters", r->path, r->in.line, num - 2);
-        reader_fail(r);
-    }
+    if (got == INI_TOO_LONG) msg_add(r->m, "%s:%d: line is longer than %d characters", r->path, r->in.line, num - 2);
+    if (got == INI_NUL) msg_add(r->m, "%s:%d: the line holds a NUL byte (a scene is a text file)", r->path, r->in.line);
+    if (got == INI_DUPLICATE)
+        msg_add(r->m, "%s:%d: %s is given twice (first at line %d); give each %s once", r->path, r->in.line, r->in.dup,
+                r->in.dup_line, r->in.dup[0] == '[' ? "section" : "key");
+    if (got < 0) reader_fail(r);
     if (got != INI_LINE) return NULL;
     if (str[0] == '[') check_section_header(r, str);
     return r->failed ? NULL : str;
 }
 
-/* A key given twice in a file is simply assigned twice: the later one wins,
- * like a --set after the file. */
+/* A key given twice in a file never gets here: the line layer refuses it
+ * (IniLines.unique_keys); a --set after the file does replace it. */
 static int on_entry(void *user, const char *section, const char *name, const char *value)
 {
     SceneReader *r = user;
@@ -564,9 +566,10 @@ int params_read_file(Params *p, const char *path, char *err, size_t errlen)
     }
     /* Parse into a copy so a bad file leaves *p untouched. */
     Params work = *p;
-    SceneReader r = { .in = { .f = f }, .path = path, .p = &work, .m = &m };
+    SceneReader r = { .in = { .f = f, .unique_keys = 1 }, .path = path, .p = &work, .m = &m };
     int ret = ini_parse_stream(read_line, &r, on_entry, &r);
     int status = finish_read(&r, ret);
+    ini_lines_free(&r.in);
     fclose(f);
     if (status == 0) *p = work;
     return status;
@@ -606,6 +609,87 @@ int params_set(Params *p, const char *assignment, char *err, size_t errlen)
     }
     free(copy);
     return status;
+}
+
+/* ---- a Params struct from elsewhere (a checkpoint) ------------------------ */
+
+/* One word-valued field holds one of its words' values. */
+static int word_value_ok(const Word *words, size_t n, int v)
+{
+    for (size_t k = 0; k < n; k++)
+        if (words[k].value == v) return 1;
+    return 0;
+}
+
+/* Field pi of p holds a value its key could have been given; 0 if so, else
+ * the reason appended to why. */
+static int field_invalid(const Params *p, const ParamInfo *pi, Msg *why)
+{
+    const void *f = field_of_const(p, pi);
+    double d;
+    int i;
+    switch (pi->type) {
+    case T_DBL:
+    case T_DBLINF:
+        memcpy(&d, f, sizeof d);
+        if (pi->type == T_DBLINF && d == INFINITY) return 0;
+        if (isfinite(d) && in_range(pi, d)) return 0;
+        msg_add(why, " = %g", d);
+        msg_not(why, pi, "a value in range");
+        return 1;
+    case T_INT:
+        memcpy(&i, f, sizeof i);
+        if (in_range(pi, (double)i)) return 0;
+        msg_add(why, " = %d", i);
+        msg_out_of_range(why, pi);
+        return 1;
+    case T_BOOL:
+    case T_SAWMODE:
+    case T_WLFORM: {
+        memcpy(&i, f, sizeof i);
+        const Word *w = pi->type == T_BOOL ? BOOL_WORDS : pi->type == T_SAWMODE ? SAWMODE_WORDS : WLFORM_WORDS;
+        const size_t n = pi->type == T_BOOL ? sizeof BOOL_WORDS / sizeof BOOL_WORDS[0]
+                         : pi->type == T_SAWMODE ? sizeof SAWMODE_WORDS / sizeof SAWMODE_WORDS[0]
+                                                 : sizeof WLFORM_WORDS / sizeof WLFORM_WORDS[0];
+        if (word_value_ok(w, n, i)) return 0;
+        msg_add(why, " = %d is none of its words' values", i);
+        return 1;
+    }
+    case T_TIMES:
+    case T_FRAMES: {
+        TimeList tl;
+        memcpy(&tl, f, sizeof tl);
+        if (tl.automatic != 0 && !(pi->type == T_FRAMES && tl.automatic == 1 && tl.n == 0)) {
+            msg_add(why, " is marked auto (%d) with %d times: not a value it could be given", tl.automatic, tl.n);
+            return 1;
+        }
+        if (tl.n < 0 || tl.n > PARAM_MAX_TIMES) {
+            msg_add(why, " has %d entries (allowed 0 .. %d)", tl.n, PARAM_MAX_TIMES);
+            return 1;
+        }
+        for (int k = 0; k < tl.n; k++)
+            if (!(isfinite(tl.t[k]) && in_range(pi, tl.t[k]) && (k == 0 || tl.t[k] > tl.t[k - 1]))) {
+                msg_add(why, ": entry %d = %g is not an ascending time in ", k + 1, tl.t[k]);
+                msg_range(why, pi, 1);
+                return 1;
+            }
+        return 0;
+    }
+    }
+    return 1;
+}
+
+int params_validate(const Params *p, char *err, size_t errlen)
+{
+    Msg m = msg_begin(err, errlen);
+    for (size_t k = 0; k < N_PARAMS; k++) {
+        char why_buf[512];
+        Msg why = msg_begin(why_buf, sizeof why_buf);
+        if (!field_invalid(p, &TABLE[k], &why)) continue;
+        msg_add(&m, "%s.%s%s", TABLE[k].section, TABLE[k].key, why_buf);
+        return 1;
+    }
+    return params_check(p, err, errlen);
 }
 
 /* ---- cross-key checks ----------------------------------------------------- */

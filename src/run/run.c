@@ -25,35 +25,6 @@
 #include "run/record.h"
 #include "wall/saw.h"
 
-static void timeseries_header(FILE *f)
-{
-    out_csv_header(f, OG_timeseries);
-}
-
-static void timeseries_row(const Sim *s, FILE *f)
-{
-    fprintf(f, "%.6f,%.6f,%.9g,%.9g,%.9g,%.9g,%d,%d,%d,%.9g", s->t, s->saw.x_tip, kinetic_energy(s),
-            bond_elastic_energy(s), s->p.effects_contacts ? contact_elastic_energy(s) : 0.0, gravity_potential(s),
-            s->b.n_broken[BOND_SLAB], bonds_broken_weak_layer(&s->b), s->c.n, s->saw.fx_total);
-    if (s->energy.on) {
-        const EnergyReport e = energy_report(s);
-        fprintf(f, ",%.9g,%.9g,%.9g,%.6e\n", e.work_gravity, e.work_saw, e.dissipated, e.balance_error);
-    } else {
-        fprintf(f, ",nan,nan,nan,nan\n");
-    }
-}
-
-static void write_outputs_due(Sim *s, RunStreams *st, const char *dir)
-{
-    const double eps = 0.5 * s->dt;
-    if (s->t + eps >= st->next_out) {
-        timeseries_row(s, st->ts.f);
-        markers_write(&st->markers, s, st->mk.f); /* streamed: the analysis reads the file back */
-        st->next_out += s->p.output_interval;
-    }
-    frames_write_due(&st->frames, s, &st->ana, dir);
-}
-
 /* The analyses' results: summary.json's "analysis" object. */
 static json_t *analysis_results(RunStreams *st, const Sim *s, const char *dir)
 {
@@ -103,10 +74,11 @@ typedef struct {
     double wall0, last_bar, t_end;
     double seg0;            /* wall clock since which st->wall_before does not count */
     int checkpoint_failed;
+    int stopped;            /* stop_for_test has stopped the process */
 } PstHook;
 
 /* Whether pst_after_step writes anything after the step that ends at
- * s->t + s->dt (the conditions of write_outputs_due and of the checkpoint).
+ * s->t + s->dt (the conditions of run_streams_write_due and of the checkpoint).
  * The progress bar is drawn at the steps that write. */
 static int pst_due(const Sim *s, void *ctx)
 {
@@ -116,6 +88,17 @@ static int pst_due(const Sim *s, void *ctx)
            || (st->checkpoint_every > 0.0 && t + eps >= st->next_checkpoint);
 }
 
+/* SNOWDEM_STOP_AT_CHECKPOINT=1 (tests): the process stops itself (SIGSTOP)
+ * once its first periodic checkpoint is on disk, so that a test can signal a
+ * run at a known point whatever the machine's speed, then continue it. */
+static void stop_for_test(PstHook *h)
+{
+    const char *e = getenv("SNOWDEM_STOP_AT_CHECKPOINT");
+    if (h->stopped || !e || strcmp(e, "1")) return;
+    h->stopped = 1;
+    raise(SIGSTOP);
+}
+
 static int pst_after_step(Sim *s, void *ctx)
 {
     PstHook *h = ctx;
@@ -123,7 +106,7 @@ static int pst_after_step(Sim *s, void *ctx)
     double t0 = wall_clock();
     /* the crack runs on its own: the observer stops sawing and pulls the saw out */
     if (s->p.saw_stop_at_onset && st->ana.onset_found && !s->saw.withdrawn) saw_withdraw(s);
-    write_outputs_due(s, st, h->dir);
+    run_streams_write_due(st, s, h->dir);
     /* a map of many runs needs the outcome, not the time after it */
     const int settled = s->p.run_stop_at_outcome && s->step % st->ana.interval == 0 && insitu_settled(&st->ana, s);
     if (st->checkpoint_every > 0.0 && s->t + 0.5 * s->dt >= st->next_checkpoint) {
@@ -132,6 +115,7 @@ static int pst_after_step(Sim *s, void *ctx)
         st->wall_before += wall_clock() - h->seg0;
         h->seg0 = wall_clock();
         h->checkpoint_failed |= checkpoint_write(h->dir, s, st) != 0;
+        stop_for_test(h);
     }
     s->timer[T_OUTPUT] += wall_clock() - t0;
     if (h->opt->progress && wall_clock() - h->last_bar > 0.25) {
@@ -141,20 +125,6 @@ static int pst_after_step(Sim *s, void *ctx)
     return settled;
 }
 
-void run_streams_init(Sim *s, RunStreams *st)
-{
-    markers_init(&st->markers, s);
-    insitu_init(&st->ana, s);
-    frames_init(&st->frames, s);
-}
-
-void run_streams_free(RunStreams *st)
-{
-    markers_free(&st->markers);
-    insitu_free(&st->ana);
-    frames_free(&st->frames);
-}
-
 /* From the current state to t_end, then every output committed; the exit status. */
 static int run_to_end(Sim *s, const TimestepReport *tr, const RunOptions *opt, RunStreams *st)
 {
@@ -162,7 +132,7 @@ static int run_to_end(Sim *s, const TimestepReport *tr, const RunOptions *opt, R
     const double t_end = s->p.run_t_end;
     signal(SIGINT, on_signal);
     signal(SIGTERM, on_signal);
-    PstHook hk = {st, dir, opt, wall_clock(), 0.0, t_end, wall_clock(), 0};
+    PstHook hk = {st, dir, opt, wall_clock(), 0.0, t_end, wall_clock(), 0, 0};
     RunHooks hooks = {NULL, pst_after_step, &hk, pst_due}; /* frames add no analysis sample (frames.h) */
     run_until(s, t_end, &st->ana, &hooks);
     if (opt->progress) progress_bar(s, t_end, hk.wall0, 1);
@@ -174,8 +144,7 @@ static int run_to_end(Sim *s, const TimestepReport *tr, const RunOptions *opt, R
         st->wall_before = wall;
         hk.checkpoint_failed |= checkpoint_write(dir, s, st) != 0;
     }
-    int ok = atomic_commit(&st->ts) == 0;
-    ok &= atomic_commit(&st->mk) == 0;
+    int ok = run_streams_commit(st) == 0;
     json_t *analysis = analysis_results(st, s, dir);
     RunRecord rec = {st->scene, wall, st->settle_wall, s->step - st->step0, run_interrupted, analysis};
     ok &= record_write_breaks(s, dir) == 0;
@@ -214,10 +183,8 @@ int run_pst(Sim *s, const TimestepReport *tr, const RunOptions *opt)
     st.next_checkpoint = opt->checkpoint_every;
     snprintf(st.scene, sizeof st.scene, "%s", opt->scene_path ? opt->scene_path : "");
     run_streams_init(s, &st);
-    insitu_open(&st.ana, dir);
-    timeseries_header(atomic_open(&st.ts, dir, "timeseries.csv"));
-    markers_write_header(atomic_open(&st.mk, dir, "markers.csv"));
-    write_outputs_due(s, &st, dir);
+    run_streams_open(&st, dir);
+    run_streams_write_due(&st, s, dir);
     st.wall_before = wall_clock() - wall0;
     return run_to_end(s, tr, opt, &st);
 }

@@ -8,6 +8,7 @@
 #include "core/text.h"
 #include "io/atomic.h"
 #include "io/jsonio.h"
+#include "io/outdir.h"
 
 #include <errno.h>
 #include <math.h>
@@ -319,6 +320,11 @@ static int runner_prepare(Runner *R, const char *file, const SweepOptions *o, Sw
     const char *base = s->base_path;
     Params *scene = sw_read_scene(s, &m);
     if (!scene) return DEM_EXIT_BADINPUT;
+    char why[1024];
+    if (o->out_dir && outdir_check(o->out_dir, OUTDIR_SWEEP, why, sizeof why)) { /* as given: a copy could cut it */
+        sw_msg_add(&m, "%s", why);
+        return DEM_EXIT_BADINPUT;
+    }
     if (o->out_dir) sw_copy_text(out, PATHLEN, o->out_dir);
     else snprintf(out, PATHLEN, "runs/sweeps/%.200s%s", s->name, o->quick ? "-quick" : "");
     *R = (Runner){ .s = s, .plan = R->plan, .pst = pst, .calibrator = calibrator, .base = base, .out = out,
@@ -330,9 +336,9 @@ static int runner_prepare(Runner *R, const char *file, const SweepOptions *o, Sw
     if (sweep_keys(s, R->plan, base, pst, err, errlen) || sw_key_prefix(SW_RUN_KEY_TAG, s, base, pst, &R->run_prefix, &m) ||
         sw_plan_calibrations(R, err, errlen))
         return DEM_EXIT_RUNTIME;
-    if (make_dirs(out) != 0) {
-        sw_msg_add(&m, "cannot create output directory '%s': %s", out, strerror(errno));
-        return DEM_EXIT_RUNTIME;
+    if (outdir_prepare(out, OUTDIR_SWEEP, why, sizeof why)) {
+        sw_msg_add(&m, "%s", why);
+        return DEM_EXIT_BADINPUT;
     }
     return 0;
 }
@@ -407,7 +413,7 @@ static int run_pool(Runner *R, int quick)
     for (int r = 0; r < R->plan->n; r++)
         if (R->state[r] == RS_PENDING) R->state[r] = RS_NOTRUN;
     const int bad_csv = sw_csv_write(R);
-    sw_plan_write(R, quick);
+    const int bad_plan = sw_plan_write(R, quick);
     const int interrupted = g_interrupted != 0;
     if (R->n_cal > 0)
         fprintf(stderr, "sweep %s: %d calibrations, %d skipped (up to date), %d failed -> %s/\n", s->name, R->n_cal,
@@ -416,8 +422,9 @@ static int run_pool(Runner *R, int quick)
             s->name, R->plan->n, R->n_skipped, R->n_failed, sw_now_s() - t_start, interrupted ? " (interrupted)" : "",
             R->out);
     if (interrupted) return DEM_EXIT_INTERRUPTED;
-    if (bad_csv || R->bad_input) return DEM_EXIT_BADINPUT;
-    return R->runtime_error ? DEM_EXIT_RUNTIME : R->n_failed ? DEM_EXIT_FAILED : DEM_EXIT_OK;
+    if (bad_csv == DEM_EXIT_BADINPUT || R->bad_input) return DEM_EXIT_BADINPUT;
+    /* results.csv or plan.txt not written is a run-time failure, not bad input */
+    return R->runtime_error || bad_csv || bad_plan ? DEM_EXIT_RUNTIME : R->n_failed ? DEM_EXIT_FAILED : DEM_EXIT_OK;
 }
 
 int sweep_run(const char *file, const SweepOptions *o)
