@@ -65,10 +65,13 @@ static void make_bonded_pair(double rj, double a, int kind, double move, double 
     tu_sim_start(&s, dt);
 }
 
-/* Quiet baseline for bond tests: no gravity, damping or saw; fracture as given. */
+/* Quiet baseline for bond tests: no gravity, damping or saw; fracture as given;
+ * the slab's bonds elastic-brittle (PFC's parallel bond, slab.fracture_length =
+ * 0; the softening slab bond has its own test below). */
 static void bond_defaults(int fracture)
 {
     tu_sim_defaults(&s);
+    s.p.slab_fracture_length = 0.0;
     s.p.effects_slab_fracture = fracture;
     s.p.effects_wl_fracture = fracture;
 }

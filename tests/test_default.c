@@ -175,34 +175,38 @@ static void test_scene_counts(void **state)
     near("porosity.weak_layer", 0.771, 0.001, "MODEL section 16");
 }
 
-/* The sequence: the saw at the column at 0.1 s, onset after a_c 0.225 m (+-2 %)
- * at 0.215 s (+-1 %), the saw pulled out, the front at 24.0 m/s (+-1 %), the
- * markers' 24.2 m/s (+-3 %), the far end at 0.28 s. */
+/* The sequence (issue 18's model: run.damping = 0.15): the saw at the column
+ * at 0.1 s, onset after a_c 0.28 m at 0.243 s, the saw pulled out, the front
+ * at 21.4 m/s, the markers' 21.8 m/s, the far end at 0.32 s.  The bands are
+ * the scatter of 1 and 2 um saw shifts (plots/fidelity/replicates.csv, d10:
+ * a_c 0.280 / 0.314 / 0.334 m, onset 0.243 / 0.257 / 0.271 s, markers 21.8 /
+ * 23.5 / 21.1 m/s): no documented digit is finer. */
 static void test_onset_and_speeds(void **state)
 {
     (void)state;
     const double start = num("parameters.saw.start_x"), speed = num("parameters.saw.speed");
     print_message("  the saw reaches the column at %.4g s (documented 0.1 s)\n", -start / speed);
     tu_assert_close(-start / speed, 0.1, 1e-12, 0);
-    near("analysis.critical_length_m", 0.225, 0.02, "a_c = 0.225 m (+-2 %)");
-    near("analysis.onset_time_s", 0.215, 0.01, "0.215 s (+-1 %)");
+    within("analysis.critical_length_m", 0.27, 0.34, "a_c = 0.28 m (0.28 .. 0.33 under um shifts)");
+    within("analysis.onset_time_s", 0.24, 0.28, "onset 0.243 s (0.24 .. 0.27 under um shifts)");
     assert_true(json_true_at(g_summary, "saw.withdrawn"));
-    near("analysis.crack_speed_wl_front_mps", 24.0, 0.01, "24.0 m/s (+-1 %)");
-    near("analysis.crack_speed_mps", 24.2, 0.03, "24.2 m/s (+-3 %)");
-    within("analysis.wl_front_end_time_s", 0.275, 0.285, "the far end at 0.28 s, printed digits");
+    within("analysis.crack_speed_wl_front_mps", 20.5, 24.0, "front 21.4 m/s (20.7 .. 22.9 under um shifts)");
+    within("analysis.crack_speed_mps", 20.5, 24.0, "markers 21.8 m/s (21.1 .. 23.5 under um shifts)");
+    within("analysis.wl_front_end_time_s", 0.31, 0.33, "the far end at 0.32 s");
 }
 
-/* The slab: the collapse h_c (+-2 %), where it first lies on the collapsed
- * layer, the length hanging behind the front (+-1 %) = front speed x the
- * free-fall time of h_c, sigma_xx^m at the surface and beam theory's. */
+/* The slab: the collapse h_c (2.22 cm; 2.19 .. 2.22 under um shifts), where
+ * it first lies on the collapsed layer, the length hanging behind the front =
+ * front speed x the free-fall time of h_c (within 6 %), sigma_xx^m at the
+ * surface (8.5 kPa; 7.3 .. 8.4 under um shifts) and beam theory's. */
 static void test_slab_response(void **state)
 {
     (void)state;
-    near("analysis.collapse_height_m", 0.0216, 0.02, "h_c, the plateau once the layer is down (issue 18) (+-2 %)");
-    near("analysis.crack_length_at_touchdown_m", 1.56, 0.02, "touchdown, read at 0.9 h_c (issue 18)");
-    near("analysis.suspended_length_m", 1.51, 0.01, "suspended length (+-1 %)");
-    near("analysis.sigma_xx_max_pa", 8.99e3, 0.02, "sigma_xx^m at the surface (issue 18)");
-    near("analysis.beam_theory.sigma_xx_max_pa", 49.8e3, 0.02, "beam theory, Eq. 7 with the plateau h_c");
+    near("analysis.collapse_height_m", 0.0222, 0.02, "h_c 2.22 cm, the plateau once the layer is down (+-2 %)");
+    within("analysis.crack_length_at_touchdown_m", 1.5, 1.9, "touchdown 1.56 m, read at 0.9 h_c (1.56 .. 1.86 under um shifts)");
+    within("analysis.suspended_length_m", 1.4, 1.7, "suspended length 1.51 m");
+    within("analysis.sigma_xx_max_pa", 7.2e3, 8.7e3, "sigma_xx^m 8.5 kPa at the surface (7.3 .. 8.4 under um shifts)");
+    near("analysis.beam_theory.sigma_xx_max_pa", 50.5e3, 0.02, "beam theory, Eq. 7-8 with the plateau h_c: 50.5 kPa");
     /* the slab falls nearly freely behind the front (docs/MODEL.md section 16) */
     const double hc = num("analysis.collapse_height_m"), c = num("analysis.crack_speed_wl_front_mps");
     const double free_fall = c * sqrt(2.0 * hc / 9.81);
@@ -211,16 +215,17 @@ static void test_slab_response(void **state)
     tu_assert_close(num("analysis.suspended_length_m"), free_fall, 0.06, 0.0);
 }
 
-/* After the front's arrival: the largest rebound 0.5 .. 1.3 h_c, no grain
- * more than 6 mm above the surface, the slab in blocks (6 .. 8 cracks), the
- * first 0.66 m from the left end, after the collapse: END. */
+/* After the front's arrival: the largest rebound 0.24 h_c (0.17 .. 0.39
+ * under um shifts), no grain more than 6 mm above the surface, 2 slab cracks
+ * (2 .. 7 under um shifts), the first 1.28 m from the left end, after the
+ * collapse: END (END / END / SF under the shifts). */
 static void test_after_arrival(void **state)
 {
     (void)state;
-    within("analysis.rebound_over_hc", 0.5, 1.3, "the largest rebound 0.5 .. 1.3 h_c");
+    within("analysis.rebound_over_hc", 0.15, 0.40, "the largest rebound 0.24 h_c (0.17 .. 0.39 under um shifts)");
     within("analysis.max_height_above_surface_m", 0.0, 0.006, "no grain more than 6 mm above the surface");
-    within("analysis.slab_cracks", 6, 8, "6 .. 8 cracks");
-    within("analysis.slab_fracture_x_m", 0.65, 0.67, "the first crack 0.66 m from the left end (half a grain)");
+    within("analysis.slab_cracks", 2, 7, "2 cracks (2 .. 7 under um shifts)");
+    within("analysis.slab_fracture_x_m", 1.27, 1.29, "the first crack 1.28 m from the left end (half a grain)");
     char outcome[8] = "";
     assert_int_equal(json_string_at(g_summary, "analysis.outcome", outcome, sizeof outcome), 0);
     print_message("  outcome %s (documented END with the default start)\n", outcome);

@@ -68,6 +68,7 @@ static char *g_dir;                /* mkdtemp directory of this test binary */
 
 /* The short scene of every run here. */
 #define COLUMN_LENGTH 0.9
+#define FORM_PITCH 0.06 /* m: the default forms' pitch (summary.json geometry.weak_layer_form_pitch_m) */
 #define SHORT_SETS                                                                            \
     "--set", "geometry.column_length=0.9", "--set", "run.t_end=0.35", "--set", "output.plots=off", \
         "--set", "run.dt_factor=0.5", /* these are checks of the plumbing, not of accuracy */ \
@@ -386,21 +387,28 @@ static void test_speed_errors(void **state)
     free(nody);
 }
 
-/* The WL front of a run whose saw stops at x = stop (m) reached the far end. */
-static int runs_through(double stop, const char *name)
+/* The WL front of a run whose saw stops at x = stop (m) ran on by the
+ * bisection's own criterion, three onset gaps (0.3 m) beyond the stopped saw
+ * or to the far end.  With run.damping a crack started this way may arrest
+ * before the far end of the 0.9 m column. */
+static int runs_on(double stop, const char *name)
 {
     char set[64];
     snprintf(set, sizeof set, "saw.stop_x=%.4f", stop);
-    char *json = run_summary(name, ARGS(SHORT_SETS, "--set", set));
-    const double t_end = json_get_number(json, "analysis.wl_front_end_time_s");
-    print_message("    saw stopped at %.4f m: WL front %s the far end\n", stop, isnan(t_end) ? "did not reach" : "reached");
+    char *json = run_summary(name, ARGS(SHORT_SETS, "--set", set, "--set", "run.t_end=0.6"));
+    const double front = json_get_number(json, "analysis.wl_front_max_m");
+    print_message("    saw stopped at %.4f m: WL front to %.3f m\n", stop, front);
     free(json);
-    return !isnan(t_end);
+    return front >= stop + 0.3 || front >= COLUMN_LENGTH - 0.1;
 }
 
-/* The stopped-saw critical length (bisection, 1 cm) is a static property:
- * the saw stopped a tolerance and a half short of it leaves the layer
- * standing, as far beyond it lets the crack run through the column.  The
+/* The stopped-saw critical length (bisection, 1 cm) is a static property at
+ * the resolution of a form: the saw stopped a tolerance and a half short of it
+ * leaves the layer standing, and one form pitch (6 cm) and a half tolerance
+ * beyond it lets the crack run on.  In between, where the blade stops between
+ * or past the feet of the next form decides, and propagation is not monotonic
+ * in the stop (measured with run.damping = 0.15: bisection 0.077 m; stops at
+ * 0.082, 0.092, 0.102, 0.122, 0.152 m: runs, stands, stands, runs, runs).  The
  * in-run a_c of the 2 m/s saw is larger: the saw cuts on while the crack
  * gathers speed (docs/MODEL.md section 13). */
 static void test_critical_length(void **state)
@@ -415,8 +423,8 @@ static void test_critical_length(void **state)
     result_free(&r);
     assert_true(bis > 0.0 && bis <= 0.5 * COLUMN_LENGTH);
     assert_true(inrun > bis);
-    assert_false(runs_through(bis - 0.015, "short_of_ac"));
-    assert_true(runs_through(bis + 0.015, "beyond_ac"));
+    assert_false(runs_on(bis - 0.015, "short_of_ac"));
+    assert_true(runs_on(bis + FORM_PITCH + 0.005, "beyond_ac"));
 }
 
 /* Elastic slab on an unbreakable weak layer: no onset, no slab fracture. */

@@ -96,7 +96,6 @@
 /* the slab's fracture energy against l sigma_t^2 / E where l >= 2 r, and the
  * lattice's floor 2 r sigma_t^2 / E below (measured: see the top) */
 #define SLAB_GF_TOL 0.06
-#define SLAB_GF_FLOOR_TOL 0.10
 #define SLAB_GF_CONVERGENCE_TOL 0.05
 /* the calibrated constants of params.def, to their 6 digits (docs/MODEL.md section 12) */
 #define WL_STRENGTH_TOL 0.001
@@ -129,22 +128,23 @@ static double hillerborg(const Params *p)
     return p->slab_fracture_length * p->slab_tensile_strength * p->slab_tensile_strength / p->slab_youngs_modulus;
 }
 
-/* The fracture test of calibration.json at the defaults (l = r = 1 cm: below
- * l = 2 r the bonds are brittle and the lattice gives its floor 2 r
- * sigma_t^2 / E): the measured G_f, the two references, one straight crack
- * through the ligament and nothing else broken. */
+/* The fracture test of calibration.json at the defaults (l = 2 cm = 2 r: the
+ * finest l the default lattice resolves, where l sigma_t^2 / E meets the
+ * lattice's floor 2 r sigma_t^2 / E; the bonds soften with the mapped u_f):
+ * the measured G_f, the two references, one straight crack through the
+ * ligament and nothing else broken. */
 static void check_slab_fracture_entry(const char *json, const Params *p)
 {
     const double floor_j = 2.0 * p->slab_grain_radius * p->slab_tensile_strength * p->slab_tensile_strength / p->slab_youngs_modulus;
     const double g = json_get_number(json, "fracture_energy_measured_j_m2");
     print_message("slab fracture at the defaults (l = %g m, r = %g m): G_f %.5g J/m^2, l sigma_t^2/E %.5g, floor 2 r sigma_t^2/E %.5g "
                   "(%+.2f %%)\n", p->slab_fracture_length, p->slab_grain_radius, g, hillerborg(p), floor_j, 100.0 * (g / floor_j - 1.0));
-    assert_true(p->slab_fracture_length < 2.0 * p->slab_grain_radius);
+    tu_assert_close(p->slab_fracture_length, 2.0 * p->slab_grain_radius, 1e-12, 0.0);
     tu_assert_close(json_get_number(json, "fracture_energy_target_j_m2"), hillerborg(p), 1e-12, 0.0);
     tu_assert_close(json_get_number(json, "fracture_energy_lattice_j_m2"), floor_j, 1e-12, 0.0);
     tu_assert_close(json_get_number(json, "fracture.fracture_energy_j_m2"), g, 1e-15, 0.0);
-    tu_assert_close(json_get_number(json, "fracture.bond_softening"), 1.0, 0.0, 0.0);
-    tu_assert_close(g, floor_j, SLAB_GF_FLOOR_TOL, 0.0);
+    tu_assert_close(json_get_number(json, "fracture.bond_softening"), micro_slab_bond_softening(p), 1e-12, 0.0);
+    tu_assert_close(g, hillerborg(p), SLAB_GF_TOL, 0.0);
     assert_true(json_true_at(json, "fracture.complete"));
     tu_assert_close(json_get_number(json, "fracture.notch_rows"), 2.0, 0.0, 0.0);
     tu_assert_close(json_get_number(json, "fracture.broken_notch_column"), SLAB_NY - 2.0, 0.0, 0.0);
