@@ -90,7 +90,7 @@ do for [fmt in "png pdf"] {
         set label 1 sprintf("dotted: the onset at %.3f s, a_c = %.3f m", t_onset, exists("a_c") ? a_c : NaN) \
             at screen (W - Rm) / W, screen (y1 + 0.45) / H right font ",8"
     }
-    fr_words = is_sf ? sprintf("slab fracture, l* = %.2f m", l_star) : sprintf("slab crack at %.2f m (after the collapse)", x_fracture)
+    fr_words = !have_frac ? "" : is_sf ? sprintf("slab fracture, l* = %.2f m", l_star) : sprintf("slab crack at %.2f m (after the collapse)", x_fracture)
     fr_right = have_frac && t_fracture > tmin + 0.55 * (tmax - tmin)
     if (have_frac && !fr_right) { set label 2 fr_words at first t_fracture, first x_fracture left offset 0.8, 0.9 font ",8" tc rgb c_red }
     if (have_frac && fr_right) { set label 2 fr_words at first t_fracture, first x_fracture right offset -0.8, 0.9 font ",8" tc rgb c_red }

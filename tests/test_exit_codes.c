@@ -241,7 +241,9 @@ static void test_calibrate(void **state)
     assert_int_equal(status_interrupted(ARGS("calibrate", "weak-layer", g_scene, "--out", path_in("cal_int")), 0.5), 130);
 }
 
-#define SMALL_PST "--set", "geometry.column_length=0.5", "--set", "run.settle_time=0.02", "--set", "slab.thickness=0.1"
+/* a scene whose crack runs from a saw stopped within its half column (a 10 cm
+ * slab does not, with run.damping = 0.15: exit 3, no critical length) */
+#define SMALL_PST "--set", "geometry.column_length=0.5", "--set", "run.settle_time=0.02"
 
 static void test_critical_length(void **state)
 {

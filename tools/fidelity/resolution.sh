@@ -5,9 +5,10 @@
 #   tools/fidelity/resolution.sh OUTDIR [RADII]      (RADII default "0.01 0.007 0.005 0.0035")
 #
 # For each slab grain radius r the weak layer is refined with the slab
-# (weak_layer.grain_radius = 0: r / 2) while its forms keep their size in
-# metres (form width and pitch), `pst calibrate weak-layer` finds the layer's
-# two strength constants again at that r, and two scenes run:
+# (weak_layer.grain_radius = 0: r / 2; RES_WL_RADIUS = R keeps its grains at R
+# metres instead) while its forms keep their size in metres (form width and
+# pitch), `pst calibrate weak-layer` finds the layer's two strength constants
+# again at that r, and two scenes run:
 #   default  the default scene (case #1, rho = 250 kg/m^3, sigma_t = 10 kPa);
 #   sf       case #1 at rho = RES_SF_DENSITY (default 175 kg/m^3), an arrest
 #            scene: l* and the outcome;
@@ -28,7 +29,7 @@ ST() { awk -v r="$1" 'BEGIN { printf "%.10g", 2.4e5 * (r / 917) ^ 2.44 }'; }
 for r in $radii; do
     d="$out/r$r"
     mkdir -p "$d"
-    base=(--set slab.grain_radius="$r" --set weak_layer.grain_radius=0 "${extra[@]}")
+    base=(--set slab.grain_radius="$r" --set weak_layer.grain_radius="${RES_WL_RADIUS:-0}" "${extra[@]}")
     if [ ! -s "$d/calibration/calibration.json" ]; then
         "$pst" calibrate weak-layer params/pst_default.ini --out "$d/calibration" "${base[@]}" > "$d/calibration.txt" 2>&1 \
             || { echo "r = $r: calibration failed (see $d/calibration.txt)" >&2; continue; }
